@@ -1,0 +1,65 @@
+# One build for the whole framework: a library target per folder (cec/ split per subfolder),
+# the `cec` CLI, the standalone policy runner and the Catch2 test binaries.
+cmake_minimum_required(VERSION 3.18)
+project(cec LANGUAGES C CXX VERSION 0.1.0)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+find_package(Torch REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Catch2 REQUIRED)
+find_package(Threads REQUIRED)
+find_library(MUJOCO_LIB NAMES mujoco REQUIRED)
+find_path(MUJOCO_INCLUDE mujoco/mujoco.h REQUIRED)
+find_library(OSMESA_LIB NAMES OSMesa REQUIRED)
+
+include(cmake/CecTargets.cmake)
+
+# Precompiled headers are built once in this object library and reused by every target.
+add_library(cec_pch OBJECT cmake/pch.cpp)
+target_link_libraries(cec_pch PUBLIC ${TORCH_LIBRARIES} spdlog::spdlog)
+target_precompile_headers(cec_pch PUBLIC cmake/pch.h)
+
+cec_library(cec_core     cec/core    ${TORCH_LIBRARIES} spdlog::spdlog Threads::Threads)
+cec_library(cec_io       cec/io      cec_core ${HDF5_C_LIBRARIES} INCLUDES ${HDF5_C_INCLUDE_DIRS})
+cec_library(cec_models   models      cec_core)
+cec_library(cec_envs     envs        cec_core ${OpenCV_LIBS} Eigen3::Eigen ${MUJOCO_LIB} ${OSMESA_LIB}
+            INCLUDES ${MUJOCO_INCLUDE} ${OpenCV_INCLUDE_DIRS})
+cec_library(cec_curricula curricula  cec_io)
+cec_library(cec_data     cec/data    cec_curricula cec_io)
+cec_library(cec_train    cec/train   cec_models cec_data)
+cec_library(cec_rl       cec/rl      cec_models cec_envs cec_io cec_train ${OpenCV_LIBS})
+cec_library(cec_eval     cec/eval    cec_models cec_envs cec_train cec_data ${OpenCV_LIBS})
+cec_library(cec_export   cec/export  cec_models cec_envs)
+cec_library(cec_config   cec/config  yaml-cpp cec_train cec_rl cec_eval cec_export cec_envs cec_curricula)
+
+file(GLOB CEC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cec/cli/*.cpp)
+add_executable(cec ${CEC_CLI_SOURCES})
+target_link_libraries(cec PRIVATE cec_config)
+target_precompile_headers(cec REUSE_FROM cec_pch)
+
+file(GLOB CEC_RUNNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cec/export/runner/*.cpp)
+if(CEC_RUNNER_SOURCES)
+  add_executable(cec-run-policy ${CEC_RUNNER_SOURCES})
+  target_link_libraries(cec-run-policy PRIVATE cec_envs cec_core ${TORCH_LIBRARIES})
+  target_precompile_headers(cec-run-policy REUSE_FROM cec_pch)
+endif()
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

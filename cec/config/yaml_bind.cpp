@@ -1,0 +1,74 @@
+// YAML <-> typed options structs: the non-template parts.
+#include "cec/config/yaml_bind.h"
+
+#include <fstream>
+#include <sstream>
+
+namespace cec::config {
+
+std::string describe_node(const YAML::Node& n) {
+  if (!n) return "nothing";
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a mapping";
+  return "null";
+}
+
+std::string join_path(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+void apply_override(YAML::Node& root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    fail_input("command line", "override '" + assignment + "'", "key.sub=value", "no '='");
+  const std::string key = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) fail_input("command line", "override '" + assignment + "'", "key.sub=value", "an empty key part");
+    parts.push_back(part);
+  }
+  YAML::Node parsed;
+  try {
+    parsed = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    fail_input("command line", "override '" + key + "'", "a YAML value", "'" + value + "' (" + e.what() + ")");
+  }
+  // yaml-cpp nodes are handles: walk with fresh handles (reset) so that assignments write through.
+  std::vector<YAML::Node> chain{root};
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = chain.back()[parts[i]];
+    if (!next || next.IsNull() || !next.IsMap()) {
+      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = chain.back()[parts[i]];
+    }
+    chain.push_back(next);
+  }
+  chain.back()[parts.back()] = parsed;
+}
+
+YAML::Node load_with_overrides(const std::string& file, const std::vector<std::string>& overrides) {
+  YAML::Node root(YAML::NodeType::Map);
+  if (!file.empty()) {
+    std::ifstream in(file);
+    if (!in) fail_input(file, "", "a readable YAML file", "no such file");
+    try {
+      root = YAML::LoadFile(file);
+    } catch (const YAML::Exception& e) {
+      fail_input(file, "", "valid YAML", e.what());
+    }
+    if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  }
+  for (const auto& o : overrides) apply_override(root, o);
+  return root;
+}
+
+std::string dump(const YAML::Node& n) {
+  YAML::Emitter out;
+  out << n;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace cec::config

@@ -1,0 +1,38 @@
+// Process-wide runtime settings.
+#include "cec/core/runtime.h"
+
+#include <malloc.h>
+#include <torch/torch.h>
+
+#include <fstream>
+#include <string>
+#include <thread>
+
+namespace cec::core {
+
+void init_runtime(int threads) {
+  // Keep big blocks in the heap instead of returning them to the kernel: measured 130 ms -> 1.8 ms
+  // for an elementwise op on a 16M-element tensor on this machine kind (see docs/performance.md).
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 256 << 20);
+  if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
+  if (threads <= 0) threads = 1;
+  torch::set_num_threads(threads);
+  static bool interop_set = false;
+  if (!interop_set) {
+    torch::set_num_interop_threads(1);
+    interop_set = true;
+  }
+}
+
+long long peak_rss_bytes() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoll(line.substr(6)) * 1024;
+  }
+  return -1;
+}
+
+}  // namespace cec::core

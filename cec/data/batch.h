@@ -1,0 +1,33 @@
+// The contract between the sequence loader and the trainer: a batch of curricular sequences,
+// already padded to a whole number of chunks. Time runs over K chunks of `chunk_len` steps
+// (S = K * chunk_len); the trainer feeds chunk k = steps [k*chunk_len, (k+1)*chunk_len) with the
+// memory carried from chunk k-1.
+#pragma once
+#include <torch/torch.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace cec::data {
+
+struct Batch {
+  // Observation key -> [B, S, ...] in its stored dtype (images uint8 CHW, low-dim float32).
+  std::map<std::string, torch::Tensor> obs;
+  torch::Tensor actions;       // [B, S] int64 (discrete) or [B, S, A] float32 (continuous)
+  torch::Tensor prev_actions;  // like actions: the action of the previous step of the sequence,
+                               // across episode and chunk boundaries; zero at sequence start
+  torch::Tensor first;         // [B, S] bool: true at the first step of a sequence (wipes memory)
+  torch::Tensor mask;          // [B, S] bool: true on real steps, false on padding
+  torch::Tensor episode;       // [B, S] int64: index of the episode within its sequence (-1 on padding)
+  int64_t chunk_len = 0;
+  // One human-readable description per sequence (files and episodes it was drawn from), named in
+  // errors such as a non-finite loss.
+  std::vector<std::string> sources;
+
+  int64_t batch_size() const { return mask.size(0); }
+  int64_t steps() const { return mask.size(1); }
+  int64_t num_chunks() const { return chunk_len > 0 ? steps() / chunk_len : 0; }
+};
+
+}  // namespace cec::data

@@ -1,0 +1,18 @@
+# Catch2 test binaries, one per area, mirroring the source folders.
+include(Catch)
+configure_file(test_paths.h.in ${CMAKE_BINARY_DIR}/tests/test_paths.h @ONLY)
+add_library(cec_test_main OBJECT main.cpp)
+target_link_libraries(cec_test_main PUBLIC cec_core Catch2::Catch2)
+target_precompile_headers(cec_test_main REUSE_FROM cec_pch)
+
+cec_test(core      cec_core)
+cec_test(config    cec_config)
+cec_test(io        cec_io)
+cec_test(models    cec_models)
+cec_test(envs      cec_envs)
+cec_test(curricula cec_curricula)
+cec_test(data      cec_data)
+cec_test(train     cec_train)
+cec_test(rl        cec_rl)
+cec_test(eval      cec_eval)
+cec_test(export    cec_export)
