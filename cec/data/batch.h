@@ -16,7 +16,9 @@ struct Batch {
   std::map<std::string, torch::Tensor> obs;
   torch::Tensor actions;       // [B, S] int64 (discrete) or [B, S, A] float32 (continuous)
   torch::Tensor prev_actions;  // like actions: the action of the previous step of the sequence,
-                               // across episode and chunk boundaries; zero at sequence start
+                               // across episode and chunk boundaries. At the start of a sequence:
+                               // -1 for discrete actions ("no previous action", its own embedding
+                               // row), zeros for continuous ones.
   torch::Tensor first;         // [B, S] bool: true at the first step of a sequence (wipes memory)
   torch::Tensor mask;          // [B, S] bool: true on real steps, false on padding
   torch::Tensor episode;       // [B, S] int64: index of the episode within its sequence (-1 on padding)
@@ -28,6 +30,16 @@ struct Batch {
   int64_t batch_size() const { return mask.size(0); }
   int64_t steps() const { return mask.size(1); }
   int64_t num_chunks() const { return chunk_len > 0 ? steps() / chunk_len : 0; }
+};
+
+// Where the trainer gets batches: the prefetching loader, or synthetic sources in tests. The
+// state is an opaque string saved in checkpoints so that a resumed run sees the same batches.
+class BatchSource {
+ public:
+  virtual ~BatchSource() = default;
+  virtual Batch next() = 0;
+  virtual std::string state() const = 0;
+  virtual void set_state(const std::string& state) = 0;
 };
 
 }  // namespace cec::data
