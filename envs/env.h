@@ -1,0 +1,108 @@
+// The generic discrete-action environment interface shared by the maze suite, the vectorised env,
+// PPO and the evaluator: a constant Spec, reset(EpisodeConfig) -> observation, step(action).
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace cec::envs {
+
+enum class DType { kUInt8, kFloat32 };
+
+inline size_t dtype_size(DType d) { return d == DType::kUInt8 ? 1 : 4; }
+inline const char* dtype_name(DType d) { return d == DType::kUInt8 ? "uint8" : "float32"; }
+
+// One named observation field, e.g. {"rgb", {3, 72, 96}, kUInt8} (images are CHW).
+struct ObsSpec {
+  std::string name;
+  std::vector<int64_t> shape;
+  DType dtype = DType::kUInt8;
+  int64_t numel() const {
+    int64_t n = 1;
+    for (auto s : shape) n *= s;
+    return n;
+  }
+  size_t bytes() const { return static_cast<size_t>(numel()) * dtype_size(dtype); }
+};
+
+// What stays constant over the life of an env (MuJoCo's "model" side).
+struct Spec {
+  std::string task;                       // e.g. "goal_maze"
+  std::vector<ObsSpec> observations;      // fields of every observation, in this order
+  int num_actions = 0;                    // actions are integers in [0, num_actions)
+  std::vector<std::string> action_names;  // num_actions names, for errors and docs
+  int horizon = 0;                        // episode length limit in agent steps
+
+  // Index of the field called `name`, or -1.
+  int field(const std::string& name) const {
+    for (size_t i = 0; i < observations.size(); ++i)
+      if (observations[i].name == name) return static_cast<int>(i);
+    return -1;
+  }
+};
+
+// One observation: a contiguous byte buffer per Spec::observations field, in the field's shape and
+// dtype (row-major). Buffers are allocated once by the env and overwritten in place every step.
+struct Observation {
+  std::vector<std::vector<uint8_t>> fields;
+
+  const uint8_t* data(size_t i) const { return fields[i].data(); }
+  uint8_t* data(size_t i) { return fields[i].data(); }
+  template <class T>
+  const T* as(size_t i) const { return reinterpret_cast<const T*>(fields[i].data()); }
+  bool operator==(const Observation& o) const { return fields == o.fields; }
+};
+
+// How the next episode is drawn. Every reset generates a fresh task configuration (maze layout,
+// goal, spawn, platform...) from `seed` alone, so the same config always gives the same episode.
+struct EpisodeConfig {
+  uint64_t seed = 0;
+  // The task's difficulty knob for this and later episodes (room count, spawn radius, built-in
+  // difficulty); NaN keeps the current one. Checked against the task's valid range.
+  double difficulty = std::nan("");
+};
+
+// Per-step diagnostics that do not belong in the reward.
+struct StepInfo {
+  int64_t episode_step = 0;     // steps taken in this episode, after this one
+  double raw_reward = 0.0;      // reward before any shaping wrapper
+  double episode_return = 0.0;  // sum of (shaped) rewards of this episode so far
+  double difficulty = 0.0;      // difficulty knob of the running episode
+  bool timeout = false;         // done because the horizon was reached (not a terminal state)
+};
+
+struct StepResult {
+  const Observation* obs = nullptr;  // owned by the env; valid until its next reset() or step()
+  float reward = 0.0f;
+  bool done = false;     // episode over: first positive reward (success) or horizon
+  bool success = false;  // the goal reward was obtained in this step
+  StepInfo info;
+};
+
+class Env {
+ public:
+  virtual ~Env() = default;
+  virtual const Spec& spec() const = 0;
+  // Starts a new episode; returns its first observation (owned by the env).
+  virtual const Observation& reset(const EpisodeConfig& config) = 0;
+  // Advances one agent step. An action outside [0, num_actions) is a cec::InputError naming the
+  // valid actions; stepping after done without reset is a cec::Error.
+  virtual StepResult step(int64_t action) = 0;
+  // The current observation (the one returned by the last reset/step).
+  virtual const Observation& observation() const = 0;
+};
+
+// Throws cec::InputError (where: `where`, key "action") unless 0 <= action < num_actions, listing
+// the valid actions by index and name.
+void check_action(const Spec& spec, int64_t action, const std::string& where);
+
+// Allocates an observation with one zeroed buffer per field of `spec`.
+inline Observation make_observation(const Spec& spec) {
+  Observation o;
+  for (const auto& f : spec.observations) o.fields.emplace_back(f.bytes(), 0);
+  return o;
+}
+
+}  // namespace cec::envs
