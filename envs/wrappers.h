@@ -7,18 +7,32 @@
 
 namespace cec::envs {
 
+// Base of wrappers: forwards everything to the wrapped env, which stays reachable (inner()) so
+// that tools such as the maze oracle can find the task underneath.
+class Wrapper : public Env {
+ public:
+  explicit Wrapper(std::unique_ptr<Env> inner);
+  const Spec& spec() const override { return inner_->spec(); }
+  const Observation& reset(const EpisodeConfig& config) override { return inner_->reset(config); }
+  StepResult step(int64_t action) override { return inner_->step(action); }
+  const Observation& observation() const override { return inner_->observation(); }
+  Env& inner() { return *inner_; }
+  const Env& inner() const { return *inner_; }
+
+ protected:
+  std::unique_ptr<Env> inner_;
+};
+
 // Repeats each action `repeat` times (summing rewards, stopping early when the episode ends). The
-// horizon in the spec is divided by `repeat` (rounded up), so it still counts agent steps.
-class ActionRepeat : public Env {
+// spec's horizon is the inner horizon divided by `repeat` (rounded up): it counts agent steps.
+class ActionRepeat : public Wrapper {
  public:
   ActionRepeat(std::unique_ptr<Env> inner, int repeat);
   const Spec& spec() const override { return spec_; }
   const Observation& reset(const EpisodeConfig& config) override;
   StepResult step(int64_t action) override;
-  const Observation& observation() const override { return inner_->observation(); }
 
  private:
-  std::unique_ptr<Env> inner_;
   int repeat_;
   Spec spec_;
   int64_t steps_ = 0;
@@ -26,18 +40,16 @@ class ActionRepeat : public Env {
 };
 
 // r -> 5*tanh(r/5) for r >= 0 and 0.3 * 5*tanh(r/5) for r < 0 (Sample Factory's DMLab shaping).
-// info.raw_reward keeps the unshaped reward; success is unchanged.
-float shape_reward(double r);
-class RewardShaping : public Env {
+double shape_reward(double r);
+
+// Applies shape_reward; info.raw_reward keeps the unshaped reward and success is unchanged.
+class RewardShaping : public Wrapper {
  public:
   explicit RewardShaping(std::unique_ptr<Env> inner);
-  const Spec& spec() const override { return inner_->spec(); }
   const Observation& reset(const EpisodeConfig& config) override;
   StepResult step(int64_t action) override;
-  const Observation& observation() const override { return inner_->observation(); }
 
  private:
-  std::unique_ptr<Env> inner_;
   double return_ = 0.0;
 };
 

@@ -6,6 +6,9 @@
 #include <vector>
 
 #include "envs/env.h"
+#include "envs/maze/renderer.h"
+#include "envs/maze/tasks.h"
+#include "envs/maze/world.h"
 
 namespace cec::envs::maze {
 
@@ -41,6 +44,50 @@ struct MazeEnvOptions {
     v("reward_shaping", reward_shaping);
   }
 };
+
+// One maze task as an Env. Observations: "rgb" [3, H, W] and/or "symbolic" [4, S, S], uint8.
+// The episode ends at the first goal reward (success) or after `horizon` steps.
+class MazeEnv : public Env {
+ public:
+  MazeEnv(const MazeEnvOptions& options, const std::string& where);
+  const Spec& spec() const override { return spec_; }
+  const Observation& reset(const EpisodeConfig& config) override;
+  StepResult step(int64_t action) override;
+  const Observation& observation() const override { return obs_; }
+
+  const TaskDef& task() const { return *task_; }
+  const MazeEnvOptions& options() const { return options_; }
+  double difficulty() const { return difficulty_; }
+  const World& world() const { return world_; }
+  const Pose& pose() const { return pose_; }
+  int64_t episode_id() const { return episode_id_; }  // increments on every reset
+  int64_t episode_step() const { return steps_; }
+  bool done() const { return done_; }
+  // Re-renders the observation for the current pose (used after moving the agent in tests).
+  void set_pose(const Pose& pose);
+
+ private:
+  void observe();
+
+  MazeEnvOptions options_;
+  std::string where_;
+  const TaskDef* task_;
+  const ActionSet* actions_;
+  Spec spec_;
+  double difficulty_;
+  World world_;
+  Pose pose_;
+  Renderer renderer_;
+  Observation obs_;
+  int rgb_field_ = -1, symbolic_field_ = -1;
+  int64_t episode_id_ = -1, steps_ = 0;
+  double return_ = 0.0;
+  bool done_ = true;
+};
+
+// The MazeEnv under any wrappers, or nullptr when `env` is not a maze env.
+MazeEnv* find_maze_env(Env& env);
+const MazeEnv* find_maze_env(const Env& env);
 
 // The task names in the order above.
 const std::vector<std::string>& task_names();
