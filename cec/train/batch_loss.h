@@ -1,0 +1,35 @@
+// The imitation loss of one batch of curricular sequences: the chunks are fed in order with the
+// policy memory carried from chunk to chunk, and the masked NLL is averaged over all valid steps.
+#pragma once
+#include <torch/torch.h>
+
+#include <utility>
+
+#include "cec/core/rng.h"
+#include "cec/data/batch.h"
+#include "models/cec_policy.h"
+
+namespace cec::train {
+
+// The ablation "w/o cross-episodic attention": returns (first_bs, prev_actions) where every
+// episode start inside a sequence (a change of batch.episode onto a real step) is also a `first`
+// step and its previous action is reset to "none" (-1 discrete, zeros continuous), so nothing of an
+// earlier episode reaches the policy.
+std::pair<torch::Tensor, torch::Tensor> isolate_episodes(const data::Batch& batch);
+
+// Fails (cec::Error naming the batch's sources) unless every field has the shapes of the Batch
+// contract and the steps are a whole number of chunks.
+void check_batch(const data::Batch& batch);
+
+struct BatchLoss {
+  torch::Tensor loss;       // scalar: -sum over valid steps of log pi(a_t) / valid_steps
+  int64_t valid_steps = 0;  // steps with mask true
+};
+
+// Differentiable loss of `batch` (one forward per chunk; no backward). cross_episodic = false
+// applies isolate_episodes first. Tensors are moved to `device` one chunk at a time. rng feeds the
+// policy's random augmentations.
+BatchLoss batch_loss(models::CecPolicyImpl& policy, const data::Batch& batch, bool cross_episodic,
+                     torch::Device device, core::Rng* rng);
+
+}  // namespace cec::train

@@ -1,0 +1,173 @@
+// Training checkpoints.
+#include "cec/train/checkpoint.h"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "cec/core/error.h"
+#include "cec/core/fs.h"
+
+namespace cec::train {
+
+namespace {
+constexpr const char* kFormat = "cec-checkpoint-1";
+
+void write_named(torch::serialize::OutputArchive& ar, const std::string& prefix,
+                 const std::vector<std::pair<std::string, torch::Tensor>>& named) {
+  c10::List<std::string> names;
+  std::vector<torch::Tensor> tensors;
+  for (const auto& [name, t] : named) {
+    names.push_back(name);
+    tensors.push_back(t.detach().cpu());
+  }
+  ar.write(prefix + "_names", c10::IValue(names));
+  ar.write(prefix + "_tensors", c10::IValue(tensors));
+}
+
+template <class Dict>
+std::vector<std::pair<std::string, torch::Tensor>> items(const Dict& d) {
+  std::vector<std::pair<std::string, torch::Tensor>> out;
+  for (const auto& item : d) out.emplace_back(item.key(), item.value());
+  return out;
+}
+
+// Copies the stored tensors into the model's, after checking that names, shapes and dtypes agree.
+void read_named(torch::serialize::InputArchive& ar, const std::string& path, const std::string& prefix,
+                const std::vector<std::pair<std::string, torch::Tensor>>& targets) {
+  c10::IValue names_v, tensors_v;
+  ar.read(prefix + "_names", names_v);
+  ar.read(prefix + "_tensors", tensors_v);
+  const auto names = names_v.toList();
+  const auto tensors = tensors_v.toTensorList();
+  if (names.size() != targets.size() || tensors.size() != targets.size())
+    fail_input(path, prefix, std::to_string(targets.size()) + " tensors for the configured policy",
+               std::to_string(names.size()) + " (was the checkpoint written by another policy config?)");
+  torch::NoGradGuard no_grad;
+  for (size_t i = 0; i < targets.size(); ++i) {
+    const std::string stored = names.get(i).toStringRef();
+    const auto& [name, target] = targets[i];
+    const torch::Tensor t = tensors.get(i);
+    if (stored != name) fail_input(path, prefix + " #" + std::to_string(i), "'" + name + "'", "'" + stored + "'");
+    if (t.sizes() != target.sizes() || t.scalar_type() != target.scalar_type()) {
+      std::ostringstream e, f;
+      e << name << " " << target.sizes() << " " << target.scalar_type();
+      f << t.sizes() << " " << t.scalar_type();
+      fail_input(path, prefix + " " + name, e.str(), f.str());
+    }
+    target.copy_(t);
+  }
+}
+
+torch::serialize::InputArchive open_archive(const std::string& path) {
+  if (!core::file_exists(path)) fail_input(path, "", "a checkpoint file", "no such file");
+  torch::serialize::InputArchive ar;
+  try {
+    ar.load_from(path, torch::kCPU);
+  } catch (const std::exception& e) {
+    fail_input(path, "", "a checkpoint written by `cec train`", std::string("an unreadable file (") + e.what() + ")");
+  }
+  c10::IValue format;
+  if (!ar.try_read("format", format) || !format.isString() || format.toStringRef() != kFormat)
+    fail_input(path, "format", kFormat, format.isString() ? format.toStringRef() : "no format tag");
+  return ar;
+}
+
+void read_model(torch::serialize::InputArchive& ar, const std::string& path, torch::nn::Module& model) {
+  read_named(ar, path, "parameters", items(model.named_parameters()));
+  read_named(ar, path, "buffers", items(model.named_buffers()));
+}
+}  // namespace
+
+std::string checkpoint_path(const std::string& dir, int64_t step) {
+  char name[64];
+  std::snprintf(name, sizeof name, "step_%08lld.pt", static_cast<long long>(step));
+  return (std::filesystem::path(dir) / name).string();
+}
+
+std::vector<std::pair<int64_t, std::string>> list_checkpoints(const std::string& dir) {
+  std::vector<std::pair<int64_t, std::string>> out;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return out;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() != 16 || name.rfind("step_", 0) != 0 || name.substr(13) != ".pt") continue;
+    const std::string digits = name.substr(5, 8);
+    if (digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    out.emplace_back(std::stoll(digits), entry.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::optional<std::string> latest_checkpoint(const std::string& dir) {
+  const auto all = list_checkpoints(dir);
+  if (all.empty()) return std::nullopt;
+  return all.back().second;
+}
+
+void save_checkpoint(const std::string& path, const torch::nn::Module& model, const torch::optim::Optimizer& optimizer,
+                     const CheckpointMeta& meta) {
+  torch::serialize::OutputArchive ar;
+  ar.write("format", c10::IValue(std::string(kFormat)));
+  write_named(ar, "parameters", items(model.named_parameters()));
+  write_named(ar, "buffers", items(model.named_buffers()));
+  torch::serialize::OutputArchive opt_ar;
+  optimizer.save(opt_ar);
+  ar.write("optimizer", opt_ar);
+  ar.write("step", c10::IValue(meta.step));
+  ar.write("schedule_step", c10::IValue(meta.schedule_step));
+  ar.write("source_state", c10::IValue(meta.source_state));
+  ar.write("rng_state", c10::IValue(meta.rng_state));
+  ar.write("torch_rng_state", meta.torch_rng_state.defined() ? meta.torch_rng_state : torch::empty({0}, torch::kUInt8));
+  ar.write("elapsed_s", c10::IValue(meta.elapsed_s));
+  core::atomic_write(path, [&](const std::string& tmp) { ar.save_to(tmp); });
+}
+
+CheckpointMeta load_checkpoint(const std::string& path, torch::nn::Module& model, torch::optim::Optimizer* optimizer) {
+  auto ar = open_archive(path);
+  read_model(ar, path, model);
+  CheckpointMeta meta;
+  try {
+    if (optimizer) {
+      torch::serialize::InputArchive opt_ar;
+      ar.read("optimizer", opt_ar);
+      optimizer->load(opt_ar);
+    }
+    c10::IValue v;
+    ar.read("step", v);
+    meta.step = v.toInt();
+    ar.read("schedule_step", v);
+    meta.schedule_step = v.toInt();
+    ar.read("source_state", v);
+    meta.source_state = v.toStringRef();
+    ar.read("rng_state", v);
+    meta.rng_state = v.toStringRef();
+    ar.read("torch_rng_state", meta.torch_rng_state);
+    ar.read("elapsed_s", v);
+    meta.elapsed_s = v.toDouble();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    fail_input(path, "optimizer/state", "a complete checkpoint", std::string("a damaged one (") + e.what() + ")");
+  }
+  // Loaded values may live on the CPU; keep the optimiser state next to the parameters.
+  if (optimizer) {
+    for (auto& [key, state] : optimizer->state()) {
+      (void)key;
+      if (auto* s = dynamic_cast<torch::optim::AdamWParamState*>(state.get())) {
+        const auto device = model.parameters().empty() ? torch::Device(torch::kCPU) : model.parameters()[0].device();
+        if (s->exp_avg().defined()) s->exp_avg(s->exp_avg().to(device));
+        if (s->exp_avg_sq().defined()) s->exp_avg_sq(s->exp_avg_sq().to(device));
+        if (s->max_exp_avg_sq().defined()) s->max_exp_avg_sq(s->max_exp_avg_sq().to(device));
+      }
+    }
+  }
+  return meta;
+}
+
+void load_model_weights(const std::string& path, torch::nn::Module& model) {
+  auto ar = open_archive(path);
+  read_model(ar, path, model);
+}
+
+}  // namespace cec::train

@@ -1,0 +1,34 @@
+// The run's metrics.csv: one row per logged step, appended and flushed as it is written, so a
+// killed run keeps every row; a resumed run drops the rows written after its checkpoint.
+#pragma once
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+namespace cec::train {
+
+struct MetricsRow {
+  int64_t step = 0;  // optimiser steps done when the row was written
+  double loss = 0, lr = 0, grad_norm = 0;
+  double tokens_per_s = 0;  // valid (unpadded) steps trained per second since the previous row
+  double elapsed_s = 0;     // wall time of the whole run, across resumes
+};
+
+class MetricsLog {
+ public:
+  static constexpr const char* kHeader = "step,loss,lr,grad_norm,tokens_per_s,elapsed_s";
+  // Opens PATH for appending; rows with step > keep_up_to are removed first (keep_up_to < 0
+  // starts a fresh file).
+  MetricsLog(std::string path, int64_t keep_up_to);
+  ~MetricsLog();
+  MetricsLog(const MetricsLog&) = delete;
+  MetricsLog& operator=(const MetricsLog&) = delete;
+  void append(const MetricsRow& row);
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::FILE* file_ = nullptr;
+};
+
+}  // namespace cec::train

@@ -1,0 +1,143 @@
+// The imitation trainer.
+#include "cec/train/trainer.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "cec/core/error.h"
+#include "cec/core/fs.h"
+#include "cec/core/progress.h"
+#include "cec/train/batch_loss.h"
+#include "cec/train/checkpoint.h"
+#include "cec/train/schedule.h"
+#include "cec/train/torch_rng.h"
+
+namespace cec::train {
+
+namespace {
+std::string sources_text(const data::Batch& batch) {
+  std::string s;
+  for (size_t i = 0; i < batch.sources.size(); ++i)
+    s += (i ? "; " : "") + std::string("[") + std::to_string(i) + "] " + batch.sources[i];
+  return s.empty() ? "(no sources recorded)" : s;
+}
+
+void set_lr(torch::optim::Optimizer& opt, double lr) {
+  for (auto& group : opt.param_groups()) group.options().set_lr(lr);
+}
+}  // namespace
+
+Trainer::Trainer(models::CecPolicy policy, TrainerOptions options, std::string run_dir)
+    : policy_(std::move(policy)),
+      options_(std::move(options)),
+      run_dir_(std::move(run_dir)),
+      device_(options_.device),
+      rng_(core::mix_seed(static_cast<uint64_t>(options_.seed), 0x77a1)),
+      start_(std::chrono::steady_clock::now()) {
+  validate(options_, "trainer options");
+  policy_->to(device_);
+  optimizer_ = std::make_unique<torch::optim::AdamW>(
+      policy_->parameters(),
+      torch::optim::AdamWOptions(learning_rate(options_, 0)).weight_decay(options_.weight_decay));
+}
+
+std::string Trainer::checkpoint_dir() const { return (std::filesystem::path(run_dir_) / "checkpoints").string(); }
+std::string Trainer::metrics_path() const { return (std::filesystem::path(run_dir_) / "metrics.csv").string(); }
+
+double Trainer::elapsed_s() const {
+  return elapsed_before_s_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+bool Trainer::resume(data::BatchSource& source) {
+  const auto latest = latest_checkpoint(checkpoint_dir());
+  if (!latest) return false;
+  const CheckpointMeta meta = load_checkpoint(*latest, *policy_, optimizer_.get());
+  if (meta.schedule_step != meta.step)
+    fail_input(*latest, "schedule_step", "the checkpoint's step " + std::to_string(meta.step),
+               std::to_string(meta.schedule_step));
+  source.set_state(meta.source_state);
+  rng_.set_state(meta.rng_state);
+  if (meta.torch_rng_state.defined() && meta.torch_rng_state.numel() > 0) set_torch_rng_state(meta.torch_rng_state);
+  step_ = meta.step;
+  elapsed_before_s_ = meta.elapsed_s;
+  start_ = std::chrono::steady_clock::now();
+  resumed_ = true;
+  return true;
+}
+
+StepStats Trainer::step(const data::Batch& batch) {
+  policy_->train();
+  optimizer_->zero_grad();
+  const BatchLoss bl = batch_loss(*policy_, batch, options_.cross_episodic, device_, &rng_);
+  StepStats st;
+  st.step = step_ + 1;
+  st.tokens = bl.valid_steps;
+  st.loss = bl.loss.item<double>();
+  if (!std::isfinite(st.loss)) {
+    throw Error("training stopped at step " + std::to_string(step_ + 1) + ": non-finite loss (" +
+                std::to_string(st.loss) + ") on the batch of sequences " + sources_text(batch));
+  }
+  bl.loss.backward();
+  const auto params = policy_->parameters();
+  st.grad_norm = options_.grad_clip > 0
+                     ? torch::nn::utils::clip_grad_norm_(params, options_.grad_clip)
+                     : torch::nn::utils::clip_grad_norm_(params, std::numeric_limits<double>::infinity(), 2.0);
+  if (!std::isfinite(st.grad_norm)) {
+    optimizer_->zero_grad();
+    throw Error("training stopped at step " + std::to_string(step_ + 1) + ": non-finite gradient norm (loss " +
+                std::to_string(st.loss) + ") on the batch of sequences " + sources_text(batch));
+  }
+  st.lr = learning_rate(options_, step_);
+  set_lr(*optimizer_, st.lr);
+  optimizer_->step();
+  step_ += 1;
+  return st;
+}
+
+void Trainer::save_checkpoint(const data::BatchSource& source) {
+  core::ensure_dir(checkpoint_dir());
+  CheckpointMeta meta;
+  meta.step = step_;
+  meta.schedule_step = step_;
+  meta.source_state = source.state();
+  meta.rng_state = rng_.state();
+  meta.torch_rng_state = torch_rng_state();
+  meta.elapsed_s = elapsed_s();
+  train::save_checkpoint(checkpoint_path(checkpoint_dir(), step_), *policy_, *optimizer_, meta);
+  if (options_.keep_checkpoints > 0) {
+    auto all = list_checkpoints(checkpoint_dir());
+    for (size_t i = 0; i + options_.keep_checkpoints < all.size(); ++i) std::filesystem::remove(all[i].second);
+  }
+}
+
+void Trainer::run(data::BatchSource& source, const std::function<void(const StepStats&)>& after_step) {
+  core::ensure_dir(run_dir_);
+  MetricsLog metrics(metrics_path(), resumed_ ? step_ : -1);
+  const int64_t total = options_.steps_to_train();
+  core::Progress progress("train", total, "steps");
+  double window_start = elapsed_s();
+  int64_t window_tokens = 0;
+  StepStats last;
+  while (step_ < total) {
+    const data::Batch batch = source.next();
+    last = step(batch);
+    window_tokens += last.tokens;
+    const bool final_step = step_ == total;
+    if (step_ % options_.log_every == 0 || final_step) {
+      const double now = elapsed_s();
+      metrics.append(MetricsRow{step_, last.loss, last.lr, last.grad_norm,
+                                window_tokens / std::max(now - window_start, 1e-9), now});
+      window_start = now;
+      window_tokens = 0;
+    }
+    if (step_ % options_.checkpoint_every == 0 || final_step) save_checkpoint(source);
+    char extra[96];
+    std::snprintf(extra, sizeof extra, "loss %.4f, lr %.2e", last.loss, last.lr);
+    progress.update(step_, extra);
+    if (after_step) after_step(last);
+  }
+  progress.finish();
+}
+
+}  // namespace cec::train

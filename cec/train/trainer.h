@@ -1,0 +1,74 @@
+// The imitation trainer: AdamW with the warm-up + cosine schedule and gradient clipping, one
+// backward per batch, atomic checkpoints with exact resume, metrics.csv and a progress bar.
+#pragma once
+#include <torch/torch.h>
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "cec/core/rng.h"
+#include "cec/data/batch.h"
+#include "cec/train/metrics_log.h"
+#include "cec/train/trainer_options.h"
+#include "models/cec_policy.h"
+
+namespace cec::train {
+
+struct StepStats {
+  int64_t step = 0;  // optimiser steps done after this one
+  double loss = 0, lr = 0;
+  double grad_norm = 0;  // global L2 norm before clipping
+  int64_t tokens = 0;    // valid steps of the batch
+};
+
+class Trainer {
+ public:
+  // Moves the policy to options.device and builds AdamW over its parameters. run_dir receives
+  // metrics.csv and checkpoints/ (created on demand). The caller seeds parameter initialisation
+  // (torch::manual_seed) before building the policy; the trainer's own Rng derives from
+  // options.seed.
+  Trainer(models::CecPolicy policy, TrainerOptions options, std::string run_dir);
+
+  // Restores the newest checkpoint of run_dir/checkpoints (model, AdamW, step, RNGs, the
+  // source's position). Returns false, changing nothing, when there is none.
+  bool resume(data::BatchSource& source);
+
+  // One optimiser step on `batch`: loss over all chunks, backward, clip, AdamW at the scheduled
+  // rate. A non-finite loss or gradient throws cec::Error naming the step and the batch's sources,
+  // before any parameter changes.
+  StepStats step(const data::Batch& batch);
+
+  // Trains until options.steps_to_train() steps are done, logging every log_every steps,
+  // checkpointing every checkpoint_every steps and at the end. after_step (optional) runs after
+  // each step's logging and checkpointing.
+  void run(data::BatchSource& source, const std::function<void(const StepStats&)>& after_step = {});
+
+  // Writes checkpoints/step_<N>.pt for the current step (and prunes to keep_checkpoints).
+  void save_checkpoint(const data::BatchSource& source);
+
+  int64_t steps_done() const { return step_; }
+  models::CecPolicy& policy() { return policy_; }
+  torch::optim::AdamW& optimizer() { return *optimizer_; }
+  core::Rng& rng() { return rng_; }
+  const TrainerOptions& options() const { return options_; }
+  std::string checkpoint_dir() const;
+  std::string metrics_path() const;
+
+ private:
+  double elapsed_s() const;
+
+  models::CecPolicy policy_;
+  TrainerOptions options_;
+  std::string run_dir_;
+  torch::Device device_;
+  std::unique_ptr<torch::optim::AdamW> optimizer_;
+  core::Rng rng_;
+  int64_t step_ = 0;
+  bool resumed_ = false;
+  double elapsed_before_s_ = 0.0;  // wall time of earlier runs (from the checkpoint)
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace cec::train

@@ -1,0 +1,51 @@
+// Trainer presets and range checks.
+#include "cec/train/trainer_options.h"
+
+#include <torch/torch.h>
+
+#include "cec/core/error.h"
+
+namespace cec::train {
+
+TrainerOptions TrainerOptions::maze() { return TrainerOptions{}; }
+
+TrainerOptions TrainerOptions::manip() {
+  TrainerOptions o;
+  o.lr = 1e-4;
+  o.warmup_steps = 0;
+  o.warmup_from = 1e-4;
+  o.total_steps = 20000;
+  o.min_lr = 1e-5;
+  return o;
+}
+
+TrainerOptions TrainerOptions::preset(const std::string& name, const std::string& where) {
+  if (name == "maze") return maze();
+  if (name == "manip") return manip();
+  fail_input(where, "preset", "one of: maze, manip", "'" + name + "'");
+}
+
+void validate(const TrainerOptions& o, const std::string& where) {
+  auto num = [](double x) { return std::to_string(x); };
+  if (!(o.lr > 0)) fail_input(where, "train.lr", "a number > 0", num(o.lr));
+  if (!(o.weight_decay >= 0)) fail_input(where, "train.weight_decay", "a number >= 0", num(o.weight_decay));
+  if (o.warmup_steps < 0) fail_input(where, "train.warmup_steps", "an integer >= 0", std::to_string(o.warmup_steps));
+  if (!(o.warmup_from >= 0)) fail_input(where, "train.warmup_from", "a number >= 0", num(o.warmup_from));
+  if (o.total_steps <= o.warmup_steps)
+    fail_input(where, "train.total_steps", "an integer > train.warmup_steps (" + std::to_string(o.warmup_steps) + ")",
+               std::to_string(o.total_steps));
+  if (!(o.min_lr >= 0)) fail_input(where, "train.min_lr", "a number >= 0", num(o.min_lr));
+  if (o.steps < 0) fail_input(where, "train.steps", "an integer >= 0 (0 = total_steps)", std::to_string(o.steps));
+  if (o.log_every <= 0) fail_input(where, "train.log_every", "an integer > 0", std::to_string(o.log_every));
+  if (o.checkpoint_every <= 0)
+    fail_input(where, "train.checkpoint_every", "an integer > 0", std::to_string(o.checkpoint_every));
+  if (o.keep_checkpoints < 0)
+    fail_input(where, "train.keep_checkpoints", "an integer >= 0 (0 = keep all)", std::to_string(o.keep_checkpoints));
+  try {
+    (void)torch::Device(o.device);
+  } catch (const std::exception&) {
+    fail_input(where, "train.device", "a torch device such as cpu or cuda:0", "'" + o.device + "'");
+  }
+}
+
+}  // namespace cec::train
