@@ -29,6 +29,7 @@ struct TransformerXLOptions {
   // true (VPT): the memory returned by forward is detached.
   TORCH_ARG(bool, detach_memory) = false;
 
+ public:
   // Number of keys each query attends to, itself included; also the number of cached steps.
   int64_t max_len() const { return memory_size_ - context_len_; }
 
@@ -91,6 +92,8 @@ class TransformerXLImpl : public torch::nn::Module {
 
   const TransformerXLOptions& options() const { return options_; }
 
+  struct InferenceCache;  // fp16 weight copies and scratch for step() (defined in the .cpp)
+
  private:
   struct Layer {
     torch::nn::LayerNorm ln_attn{nullptr}, ln_mlp{nullptr};
@@ -98,8 +101,6 @@ class TransformerXLImpl : public torch::nn::Module {
     torch::nn::Linear w1{nullptr}, w2{nullptr};
     torch::Tensor rel_basis_nm;  // [n_rel_basis, max_len]: bias row n at offset d (0 = self)
   };
-  struct InferenceCache;  // fp16 weight copies and scratch for step()
-
   TransformerXLOptions options_;
   torch::nn::LayerNorm ln_pre_{nullptr};
   std::vector<Layer> layers_;

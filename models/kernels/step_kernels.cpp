@@ -1,0 +1,233 @@
+// One-step inference kernels. A batch-1 step is bound by reading the weights and the memory, so
+// the weights are read as fp16 (half the traffic of fp32) and everything runs without LibTorch op
+// overhead. Each kernel has an AVX-512 body and a portable fallback chosen at run time.
+#include "models/kernels/step_kernels.h"
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "cec/core/error.h"
+
+namespace cec::models::kernels {
+namespace {
+
+#define CEC_AVX512 __attribute__((target("avx512f,avx512bw,avx512vl,avx512dq,fma,f16c")))
+
+// exp(x) for x <= 0 on 16 lanes: 2^n * p(r) with r = x - n ln2 in [-ln2/2, ln2/2] and a degree-6
+// Taylor polynomial (relative error < 2e-7); lanes below -87 (and -inf) give exactly 0.
+CEC_AVX512 inline __m512 exp16(__m512 x) {
+  const __m512 lo = _mm512_set1_ps(-87.0f);
+  const __mmask16 live = _mm512_cmp_ps_mask(x, lo, _CMP_GE_OQ);
+  x = _mm512_max_ps(x, lo);
+  const __m512 n = _mm512_roundscale_ps(_mm512_mul_ps(x, _mm512_set1_ps(1.44269504088896341f)),
+                                        _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+  __m512 r = _mm512_fnmadd_ps(n, _mm512_set1_ps(0.693145751953125f), x);
+  r = _mm512_fnmadd_ps(n, _mm512_set1_ps(1.428606765330187045e-06f), r);
+  __m512 p = _mm512_set1_ps(1.0f / 720.0f);
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 120.0f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 24.0f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 6.0f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(0.5f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f));
+  return _mm512_maskz_mov_ps(live, _mm512_scalef_ps(p, n));
+}
+
+CEC_AVX512 inline __mmask16 tail_mask(int64_t rem) { return static_cast<__mmask16>((1u << rem) - 1u); }
+
+CEC_AVX512 void linear_f16_avx512(const uint16_t* w_oi, const float* bias_o, const float* x_bi, float* y_bo,
+                                  int64_t B, int64_t O, int64_t I, bool accumulate, bool relu) {
+  constexpr int64_t kRows = 8;  // independent accumulators to hide the FMA latency
+  auto finish = [&](float* y, int64_t o, float v) {
+    if (bias_o) v += bias_o[o];
+    if (accumulate) v += y[o];
+    y[o] = relu ? std::max(v, 0.0f) : v;
+  };
+  int64_t o = 0;
+  for (; o + kRows <= O; o += kRows) {
+    const uint16_t* w = w_oi + o * I;
+    for (int64_t b = 0; b < B; ++b) {
+      const float* x = x_bi + b * I;
+      __m512 acc[kRows];
+      for (auto& a : acc) a = _mm512_setzero_ps();
+      for (int64_t i = 0; i < I; i += 16) {
+        const __m512 xv = _mm512_loadu_ps(x + i);
+        for (int64_t r = 0; r < kRows; ++r) {
+          const __m256i h = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(w + r * I + i));
+          acc[r] = _mm512_fmadd_ps(_mm512_cvtph_ps(h), xv, acc[r]);
+        }
+      }
+      for (int64_t r = 0; r < kRows; ++r) finish(y_bo + b * O, o + r, _mm512_reduce_add_ps(acc[r]));
+    }
+  }
+  for (; o < O; ++o) {
+    const uint16_t* w = w_oi + o * I;
+    for (int64_t b = 0; b < B; ++b) {
+      const float* x = x_bi + b * I;
+      __m512 acc = _mm512_setzero_ps();
+      for (int64_t i = 0; i < I; i += 16) {
+        const __m256i h = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(w + i));
+        acc = _mm512_fmadd_ps(_mm512_cvtph_ps(h), _mm512_loadu_ps(x + i), acc);
+      }
+      finish(y_bo + b * O, o, _mm512_reduce_add_ps(acc));
+    }
+  }
+}
+
+CEC_AVX512 void attend_ring_avx512(const float* q_d, const float* k_md, const float* v_md, const bool* valid_m,
+                                   const float* bias_hm, int64_t M, int64_t D, int64_t H, int64_t newest, float scale,
+                                   float* out_d, float* scratch_hm) {
+  const int64_t dh = D / H, full = dh / 16, rem = dh % 16;
+  const __mmask16 tm = tail_mask(rem);
+  const float neg_inf = -std::numeric_limits<float>::infinity();
+  for (int64_t s = 0; s < M; ++s) {
+    if (!valid_m[s]) {
+      for (int64_t h = 0; h < H; ++h) scratch_hm[h * M + s] = neg_inf;
+      continue;
+    }
+    const int64_t age = (newest - s + M) % M;
+    const float* krow = k_md + s * D;
+    for (int64_t h = 0; h < H; ++h) {
+      const float* qh = q_d + h * dh;
+      const float* kh = krow + h * dh;
+      __m512 acc = _mm512_setzero_ps();
+      for (int64_t j = 0; j < full; ++j) acc = _mm512_fmadd_ps(_mm512_loadu_ps(qh + 16 * j), _mm512_loadu_ps(kh + 16 * j), acc);
+      if (rem) acc = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(tm, qh + 16 * full), _mm512_maskz_loadu_ps(tm, kh + 16 * full), acc);
+      scratch_hm[h * M + s] = _mm512_reduce_add_ps(acc) * scale + bias_hm[h * M + age];
+    }
+  }
+  // Softmax per head; invalid slots become exactly 0.
+  float inv[64];
+  for (int64_t h = 0; h < H; ++h) {
+    float* l = scratch_hm + h * M;
+    float mx = neg_inf;
+    for (int64_t s = 0; s < M; ++s) mx = std::max(mx, l[s]);
+    const __m512 mxv = _mm512_set1_ps(mx);
+    __m512 sum = _mm512_setzero_ps();
+    int64_t s = 0;
+    for (; s + 16 <= M; s += 16) {
+      const __m512 e = exp16(_mm512_sub_ps(_mm512_loadu_ps(l + s), mxv));
+      _mm512_storeu_ps(l + s, e);
+      sum = _mm512_add_ps(sum, e);
+    }
+    if (s < M) {
+      const __mmask16 m = tail_mask(M - s);
+      const __m512 e = exp16(_mm512_sub_ps(_mm512_mask_loadu_ps(_mm512_set1_ps(neg_inf), m, l + s), mxv));
+      _mm512_mask_storeu_ps(l + s, m, e);
+      sum = _mm512_add_ps(sum, _mm512_maskz_mov_ps(m, e));
+    }
+    inv[h] = 1.0f / _mm512_reduce_add_ps(sum);
+  }
+  std::fill(out_d, out_d + D, 0.0f);
+  for (int64_t s = 0; s < M; ++s) {
+    if (!valid_m[s]) continue;
+    const float* vrow = v_md + s * D;
+    for (int64_t h = 0; h < H; ++h) {
+      const __m512 p = _mm512_set1_ps(scratch_hm[h * M + s] * inv[h]);
+      float* oh = out_d + h * dh;
+      const float* vh = vrow + h * dh;
+      for (int64_t j = 0; j < full; ++j)
+        _mm512_storeu_ps(oh + 16 * j, _mm512_fmadd_ps(p, _mm512_loadu_ps(vh + 16 * j), _mm512_loadu_ps(oh + 16 * j)));
+      if (rem)
+        _mm512_mask_storeu_ps(oh + 16 * full, tm,
+                              _mm512_fmadd_ps(p, _mm512_maskz_loadu_ps(tm, vh + 16 * full),
+                                              _mm512_maskz_loadu_ps(tm, oh + 16 * full)));
+    }
+  }
+}
+
+CEC_AVX512 void rel_bias_avx512(const float* r_hn, const float* basis_nm, int64_t H, int64_t n, int64_t M,
+                                float* bias_hm) {
+  for (int64_t h = 0; h < H; ++h) {
+    float* out = bias_hm + h * M;
+    for (int64_t d = 0; d < M; d += 16) {
+      const __mmask16 m = M - d >= 16 ? static_cast<__mmask16>(0xFFFF) : tail_mask(M - d);
+      __m512 acc = _mm512_setzero_ps();
+      for (int64_t k = 0; k < n; ++k)
+        acc = _mm512_fmadd_ps(_mm512_set1_ps(r_hn[h * n + k]), _mm512_maskz_loadu_ps(m, basis_nm + k * M + d), acc);
+      _mm512_mask_storeu_ps(out + d, m, acc);
+    }
+  }
+}
+
+void attend_ring_portable(const float* q_d, const float* k_md, const float* v_md, const bool* valid_m,
+                          const float* bias_hm, int64_t M, int64_t D, int64_t H, int64_t newest, float scale,
+                          float* out_d, float* scratch_hm) {
+  const int64_t dh = D / H;
+  std::fill(out_d, out_d + D, 0.0f);
+  for (int64_t h = 0; h < H; ++h) {
+    float* l = scratch_hm + h * M;
+    float mx = -std::numeric_limits<float>::infinity();
+    for (int64_t s = 0; s < M; ++s) {
+      if (!valid_m[s]) continue;
+      float dot = 0;
+      for (int64_t j = 0; j < dh; ++j) dot += q_d[h * dh + j] * k_md[s * D + h * dh + j];
+      l[s] = dot * scale + bias_hm[h * M + (newest - s + M) % M];
+      mx = std::max(mx, l[s]);
+    }
+    float sum = 0;
+    for (int64_t s = 0; s < M; ++s) {
+      l[s] = valid_m[s] ? std::exp(l[s] - mx) : 0.0f;
+      sum += l[s];
+    }
+    for (int64_t s = 0; s < M; ++s) {
+      if (!valid_m[s]) continue;
+      const float p = l[s] / sum;
+      for (int64_t j = 0; j < dh; ++j) out_d[h * dh + j] += p * v_md[s * D + h * dh + j];
+    }
+  }
+}
+
+}  // namespace
+
+bool has_avx512() {
+  static const bool ok = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                         __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq") &&
+                         __builtin_cpu_supports("fma") && __builtin_cpu_supports("f16c");
+  return ok;
+}
+
+void linear_f16(const uint16_t* w_oi, const float* bias_o, const float* x_bi, float* y_bo, int64_t B, int64_t O,
+                int64_t I, bool accumulate, bool relu) {
+  cec::check(has_avx512() && I % 16 == 0, "linear_f16 needs AVX-512 and I % 16 == 0");
+  linear_f16_avx512(w_oi, bias_o, x_bi, y_bo, B, O, I, accumulate, relu);
+}
+
+void layer_norm_row(const float* x_d, const float* gamma_d, const float* beta_d, float* y_d, int64_t D, float eps) {
+  double mean = 0;
+  for (int64_t i = 0; i < D; ++i) mean += x_d[i];
+  mean /= static_cast<double>(D);
+  double var = 0;
+  for (int64_t i = 0; i < D; ++i) var += (x_d[i] - mean) * (x_d[i] - mean);
+  var /= static_cast<double>(D);
+  const float m = static_cast<float>(mean), inv = static_cast<float>(1.0 / std::sqrt(var + eps));
+  for (int64_t i = 0; i < D; ++i) y_d[i] = (x_d[i] - m) * inv * gamma_d[i] + beta_d[i];
+}
+
+void rel_bias(const float* r_hn, const float* basis_nm, int64_t H, int64_t n, int64_t M, float* bias_hm) {
+  if (has_avx512()) {
+    rel_bias_avx512(r_hn, basis_nm, H, n, M, bias_hm);
+    return;
+  }
+  for (int64_t h = 0; h < H; ++h)
+    for (int64_t d = 0; d < M; ++d) {
+      float acc = 0;
+      for (int64_t k = 0; k < n; ++k) acc += r_hn[h * n + k] * basis_nm[k * M + d];
+      bias_hm[h * M + d] = acc;
+    }
+}
+
+void attend_ring(const float* q_d, const float* k_md, const float* v_md, const bool* valid_m, const float* bias_hm,
+                 int64_t M, int64_t D, int64_t H, int64_t newest, float scale, float* out_d, float* scratch_hm) {
+  cec::check(H <= 64, "attend_ring supports at most 64 heads");
+  if (has_avx512())
+    attend_ring_avx512(q_d, k_md, v_md, valid_m, bias_hm, M, D, H, newest, scale, out_d, scratch_hm);
+  else
+    attend_ring_portable(q_d, k_md, v_md, valid_m, bias_hm, M, D, H, newest, scale, out_d, scratch_hm);
+}
+
+}  // namespace cec::models::kernels

@@ -1,0 +1,29 @@
+// Raw-pointer kernels of the one-step inference path of the Transformer-XL: fp16-weight linear
+// layers, layer norm, and attention of one query over a ring-buffer memory. AVX-512 when present.
+#pragma once
+#include <cstdint>
+
+namespace cec::models::kernels {
+
+// True when this CPU runs the AVX-512 kernels (checked once at run time).
+bool has_avx512();
+
+// y_bo (+)= x_bi . w_oi^T + bias_o, optionally followed by ReLU; w holds IEEE fp16 bit patterns.
+// Needs has_avx512() and I % 16 == 0. bias may be null. accumulate adds to y (before the ReLU).
+void linear_f16(const uint16_t* w_oi, const float* bias_o, const float* x_bi, float* y_bo, int64_t B, int64_t O,
+                int64_t I, bool accumulate, bool relu);
+
+// y = LayerNorm(x) over D features with affine gamma/beta (eps as torch::nn::LayerNorm).
+void layer_norm_row(const float* x_d, const float* gamma_d, const float* beta_d, float* y_d, int64_t D, float eps);
+
+// bias_hm[h * M + d] = sum_n r_hn[h * n + k] * basis_nm[k * M + d]: the relative bias of every head
+// at every age d from the query's basis coefficients.
+void rel_bias(const float* r_hn, const float* basis_nm, int64_t H, int64_t n, int64_t M, float* bias_hm);
+
+// One query q_d (all heads) against M ring slots k_md / v_md (row stride D). valid_m marks the
+// attendable slots; bias_hm[h * M + age] is the relative bias at that age, where the age of slot s
+// is (newest - s) mod M. logit = q.k * scale + bias. Writes out_d; scratch_hm holds H * M floats.
+void attend_ring(const float* q_d, const float* k_md, const float* v_md, const bool* valid_m, const float* bias_hm,
+                 int64_t M, int64_t D, int64_t H, int64_t newest, float scale, float* out_d, float* scratch_hm);
+
+}  // namespace cec::models::kernels

@@ -1,0 +1,340 @@
+// Transformer-XL backbone: chunk forward (autograd, band attention kernel), one-step inference
+// (raw kernels over a ring-buffer memory) and the dense-mask reference pass used by the tests.
+#include "models/transformer_xl.h"
+
+#include <limits>
+#include <string>
+
+#include "cec/core/error.h"
+#include "models/kernels/band_attention.h"
+#include "models/kernels/step_kernels.h"
+
+namespace cec::models {
+namespace {
+
+constexpr float kLnEps = 1e-5f;
+// From this many rows on, a step's linear layers run as fp32 matrix products (the BLAS amortises
+// the weights over the rows) instead of fp16 matrix-vector kernels.
+constexpr int64_t kBlasRows = 8;
+
+void validate(const TransformerXLOptions& o) {
+  const std::string where = "TransformerXLOptions";
+  auto positive = [&](const char* key, int64_t v) {
+    if (v < 1) fail_input(where, key, "a positive integer", std::to_string(v));
+  };
+  positive("hidden", o.hidden());
+  positive("layers", o.layers());
+  positive("heads", o.heads());
+  positive("pointwise_ratio", o.pointwise_ratio());
+  positive("context_len", o.context_len());
+  positive("n_rel_basis", o.n_rel_basis());
+  if (o.hidden() % o.heads() != 0)
+    fail_input(where, "hidden", "a multiple of heads (" + std::to_string(o.heads()) + ")", std::to_string(o.hidden()));
+  if (o.max_len() < 1)
+    fail_input(where, "memory_size", "greater than context_len (" + std::to_string(o.context_len()) + ")",
+               std::to_string(o.memory_size()));
+}
+
+// A ring-buffer tensor [B, M, ...] rotated so that its oldest slot comes first.
+torch::Tensor linearize(const torch::Tensor& ring, int64_t offset) {
+  if (offset == 0) return ring;
+  const int64_t m = ring.size(1);
+  return torch::cat({ring.narrow(1, offset, m - offset), ring.narrow(1, 0, offset)}, 1);
+}
+
+}  // namespace
+
+TxlState TxlState::clone() const {
+  TxlState s;
+  for (const auto& k : k_bmd) s.k_bmd.push_back(k.clone());
+  for (const auto& v : v_bmd) s.v_bmd.push_back(v.clone());
+  s.valid_bm = valid_bm.clone();
+  s.offset = offset;
+  return s;
+}
+
+TxlState TxlState::index_rows(const torch::Tensor& rows_b) const {
+  TxlState s;
+  for (const auto& k : k_bmd) s.k_bmd.push_back(k.index_select(0, rows_b));
+  for (const auto& v : v_bmd) s.v_bmd.push_back(v.index_select(0, rows_b));
+  s.valid_bm = valid_bm.index_select(0, rows_b);
+  s.offset = offset;
+  return s;
+}
+
+// fp16 copies of the weights for step(), rebuilt whenever a parameter was changed (detected via the
+// tensors' version counters, which every in-place update such as an optimiser step bumps).
+struct TransformerXLImpl::InferenceCache {
+  struct Mat {
+    torch::Tensor w32_oi, w16_oi, bias_o;  // bias_o may be undefined
+  };
+  struct LayerMats {
+    Mat qkvr, proj, w1, w2;
+  };
+  std::vector<std::pair<const void*, int64_t>> signature;
+  std::vector<LayerMats> layers;
+  std::vector<float> buf;  // scratch of one step, grown on demand
+};
+
+namespace {
+
+using Mat = TransformerXLImpl::InferenceCache::Mat;
+
+Mat make_mat(torch::Tensor w32, torch::Tensor bias) {
+  Mat m;
+  m.w32_oi = w32.detach().to(torch::kFloat).contiguous();
+  m.w16_oi = m.w32_oi.to(torch::kHalf).contiguous();
+  if (bias.defined()) m.bias_o = bias.detach().to(torch::kFloat).contiguous();
+  return m;
+}
+
+// y_bo (+)= x_bi W^T + b (then ReLU) for one step's rows.
+void step_linear(const Mat& m, const float* x_bi, float* y_bo, int64_t B, bool accumulate, bool relu) {
+  const int64_t O = m.w32_oi.size(0), I = m.w32_oi.size(1);
+  if (kernels::has_avx512() && I % 16 == 0 && B < kBlasRows) {
+    kernels::linear_f16(reinterpret_cast<const uint16_t*>(m.w16_oi.data_ptr<at::Half>()),
+                        m.bias_o.defined() ? m.bias_o.data_ptr<float>() : nullptr, x_bi, y_bo, B, O, I, accumulate,
+                        relu);
+    return;
+  }
+  const auto opts = torch::TensorOptions().dtype(torch::kFloat);
+  const torch::Tensor x = torch::from_blob(const_cast<float*>(x_bi), {B, I}, opts);
+  torch::Tensor y = torch::from_blob(y_bo, {B, O}, opts);
+  torch::Tensor r = torch::mm(x, m.w32_oi.t());
+  if (m.bias_o.defined()) r += m.bias_o;
+  if (accumulate) r += y;
+  if (relu) r.relu_();
+  y.copy_(r);
+}
+
+}  // namespace
+
+TransformerXLImpl::TransformerXLImpl(TransformerXLOptions options)
+    : options_(std::move(options)), inference_(std::make_shared<InferenceCache>()) {
+  validate(options_);
+  const int64_t d = options_.hidden(), f = d * options_.pointwise_ratio();
+  const int64_t nrel = options_.n_rel_basis() * options_.heads();
+  using torch::nn::LayerNormOptions;
+  using torch::nn::LinearOptions;
+  ln_pre_ = register_module("ln_pre", torch::nn::LayerNorm(LayerNormOptions({d})));
+  for (int64_t l = 0; l < options_.layers(); ++l) {
+    const std::string p = "block" + std::to_string(l) + "_";
+    Layer L;
+    L.ln_attn = register_module(p + "ln_attn", torch::nn::LayerNorm(LayerNormOptions({d})));
+    // As VPT: queries and the output projection have biases, keys and values do not.
+    L.q = register_module(p + "q", torch::nn::Linear(LinearOptions(d, d)));
+    L.k = register_module(p + "k", torch::nn::Linear(LinearOptions(d, d).bias(false)));
+    L.v = register_module(p + "v", torch::nn::Linear(LinearOptions(d, d).bias(false)));
+    L.proj = register_module(p + "proj", torch::nn::Linear(LinearOptions(d, d)));
+    L.rel = register_module(p + "rel", torch::nn::Linear(LinearOptions(d, nrel)));
+    L.ln_mlp = register_module(p + "ln_mlp", torch::nn::LayerNorm(LayerNormOptions({d})));
+    L.w1 = register_module(p + "w1", torch::nn::Linear(LinearOptions(d, f)));
+    L.w2 = register_module(p + "w2", torch::nn::Linear(LinearOptions(f, d)));
+    {
+      // Small initial relative bias (VPT scales: coefficient layer 0.1, basis 0.2).
+      torch::NoGradGuard no_grad;
+      L.rel->weight.mul_(0.1);
+      L.rel->bias.zero_();
+    }
+    L.rel_basis_nm = register_parameter(p + "rel_basis", torch::randn({options_.n_rel_basis(), options_.max_len()}) * 0.2);
+    layers_.push_back(L);
+  }
+}
+
+TxlState TransformerXLImpl::initial_state(int64_t batch, torch::Device device) const {
+  cec::check(batch >= 1, "TransformerXL::initial_state: batch must be >= 1");
+  const auto opts = torch::TensorOptions().dtype(ln_pre_->weight.scalar_type()).device(device);
+  TxlState s;
+  for (int64_t l = 0; l < options_.layers(); ++l) {
+    s.k_bmd.push_back(torch::zeros({batch, options_.max_len(), options_.hidden()}, opts));
+    s.v_bmd.push_back(torch::zeros({batch, options_.max_len(), options_.hidden()}, opts));
+  }
+  s.valid_bm = torch::zeros({batch, options_.max_len()}, opts.dtype(torch::kBool));
+  return s;
+}
+
+std::pair<torch::Tensor, TxlState> TransformerXLImpl::forward(const torch::Tensor& x_btd, const torch::Tensor& first_bt,
+                                                               const TxlState& state) {
+  const int64_t D = options_.hidden(), M = options_.max_len();
+  cec::check(x_btd.dim() == 3 && x_btd.size(2) == D,
+             "TransformerXL::forward: x must be [B, T, " + std::to_string(D) + "]");
+  const int64_t B = x_btd.size(0), T = x_btd.size(1);
+  cec::check(T >= 1 && T <= options_.context_len(),
+             "TransformerXL::forward: chunk length must be in [1, context_len], got " + std::to_string(T));
+  cec::check(first_bt.dim() == 2 && first_bt.size(0) == B && first_bt.size(1) == T,
+             "TransformerXL::forward: first must be [B, T]");
+  cec::check(state.valid_bm.defined() && state.batch() == B && static_cast<int64_t>(state.k_bmd.size()) == options_.layers(),
+             "TransformerXL::forward: state does not match the batch or the layer count");
+
+  const auto lopts = torch::TensorOptions().dtype(torch::kLong).device(x_btd.device());
+  const torch::Tensor first = first_bt.to(torch::kBool);
+  // Visible keys of query i (key index M + i) start at lo_bt = max(i + 1, first valid memory slot,
+  // M + position of the last `first` at or before i). Invalid slots are always the oldest run.
+  const torch::Tensor valid = linearize(state.valid_bm, state.offset);
+  const torch::Tensor trailing_b = valid.flip({1}).to(torch::kLong).cumprod(1).sum(1);
+  const torch::Tensor memstart_b = M - trailing_b;
+  const torch::Tensor pos_t = torch::arange(T, lopts);
+  const torch::Tensor lastfirst_bt =
+      std::get<0>(torch::where(first, pos_t.unsqueeze(0) + M, torch::zeros({}, lopts)).cummax(1));
+  const torch::Tensor lo_bt = torch::maximum(torch::maximum(pos_t.unsqueeze(0) + 1, memstart_b.unsqueeze(1)), lastfirst_bt);
+
+  torch::Tensor x = ln_pre_(x_btd);
+  TxlState out;
+  for (int64_t l = 0; l < options_.layers(); ++l) {
+    Layer& L = layers_[l];
+    const torch::Tensor h = L.ln_attn(x);
+    const torch::Tensor k_bLd = torch::cat({linearize(state.k_bmd[l], state.offset), L.k(h)}, 1);
+    const torch::Tensor v_bLd = torch::cat({linearize(state.v_bmd[l], state.offset), L.v(h)}, 1);
+    const torch::Tensor a = kernels::band_attention(L.q(h), k_bLd, v_bLd, L.rel(h), L.rel_basis_nm, lo_bt, options_.heads());
+    x = x + L.proj(a);
+    x = x + L.w2(torch::relu(L.w1(L.ln_mlp(x))));
+    torch::Tensor k_new = k_bLd.narrow(1, T, M), v_new = v_bLd.narrow(1, T, M);
+    if (options_.detach_memory()) {
+      k_new = k_new.detach();
+      v_new = v_new.detach();
+    }
+    out.k_bmd.push_back(k_new);
+    out.v_bmd.push_back(v_new);
+  }
+  // The new memory holds keys T .. T + M - 1 of [memory ++ chunk]; those before the last `first`
+  // (or still unwritten) stay invalid.
+  const torch::Tensor keystart_b = torch::maximum(memstart_b, lastfirst_bt.select(1, T - 1));
+  out.valid_bm = (torch::arange(T, T + M, lopts).unsqueeze(0) >= keystart_b.unsqueeze(1));
+  out.offset = 0;
+  return {x, out};
+}
+
+torch::Tensor TransformerXLImpl::step(const torch::Tensor& x_bd, const torch::Tensor& first_b, TxlState& state) {
+  const int64_t D = options_.hidden(), M = options_.max_len(), H = options_.heads();
+  const int64_t F = D * options_.pointwise_ratio(), NR = H * options_.n_rel_basis();
+  cec::check(x_bd.dim() == 2 && x_bd.size(1) == D, "TransformerXL::step: x must be [B, " + std::to_string(D) + "]");
+  const int64_t B = x_bd.size(0);
+  cec::check(first_b.dim() == 1 && first_b.size(0) == B, "TransformerXL::step: first must be [B]");
+  cec::check(state.valid_bm.defined() && state.batch() == B && static_cast<int64_t>(state.k_bmd.size()) == options_.layers(),
+             "TransformerXL::step: state does not match the batch or the layer count");
+  torch::NoGradGuard no_grad;
+  if (!x_bd.device().is_cpu() || x_bd.scalar_type() != torch::kFloat || state.k_bmd[0].scalar_type() != torch::kFloat) {
+    auto [y, next] = forward(x_bd.unsqueeze(1), first_b.unsqueeze(1), state);
+    state = next;
+    return y.squeeze(1);
+  }
+
+  // Refresh the weight copies if any parameter changed since the last step.
+  InferenceCache& C = *inference_;
+  std::vector<std::pair<const void*, int64_t>> sig;
+  for (const auto& p : parameters()) sig.emplace_back(p.data_ptr(), p._version());
+  if (sig != C.signature) {
+    C.layers.clear();
+    for (auto& L : layers_) {
+      InferenceCache::LayerMats m;
+      const torch::Tensor zeros = torch::zeros({2 * D});
+      m.qkvr = make_mat(torch::cat({L.q->weight, L.k->weight, L.v->weight, L.rel->weight}, 0),
+                        torch::cat({L.q->bias, zeros, L.rel->bias}, 0));
+      m.proj = make_mat(L.proj->weight, L.proj->bias);
+      m.w1 = make_mat(L.w1->weight, L.w1->bias);
+      m.w2 = make_mat(L.w2->weight, L.w2->bias);
+      C.layers.push_back(std::move(m));
+    }
+    C.signature = std::move(sig);
+  }
+
+  for (int64_t l = 0; l < options_.layers(); ++l) {
+    if (!state.k_bmd[l].is_contiguous()) state.k_bmd[l] = state.k_bmd[l].contiguous();
+    if (!state.v_bmd[l].is_contiguous()) state.v_bmd[l] = state.v_bmd[l].contiguous();
+  }
+  if (!state.valid_bm.is_contiguous()) state.valid_bm = state.valid_bm.contiguous();
+  const torch::Tensor xin = x_bd.contiguous();
+  const torch::Tensor first = first_b.to(torch::kBool).contiguous();
+
+  // The new step overwrites the oldest slot; a `first` row forgets all other slots.
+  const int64_t w = state.offset;
+  bool* valid = state.valid_bm.data_ptr<bool>();
+  const bool* first_p = first.data_ptr<bool>();
+  for (int64_t b = 0; b < B; ++b) {
+    if (first_p[b]) std::fill(valid + b * M, valid + (b + 1) * M, false);
+    valid[b * M + w] = true;
+  }
+
+  const int64_t QW = 3 * D + NR;
+  C.buf.resize(static_cast<size_t>(B * (D + QW + D + F) + H * M * 2));
+  float* hbuf = C.buf.data();
+  float* qkvr = hbuf + B * D;
+  float* att = qkvr + B * QW;
+  float* mid = att + B * D;
+  float* bias_hm = mid + B * F;
+  float* scratch_hm = bias_hm + H * M;
+
+  torch::Tensor y = torch::empty({B, D});
+  float* yp = y.data_ptr<float>();
+  const float* xp = xin.data_ptr<float>();
+  const float* g0 = ln_pre_->weight.data_ptr<float>();
+  const float* b0 = ln_pre_->bias.data_ptr<float>();
+  for (int64_t b = 0; b < B; ++b) kernels::layer_norm_row(xp + b * D, g0, b0, yp + b * D, D, kLnEps);
+
+  const float scale = 1.0f / static_cast<float>(D / H);
+  for (int64_t l = 0; l < options_.layers(); ++l) {
+    Layer& L = layers_[l];
+    const InferenceCache::LayerMats& m = C.layers[l];
+    const float* ga = L.ln_attn->weight.data_ptr<float>();
+    const float* ba = L.ln_attn->bias.data_ptr<float>();
+    for (int64_t b = 0; b < B; ++b) kernels::layer_norm_row(yp + b * D, ga, ba, hbuf + b * D, D, kLnEps);
+    step_linear(m.qkvr, hbuf, qkvr, B, false, false);
+    float* kmem = state.k_bmd[l].data_ptr<float>();
+    float* vmem = state.v_bmd[l].data_ptr<float>();
+    const float* basis = L.rel_basis_nm.data_ptr<float>();
+    for (int64_t b = 0; b < B; ++b) {
+      const float* row = qkvr + b * QW;
+      float* kb = kmem + b * M * D;
+      float* vb = vmem + b * M * D;
+      std::copy(row + D, row + 2 * D, kb + w * D);
+      std::copy(row + 2 * D, row + 3 * D, vb + w * D);
+      kernels::rel_bias(row + 3 * D, basis, H, options_.n_rel_basis(), M, bias_hm);
+      kernels::attend_ring(row, kb, vb, valid + b * M, bias_hm, M, D, H, w, scale, att + b * D, scratch_hm);
+    }
+    step_linear(m.proj, att, yp, B, true, false);
+    const float* gm = L.ln_mlp->weight.data_ptr<float>();
+    const float* bm = L.ln_mlp->bias.data_ptr<float>();
+    for (int64_t b = 0; b < B; ++b) kernels::layer_norm_row(yp + b * D, gm, bm, hbuf + b * D, D, kLnEps);
+    step_linear(m.w1, hbuf, mid, B, false, true);
+    step_linear(m.w2, mid, yp, B, true, false);
+  }
+  state.offset = (w + 1) % M;
+  return y;
+}
+
+torch::Tensor TransformerXLImpl::forward_reference(const torch::Tensor& x_bLd, const torch::Tensor& first_bL) {
+  const int64_t D = options_.hidden(), M = options_.max_len(), H = options_.heads(), dh = D / H;
+  const int64_t n = options_.n_rel_basis();
+  cec::check(x_bLd.dim() == 3 && x_bLd.size(2) == D, "TransformerXL::forward_reference: x must be [B, L, D]");
+  const int64_t B = x_bLd.size(0), L = x_bLd.size(1);
+  cec::check(first_bL.dim() == 2 && first_bL.size(0) == B && first_bL.size(1) == L,
+             "TransformerXL::forward_reference: first must be [B, L]");
+  const auto lopts = torch::TensorOptions().dtype(torch::kLong).device(x_bLd.device());
+  const torch::Tensor i_L = torch::arange(L, lopts);
+  const torch::Tensor offset_LL = i_L.unsqueeze(1) - i_L.unsqueeze(0);  // query i minus key j
+  const torch::Tensor band_LL = (offset_LL >= 0) & (offset_LL < M);
+  const torch::Tensor segstart_bL =
+      std::get<0>(torch::where(first_bL.to(torch::kBool), i_L.unsqueeze(0), torch::zeros({}, lopts)).cummax(1));
+  const torch::Tensor mask_bLL = band_LL.unsqueeze(0) & (i_L.view({1, 1, L}) >= segstart_bL.unsqueeze(2));
+  const torch::Tensor gather_LL = offset_LL.clamp(0, M - 1);
+
+  auto heads_of = [&](const torch::Tensor& t, int64_t width) {  // [B, L, H*width] -> [B, H, L, width]
+    return t.view({B, L, H, width}).permute({0, 2, 1, 3});
+  };
+  torch::Tensor x = ln_pre_(x_bLd);
+  for (auto& Lr : layers_) {
+    const torch::Tensor h = Lr.ln_attn(x);
+    const torch::Tensor q = heads_of(Lr.q(h), dh), k = heads_of(Lr.k(h), dh), v = heads_of(Lr.v(h), dh);
+    const torch::Tensor r_bhLn = heads_of(Lr.rel(h), n);
+    const torch::Tensor rb_bhLm = torch::matmul(r_bhLn, Lr.rel_basis_nm);  // bias at each offset
+    const torch::Tensor bias_bhLL = rb_bhLm.gather(3, gather_LL.expand({B, H, L, L}));
+    torch::Tensor logits = torch::matmul(q, k.transpose(2, 3)) / static_cast<double>(dh) + bias_bhLL;
+    logits = logits.masked_fill(~mask_bLL.unsqueeze(1), -std::numeric_limits<double>::infinity());
+    const torch::Tensor a = torch::matmul(torch::softmax(logits, 3), v).permute({0, 2, 1, 3}).reshape({B, L, D});
+    x = x + Lr.proj(a);
+    x = x + Lr.w2(torch::relu(Lr.w1(Lr.ln_mlp(x))));
+  }
+  return x;
+}
+
+}  // namespace cec::models
