@@ -1,0 +1,33 @@
+// Resolving a curriculum spec against its files: expands source paths and globs, opens each file
+// once, selects every level's episodes, and checks that every selected episode has steps.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "curricula/curriculum_spec.h"
+#include "curricula/episode_ref.h"
+#include "curricula/source_file.h"
+
+namespace cec::curricula {
+
+// A curriculum resolved against its files: the open source files and the ordered levels.
+struct ResolvedCurriculum {
+  std::string name;
+  std::vector<std::shared_ptr<const SourceFile>> files;  // indexed by EpisodeRef::source
+  std::vector<Level> levels;
+
+  int64_t num_episodes() const;
+  std::vector<int64_t> level_sizes() const;
+  std::vector<std::string> level_names() const;
+  // "<file> <episode name>", for messages and Batch::sources.
+  std::string describe(const EpisodeRef& e) const;
+  // One line per level: name, episode count, stage range, total steps.
+  std::string summary() const;
+};
+
+// `where` names the spec (its YAML file) in errors. Relative source paths are taken from
+// spec.data_dir; a pattern with * ? or [ is a glob (sorted matches, at least one required).
+ResolvedCurriculum resolve_curriculum(const CurriculumSpec& spec, const std::string& where);
+
+}  // namespace cec::curricula

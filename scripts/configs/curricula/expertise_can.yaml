@@ -1,0 +1,28 @@
+# Expertise curriculum (paper §2.3 and appendix "RoboMimic Main Experiment"): Multi-Human demos of
+# can ordered worse -> okay -> better operators, the training split of each (90 demos per level in
+# the real MH data), C in [1, 5] per level, context 200, batch 1.
+# Data: robomimic's download layout (<data_dir>/can/mh/image.hdf5) or a file written by
+# `cec collect demos`; for a low-dim file set curriculum.sources=[can/mh/low_dim.hdf5] and
+# loader.obs_keys=[robot0_eef_pos,robot0_eef_quat,robot0_gripper_qpos,object].
+curriculum:
+  name: expertise_can
+  data_dir: data/robomimic
+  sources: [can/mh/image.hdf5]
+  levels:
+    - name: worse
+      filter_keys: [worse, train]
+      order: file
+    - name: okay
+      filter_keys: [okay, train]
+      order: file
+    - name: better
+      filter_keys: [better, train]
+      order: file
+loader:
+  chunk_len: 200
+  batch_size: 1
+  c_min: 1
+  c_max: 5
+  shared_c: false
+  consecutive: false
+  obs_keys: [agentview_image, robot0_eye_in_hand_image, robot0_eef_pos, robot0_eef_quat, robot0_gripper_qpos]

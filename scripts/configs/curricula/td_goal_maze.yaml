@@ -1,0 +1,35 @@
+# Task-difficulty curriculum (paper §2.3, appendix Table "Experiment details on DMLab tasks"),
+# granularity "fine": rooms 5 -> 10 -> 15, 100 episodes per level, C in [1, 5] per level.
+# Data: the episode store(s) written by `cec collect ppo` for curriculum PPO on goal_maze (every
+# difficulty in one store, or one store per difficulty matching the glob); each level keeps the
+# last episodes (the adapted agent) at its difficulty. Override curriculum.data_dir=... .
+curriculum:
+  name: td_goal_maze
+  data_dir: data
+  sources: [goal_maze_td*]
+  levels:
+    - name: goal_maze difficulty 5
+      task: goal_maze
+      difficulties: [5]
+      order: stage
+      pick: last
+      count: 100
+    - name: goal_maze difficulty 10
+      task: goal_maze
+      difficulties: [10]
+      order: stage
+      pick: last
+      count: 100
+    - name: goal_maze difficulty 15
+      task: goal_maze
+      difficulties: [15]
+      order: stage
+      pick: last
+      count: 100
+loader:
+  chunk_len: 500
+  batch_size: 4
+  c_min: 1
+  c_max: 5
+  shared_c: false
+  consecutive: false

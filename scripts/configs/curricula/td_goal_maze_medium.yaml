@@ -1,0 +1,30 @@
+# Task-difficulty curriculum (paper §2.3, appendix Table "Experiment details on DMLab tasks"),
+# granularity "medium" (appendix Table "Definitions of varying levels of curriculum coarseness"):
+# rooms 5 -> 10, the same 300 episodes as fine over fewer levels.
+# Data: the episode store(s) written by `cec collect ppo` for curriculum PPO on goal_maze (every
+# difficulty in one store, or one store per difficulty matching the glob); each level keeps the
+# last episodes (the adapted agent) at its difficulty. Override curriculum.data_dir=... .
+curriculum:
+  name: td_goal_maze_medium
+  data_dir: data
+  sources: [goal_maze_td*]
+  levels:
+    - name: goal_maze difficulty 5
+      task: goal_maze
+      difficulties: [5]
+      order: stage
+      pick: last
+      count: 150
+    - name: goal_maze difficulty 10
+      task: goal_maze
+      difficulties: [10]
+      order: stage
+      pick: last
+      count: 150
+loader:
+  chunk_len: 500
+  batch_size: 4
+  c_min: 1
+  c_max: 5
+  shared_c: false
+  consecutive: false

@@ -1,0 +1,41 @@
+# Task-difficulty curriculum (paper §2.3, appendix Table "Experiment details on DMLab tasks"),
+# granularity "fine": difficulty .1 -> .3 -> .5 -> .7, 100 episodes per level, C in [1, 3].
+# Data: the episode store(s) written by `cec collect ppo` for curriculum PPO on irreversible_path (every
+# difficulty in one store, or one store per difficulty matching the glob); each level keeps the
+# last episodes (the adapted agent) at its difficulty. Override curriculum.data_dir=... .
+curriculum:
+  name: td_irreversible_path
+  data_dir: data
+  sources: [irreversible_path_td*]
+  levels:
+    - name: irreversible_path difficulty 0.1
+      task: irreversible_path
+      difficulties: [0.1]
+      order: stage
+      pick: last
+      count: 100
+    - name: irreversible_path difficulty 0.3
+      task: irreversible_path
+      difficulties: [0.3]
+      order: stage
+      pick: last
+      count: 100
+    - name: irreversible_path difficulty 0.5
+      task: irreversible_path
+      difficulties: [0.5]
+      order: stage
+      pick: last
+      count: 100
+    - name: irreversible_path difficulty 0.7
+      task: irreversible_path
+      difficulties: [0.7]
+      order: stage
+      pick: last
+      count: 100
+loader:
+  chunk_len: 1600
+  batch_size: 2
+  c_min: 1
+  c_max: 3
+  shared_c: false
+  consecutive: false

@@ -1,0 +1,35 @@
+# Task-difficulty curriculum (paper §2.3, appendix Table "Experiment details on DMLab tasks"),
+# granularity "coarse": difficulty .1 -> .3 -> .5, the same 400 episodes as fine.
+# Data: the episode store(s) written by `cec collect ppo` for curriculum PPO on irreversible_path (every
+# difficulty in one store, or one store per difficulty matching the glob); each level keeps the
+# last episodes (the adapted agent) at its difficulty. Override curriculum.data_dir=... .
+curriculum:
+  name: td_irreversible_path_coarse
+  data_dir: data
+  sources: [irreversible_path_td*]
+  levels:
+    - name: irreversible_path difficulty 0.1
+      task: irreversible_path
+      difficulties: [0.1]
+      order: stage
+      pick: last
+      count: 134
+    - name: irreversible_path difficulty 0.3
+      task: irreversible_path
+      difficulties: [0.3]
+      order: stage
+      pick: last
+      count: 133
+    - name: irreversible_path difficulty 0.5
+      task: irreversible_path
+      difficulties: [0.5]
+      order: stage
+      pick: last
+      count: 133
+loader:
+  chunk_len: 1600
+  batch_size: 2
+  c_min: 1
+  c_max: 3
+  shared_c: false
+  consecutive: false

@@ -1,0 +1,29 @@
+# Task-difficulty curriculum (paper §2.3, appendix Table "Experiment details on DMLab tasks"),
+# granularity "medium": spawn radius 150 -> 300, the same 300 episodes as fine.
+# Data: the episode store(s) written by `cec collect ppo` for curriculum PPO on watermaze (every
+# difficulty in one store, or one store per difficulty matching the glob); each level keeps the
+# last episodes (the adapted agent) at its difficulty. Override curriculum.data_dir=... .
+curriculum:
+  name: td_watermaze_medium
+  data_dir: data
+  sources: [watermaze_td*]
+  levels:
+    - name: watermaze difficulty 150
+      task: watermaze
+      difficulties: [150]
+      order: stage
+      pick: last
+      count: 150
+    - name: watermaze difficulty 300
+      task: watermaze
+      difficulties: [300]
+      order: stage
+      pick: last
+      count: 150
+loader:
+  chunk_len: 400
+  batch_size: 4
+  c_min: 1
+  c_max: 5
+  shared_c: false
+  consecutive: false

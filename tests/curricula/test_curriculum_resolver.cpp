@@ -1,0 +1,115 @@
+// Tests of resolving curriculum specs against real files: globs, several sources per level,
+// RoboMimic filter-key intersections, level order, and the errors for bad sources and selections.
+#include <catch2/catch.hpp>
+
+#include "cec/core/error.h"
+#include "curricula/curriculum_resolver.h"
+#include "fixtures.h"
+
+using namespace cec::curricula;
+using cec::testing::TempDir;
+
+namespace {
+
+LevelSpec level(const std::string& name, const std::string& task, std::vector<double> diffs) {
+  LevelSpec l;
+  l.name = name;
+  l.task = task;
+  l.difficulties = std::move(diffs);
+  return l;
+}
+
+}  // namespace
+
+TEST_CASE("task-difficulty levels from one store per difficulty found by a glob, in spec order") {
+  TempDir dir;
+  // Two stores; difficulties interleaved across them.
+  std::vector<cec::io::Episode> a, b;
+  for (int i = 0; i < 6; ++i) a.push_back(cec::testing::tagged_episode(i, 3, "goal_maze", i % 2 ? 10 : 5, i));
+  for (int i = 0; i < 4; ++i) b.push_back(cec::testing::tagged_episode(10 + i, 3, "goal_maze", 15, i));
+  cec::testing::write_store(dir / "goal_maze_td_a", a);
+  cec::testing::write_store(dir / "goal_maze_td_b", b);
+  CurriculumSpec spec;
+  spec.name = "td";
+  spec.data_dir = dir.path;
+  spec.sources = {"goal_maze_td*"};
+  spec.levels = {level("hard", "goal_maze", {15}), level("easy", "goal_maze", {5}), level("mid", "goal_maze", {10})};
+  spec.levels[1].pick = "last";
+  spec.levels[1].count = 2;
+  const auto r = resolve_curriculum(spec, "td.yaml");
+  REQUIRE(r.files.size() == 2);
+  REQUIRE(r.levels.size() == 3);
+  CHECK(r.levels[0].name == "hard");  // spec order is level order, whatever the difficulty
+  CHECK(r.level_sizes() == std::vector<int64_t>{4, 2, 3});
+  // "last 2 by stage" of the difficulty-5 episodes (stages 0, 2, 4) are stages 2 and 4.
+  CHECK(r.levels[1].episodes[0].stage == 2);
+  CHECK(r.levels[1].episodes[1].stage == 4);
+  for (const auto& e : r.levels[0].episodes) CHECK(r.files[e.source]->path() == dir / "goal_maze_td_b");
+  CHECK(r.describe(r.levels[0].episodes[0]) == dir / "goal_maze_td_b" + " episode 0");
+  CHECK(r.summary().find("3 levels, 9 episodes") != std::string::npos);
+}
+
+TEST_CASE("expertise levels from RoboMimic filter keys, intersected") {
+  TempDir dir;
+  const std::string f = dir / "mh.hdf5";
+  cec::testing::write_robomimic(f, {3, 4, 5, 3, 4, 5},
+                                {{"worse", {"demo_1", "demo_2"}},
+                                 {"okay", {"demo_3", "demo_4"}},
+                                 {"better", {"demo_5", "demo_6"}},
+                                 {"train", {"demo_1", "demo_3", "demo_4", "demo_6"}}});
+  CurriculumSpec spec;
+  spec.sources = {f};
+  for (const char* k : {"worse", "okay", "better"}) {
+    LevelSpec l;
+    l.name = k;
+    l.filter_keys = {k, "train"};
+    l.order = "file";
+    spec.levels.push_back(l);
+  }
+  const auto r = resolve_curriculum(spec, "expertise.yaml");
+  REQUIRE(r.level_sizes() == std::vector<int64_t>{1, 2, 1});
+  CHECK(r.levels[0].episodes[0].name == "demo_1");
+  CHECK(r.levels[1].episodes[0].name == "demo_3");
+  CHECK(r.levels[1].episodes[1].name == "demo_4");
+  CHECK(r.levels[1].episodes[0].length == 5);  // lengths come from num_samples
+  CHECK(r.levels[1].episodes[1].length == 3);
+  CHECK(r.levels[2].episodes[0].name == "demo_6");
+}
+
+TEST_CASE("bad sources and selections are input errors naming the file and key") {
+  TempDir dir;
+  const std::string f = dir / "mh.hdf5";
+  cec::testing::write_robomimic(f, {3, 3}, {{"worse", {"demo_1"}}});
+  cec::testing::add_empty_filter_key(f, "okay");
+  cec::testing::write_store(dir / "store", {cec::testing::tagged_episode(0, 2, "goal_maze", 5, 0)});
+
+  CurriculumSpec spec;
+  spec.levels.resize(1);
+
+  spec.sources = {dir / "missing.h5"};
+  CHECK_THROWS_WITH(resolve_curriculum(spec, "s.yaml"),
+                    Catch::Contains("missing.h5") && Catch::Contains("no such file"));
+  spec.sources = {dir / "nothing*"};
+  CHECK_THROWS_WITH(resolve_curriculum(spec, "s.yaml"), Catch::Contains("s.yaml") && Catch::Contains("no match"));
+
+  spec.sources = {f};
+  spec.levels[0].filter_keys = {"okay"};
+  CHECK_THROWS_AS(resolve_curriculum(spec, "s.yaml"), cec::InputError);
+  CHECK_THROWS_WITH(resolve_curriculum(spec, "s.yaml"), Catch::Contains("mh.hdf5") && Catch::Contains("okay"));
+  spec.levels[0].filter_keys = {"absent"};
+  CHECK_THROWS_WITH(resolve_curriculum(spec, "s.yaml"), Catch::Contains("mh.hdf5") && Catch::Contains("absent"));
+
+  spec.sources = {dir / "store"};
+  spec.levels[0].filter_keys = {"worse"};
+  CHECK_THROWS_WITH(resolve_curriculum(spec, "s.yaml"), Catch::Contains("RoboMimic"));
+  spec.levels[0].filter_keys.clear();
+  spec.levels[0].task = "watermaze";
+  CHECK_THROWS_WITH(resolve_curriculum(spec, "s.yaml"),
+                    Catch::Contains("task 'watermaze'") && Catch::Contains("tasks {'goal_maze'}"));
+
+  const std::string junk = dir / "junk.h5";
+  { std::ofstream(junk) << "not hdf5"; }
+  spec.sources = {junk};
+  spec.levels[0].task.clear();
+  CHECK_THROWS_WITH(resolve_curriculum(spec, "s.yaml"), Catch::Contains("junk.h5"));
+}
