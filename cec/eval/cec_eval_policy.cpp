@@ -1,0 +1,34 @@
+// The CEC policy as an EvalPolicy.
+#include "cec/eval/cec_eval_policy.h"
+
+namespace cec::eval {
+
+CecEvalPolicy::CecEvalPolicy(models::CecPolicy policy, bool reset_each_episode, std::string name)
+    : policy_(std::move(policy)), reset_each_episode_(reset_each_episode), name_(std::move(name)) {
+  policy_->eval();
+}
+
+void CecEvalPolicy::begin(int64_t runs) {
+  state_ = policy_->initial_state(runs);
+  // -1: "no previous action" at the start of a run, as at the start of a training sequence.
+  prev_action_r_ = torch::full({runs}, -1, torch::kInt64);
+  run_start_ = true;
+}
+
+torch::Tensor CecEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs_r,
+                                 const torch::Tensor& episode_start_r) {
+  torch::NoGradGuard no_grad;
+  torch::Tensor first_r = reset_each_episode_ ? episode_start_r.clone()
+                                              : torch::full_like(episode_start_r, run_start_);
+  run_start_ = false;
+  models::ObsMap obs;
+  for (const auto& key : policy_->observation_spec()) {
+    auto it = obs_r.find(key.key);
+    if (it != obs_r.end()) obs[key.key] = it->second;
+  }
+  torch::Tensor actions_r = policy_->act(obs, prev_action_r_, first_r, state_, /*deterministic=*/true);
+  prev_action_r_ = actions_r.to(torch::kInt64).clone();
+  return prev_action_r_;
+}
+
+}  // namespace cec::eval

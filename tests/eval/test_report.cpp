@@ -1,0 +1,31 @@
+// Reports: the markdown table's rows and a bar chart that decodes as an image.
+#include <catch2/catch.hpp>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <filesystem>
+
+#include "cec/eval/report.h"
+
+TEST_CASE("markdown table has one row per method with percentages and sources") {
+  std::vector<cec::eval::MethodResult> rows{{"Ours (LP)", {0.652, 0.05}, 20, "runs/qs/cec_lp"},
+                                            {"RL oracle", {0.4, 0.1}, 20, "runs/qs/ppo"}};
+  const std::string t = cec::eval::markdown_table(rows);
+  REQUIRE_THAT(t, Catch::Contains("| Ours (LP) | 65.2 ± 5.0 | 20 | runs/qs/cec_lp |"));
+  REQUIRE_THAT(t, Catch::Contains("| RL oracle | 40.0 ± 10.0 | 20 | runs/qs/ppo |"));
+}
+
+TEST_CASE("bar chart is a readable PNG whose bar height follows the score") {
+  const auto dir = std::filesystem::temp_directory_path() / "cec_test_report";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "bars.png").string();
+  cec::eval::write_bar_chart({{"full", {1.0, 0.0}, 1, ""}, {"empty", {0.0, 0.0}, 1, ""}}, "t", path);
+  const cv::Mat img = cv::imread(path);
+  REQUIRE(!img.empty());
+  // Bar 0 (score 1) is filled halfway up the plot; bar 1 (score 0) is not.
+  const int x0 = 60 + 30 + 35, x1 = 60 + 30 + 100 + 35, y_mid = 50 + 150;
+  const auto px0 = img.at<cv::Vec3b>(y_mid, x0), px1 = img.at<cv::Vec3b>(y_mid, x1);
+  REQUIRE(px0[0] == 180);
+  REQUIRE(px1[0] == 255);
+  std::filesystem::remove_all(dir);
+}
