@@ -1,0 +1,124 @@
+// `cec bench ppo`: PPO collection throughput end to end (env, batched inference, learning,
+// recording) with the symbolic and the RGB view, and a short learning curve on goal_maze 5 rooms.
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "cec/cli/command.h"
+#include "cec/core/args.h"
+#include "cec/core/json.h"
+#include "cec/core/runtime.h"
+#include "cec/rl/learning_curve.h"
+#include "cec/rl/ppo_learner.h"
+
+namespace {
+
+const char* kHelp = R"(cec bench ppo [--frames N] [--rgb-frames N] [--curve-frames N] [--out DIR] [--env-threads K]
+
+Prints one JSON line per figure:
+  ppo_fps (symbolic and rgb): frames/s of `cec collect ppo` end to end on goal_maze 5 rooms
+    (16 envs, rollout 64, bptt 16, 4 epochs x 4 minibatches, recording on), with the seconds
+    spent in the env, inference, learning and recording.
+  ppo_learning_curve: success rate and return against frames on goal_maze 5 rooms (symbolic),
+    the PNG written to DIR/curve/learning_curve.png.
+  --frames N        frames per throughput figure, symbolic (default 16384)
+  --rgb-frames N    frames for the RGB figure (default 4096)
+  --curve-frames N  frames of the learning curve (default 300000; 0 skips it)
+  --out DIR         scratch run folders (default runs/bench_ppo; replaced)
+  --env-threads K   env worker threads (default 2))";
+
+cec::rl::PpoOptions base(const std::string& obs, int env_threads) {
+  cec::rl::PpoOptions o;
+  o.env.task = "goal_maze";
+  o.env.difficulty = 5;
+  o.env.observation = obs;
+  o.env.horizon = 300;
+  o.num_envs = 16;
+  o.env_threads = env_threads;
+  o.rollout = 64;
+  o.bptt = 16;
+  o.epochs = 4;
+  o.minibatches = 4;
+  o.lr = 1e-3;
+  o.checkpoint_every = 1000000;
+  if (obs == "symbolic") o.hidden = 128, o.symbolic.out_dim(128);
+  return o;
+}
+
+void throughput(const std::string& obs, int64_t frames, const std::string& dir, int env_threads) {
+  auto o = base(obs, env_threads);
+  o.total_frames = frames;
+  std::filesystem::remove_all(dir);
+  cec::rl::PpoLearner learner(o, dir, "cec bench ppo");
+  learner.run(false);
+  double env = 0, inf = 0, learn = 0, rec = 0, total = 0;
+  int64_t counted = 0;
+  const auto& h = learner.history();
+  // The first update pays one-off allocation costs; it is left out when there are others.
+  for (size_t i = h.size() > 1 ? 1 : 0; i < h.size(); ++i) {
+    env += h[i].env_seconds, inf += h[i].inference_seconds, learn += h[i].learn_seconds, rec += h[i].record_seconds;
+    total += double(o.num_envs * o.rollout) / h[i].fps;
+    counted += o.num_envs * o.rollout;
+  }
+  cec::core::JsonLine j;
+  j.add("bench", "ppo_fps").add("observation", obs).add("task", o.env.task).add("difficulty", o.env.difficulty)
+      .add("num_envs", o.num_envs).add("env_threads", o.env_threads).add("torch_threads", torch::get_num_threads())
+      .add("rollout", o.rollout).add("bptt", o.bptt).add("epochs", o.epochs).add("minibatches", o.minibatches)
+      .add("hidden", o.hidden).add("frames", counted).add("frames_per_s", counted / total)
+      .add("env_s", env).add("inference_s", inf).add("learn_s", learn).add("record_s", rec).add("total_s", total)
+      .add("peak_rss_mb", double(cec::core::peak_rss_bytes()) / 1e6);
+  std::printf("%s\n", j.str().c_str());
+  std::fflush(stdout);
+}
+
+void curve(int64_t frames, const std::string& dir, int env_threads) {
+  auto o = base("symbolic", env_threads);
+  o.total_frames = frames;
+  o.record = false;
+  o.checkpoint_every = 50;
+  std::filesystem::remove_all(dir);
+  cec::rl::PpoLearner learner(o, dir, "cec bench ppo");
+  learner.run(false);
+  const auto& h = learner.history();
+  const int window = std::max<int>(1, int(h.size()) / 20);
+  const auto success = cec::rl::smooth_by_episodes(h, window, true);
+  const auto ret = cec::rl::smooth_by_episodes(h, window, false);
+  std::string pts = "[";
+  const size_t step = std::max<size_t>(1, h.size() / 20);
+  for (size_t i = step - 1; i < h.size(); i += step) {
+    char b[128];
+    std::snprintf(b, sizeof b, "%s[%lld,%.3f,%.3f]", pts.size() > 1 ? "," : "", (long long)h[i].frames,
+                  std::isnan(success[i]) ? 0.0 : success[i], std::isnan(ret[i]) ? 0.0 : ret[i]);
+    pts += b;
+  }
+  pts += "]";
+  double secs = 0;
+  for (const auto& s : h) secs += double(o.num_envs * o.rollout) / s.fps;
+  cec::core::JsonLine j;
+  j.add("bench", "ppo_learning_curve").add("task", o.env.task).add("difficulty", o.env.difficulty)
+      .add("observation", o.env.observation).add("horizon", o.env.horizon).add("num_envs", o.num_envs)
+      .add("rollout", o.rollout).add("lr", o.lr).add("frames", h.back().frames).add("seconds", secs)
+      .add("final_success", success.back()).add("final_return", ret.back())
+      .add("first_success", h.front().success_rate).add_raw("frames_success_return", pts)
+      .add("png", learner.paths().curve());
+  std::printf("%s\n", j.str().c_str());
+}
+
+int run(const std::vector<std::string>& argv) {
+  cec::core::Args args(argv);
+  args.allow_only({"--frames", "--rgb-frames", "--curve-frames", "--out", "--env-threads"});
+  const std::string out = args.get("--out", "runs/bench_ppo");
+  const int threads = static_cast<int>(args.get_int("--env-threads", 2));
+  throughput("symbolic", args.get_int("--frames", 16384), out + "/symbolic", threads);
+  throughput("rgb", args.get_int("--rgb-frames", 4096), out + "/rgb", threads);
+  const int64_t cf = args.get_int("--curve-frames", 300000);
+  if (cf > 0) curve(cf, out + "/curve", threads);
+  return 0;
+}
+
+}  // namespace
+
+CEC_COMMAND("bench ppo", "PPO collection frames/s (symbolic, RGB) and a goal_maze learning curve", kHelp, run);

@@ -1,0 +1,70 @@
+// `cec collect ppo CONFIG`: train a PPO source agent on a maze task (optionally level by level)
+// and record every episode it plays into <run>/episodes; resumable after a kill.
+#include <torch/torch.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "cec/cli/command.h"
+#include "cec/config/yaml_bind.h"
+#include "cec/core/error.h"
+#include "cec/core/fs.h"
+#include "cec/core/progress.h"
+#include "cec/rl/ppo_learner.h"
+
+namespace {
+
+const char* kHelp = R"(cec collect ppo CONFIG [key=value ...] [--out DIR] [--resume]
+
+Trains a PPO agent (encoder -> GRU -> actor/critic) on the maze task of CONFIG and records every
+episode it finishes while learning, with its learning stage (update index, frames), task,
+difficulty, return and success, into DIR/episodes (the learning-progress dataset). With `levels`
+set it trains level by level, each level starting from the previous level's agent (curriculum RL;
+the task-difficulty dataset).
+
+  CONFIG          a YAML file of PpoOptions (scripts/configs/ppo_*.yaml); keys in docs/ppo.md
+  key=value       overrides, e.g. total_frames=100000 env.difficulty=5 num_envs=8
+  --out DIR       run folder (default runs/<config name>)
+  --resume        continue the run in DIR from its checkpoint (same config required)
+
+Writes DIR/config.yaml, DIR/episodes/ (episode store), DIR/checkpoint.pt (training state),
+DIR/policy_level<i>.pt after each level, DIR/policy_final.pt (the RL oracle, or the curriculum RL
+oracle when levels are set), DIR/metrics.csv and DIR/learning_curve.png.)";
+
+int run(const std::vector<std::string>& argv) {
+  cec::core::Args args(argv, {"--resume", "--help"});
+  args.allow_only({"--resume", "--out", "--help"});
+  const std::string config = args.positional(0, "CONFIG (a scripts/configs/ppo_*.yaml file)");
+  const auto options = cec::config::load_options<cec::rl::PpoOptions>(config, args.overrides());
+  const std::string out =
+      args.get("--out", "runs/" + std::filesystem::path(config).stem().string());
+  const bool resume = args.has("--resume");
+  cec::core::ensure_dir(out);
+  const std::string resolved = cec::config::dump(cec::config::to_yaml(options));
+  const std::string config_path = out + "/config.yaml";
+  if (resume && cec::core::file_exists(config_path) && cec::core::read_text(config_path) != resolved)
+    cec::fail_input(config_path, "config", "the same resolved config as the run being resumed",
+                    "a different one (compare with the config and overrides given now)");
+  cec::rl::PpoLearner learner(options, out, config);
+  cec::rl::LevelPlan plan = cec::rl::plan_levels(options, config);
+  int64_t total = 0;
+  for (auto f : plan.frames) total += f;
+  cec::core::Progress progress("ppo " + options.env.task, total, "frames");
+  // The config is written only once the options are known to be valid.
+  cec::core::atomic_write_text(config_path, resolved);
+  learner.run(resume, [&](const cec::rl::UpdateStats& s) {
+    char extra[128];
+    std::snprintf(extra, sizeof extra, "level %d (d=%g) success %.2f return %.2f", s.level, s.difficulty,
+                  s.success_rate, s.mean_return);
+    progress.update(s.frames, extra);
+  });
+  progress.finish();
+  std::printf("run folder: %s (episodes, checkpoint.pt, policy_final.pt, metrics.csv, learning_curve.png)\n",
+              out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+CEC_COMMAND("collect ppo", "train PPO source agents on a maze task and record every episode they play", kHelp,
+            run);

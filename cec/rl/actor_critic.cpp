@@ -1,0 +1,56 @@
+// The recurrent actor-critic: the encoder runs once over all T*N observations of a chunk, the
+// GRU cell steps through time with the state masked at episode starts.
+#include "cec/rl/actor_critic.h"
+
+#include "cec/core/error.h"
+
+namespace cec::rl {
+
+ActorCriticImpl::ActorCriticImpl(torch::nn::AnyModule encoder, ActorCriticOptions options)
+    : options_(options), encoder_(std::move(encoder)) {
+  check(options_.feature_dim() > 0 && options_.num_actions() > 0 && options_.hidden() > 0,
+        "ActorCritic: feature_dim, num_actions and hidden must be positive");
+  register_module("encoder", encoder_.ptr());
+  core_ = register_module("core", torch::nn::GRUCell(options_.feature_dim(), options_.hidden()));
+  actor_ = register_module("actor", torch::nn::Linear(options_.hidden(), options_.num_actions()));
+  critic_ = register_module("critic", torch::nn::Linear(options_.hidden(), 1));
+  // Small initial policy logits keep the first policy close to uniform (Andrychowicz et al. 2021),
+  // which matters for exploration in sparse-reward mazes.
+  torch::NoGradGuard no_grad;
+  torch::nn::init::orthogonal_(actor_->weight, 0.01);
+  actor_->bias.zero_();
+  torch::nn::init::orthogonal_(critic_->weight, 1.0);
+  critic_->bias.zero_();
+}
+
+torch::Tensor ActorCriticImpl::initial_state(int64_t n) const {
+  return torch::zeros({n, options_.hidden()}, actor_->weight.options());
+}
+
+ActorCriticStep ActorCriticImpl::step(const torch::Tensor& obs_n, const torch::Tensor& h_nh,
+                                      const torch::Tensor& first_n) {
+  const auto feat_nf = encoder_.forward(obs_n);
+  const auto keep_n1 = first_n.logical_not().to(h_nh.dtype()).unsqueeze(1);
+  const auto h = core_(feat_nf, h_nh * keep_n1);
+  return {actor_(h), critic_(h).squeeze(1), h};
+}
+
+ActorCriticUnroll ActorCriticImpl::unroll(const torch::Tensor& obs_tn, const torch::Tensor& h0_nh,
+                                          const torch::Tensor& first_tn) {
+  const int64_t T = obs_tn.size(0), N = obs_tn.size(1);
+  check(first_tn.size(0) == T && first_tn.size(1) == N && h0_nh.size(0) == N,
+        "ActorCritic::unroll: obs [T, N, ...], first [T, N] and h0 [N, H] disagree");
+  const auto feat_tnf = encoder_.forward(obs_tn.flatten(0, 1)).view({T, N, -1});
+  const auto keep_tn1 = first_tn.logical_not().to(h0_nh.dtype()).unsqueeze(2);
+  std::vector<torch::Tensor> hs;
+  hs.reserve(T);
+  auto h = h0_nh;
+  for (int64_t t = 0; t < T; ++t) {
+    h = core_(feat_tnf[t], h * keep_tn1[t]);
+    hs.push_back(h);
+  }
+  const auto h_tnh = torch::stack(hs);
+  return {actor_(h_tnh), critic_(h_tnh).squeeze(2), h};
+}
+
+}  // namespace cec::rl

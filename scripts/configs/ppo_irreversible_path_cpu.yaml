@@ -1,0 +1,21 @@
+# PPO RL oracle on irreversible_path at CPU scale: symbolic ego view, trained at the test level (0.9).
+# `cec collect ppo scripts/configs/ppo_irreversible_path_cpu.yaml` -> runs/ppo_irreversible_path_cpu (docs/ppo.md).
+env: {task: irreversible_path, difficulty: 0.9, observation: symbolic, symbolic_size: 9}
+total_frames: 20000000
+num_envs: 32
+env_threads: 2
+rollout: 128
+bptt: 32
+epochs: 4
+minibatches: 4
+lr: 0.0003
+gamma: 0.99
+lambda: 0.95
+clip: 0.2
+value_clip: 0.2
+entropy_coef: 0.01
+reward_shaping: true
+hidden: 128
+symbolic: {channels: [32, 64], out_dim: 128}
+seed: 0
+checkpoint_every: 20

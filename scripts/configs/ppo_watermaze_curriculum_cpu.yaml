@@ -1,0 +1,23 @@
+# Curriculum RL oracle on watermaze (cpu scale): PPO trained at the easiest level, then adapted level by
+# level up to the test level, each level from the previous level's agent; records the
+# task-difficulty dataset (every episode tagged with its level).
+env: {task: watermaze, difficulty: 580, observation: symbolic, symbolic_size: 9, horizon: 300}
+num_envs: 32
+env_threads: 2
+rollout: 128
+bptt: 32
+epochs: 4
+minibatches: 4
+lr: 0.0003
+gamma: 0.99
+lambda: 0.95
+clip: 0.2
+value_clip: 0.2
+entropy_coef: 0.01
+reward_shaping: true
+hidden: 128
+symbolic: {channels: [32, 64], out_dim: 128}
+seed: 0
+checkpoint_every: 20
+levels: [150, 300, 450, 580]
+frames_per_level: [4000000, 4000000, 4000000, 8000000]
