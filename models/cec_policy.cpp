@@ -1,0 +1,205 @@
+// CEC policy: option validation, feature composition, the post-block of the release and the
+// dispatch to the configured head.
+#include "models/cec_policy.h"
+
+#include <algorithm>
+#include <set>
+
+#include "cec/core/error.h"
+
+namespace cec::models {
+
+namespace {
+const char* kWhere = "CecPolicyOptions";
+
+std::string shape_str(const std::vector<int64_t>& lead, const std::vector<int64_t>& shape) {
+  std::vector<int64_t> all = lead;
+  all.insert(all.end(), shape.begin(), shape.end());
+  return c10::str(torch::IntArrayRef(all));
+}
+
+torch::ScalarType dtype_of(const ObsKeySpec& k) {
+  return k.dtype == "uint8" ? torch::kUInt8 : torch::kFloat32;
+}
+}  // namespace
+
+CecPolicyOptions CecPolicyOptions::maze() { return CecPolicyOptions{}; }
+
+CecPolicyOptions CecPolicyOptions::manip() {
+  CecPolicyOptions o;
+  o.observations({{"agentview_image", {3, 84, 84}, "uint8"},
+                  {"robot0_eye_in_hand_image", {3, 84, 84}, "uint8"},
+                  {"robot0_eef_pos", {3}, "float32"},
+                  {"robot0_eef_quat", {4}, "float32"},
+                  {"robot0_gripper_qpos", {2}, "float32"}});
+  o.encoder("manip");
+  o.use_prev_action(false);
+  o.txl().hidden(400).layers(2).heads(8).pointwise_ratio(4).context_len(200).memory_size(400);
+  o.head("gmm");
+  return o;
+}
+
+ActionSpec CecPolicyOptions::action_spec() const {
+  ActionSpec a;
+  a.discrete = head_ == "categorical";
+  if (a.discrete) a.n_actions = categorical_.n_actions();
+  else a.action_dim = gmm_.action_dim();
+  return a;
+}
+
+CecPolicyImpl::CecPolicyImpl(CecPolicyOptions options) : options_(std::move(options)) {
+  const auto& enc = options_.encoder();
+  if (enc != "impala" && enc != "symbolic" && enc != "manip")
+    fail_input(kWhere, "encoder", "one of: impala, symbolic, manip", "\"" + enc + "\"");
+  const auto& head = options_.head();
+  if (head != "categorical" && head != "gmm") fail_input(kWhere, "head", "one of: categorical, gmm", "\"" + head + "\"");
+  if (options_.observations().empty()) fail_input(kWhere, "observations", "at least one key", "an empty list");
+
+  std::set<std::string> seen;
+  std::vector<ObsKeySpec> low_dim, images;
+  for (const auto& k : options_.observations()) {
+    const std::string key = "observations['" + k.key + "']";
+    if (k.key.empty()) fail_input(kWhere, "observations", "non-empty key names", "an empty key");
+    if (!seen.insert(k.key).second) fail_input(kWhere, key, "each key once", "a duplicate");
+    if (k.dtype != "uint8" && k.dtype != "float32") fail_input(kWhere, key + ".dtype", "uint8 or float32", "\"" + k.dtype + "\"");
+    if (!k.is_image() && !k.is_low_dim())
+      fail_input(kWhere, key + ".shape", "[C, H, W] (image) or [D] (low-dim)", c10::str(torch::IntArrayRef(k.shape)));
+    for (auto s : k.shape)
+      if (s < 1) fail_input(kWhere, key + ".shape", "positive sizes", c10::str(torch::IntArrayRef(k.shape)));
+    (k.is_image() ? images : low_dim).push_back(k);
+  }
+  std::sort(images.begin(), images.end(), [](const ObsKeySpec& a, const ObsKeySpec& b) { return a.key < b.key; });
+
+  for (const auto& k : images) {
+    image_keys_.push_back(k.key);
+    const std::string name = "encoder_" + k.key;
+    if (enc == "impala") {
+      auto o = options_.impala();
+      o.in_shape(k.shape);
+      impalas_.push_back(register_module(name, ImpalaCnn(o)));
+      feature_dim_ += o.out_dim();
+    } else if (enc == "symbolic") {
+      auto o = options_.symbolic();
+      o.in_shape(k.shape);
+      symbolics_.push_back(register_module(name, SymbolicEncoder(o)));
+      feature_dim_ += o.out_dim();
+    } else {
+      auto o = options_.camera();
+      o.in_shape(k.shape);
+      cameras_.push_back(register_module(name, ResNetSpatialSoftmax(o)));
+      feature_dim_ += cameras_.back()->out_dim();
+    }
+  }
+  if (!low_dim.empty()) {
+    low_dim_ = register_module("low_dim", LowDimConcat(low_dim));
+    feature_dim_ += low_dim_->out_dim();
+  }
+  if (options_.use_prev_action()) {
+    if (head != "categorical")
+      fail_input(kWhere, "use_prev_action", "false with the gmm head (the previous action is a discrete embedding)",
+                 "true");
+    auto o = options_.prev_action();
+    o.n_actions(options_.categorical().n_actions());
+    prev_action_ = register_module("prev_action", PrevActionEmbedding(o));
+    feature_dim_ += o.dim();
+  }
+
+  const int64_t d = options_.txl().hidden();
+  in_proj_ = register_module("in_proj", torch::nn::Linear(feature_dim_, d));
+  txl_ = register_module("transformer", TransformerXL(options_.txl()));
+  post_ln0_ = register_module("post_ln0", torch::nn::LayerNorm(torch::nn::LayerNormOptions({d})));
+  post_linear_ = register_module("post_linear", torch::nn::Linear(d, d));
+  post_ln1_ = register_module("post_ln1", torch::nn::LayerNorm(torch::nn::LayerNormOptions({d})));
+  if (head == "categorical") categorical_ = register_module("head", CategoricalHead(d, options_.categorical()));
+  else gmm_ = register_module("head", GmmHead(d, options_.gmm()));
+}
+
+PolicyState CecPolicyImpl::initial_state(int64_t batch, torch::Device device) const {
+  return {txl_->initial_state(batch, device)};
+}
+
+void CecPolicyImpl::check_inputs(const ObsMap& obs, const torch::Tensor& prev, const torch::Tensor& first,
+                                 int64_t lead_dims) const {
+  const char* where = lead_dims == 2 ? "CecPolicy::forward" : "CecPolicy::act";
+  const std::string lead_name = lead_dims == 2 ? "[B, T" : "[B";
+  if (!first.defined() || first.dim() != lead_dims || first.scalar_type() != torch::kBool)
+    fail_input(where, "first", lead_name + "] bool",
+               first.defined() ? c10::str(first.sizes()) + " " + c10::toString(first.scalar_type()) : "undefined");
+  const auto lead = first.sizes().vec();
+  for (const auto& k : options_.observations()) {
+    const auto it = obs.find(k.key);
+    const std::string key = "obs['" + k.key + "']";
+    if (it == obs.end()) fail_input(where, key, "a " + shape_str(lead, k.shape) + " " + k.dtype + " tensor", "no such key");
+    const auto& x = it->second;
+    std::vector<int64_t> want = lead;
+    want.insert(want.end(), k.shape.begin(), k.shape.end());
+    if (!x.defined() || x.sizes() != torch::IntArrayRef(want))
+      fail_input(where, key, "shape " + shape_str(lead, k.shape), x.defined() ? c10::str(x.sizes()) : "undefined");
+    if (x.scalar_type() != dtype_of(k))
+      fail_input(where, key, "dtype " + k.dtype, std::string(c10::toString(x.scalar_type())));
+  }
+  if (options_.use_prev_action()) {
+    if (!prev.defined() || prev.sizes() != first.sizes() || prev.scalar_type() != torch::kLong)
+      fail_input(where, "prev_actions", lead_name + "] int64 like first " + c10::str(first.sizes()),
+                 prev.defined() ? c10::str(prev.sizes()) + " " + c10::toString(prev.scalar_type()) : "undefined");
+  }
+}
+
+torch::Tensor CecPolicyImpl::encode(const ObsMap& obs_bt, const torch::Tensor& prev_actions_bt, core::Rng* rng) {
+  std::vector<torch::Tensor> feats;
+  for (size_t i = 0; i < image_keys_.size(); ++i) {
+    const auto& x = obs_bt.at(image_keys_[i]);
+    if (!impalas_.empty()) feats.push_back(impalas_[i]->forward(x));
+    else if (!symbolics_.empty()) feats.push_back(symbolics_[i]->forward(x));
+    else feats.push_back(cameras_[i]->forward(x, rng));
+  }
+  if (low_dim_) feats.push_back(low_dim_->forward(obs_bt));
+  if (prev_action_) feats.push_back(prev_action_->forward(prev_actions_bt));
+  return in_proj_->forward(torch::cat(feats, -1));
+}
+
+HeadParams CecPolicyImpl::decode(const torch::Tensor& y) {
+  auto h = post_ln0_->forward(torch::relu(y));
+  h = post_ln1_->forward(torch::relu(post_linear_->forward(h)));
+  return categorical_ ? categorical_->forward(h) : gmm_->forward(h);
+}
+
+PolicyOutput CecPolicyImpl::forward(const ObsMap& obs_bt, const torch::Tensor& prev_actions_bt,
+                                    const torch::Tensor& first_bt, const PolicyState& state, core::Rng* rng) {
+  check_inputs(obs_bt, prev_actions_bt, first_bt, 2);
+  const auto x_btd = encode(obs_bt, prev_actions_bt, rng);
+  auto [y_btd, txl_state] = txl_->forward(x_btd, first_bt, state.txl);
+  return {decode(y_btd), PolicyState{std::move(txl_state)}};
+}
+
+torch::Tensor CecPolicyImpl::log_prob(const HeadParams& params, const torch::Tensor& actions) const {
+  return categorical_ ? categorical_->log_prob(params, actions) : gmm_->log_prob(params, actions);
+}
+
+torch::Tensor CecPolicyImpl::nll(const HeadParams& params, const torch::Tensor& actions,
+                                 const torch::Tensor& mask_bt) const {
+  const auto lp = log_prob(params, actions);
+  if (mask_bt.sizes() != lp.sizes())
+    fail_input("CecPolicy::nll", "mask", "shape " + c10::str(lp.sizes()), c10::str(mask_bt.sizes()));
+  const auto m = mask_bt.to(lp.scalar_type());
+  // A padded step may hold any action value; where() keeps its (possibly -inf) log-prob out of the
+  // sum and out of the gradient.
+  const auto masked = torch::where(mask_bt.to(torch::kBool), lp, torch::zeros_like(lp));
+  return -masked.sum() / m.sum().clamp_min(1.0);
+}
+
+torch::Tensor CecPolicyImpl::act(const ObsMap& obs_b, const torch::Tensor& prev_action_b, const torch::Tensor& first_b,
+                                 PolicyState& state, bool deterministic, core::Rng* rng) {
+  torch::NoGradGuard no_grad;
+  check_inputs(obs_b, prev_action_b, first_b, 1);
+  ObsMap obs_bt;
+  for (const auto& k : options_.observations()) obs_bt[k.key] = obs_b.at(k.key).unsqueeze(1);
+  const auto prev_bt = options_.use_prev_action() ? prev_action_b.unsqueeze(1) : torch::Tensor();
+  const auto x_bd = encode(obs_bt, prev_bt, rng).squeeze(1);
+  const auto params = decode(txl_->step(x_bd, first_b, state.txl));
+  if (categorical_) return categorical_->act(params, deterministic, rng);
+  check(rng != nullptr, "CecPolicy::act: the GMM head samples (also at low-noise evaluation); rng is null");
+  return gmm_->act(params, deterministic, *rng);
+}
+
+}  // namespace cec::models

@@ -1,0 +1,33 @@
+// Low-dim pass-through: sorted-key concatenation, no learned parameters.
+#include "models/low_dim.h"
+
+#include <algorithm>
+
+#include "cec/core/error.h"
+
+namespace cec::models {
+
+LowDimConcatImpl::LowDimConcatImpl(std::vector<ObsKeySpec> keys) : keys_(std::move(keys)) {
+  std::sort(keys_.begin(), keys_.end(), [](const ObsKeySpec& a, const ObsKeySpec& b) { return a.key < b.key; });
+  for (const auto& k : keys_) {
+    check(k.is_low_dim(), "LowDimConcat: key '" + k.key + "' is not 1-D");
+    out_dim_ += k.shape[0];
+  }
+}
+
+torch::Tensor LowDimConcatImpl::forward(const std::map<std::string, torch::Tensor>& obs_bt) {
+  std::vector<torch::Tensor> parts;
+  for (const auto& k : keys_) {
+    const auto it = obs_bt.find(k.key);
+    if (it == obs_bt.end()) fail_input("LowDimConcat", "obs['" + k.key + "']", "a [B, T, " + std::to_string(k.shape[0]) + "] tensor", "no such key");
+    const auto& x = it->second;
+    if (x.dim() != 3 || x.size(2) != k.shape[0])
+      fail_input("LowDimConcat", "obs['" + k.key + "']", "shape [B, T, " + std::to_string(k.shape[0]) + "]",
+                 c10::str(x.sizes()));
+    parts.push_back(x.to(torch::kFloat32));
+  }
+  check(!parts.empty(), "LowDimConcat: no keys");
+  return torch::cat(parts, -1);
+}
+
+}  // namespace cec::models

@@ -1,0 +1,31 @@
+// Low-dimensional observations (robot proprioception) enter the policy unencoded: the keys are
+// concatenated raw in sorted key order (robomimic's convention), as float32.
+#pragma once
+#include <torch/torch.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "models/obs_spec.h"
+
+namespace cec::models {
+
+class LowDimConcatImpl : public torch::nn::Module {
+ public:
+  // keys: 1-D observation specs, in any order; they are sorted by key here.
+  explicit LowDimConcatImpl(std::vector<ObsKeySpec> keys);
+
+  // obs_bt: key -> [B, T, dim] (any real dtype) -> [B, T, out_dim()] float32, keys in sorted order.
+  torch::Tensor forward(const std::map<std::string, torch::Tensor>& obs_bt);
+
+  int64_t out_dim() const { return out_dim_; }
+  const std::vector<ObsKeySpec>& keys() const { return keys_; }
+
+ private:
+  std::vector<ObsKeySpec> keys_;
+  int64_t out_dim_ = 0;
+};
+TORCH_MODULE(LowDimConcat);
+
+}  // namespace cec::models

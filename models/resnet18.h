@@ -1,0 +1,51 @@
+// ResNet-18 convolutional trunk (He et al. 2015; torchvision layout conv1 .. layer4, no average
+// pool or classifier), randomly initialised: the camera backbone of robomimic and the paper.
+#pragma once
+#include <torch/torch.h>
+
+#include <string>
+#include <vector>
+
+namespace cec::models {
+
+struct ResNet18Options {
+  TORCH_ARG(int64_t, in_channels) = 3;
+  // "batch" (torchvision, robomimic, the paper) or "group" (GroupNorm, 16 channels per group:
+  // each image is normalised on its own, so outputs do not depend on the rest of the batch).
+  TORCH_ARG(std::string, norm) = "batch";
+
+ public:
+  template <class V>
+  void fields(V& v) {
+    v("norm", norm_);
+  }
+};
+
+class ResNet18Impl : public torch::nn::Module {
+ public:
+  explicit ResNet18Impl(const ResNet18Options& options = {});
+
+  // x_nchw [N, C, H, W] float -> [N, 512, ceil(H/32), ceil(W/32)] (76x76 -> 3x3).
+  torch::Tensor forward(const torch::Tensor& x_nchw);
+
+  static constexpr int64_t kOutChannels = 512;
+  // Spatial size of the output for an input side `side`.
+  static int64_t out_side(int64_t side);
+  const ResNet18Options& options() const { return options_; }
+
+ private:
+  struct Block {
+    torch::nn::Conv2d conv1{nullptr}, conv2{nullptr}, down{nullptr};
+    torch::nn::AnyModule norm1, norm2, down_norm;
+  };
+  torch::nn::AnyModule make_norm(const std::string& name, int64_t channels);
+  torch::Tensor run_block(Block& b, const torch::Tensor& x);
+
+  ResNet18Options options_;
+  torch::nn::Conv2d stem_{nullptr};
+  torch::nn::AnyModule stem_norm_;
+  std::vector<Block> blocks_;
+};
+TORCH_MODULE(ResNet18);
+
+}  // namespace cec::models
