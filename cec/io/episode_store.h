@@ -101,6 +101,7 @@ class EpisodeWriter {
   EpisodeWriterOptions options_;
   int64_t next_index_ = 0;
   std::vector<int64_t> loose_;  // committed episodes still in single-episode files
+  int lock_fd_ = -1;            // flock held on <store>/writer.lock while this writer lives
 };
 
 // Read access to a store: metadata of all episodes at open (cheap), data loaded lazily per key and
