@@ -1,0 +1,57 @@
+// `cec train CONFIG [key.sub=value ...] [--resume]`: trains a CEC policy into runs/<name>/.
+#include <cstdio>
+
+#include "cec/cli/command.h"
+#include "cec/config/yaml_bind.h"
+#include "cec/core/args.h"
+#include "cec/train/train_run.h"
+
+namespace {
+
+const char* kHelp =
+    "cec train CONFIG [key.sub=value ...] [--resume]\n"
+    "\n"
+    "Trains a CEC policy on curricular sequences (docs/training.md).\n"
+    "  CONFIG            YAML file with the sections name, runs_dir, preset, source, policy, data,\n"
+    "                    synthetic, train (see scripts/configs/train_*.yaml)\n"
+    "  key.sub=value     overrides any config key, e.g. train.steps=2000 name=goal_maze_td\n"
+    "  --resume          continue from the newest checkpoint in runs/<name>/checkpoints\n"
+    "\n"
+    "`data_file: FILE` reads a curriculum preset (scripts/configs/curricula/*.yaml) into data first.\n"
+    "`preset: maze|manip` starts policy, data.loader and train from the paper's values (REFERENCE\n"
+    "section 2) before the file's keys apply. `source: synthetic` trains on generated sequences\n"
+    "(no dataset needed: smoke runs, trainer benchmarks).\n"
+    "Writes runs/<name>/config.yaml (the resolved config), metrics.csv (step, loss, lr, grad_norm,\n"
+    "tokens_per_s, elapsed_s) and checkpoints/step_<N>.pt. A terminal shows a progress bar.\n"
+    "CEC_THREADS sets the thread count (fix it for bitwise-reproducible runs).";
+
+int run_train(const std::vector<std::string>& argv) {
+  const cec::core::Args args(argv, {"--resume"});
+  args.allow_only({"--resume"});
+  const std::string file = args.positional(0, "CONFIG");
+  if (args.positionals().size() > 1)
+    cec::fail_input("command line", "arguments", "one CONFIG file and key.sub=value overrides",
+                    "'" + args.positionals()[1] + "'");
+  YAML::Node root = cec::config::load_with_overrides(file, args.overrides());
+  std::string preset;
+  if (root["preset"]) cec::config::from_yaml(root["preset"], preset, "preset", file);
+  cec::train::TrainConfig config = cec::train::TrainConfig::from_preset(preset, file);
+  // data_file first, so that the config's own data keys (and overrides) refine the preset.
+  if (root["data_file"]) {
+    cec::config::from_yaml(root["data_file"], config.data_file, "data_file", file);
+    if (!config.data_file.empty()) {
+      const YAML::Node data = cec::config::load_with_overrides(config.data_file, {});
+      cec::config::from_yaml(data, config.data, "", config.data_file);
+    }
+  }
+  cec::config::from_yaml(root, config, "", file);
+  const std::string resolved = cec::config::dump(cec::config::to_yaml(config));
+  const auto result = cec::train::run_training(config, args.has("--resume"), resolved, file);
+  std::printf("trained %s: steps %lld -> %lld\n", result.run_dir.c_str(), static_cast<long long>(result.start_step),
+              static_cast<long long>(result.steps_done));
+  return 0;
+}
+
+}  // namespace
+
+CEC_COMMAND("train", "train a CEC policy (imitation on curricular sequences)", kHelp, run_train);

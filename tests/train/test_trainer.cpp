@@ -1,0 +1,263 @@
+// The trainer: one step per batch at the scheduled rate, a non-finite loss stops training naming
+// the step and the sources, and a run killed with SIGKILL resumes to bitwise the same parameters.
+#include <catch2/catch.hpp>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "cec/core/error.h"
+#include "cec/train/checkpoint.h"
+#include "cec/train/schedule.h"
+#include "cec/train/trainer.h"
+#include "train_fixtures.h"
+
+extern char** environ;
+
+using cec::models::CecPolicy;
+using cec::train::SyntheticSource;
+using cec::train::Trainer;
+using cec::train::TrainerOptions;
+using namespace train_test;
+
+namespace {
+TrainerOptions tiny_trainer(int64_t steps) {
+  TrainerOptions o;
+  o.lr = 3e-3;
+  o.warmup_steps = 3;
+  o.warmup_from = 1e-4;
+  o.total_steps = steps;
+  o.min_lr = 1e-4;
+  o.log_every = 1;
+  o.checkpoint_every = 4;
+  o.seed = 5;
+  return o;
+}
+
+CecPolicy make_policy(uint64_t init_seed) {
+  torch::manual_seed(init_seed);
+  return CecPolicy(tiny_policy());
+}
+
+// A source that hands out a poisoned batch (a NaN observation) as its `bad`-th batch (1-based).
+class PoisonedSource : public cec::data::BatchSource {
+ public:
+  PoisonedSource(int64_t bad) : inner_(tiny_source(3)), bad_(bad) {}
+  cec::data::Batch next() override {
+    auto batch = inner_.next();
+    if (++served_ == bad_) batch.obs["state"][1][2][0] = std::nanf("");
+    return batch;
+  }
+  std::string state() const override { return inner_.state(); }
+  void set_state(const std::string& s) override { inner_.set_state(s); }
+
+ private:
+  SyntheticSource inner_;
+  int64_t bad_, served_ = 0;
+};
+
+std::vector<std::string> csv_rows(const std::string& path) {
+  std::istringstream in(cec::core::read_text(path));
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(in, line);) rows.push_back(line);
+  return rows;
+}
+
+// step,loss,lr,grad_norm: the deterministic columns of a metrics row.
+std::string deterministic_part(const std::string& row) {
+  size_t pos = 0;
+  for (int i = 0; i < 4; ++i) pos = row.find(',', pos) + 1;
+  return row.substr(0, pos);
+}
+
+// Runs this test binary's hidden child test case with the given environment additions.
+pid_t spawn_child(const std::vector<std::string>& env_add, const std::string& log_path) {
+  std::vector<std::string> env_strings(env_add);
+  for (char** e = environ; *e; ++e) env_strings.emplace_back(*e);
+  std::vector<char*> envp;
+  for (auto& s : env_strings) envp.push_back(s.data());
+  envp.push_back(nullptr);
+  std::string exe = "/proc/self/exe", name = "trainer child for the kill test";
+  std::vector<char*> argv{exe.data(), name.data(), nullptr};
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  REQUIRE(rc == 0);
+  return pid;
+}
+}  // namespace
+
+TEST_CASE("a training step applies AdamW at the scheduled rate and lowers the loss on its batch") {
+  CecPolicy policy = make_policy(1);
+  Trainer trainer(policy, tiny_trainer(20), fresh_dir("trainer_step"));
+  SyntheticSource src(tiny_source());
+  const auto batch = src.next();
+  const auto before = batch_loss(*policy, batch, true, torch::kCPU, nullptr).loss.item<double>();
+  for (int64_t s = 0; s < 5; ++s) {
+    const auto st = trainer.step(batch);
+    REQUIRE(st.step == s + 1);
+    REQUIRE(st.lr == cec::train::learning_rate(trainer.options(), s));
+    REQUIRE(trainer.optimizer().param_groups()[0].options().get_lr() == st.lr);
+    REQUIRE(std::isfinite(st.grad_norm));
+    REQUIRE(st.tokens == batch.mask.sum().item<int64_t>());
+  }
+  const auto after = batch_loss(*policy, batch, true, torch::kCPU, nullptr).loss.item<double>();
+  REQUIRE(after < before);
+}
+
+TEST_CASE("gradient clipping bounds the global gradient norm") {
+  CecPolicy policy = make_policy(1);
+  auto opts = tiny_trainer(20);
+  opts.grad_clip = 1e-3;
+  Trainer trainer(policy, opts, fresh_dir("trainer_clip"));
+  SyntheticSource src(tiny_source());
+  const auto st = trainer.step(src.next());
+  REQUIRE(st.grad_norm > 1e-3);  // the reported norm is the one before clipping
+  double sq = 0;
+  for (const auto& p : policy->parameters())
+    if (p.grad().defined()) sq += p.grad().pow(2).sum().item<double>();
+  REQUIRE(std::sqrt(sq) == Approx(1e-3).epsilon(1e-3));
+}
+
+TEST_CASE("a non-finite loss stops training with the step and the batch sources named") {
+  const std::string dir = fresh_dir("trainer_nan");
+  CecPolicy policy = make_policy(1);
+  Trainer trainer(policy, tiny_trainer(10), dir);
+  PoisonedSource src(3);
+  std::vector<torch::Tensor> at_step2;
+  std::string message;
+  try {
+    trainer.run(src, [&](const cec::train::StepStats& st) {
+      if (st.step == 2)
+        for (const auto& p : policy->parameters()) at_step2.push_back(p.detach().clone());
+    });
+  } catch (const cec::Error& e) {
+    message = e.what();
+  }
+  INFO(message);
+  REQUIRE_THAT(message, Catch::Contains("step 3") && Catch::Contains("non-finite loss") &&
+                            Catch::Contains("synthetic seed 3 sequence 4") &&
+                            Catch::Contains("synthetic seed 3 sequence 5"));
+  REQUIRE(trainer.steps_done() == 2);
+  // The poisoned batch changed no parameter, and the rows of the good steps are on disk.
+  const auto params = policy->parameters();
+  for (size_t i = 0; i < params.size(); ++i) REQUIRE(torch::equal(params[i], at_step2[i]));
+  REQUIRE(csv_rows(dir + "/metrics.csv").size() == 3);
+}
+
+TEST_CASE("run writes metrics rows and checkpoints, keeping the newest ones") {
+  const std::string dir = fresh_dir("trainer_run");
+  auto opts = tiny_trainer(10);
+  opts.log_every = 3;
+  opts.checkpoint_every = 3;
+  opts.keep_checkpoints = 2;
+  Trainer trainer(make_policy(1), opts, dir);
+  SyntheticSource src(tiny_source());
+  trainer.run(src);
+  const auto rows = csv_rows(dir + "/metrics.csv");
+  REQUIRE(rows.size() == 5);  // header, steps 3, 6, 9 and the final 10
+  REQUIRE(rows[0] == cec::train::MetricsLog::kHeader);
+  REQUIRE(rows[4].rfind("10,", 0) == 0);
+  const auto ckpts = cec::train::list_checkpoints(dir + "/checkpoints");
+  REQUIRE(ckpts.size() == 2);
+  REQUIRE(ckpts[0].first == 9);
+  REQUIRE(ckpts[1].first == 10);
+}
+
+// Not run by default: the child process of the next test. Trains into CEC_TRAIN_CHILD_DIR and
+// either kills itself with SIGKILL once step CEC_TRAIN_CHILD_KILL_AT is done, or (kill step 0)
+// trains slowly until its parent kills it.
+TEST_CASE("trainer child for the kill test", "[.]") {
+  const char* dir = std::getenv("CEC_TRAIN_CHILD_DIR");
+  const char* kill_at = std::getenv("CEC_TRAIN_CHILD_KILL_AT");
+  const char* steps = std::getenv("CEC_TRAIN_CHILD_STEPS");
+  if (!dir || !kill_at || !steps) return;
+  const int64_t kill_step = std::atoll(kill_at);
+  Trainer trainer(make_policy(1), tiny_trainer(std::atoll(steps)), dir);
+  SyntheticSource src(tiny_source());
+  trainer.run(src, [&](const cec::train::StepStats& st) {
+    if (kill_step > 0 && st.step == kill_step) ::raise(SIGKILL);
+  });
+}
+
+TEST_CASE("training N steps straight equals training, SIGKILL, and resume (bitwise)") {
+  const int64_t N = 14;
+  // The uninterrupted run.
+  const std::string straight_dir = fresh_dir("kill_straight");
+  CecPolicy straight = make_policy(1);
+  {
+    Trainer trainer(straight, tiny_trainer(N), straight_dir);
+    SyntheticSource src(tiny_source());
+    trainer.run(src);
+  }
+  const auto straight_rows = csv_rows(straight_dir + "/metrics.csv");
+  REQUIRE(straight_rows.size() == N + 1);
+
+  auto resume_and_compare = [&](const std::string& dir) {
+    // Different initial weights and a fresh source: everything must come from the checkpoint.
+    CecPolicy resumed = make_policy(2);
+    REQUIRE_FALSE(same_parameters(*resumed, *straight));
+    Trainer trainer(resumed, tiny_trainer(N), dir);
+    SyntheticSource src(tiny_source());
+    REQUIRE(trainer.resume(src));
+    const int64_t from = trainer.steps_done();
+    trainer.run(src);
+    REQUIRE(trainer.steps_done() == N);
+    REQUIRE(same_parameters(*resumed, *straight));
+    // Same losses, rates and gradient norms at every step, each step logged once.
+    const auto rows = csv_rows(dir + "/metrics.csv");
+    REQUIRE(rows.size() == straight_rows.size());
+    for (size_t i = 0; i < rows.size(); ++i) REQUIRE(deterministic_part(rows[i]) == deterministic_part(straight_rows[i]));
+    return from;
+  };
+
+  SECTION("killed right after a step between two checkpoints") {
+    const std::string dir = fresh_dir("kill_at_step");
+    const pid_t pid = spawn_child({"CEC_TRAIN_CHILD_DIR=" + dir, "CEC_TRAIN_CHILD_KILL_AT=10",
+                                   "CEC_TRAIN_CHILD_STEPS=" + std::to_string(N)},
+                                  dir + ".log");
+    int status = 0;
+    REQUIRE(::waitpid(pid, &status, 0) == pid);
+    REQUIRE(WIFSIGNALED(status));
+    REQUIRE(WTERMSIG(status) == SIGKILL);
+    REQUIRE(*cec::train::latest_checkpoint(dir + "/checkpoints") == cec::train::checkpoint_path(dir + "/checkpoints", 8));
+    REQUIRE(csv_rows(dir + "/metrics.csv").size() == 11);  // rows 9 and 10 are redone on resume
+    REQUIRE(resume_and_compare(dir) == 8);
+  }
+
+  SECTION("killed from outside at whatever moment it is in after the first checkpoint") {
+    const std::string dir = fresh_dir("kill_outside");
+    const pid_t pid = spawn_child({"CEC_TRAIN_CHILD_DIR=" + dir, "CEC_TRAIN_CHILD_KILL_AT=0",
+                                   "CEC_TRAIN_CHILD_STEPS=" + std::to_string(N)},
+                                  dir + ".log");
+    const std::string first_ckpt = cec::train::checkpoint_path(dir + "/checkpoints", 4);
+    int status = 0;
+    bool exited = false;
+    while (!cec::core::file_exists(first_ckpt)) {
+      if (::waitpid(pid, &status, WNOHANG) == pid) {
+        exited = true;
+        break;
+      }
+      ::usleep(2000);
+    }
+    if (!exited) {
+      ::kill(pid, SIGKILL);
+      REQUIRE(::waitpid(pid, &status, 0) == pid);
+    }
+    // A child that finished on its own before the kill resumes from its final checkpoint.
+    INFO("child status " << status);
+    REQUIRE((WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 0)));
+    REQUIRE(resume_and_compare(dir) >= 4);
+  }
+}
