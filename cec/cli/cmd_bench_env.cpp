@@ -1,5 +1,7 @@
 // `cec bench env`: single-core steps/s of every maze task with the RGB and the symbolic views,
 // plus the vectorised env on the thread pool; one JSON line per figure.
+#include <time.h>
+
 #include <chrono>
 #include <cstdio>
 
@@ -15,6 +17,13 @@ using namespace cec::envs;
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// CPU time of the calling thread: "per core" figures stay meaningful on a shared, loaded machine.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 
 int run(const std::vector<std::string>& argv) {
   const cec::core::Args args(argv);
@@ -39,17 +48,20 @@ int run(const std::vector<std::string>& argv) {
       env->reset({episode++});
       // Random actions with auto-reset: resets (layout generation) are part of the cost.
       const auto t0 = Clock::now();
+      const double c0 = thread_cpu_seconds();
       for (int64_t t = 0; t < steps; ++t) {
         if (env->step(rng.uniform_int(0, env->spec().num_actions - 1)).done) env->reset({episode++}), ++episodes;
       }
+      const double cpu = thread_cpu_seconds() - c0;
       const double secs = seconds_since(t0);
       cec::core::JsonLine j;
       j.add("bench", "env").add("task", task).add("difficulty", maze::find_maze_env(*env)->difficulty());
       j.add("observation", obs);
       if (obs == "rgb") j.add("height", height).add("width", width);
       else j.add("symbolic_size", o.symbolic_size);
-      j.add("threads", 1).add("steps", steps).add("episodes", episodes).add("seconds", secs);
-      j.add("steps_per_sec_per_core", steps / secs).add("target", obs == "rgb" ? 30000.0 : 0.0);
+      j.add("threads", 1).add("steps", steps).add("episodes", episodes).add("wall_seconds", secs).add("cpu_seconds", cpu);
+      j.add("steps_per_sec_per_core", steps / cpu).add("steps_per_sec_wall", steps / secs);
+      if (obs == "rgb") j.add("target_per_core", 30000).add("dmlab_frames_per_sec", 250);
       std::printf("%s\n", j.str().c_str());
       std::fflush(stdout);
 
@@ -83,5 +95,7 @@ CEC_COMMAND("bench env", "steps/s of the maze tasks (RGB 72x96 and symbolic view
             "    [--vector N --threads T]\n"
             "One env on one core, random actions, auto-reset (layout generation included), the task's\n"
             "test difficulty; one JSON line per task and view (target: >= 30,000 steps/s per core with RGB).\n"
+            "steps_per_sec_per_core divides by the thread's CPU time (robust on a shared machine);\n"
+            "steps_per_sec_wall by elapsed time.\n"
             "--vector N also times a VectorEnv of N envs on T threads.",
             run);

@@ -96,6 +96,8 @@ bool remove_one_u_bend(TextGrid& g, const std::vector<int>& room_of) {
           if (ex * ux + ey * uy != 0) continue;
           const int ax = bx + 2 * ex, ay = by + 2 * ey, dx = cx + 2 * ex, dy = cy + 2 * ey;
           if (!g.open(bx + ex, by + ey) || !g.open(cx + ex, cy + ey)) continue;
+          // The joints must be plain corridor too: a door opening off one would be cut away.
+          if (degree(bx + ux, by + uy) != 2 || degree(bx + ex, by + ey) != 2 || degree(cx + ex, cy + ey) != 2) continue;
           if (!g.open(ax, ay) || !g.open(dx, dy)) continue;
           const int jx = ax + ux, jy = ay + uy;  // the wall between A and D
           if (g.at(jx, jy) != kWall || room_of[jy * g.width + jx] >= 0) continue;

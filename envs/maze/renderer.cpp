@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "envs/maze/irreversible_path.h"
@@ -104,27 +105,26 @@ void Renderer::cast_walls(const World& w, const Pose& p) {
   }
 }
 
-void Renderer::fill_rows(uint8_t* out) {
+void Renderer::fill_rows(double horizon, uint8_t* out) {
   const size_t plane = static_cast<size_t>(h_) * w_;
-  uint8_t* R = out;
-  uint8_t* G = out + plane;
-  uint8_t* B = out + 2 * plane;
-  std::vector<double> vscale(w_);
-  for (int x = 0; x < w_; ++x) vscale[x] = 4.0 / std::max(1e-9, bottom_[x] - top_[x]);
+  // Ceiling and floor by whole rows, then each column's wall span on top of them.
   for (int y = 0; y < h_; ++y) {
-    const double yc = y + 0.5;
-    const size_t row = static_cast<size_t>(y) * w_;
-    for (int x = 0; x < w_; ++x) {
-      Rgb c;
-      if (yc < top_[x]) {
-        c = kCeiling;
-      } else if (yc < bottom_[x]) {
-        const double v4 = (yc - top_[x]) * vscale[x];
-        c = dark_texel(pattern_[x], u4_[x], v4) ? dark_[x] : light_[x];
-      } else {
-        c = kFloorColour;
-      }
-      R[row + x] = c.r, G[row + x] = c.g, B[row + x] = c.b;
+    const Rgb c = y + 0.5 < horizon ? kCeiling : kFloorColour;
+    std::memset(out + static_cast<size_t>(y) * w_, c.r, w_);
+    std::memset(out + plane + static_cast<size_t>(y) * w_, c.g, w_);
+    std::memset(out + 2 * plane + static_cast<size_t>(y) * w_, c.b, w_);
+  }
+  for (int x = 0; x < w_; ++x) {
+    const int y0 = row_at(top_[x], h_), y1 = row_at(bottom_[x], h_);
+    const double vscale = 4.0 / std::max(1e-9, bottom_[x] - top_[x]);
+    const Rgb lit = light_[x], dim = dark_[x];
+    const int pattern = pattern_[x];
+    const double u4 = u4_[x];
+    uint8_t* R = out + x;
+    for (int y = y0; y < y1; ++y) {
+      const Rgb& c = dark_texel(pattern, u4, (y + 0.5 - top_[x]) * vscale) ? dim : lit;
+      const size_t i = static_cast<size_t>(y) * w_;
+      R[i] = c.r, R[plane + i] = c.g, R[2 * plane + i] = c.b;
     }
   }
 }
@@ -208,7 +208,7 @@ void Renderer::render_rgb(const World& w, const Pose& p, uint8_t* out) {
   }
   const double horizon = h_ / 2.0 + f_ * std::tan(p.pitch);
   cast_walls(w, p);
-  fill_rows(out);
+  fill_rows(horizon, out);
   if (w.kind == WorldKind::kGrid) draw_goal(w, p, horizon, out);
 }
 

@@ -45,7 +45,7 @@ class Renderer {
 
  private:
   void cast_walls(const World& world, const Pose& pose);
-  void fill_rows(uint8_t* out);
+  void fill_rows(double horizon, uint8_t* out);
   void draw_goal(const World& world, const Pose& pose, double horizon, uint8_t* out);
   void render_sky(const World& world, const Pose& pose, uint8_t* out);
 
