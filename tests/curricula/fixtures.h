@@ -93,10 +93,11 @@ inline void write_robomimic(const std::string& path, const std::vector<int64_t>&
   w.close();
 }
 
-// Overwrites element `flat` of dataset `dset` (float32 or float64) in an HDF5 file with `value`.
+// Overwrites the first element of row `row` of dataset `dset` (float32 or float64) in an HDF5 file with `value`.
 inline void poke_value(const std::string& file, const std::string& dset, hsize_t row, double value) {
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  const hid_t d = H5Dopen2(f, dset.c_str(), H5P_DEFAULT);
+  const hid_t d = f < 0 ? -1 : H5Dopen2(f, dset.c_str(), H5P_DEFAULT);
+  if (d < 0) throw std::runtime_error("poke_value: cannot open " + file + ":" + dset + " read-write");
   const hid_t space = H5Dget_space(d);
   const int rank = H5Sget_simple_extent_ndims(space);
   std::vector<hsize_t> start(rank, 0), count(rank, 1);
