@@ -21,6 +21,9 @@ torch::Tensor CecEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs
   torch::Tensor first_r = reset_each_episode_ ? episode_start_r.clone()
                                               : torch::full_like(episode_start_r, run_start_);
   run_start_ = false;
+  // Without cross-episodic attention an episode start is a sequence start in training too: the
+  // previous action is "none" there.
+  if (reset_each_episode_) prev_action_r_.masked_fill_(episode_start_r, -1);
   models::ObsMap obs;
   for (const auto& key : policy_->observation_spec()) {
     auto it = obs_r.find(key.key);

@@ -1,0 +1,286 @@
+// `cec quickstart`: the README's main job. A small end-to-end CEC experiment on the goal maze at
+// CPU scale (symbolic view): PPO source agents record learning-progress and task-difficulty data,
+// CEC and two same-architecture baselines train on it, and everything (with the RL oracles) is
+// evaluated with memory across episodes. Prints the table; writes report.md and a bar chart.
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "cec/cli/command.h"
+#include "cec/cli/policy_loading.h"
+#include "cec/config/yaml_bind.h"
+#include "cec/core/fs.h"
+#include "cec/eval/eval_run.h"
+#include "cec/rl/ppo_learner.h"
+#include "cec/train/train_run.h"
+
+namespace {
+
+using namespace cec;
+
+// Every number of the experiment, with the CPU-scale defaults that finish in about 20 minutes on
+// 2 cores (docs/quickstart.md explains each choice and how it scales down the paper's protocol).
+struct QuickstartConfig {
+  std::string out = "runs/quickstart";
+  envs::maze::MazeEnvOptions env;
+  double test_difficulty = 4;                 // rooms at test time (paper: 20)
+  std::vector<double> train_levels{1, 2, 3};  // task-difficulty levels (paper: 5, 10, 15)
+  rl::PpoOptions ppo;
+  int64_t lp_frames = 400000;                 // PPO at the test level: LP data + RL oracle
+  int64_t td_frames_per_level = 150000;       // curriculum PPO per level (train levels + test)
+  int64_t lp_episodes = 270;                  // LP curriculum: evenly spaced episodes ...
+  int64_t lp_levels = 9;                      // ... split by stage into levels, one per sequence slot
+  int64_t td_episodes_per_level = 100;
+  int64_t td_c_max = 3;
+  int64_t bc_episodes = 100;                  // BC w/ expert data: the RL oracle's last episodes
+  models::CecPolicyOptions policy;
+  data::LoaderOptions loader;
+  train::TrainerOptions train;
+  eval::EvaluatorOptions eval;
+
+  QuickstartConfig() {
+    env.task = "goal_maze";
+    env.observation = "symbolic";
+    env.horizon = 150;
+    ppo.num_envs = 32;
+    ppo.env_threads = 2;
+    ppo.rollout = 64;
+    ppo.bptt = 16;
+    ppo.hidden = 128;
+    ppo.checkpoint_every = 10;
+    policy = models::CecPolicyOptions::maze();
+    policy.encoder("symbolic");
+    policy.observations({models::ObsKeySpec{"symbolic", {4, 9, 9}, "uint8"}});
+    policy.txl().hidden(64).layers(2).heads(4).context_len(200).memory_size(400);
+    policy.symbolic().out_dim(128);
+    policy.categorical().hidden(64);
+    loader.chunk_len = 200;
+    loader.max_chunks = 4;
+    loader.batch_size = 8;
+    loader.threads = 1;
+    train = train::TrainerOptions::maze();
+    train.lr = 1e-3;
+    train.warmup_steps = 50;
+    train.total_steps = 600;
+    train.steps = 600;
+    train.checkpoint_every = 200;
+    train.log_every = 20;
+    eval.runs = 20;
+    eval.batch = 20;
+    eval.threads = 2;
+    eval.sequencing.test_episodes = 20;
+  }
+
+  template <class V>
+  void fields(V& v) {
+    v("out", out);
+    v("env", env);
+    v("test_difficulty", test_difficulty);
+    v("train_levels", train_levels);
+    v("ppo", ppo);
+    v("lp_frames", lp_frames);
+    v("td_frames_per_level", td_frames_per_level);
+    v("lp_episodes", lp_episodes);
+    v("lp_levels", lp_levels);
+    v("td_episodes_per_level", td_episodes_per_level);
+    v("td_c_max", td_c_max);
+    v("bc_episodes", bc_episodes);
+    v("policy", policy);
+    v("loader", loader);
+    v("train", train);
+    v("eval", eval);
+  }
+};
+
+const char* kHelp =
+    "cec quickstart [CONFIG] [key.sub=value ...]\n"
+    "\n"
+    "Runs the whole pipeline on the goal maze at CPU scale (docs/quickstart.md), with the embedded\n"
+    "defaults unless CONFIG or overrides change them:\n"
+    "  1. PPO at the test level (learning-progress data, RL oracle) and curriculum PPO over the\n"
+    "     train levels up to the test level (task-difficulty data, curriculum RL oracle);\n"
+    "  2. CEC on the learning-progress and task-difficulty curricula, \"BC w/ expert data\" and\n"
+    "     \"Ours w/o cross-episodic attention\";\n"
+    "  3. evaluation of all six with memory across episodes (20 runs);\n"
+    "  4. the markdown table on stdout, <out>/report.md and <out>/success.png.\n"
+    "Every stage resumes: a second run reuses the collected data and trained checkpoints.\n"
+    "Results are on the project's re-created maze, not DeepMind Lab.";
+
+void run_ppo(const rl::PpoOptions& options, const std::string& dir) {
+  if (core::file_exists(dir + "/policy_final.pt")) {
+    spdlog::info("quickstart: reusing {}", dir);
+    return;
+  }
+  spdlog::info("quickstart: collecting PPO data into {}", dir);
+  core::ensure_dir(dir);
+  core::atomic_write_text(dir + "/config.yaml", config::dump(config::to_yaml(options)));
+  rl::PpoLearner learner(options, dir, "quickstart");
+  const auto plan = rl::plan_levels(options, "quickstart");
+  int64_t total = 0;
+  for (auto f : plan.frames) total += f;
+  core::Progress progress("ppo " + std::filesystem::path(dir).filename().string(), total, "frames");
+  learner.run(/*resume=*/true, [&](const rl::UpdateStats& s) {
+    char extra[96];
+    std::snprintf(extra, sizeof extra, "d=%g success %.2f", s.difficulty, s.success_rate);
+    progress.update(s.frames, extra);
+  });
+  progress.finish();
+}
+
+curricula::LevelSpec level(const std::string& name, const std::string& source, double difficulty) {
+  curricula::LevelSpec l;
+  l.name = name;
+  l.sources = {source};
+  l.difficulties = {difficulty};
+  l.order = "stage";
+  return l;
+}
+
+std::string run_cec(const QuickstartConfig& qs, const std::string& name, const curricula::CurriculumSpec& curriculum,
+                    int64_t c_max, bool cross_episodic) {
+  train::TrainConfig tc;
+  tc.name = name;
+  tc.runs_dir = qs.out;
+  tc.policy = qs.policy;
+  tc.data.curriculum = curriculum;
+  tc.data.loader = qs.loader;
+  tc.data.loader.c_max = c_max;
+  tc.data.loader.obs_keys = {"symbolic"};
+  tc.train = qs.train;
+  tc.train.cross_episodic = cross_episodic;
+  const std::string dir = tc.run_dir();
+  const auto done = train::list_checkpoints(dir + "/checkpoints");
+  if (!done.empty() && done.back().first >= tc.train.steps_to_train()) {
+    spdlog::info("quickstart: reusing {}", dir);
+    return dir;
+  }
+  spdlog::info("quickstart: training {}", dir);
+  train::run_training(tc, /*resume=*/true, config::dump(config::to_yaml(tc)), "quickstart " + name);
+  return dir;
+}
+
+int run_quickstart(const std::vector<std::string>& argv) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const core::Args args(argv);
+  args.allow_only({});
+  const std::string file = args.positionals().empty() ? "" : args.positionals()[0];
+  QuickstartConfig qs;
+  config::from_yaml(config::load_with_overrides(file, args.overrides()), qs, "", file.empty() ? "quickstart" : file);
+  core::ensure_dir(qs.out);
+  core::atomic_write_text(qs.out + "/config.yaml", config::dump(config::to_yaml(qs)));
+
+  // 1. Source agents.
+  rl::PpoOptions lp = qs.ppo;
+  lp.env = qs.env;
+  lp.env.difficulty = qs.test_difficulty;
+  lp.levels.clear();
+  lp.frames_per_level.clear();
+  lp.total_frames = qs.lp_frames;
+  run_ppo(lp, qs.out + "/ppo_lp");
+  rl::PpoOptions td = lp;
+  td.levels = qs.train_levels;
+  td.levels.push_back(qs.test_difficulty);
+  td.frames_per_level.assign(td.levels.size(), qs.td_frames_per_level);
+  td.seed = lp.seed + 1;
+  run_ppo(td, qs.out + "/ppo_td");
+
+  // 2. CEC and the baselines.
+  curricula::CurriculumSpec lp_curriculum;
+  lp_curriculum.name = "quickstart learning progress";
+  lp_curriculum.data_dir = qs.out;
+  auto lp_level = level("learning progress", "ppo_lp/episodes", qs.test_difficulty);
+  lp_level.pick = "even";
+  lp_level.count = qs.lp_episodes;
+  lp_level.split = qs.lp_levels;
+  lp_curriculum.levels = {lp_level};
+
+  curricula::CurriculumSpec td_curriculum;
+  td_curriculum.name = "quickstart task difficulty";
+  td_curriculum.data_dir = qs.out;
+  for (double d : qs.train_levels) {
+    auto l = level("difficulty " + std::to_string(d), "ppo_td/episodes", d);
+    l.pick = "last";
+    l.count = qs.td_episodes_per_level;
+    td_curriculum.levels.push_back(l);
+  }
+
+  curricula::CurriculumSpec bc_curriculum;
+  bc_curriculum.name = "quickstart expert data";
+  bc_curriculum.data_dir = qs.out;
+  auto bc_level = level("expert", "ppo_lp/episodes", qs.test_difficulty);
+  bc_level.pick = "last";
+  bc_level.count = qs.bc_episodes;
+  bc_curriculum.levels = {bc_level};
+
+  const std::string cec_lp = run_cec(qs, "cec_lp", lp_curriculum, 1, true);
+  const std::string cec_td = run_cec(qs, "cec_td", td_curriculum, qs.td_c_max, true);
+  const std::string bc = run_cec(qs, "bc_expert", bc_curriculum, 5, false);
+  const std::string no_xattn = run_cec(qs, "cec_lp_no_cross_episodic", lp_curriculum, 1, false);
+
+  // 3. Evaluation.
+  struct Method {
+    std::string label, kind, path;
+    bool reset_each_episode;
+    std::string sequencing;
+  };
+  const std::vector<Method> methods{
+      {"Ours (TD, fixed)", "cec", cec_td, false, "fixed"},
+      {"Ours (LP)", "cec", cec_lp, false, "none"},
+      {"Ours w/o cross-episodic attention", "cec", no_xattn, true, "none"},
+      {"BC w/ expert data", "cec", bc, true, "none"},
+      {"RL oracle", "ppo", qs.out + "/ppo_lp", false, "none"},
+      {"Curriculum RL oracle", "ppo", qs.out + "/ppo_td", false, "none"},
+  };
+  std::vector<eval::MethodResult> rows;
+  for (const auto& m : methods) {
+    eval::EvalConfig ec;
+    ec.name = "eval_" + std::filesystem::path(m.path).filename().string();
+    ec.runs_dir = qs.out;
+    ec.policy = m.kind;
+    ec.reset_each_episode = m.reset_each_episode;
+    ec.label = m.label;
+    ec.env = qs.env;
+    ec.env.difficulty = qs.test_difficulty;
+    ec.eval = qs.eval;
+    ec.eval.sequencing.mode = m.sequencing;
+    ec.eval.sequencing.levels = m.sequencing == "none" ? std::vector<double>{} : qs.train_levels;
+    ec.eval.sequencing.test_difficulty = qs.test_difficulty;
+    std::string resolved;
+    auto policy = cli::load_eval_policy(m.kind, m.path, m.reset_each_episode, m.label, &resolved);
+    const std::string out_dir = qs.out + "/" + ec.name;
+    auto row = eval::run_evaluation(ec, *policy, m.path, out_dir);
+    spdlog::info("quickstart: {}: {:.1f} +- {:.1f}", m.label, 100 * row.score.mean, 100 * row.score.std);
+    rows.push_back(row);
+  }
+
+  // 4. Report.
+  const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60.0;
+  const std::string table = eval::markdown_table(rows);
+  char header[512];
+  std::snprintf(header, sizeof header,
+                "# Quickstart: CEC on the re-created goal maze (CPU scale)\n\n"
+                "Task: %s, %s view, test level %g rooms, train levels",
+                qs.env.task.c_str(), qs.env.observation.c_str(), qs.test_difficulty);
+  std::string report = header;
+  for (double d : qs.train_levels) report += " " + std::to_string(static_cast<int>(d));
+  char tail[512];
+  std::snprintf(tail, sizeof tail,
+                ". Success rate %% over %d runs of %d test episodes (max over sliding windows of a quarter of "
+                "the episodes; mean ± std over runs). This is the project's own re-creation of the DeepMind Lab "
+                "task at CPU scale, not DeepMind Lab: compare the ordering of methods with the paper's Goal Maze "
+                "results (Table 1), not the numbers. Took %.1f minutes (this run, including reused stages).\n\n",
+                qs.eval.runs, qs.eval.sequencing.test_episodes, minutes);
+  report += tail + table + "\n![success](success.png)\n";
+  core::atomic_write_text(qs.out + "/report.md", report);
+  eval::write_bar_chart(rows, "Goal maze (re-created, CPU scale): success %", qs.out + "/success.png");
+  std::printf("\n%s\nreport: %s/report.md, chart: %s/success.png (%.1f min)\n", table.c_str(), qs.out.c_str(),
+              qs.out.c_str(), minutes);
+  return 0;
+}
+
+}  // namespace
+
+CEC_COMMAND("quickstart", "the main job: a small end-to-end CEC experiment on the goal maze (CPU scale)", kHelp,
+            run_quickstart);

@@ -1,0 +1,22 @@
+// Loads a trained policy for evaluation from what the other commands write: a CEC training run
+// (its folder or one of its checkpoints, with the run's config.yaml) or a PPO policy file.
+#pragma once
+#include <memory>
+#include <string>
+
+#include "cec/eval/eval_policy.h"
+#include "models/cec_policy.h"
+
+namespace cec::cli {
+
+// A CEC run folder -> its newest checkpoint; a checkpoint file -> itself. The policy options come
+// from <run>/config.yaml. Errors name the path.
+models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::string* checkpoint_used = nullptr);
+
+// kind "cec" (run folder or checkpoint) or "ppo" (policy file, or a PPO run folder -> its final
+// policy). Errors name the path and the kind.
+std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, const std::string& path,
+                                                   bool reset_each_episode, const std::string& label,
+                                                   std::string* resolved_path = nullptr);
+
+}  // namespace cec::cli

@@ -1,0 +1,27 @@
+// A PPO source agent as an EvalPolicy.
+#include "cec/eval/ppo_eval_policy.h"
+
+#include "cec/core/error.h"
+
+namespace cec::eval {
+
+PpoEvalPolicy::PpoEvalPolicy(rl::PpoPolicy policy, std::string name)
+    : policy_(std::move(policy)), name_(std::move(name)) {}
+
+void PpoEvalPolicy::begin(int64_t runs) { h_rh_ = policy_.initial_state(runs); }
+
+torch::Tensor PpoEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs_r,
+                                 const torch::Tensor& episode_start_r) {
+  const std::string& field = policy_.arch().field;
+  auto it = obs_r.find(field);
+  if (it == obs_r.end()) {
+    std::string have;
+    for (const auto& kv : obs_r) have += (have.empty() ? "" : ", ") + kv.first;
+    fail_input(name_, "observation field", "'" + field + "' (the field the PPO agent was trained on)", have);
+  }
+  rl::PolicyAct out = policy_.act(it->second, h_rh_, episode_start_r, /*greedy=*/true);
+  h_rh_ = out.h_nh;
+  return out.actions_n;
+}
+
+}  // namespace cec::eval
