@@ -174,7 +174,11 @@ Handle open_dataset(const File& f, const std::string& path) {
 Handle create_group(const File& f, const std::string& path) {
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE));
   H5Pset_create_intermediate_group(lcpl, 1);
-  const hid_t id = H5Gcreate2(f.id, path.c_str(), lcpl, H5P_DEFAULT, H5P_DEFAULT);
+  // Attributes stay in the object header (compact) rather than dense storage: HDF5 1.10's H5Ocopy
+  // crashes copying variable-length string attributes held in dense storage.
+  Handle gcpl(H5Pcreate(H5P_GROUP_CREATE));
+  H5Pset_attr_phase_change(gcpl, 256, 200);
+  const hid_t id = H5Gcreate2(f.id, path.c_str(), lcpl, gcpl, H5P_DEFAULT);
   if (id < 0) throw Error(f.path + ": " + path + ": cannot create group (" + error_text() + ")");
   return Handle(id);
 }
