@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <string>
 
@@ -33,9 +34,23 @@ Preset preset_named(const std::string& name) {
   cec::fail_input("cec bench txl", "--preset", "maze or manip", name);
 }
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+// Wall-clock and process CPU time of a timed region. On a shared machine the CPU time shows how
+// much of the wall time the process actually ran.
+struct Timer {
+  std::chrono::steady_clock::time_point wall0 = std::chrono::steady_clock::now();
+  double cpu0 = cpu_now();
+  static double cpu_now() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+  double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); }
+  double cpu() const { return cpu_now() - cpu0; }
+};
+
+struct Timing {
+  double wall_s, cpu_s;
+};
 
 cec::core::JsonLine base_line(const Preset& p, const std::string& figure, int64_t batch) {
   const auto& o = p.options;
@@ -48,7 +63,7 @@ cec::core::JsonLine base_line(const Preset& p, const std::string& figure, int64_
 
 // One optimiser step over a batch of sequences: every chunk with the memory carried along, one
 // backward through all of them, AdamW.
-double train_tokens_per_s(const Preset& p, TransformerXL& model, int64_t iters) {
+Timing train_time(const Preset& p, TransformerXL& model, int64_t iters) {
   const auto& o = p.options;
   torch::optim::AdamW opt(model->parameters(), torch::optim::AdamWOptions(p.lr).weight_decay(0.0));
   const int64_t T = o.context_len();
@@ -69,13 +84,13 @@ double train_tokens_per_s(const Preset& p, TransformerXL& model, int64_t iters) 
     opt.step();
   };
   iteration();  // warm-up: allocator and weight layout
-  const auto t0 = std::chrono::steady_clock::now();
+  const Timer timer;
   for (int64_t i = 0; i < iters; ++i) iteration();
-  return static_cast<double>(iters * p.batch * p.chunks * T) / seconds_since(t0);
+  return {timer.wall(), timer.cpu()};
 }
 
-// Seconds per step() call at `batch` rows after the memory was filled.
-double seconds_per_step(const Preset& p, TransformerXL& model, int64_t batch, int64_t steps) {
+// Time of `steps` step() calls at `batch` rows after the memory was filled.
+Timing step_time(const Preset& p, TransformerXL& model, int64_t batch, int64_t steps) {
   const auto& o = p.options;
   torch::NoGradGuard no_grad;
   TxlState state = model->initial_state(batch);
@@ -88,9 +103,44 @@ double seconds_per_step(const Preset& p, TransformerXL& model, int64_t batch, in
   const torch::Tensor x = torch::randn({batch, o.hidden()});
   const torch::Tensor first = torch::zeros({batch}, torch::kBool);
   for (int64_t i = 0; i < 20; ++i) model->step(x, first, state);
-  const auto t0 = std::chrono::steady_clock::now();
+  const Timer timer;
   for (int64_t i = 0; i < steps; ++i) model->step(x, first, state);
-  return seconds_since(t0) / static_cast<double>(steps);
+  return {timer.wall(), timer.cpu()};
+}
+
+int run_bench_txl(const std::vector<std::string>& argv) {
+  cec::core::Args args(argv);
+  args.allow_only({"--preset", "--figure", "--iters", "--steps"});
+  const Preset p = preset_named(args.get("--preset", "maze"));
+  const std::string figure = args.get("--figure", "all");
+  if (figure != "all" && figure != "train" && figure != "step" && figure != "batched")
+    cec::fail_input("cec bench txl", "--figure", "all, train, step or batched", figure);
+  const int64_t iters = args.get_int("--iters", 3), steps = args.get_int("--steps", 2000);
+  if (iters < 1) cec::fail_input("cec bench txl", "--iters", "a positive integer", std::to_string(iters));
+  if (steps < 10) cec::fail_input("cec bench txl", "--steps", "an integer >= 10", std::to_string(steps));
+  torch::manual_seed(0);
+  TransformerXL model(p.options);
+  if (figure == "all" || figure == "train") {
+    const Timing t = train_time(p, model, iters);
+    const double tokens = static_cast<double>(iters * p.batch * p.chunks * p.options.context_len());
+    std::printf("%s\n", base_line(p, "train_tokens_per_s", p.batch)
+                            .add("chunks", p.chunks).add("iters", iters).add("value", tokens / t.wall_s)
+                            .add("wall_s", t.wall_s).add("cpu_s", t.cpu_s).str().c_str());
+  }
+  if (figure == "all" || figure == "step") {
+    const Timing t = step_time(p, model, 1, steps);
+    std::printf("%s\n", base_line(p, "infer_ms_per_step", 1).add("steps", steps).add("value", t.wall_s * 1e3 / steps)
+                            .add("wall_s", t.wall_s).add("cpu_s", t.cpu_s).str().c_str());
+  }
+  if (figure == "all" || figure == "batched") {
+    const int64_t batch = 20, n = std::max<int64_t>(10, steps / 10);
+    const Timing t = step_time(p, model, batch, n);
+    std::printf("%s\n", base_line(p, "batched_steps_per_s", batch)
+                            .add("steps", n).add("value", static_cast<double>(batch * n) / t.wall_s)
+                            .add("wall_s", t.wall_s).add("cpu_s", t.cpu_s).str().c_str());
+  }
+  std::fflush(stdout);
+  return 0;
 }
 
 }  // namespace
@@ -103,33 +153,4 @@ CEC_COMMAND("bench txl", "Transformer-XL training and inference speed (one JSON 
             "  --iters    timed training iterations (default 3)\n"
             "  --steps    timed inference steps (default 2000 at batch 1, a tenth of it at batch 20)\n"
             "Threads: CEC_THREADS (default all cores).",
-            [](const std::vector<std::string>& argv) {
-              cec::core::Args args(argv);
-              args.allow_only({"--preset", "--figure", "--iters", "--steps"});
-              const Preset p = preset_named(args.get("--preset", "maze"));
-              const std::string figure = args.get("--figure", "all");
-              if (figure != "all" && figure != "train" && figure != "step" && figure != "batched")
-                cec::fail_input("cec bench txl", "--figure", "all, train, step or batched", figure);
-              const int64_t iters = args.get_int("--iters", 3), steps = args.get_int("--steps", 2000);
-              if (iters < 1) cec::fail_input("cec bench txl", "--iters", "a positive integer", std::to_string(iters));
-              if (steps < 10) cec::fail_input("cec bench txl", "--steps", "an integer >= 10", std::to_string(steps));
-              torch::manual_seed(0);
-              TransformerXL model(p.options);
-              if (figure == "all" || figure == "train") {
-                const double tps = train_tokens_per_s(p, model, iters);
-                std::printf("%s\n", base_line(p, "train_tokens_per_s", p.batch)
-                                        .add("chunks", p.chunks).add("iters", iters).add("value", tps).str().c_str());
-              }
-              if (figure == "all" || figure == "step") {
-                const double s = seconds_per_step(p, model, 1, steps);
-                std::printf("%s\n", base_line(p, "infer_ms_per_step", 1).add("steps", steps).add("value", s * 1e3).str().c_str());
-              }
-              if (figure == "all" || figure == "batched") {
-                const int64_t batch = 20, n = std::max<int64_t>(10, steps / 10);
-                const double s = seconds_per_step(p, model, batch, n);
-                std::printf("%s\n", base_line(p, "batched_steps_per_s", batch)
-                                        .add("steps", n).add("value", static_cast<double>(batch) / s).str().c_str());
-              }
-              std::fflush(stdout);
-              return 0;
-            });
+            run_bench_txl);

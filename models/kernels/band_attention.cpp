@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cec/core/error.h"
+#include "models/kernels/step_kernels.h"
 
 namespace cec::models::kernels {
 namespace {
@@ -41,6 +42,7 @@ Geometry geometry(const torch::Tensor& q, const torch::Tensor& k, const torch::T
 
 // Softmax of one block row over its visible columns [clo, chi] of S (scaled q.k) plus the bias
 // row rb (indexed by c - r); writes probabilities in place and zeros elsewhere in [0, width).
+// float rows use the vectorised kernel; double (tests) this loop.
 template <class scalar_t>
 void softmax_row(scalar_t* s, const scalar_t* rb_shifted, int64_t clo, int64_t chi, int64_t width, scalar_t scale) {
   scalar_t mx = -std::numeric_limits<scalar_t>::infinity();
@@ -59,6 +61,11 @@ void softmax_row(scalar_t* s, const scalar_t* rb_shifted, int64_t clo, int64_t c
   for (int64_t c = clo; c <= chi; ++c) s[c] *= inv;
   std::fill(s, s + clo, scalar_t(0));
   std::fill(s + chi + 1, s + width, scalar_t(0));
+}
+
+template <>
+void softmax_row<float>(float* s, const float* rb_shifted, int64_t clo, int64_t chi, int64_t width, float scale) {
+  softmax_band_row(s, rb_shifted, clo, chi, width, scale);
 }
 
 class BandAttention : public torch::autograd::Function<BandAttention> {

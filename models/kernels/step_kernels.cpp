@@ -154,6 +154,34 @@ CEC_AVX512 void rel_bias_avx512(const float* r_hn, const float* basis_nm, int64_
   }
 }
 
+CEC_AVX512 void softmax_band_row_avx512(float* s, const float* bias, int64_t clo, int64_t chi, int64_t width,
+                                        float scale) {
+  const __m512 sc = _mm512_set1_ps(scale);
+  __m512 mx = _mm512_set1_ps(-std::numeric_limits<float>::infinity());
+  const int64_t end = chi + 1;
+  for (int64_t c = clo; c < end; c += 16) {
+    const __mmask16 m = end - c >= 16 ? static_cast<__mmask16>(0xFFFF) : tail_mask(end - c);
+    const __m512 z = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(m, s + c), sc, _mm512_maskz_loadu_ps(m, bias + c));
+    _mm512_mask_storeu_ps(s + c, m, z);
+    mx = _mm512_mask_max_ps(mx, m, mx, z);
+  }
+  const __m512 mxv = _mm512_set1_ps(_mm512_reduce_max_ps(mx));
+  __m512 sum = _mm512_setzero_ps();
+  for (int64_t c = clo; c < end; c += 16) {
+    const __mmask16 m = end - c >= 16 ? static_cast<__mmask16>(0xFFFF) : tail_mask(end - c);
+    const __m512 e = _mm512_maskz_mov_ps(m, exp16(_mm512_sub_ps(_mm512_maskz_loadu_ps(m, s + c), mxv)));
+    _mm512_mask_storeu_ps(s + c, m, e);
+    sum = _mm512_add_ps(sum, e);
+  }
+  const __m512 inv = _mm512_set1_ps(1.0f / _mm512_reduce_add_ps(sum));
+  for (int64_t c = clo; c < end; c += 16) {
+    const __mmask16 m = end - c >= 16 ? static_cast<__mmask16>(0xFFFF) : tail_mask(end - c);
+    _mm512_mask_storeu_ps(s + c, m, _mm512_mul_ps(_mm512_maskz_loadu_ps(m, s + c), inv));
+  }
+  std::fill(s, s + clo, 0.0f);
+  std::fill(s + end, s + width, 0.0f);
+}
+
 void attend_ring_portable(const float* q_d, const float* k_md, const float* v_md, const bool* valid_m,
                           const float* bias_hm, int64_t M, int64_t D, int64_t H, int64_t newest, float scale,
                           float* out_d, float* scratch_hm) {
@@ -219,6 +247,26 @@ void rel_bias(const float* r_hn, const float* basis_nm, int64_t H, int64_t n, in
       for (int64_t k = 0; k < n; ++k) acc += r_hn[h * n + k] * basis_nm[k * M + d];
       bias_hm[h * M + d] = acc;
     }
+}
+
+void softmax_band_row(float* s, const float* bias, int64_t clo, int64_t chi, int64_t width, float scale) {
+  if (has_avx512()) {
+    softmax_band_row_avx512(s, bias, clo, chi, width, scale);
+    return;
+  }
+  float mx = -std::numeric_limits<float>::infinity();
+  for (int64_t c = clo; c <= chi; ++c) {
+    s[c] = s[c] * scale + bias[c];
+    mx = std::max(mx, s[c]);
+  }
+  float sum = 0;
+  for (int64_t c = clo; c <= chi; ++c) {
+    s[c] = std::exp(s[c] - mx);
+    sum += s[c];
+  }
+  for (int64_t c = clo; c <= chi; ++c) s[c] /= sum;
+  std::fill(s, s + clo, 0.0f);
+  std::fill(s + chi + 1, s + width, 0.0f);
 }
 
 void attend_ring(const float* q_d, const float* k_md, const float* v_md, const bool* valid_m, const float* bias_hm,

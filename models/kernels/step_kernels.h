@@ -1,5 +1,5 @@
-// Raw-pointer kernels of the one-step inference path of the Transformer-XL: fp16-weight linear
-// layers, layer norm, and attention of one query over a ring-buffer memory. AVX-512 when present.
+// Raw-pointer kernels of the Transformer-XL: fp16-weight linear layers, layer norm, attention of
+// one query over a ring-buffer memory (one-step inference), and the band softmax row of training.
 #pragma once
 #include <cstdint>
 
@@ -25,5 +25,9 @@ void rel_bias(const float* r_hn, const float* basis_nm, int64_t H, int64_t n, in
 // is (newest - s) mod M. logit = q.k * scale + bias. Writes out_d; scratch_hm holds H * M floats.
 void attend_ring(const float* q_d, const float* k_md, const float* v_md, const bool* valid_m, const float* bias_hm,
                  int64_t M, int64_t D, int64_t H, int64_t newest, float scale, float* out_d, float* scratch_hm);
+
+// In place over s[0, width): s[c] <- softmax over c in [clo, chi] of (s[c] * scale + bias[c]),
+// exactly 0 outside that range (the band softmax of kernels::band_attention, float rows).
+void softmax_band_row(float* s, const float* bias, int64_t clo, int64_t chi, int64_t width, float scale);
 
 }  // namespace cec::models::kernels

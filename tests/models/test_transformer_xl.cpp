@@ -1,7 +1,8 @@
 // Invariants of the Transformer-XL memory: chunked processing equals one dense band-masked pass
 // (outputs and gradients), `first` resets, the empty cache is never read, detach, the step path.
-#include <catch2/catch.hpp>
 #include <torch/torch.h>
+// After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
+#include <catch2/catch.hpp>
 
 #include <vector>
 
@@ -172,7 +173,7 @@ TEST_CASE("one-step inference equals the chunk forward, with resets and the ring
     // The rest through the chunk path, from a ring state whose oldest slot is not slot 0.
     auto [tail, next] = m->forward(x.narrow(1, 13, L - 13), first.narrow(1, 13, L - 13), s);
     const torch::Tensor y = torch::cat({torch::stack(ys, 1), tail}, 1);
-    const double tol = B < 8 ? 2e-2 : 1e-4;  // fp16 weights vs fp32 matrix products
+    const double tol = B < 8 ? 5e-3 : 1e-4;  // fp16 weights vs fp32 matrix products
     CHECK(max_abs_diff(y, y_ref) < tol * y_ref.abs().max().item<double>());
   }
 }
