@@ -192,13 +192,15 @@ torch::Tensor CecPolicyImpl::act(const ObsMap& obs_b, const torch::Tensor& prev_
                                  PolicyState& state, bool deterministic, core::Rng* rng) {
   torch::NoGradGuard no_grad;
   check_inputs(obs_b, prev_action_b, first_b, 1);
+  // Checked before the step so that a refused call leaves the memory untouched.
+  check(rng != nullptr || (categorical_ && deterministic),
+        "CecPolicy::act: sampling (and the GMM's low-noise evaluation) needs a generator; rng is null");
   ObsMap obs_bt;
   for (const auto& k : options_.observations()) obs_bt[k.key] = obs_b.at(k.key).unsqueeze(1);
   const auto prev_bt = options_.use_prev_action() ? prev_action_b.unsqueeze(1) : torch::Tensor();
   const auto x_bd = encode(obs_bt, prev_bt, rng).squeeze(1);
   const auto params = decode(txl_->step(x_bd, first_b, state.txl));
   if (categorical_) return categorical_->act(params, deterministic, rng);
-  check(rng != nullptr, "CecPolicy::act: the GMM head samples (also at low-noise evaluation); rng is null");
   return gmm_->act(params, deterministic, *rng);
 }
 

@@ -1,0 +1,209 @@
+// CecPolicy: both presets run on a tiny batch, the masked NLL matches a hand reduction and falls
+// under a few optimiser steps on a fixed batch; chunking carries the memory; inputs are checked.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "cec/core/error.h"
+#include "models/cec_policy.h"
+
+using namespace cec::models;
+
+namespace {
+ObsMap random_obs(const CecPolicyOptions& o, int64_t B, int64_t T) {
+  ObsMap obs;
+  for (const auto& k : o.observations()) {
+    std::vector<int64_t> shape{B, T};
+    shape.insert(shape.end(), k.shape.begin(), k.shape.end());
+    obs[k.key] = k.dtype == "uint8" ? torch::randint(0, 256, shape, torch::kUInt8) : torch::randn(shape);
+  }
+  return obs;
+}
+
+torch::Tensor first_flags(int64_t B, int64_t T) {
+  auto f = torch::zeros({B, T}, torch::kBool);
+  f.select(1, 0).fill_(true);
+  return f;
+}
+
+// Adam steps on one fixed batch; returns the NLL before the first and after the last step.
+std::pair<double, double> fit(CecPolicy& policy, const ObsMap& obs, const torch::Tensor& prev,
+                              const torch::Tensor& first, const torch::Tensor& actions, const torch::Tensor& mask,
+                              int steps, uint64_t crop_seed) {
+  torch::optim::Adam opt(policy->parameters(), torch::optim::AdamOptions(1e-3));
+  double before = 0, after = 0;
+  for (int i = 0; i <= steps; ++i) {
+    cec::core::Rng rng(crop_seed);  // the same crops every step: a fixed batch
+    auto out = policy->forward(obs, prev, first, policy->initial_state(first.size(0)), &rng);
+    auto loss = policy->nll(out.params, actions, mask);
+    REQUIRE(std::isfinite(loss.item<double>()));
+    if (i == 0) before = loss.item<double>();
+    if (i == steps) {
+      after = loss.item<double>();
+      break;
+    }
+    opt.zero_grad();
+    loss.backward();
+    opt.step();
+  }
+  return {before, after};
+}
+}  // namespace
+
+TEST_CASE("maze preset: forward shapes, masked nll, nll falls on a fixed batch") {
+  torch::manual_seed(0);
+  const auto o = CecPolicyOptions::maze();
+  REQUIRE(o.txl().hidden() == 256);
+  REQUIRE(o.txl().context_len() == 500);
+  REQUIRE(o.txl().memory_size() == 1000);
+  CecPolicy policy(o);
+  REQUIRE(policy->feature_dim() == 256 + 16);
+  REQUIRE(policy->action_spec().discrete);
+  REQUIRE(policy->action_spec().n_actions == 7);
+  REQUIRE(policy->observation_spec().size() == 1);
+  REQUIRE(policy->observation_spec()[0].key == "rgb");
+
+  const int64_t B = 2, T = 4;
+  const auto obs = random_obs(o, B, T);
+  const auto prev = torch::randint(-1, 7, {B, T}, torch::kLong);
+  const auto first = first_flags(B, T);
+  const auto actions = torch::randint(0, 7, {B, T}, torch::kLong);
+  auto mask = torch::ones({B, T}, torch::kBool);
+  mask[1][3] = false;
+
+  auto out = policy->forward(obs, prev, first, policy->initial_state(B));
+  REQUIRE(out.params.logits_na.sizes() == torch::IntArrayRef({B, T, 7}));
+  REQUIRE(out.state.batch() == B);
+  const auto lp = policy->log_prob(out.params, actions);
+  const double manual = -(lp.sum() - lp[1][3]).item<double>() / 7.0;
+  REQUIRE(policy->nll(out.params, actions, mask).item<double>() == Approx(manual).epsilon(1e-6));
+
+  const auto [before, after] = fit(policy, obs, prev, first, actions, mask, 6, 0);
+  REQUIRE(after < before - 0.05);
+}
+
+TEST_CASE("manip preset: forward shapes, nll falls on a fixed batch") {
+  torch::manual_seed(1);
+  const auto o = CecPolicyOptions::manip();
+  REQUIRE(o.txl().hidden() == 400);
+  REQUIRE(o.txl().layers() == 2);
+  REQUIRE(o.txl().context_len() == 200);
+  REQUIRE(o.txl().memory_size() == 400);
+  CecPolicy policy(o);
+  REQUIRE(policy->feature_dim() == 64 + 64 + 9);
+  REQUIRE(!policy->action_spec().discrete);
+  REQUIRE(policy->action_spec().action_dim == 7);
+  REQUIRE(policy->observation_spec().size() == 5);
+
+  const int64_t B = 1, T = 3;
+  const auto obs = random_obs(o, B, T);
+  const auto first = first_flags(B, T);
+  const auto actions = torch::rand({B, T, 7}) * 2 - 1;
+  const auto mask = torch::ones({B, T}, torch::kBool);
+  policy->train();
+  REQUIRE_THROWS_WITH(policy->forward(obs, {}, first, policy->initial_state(B)), Catch::Contains("generator"));
+  cec::core::Rng rng(3);
+  auto out = policy->forward(obs, {}, first, policy->initial_state(B), &rng);
+  REQUIRE(out.params.means_nka.sizes() == torch::IntArrayRef({B, T, 5, 7}));
+  REQUIRE(out.params.mix_logits_nk.sizes() == torch::IntArrayRef({B, T, 5}));
+
+  const auto [before, after] = fit(policy, obs, {}, first, actions, mask, 5, 3);
+  REQUIRE(after < before);
+}
+
+TEST_CASE("policy chunks carry the memory between calls; first wipes it") {
+  torch::manual_seed(2);
+  auto o = CecPolicyOptions::maze();
+  o.impala().channels({4, 8}).out_dim(32);
+  o.txl().hidden(32).layers(2).heads(4).context_len(3).memory_size(6);
+  o.categorical().hidden(16);
+  CecPolicy policy(o);
+  policy->eval();
+  const int64_t B = 2, T = 6;
+  const auto obs = random_obs(o, B, T);
+  const auto prev = torch::randint(-1, 7, {B, T}, torch::kLong);
+  const auto first = first_flags(B, T);
+  // The second chunk after the first one's memory differs from the same chunk on a fresh state.
+  auto s0 = policy->initial_state(B);
+  ObsMap a, b;
+  for (const auto& [k, v] : obs) {
+    a[k] = v.narrow(1, 0, 3);
+    b[k] = v.narrow(1, 3, 3);
+  }
+  auto out_a = policy->forward(a, prev.narrow(1, 0, 3), first.narrow(1, 0, 3), s0);
+  auto out_b = policy->forward(b, prev.narrow(1, 3, 3), first.narrow(1, 3, 3), out_a.state);
+  auto fresh_b = policy->forward(b, prev.narrow(1, 3, 3), first.narrow(1, 3, 3), s0);
+  REQUIRE(!torch::allclose(out_b.params.logits_na, fresh_b.params.logits_na, 1e-6, 1e-7));
+  // A `first` flag at the chunk start wipes the memory: then the carried state does not matter.
+  auto wipe = first.narrow(1, 3, 3).clone();
+  wipe.select(1, 0).fill_(true);
+  auto wiped_b = policy->forward(b, prev.narrow(1, 3, 3), wipe, out_a.state);
+  auto fresh_wiped_b = policy->forward(b, prev.narrow(1, 3, 3), wipe, s0);
+  REQUIRE(torch::allclose(wiped_b.params.logits_na, fresh_wiped_b.params.logits_na, 1e-5, 1e-6));
+}
+
+TEST_CASE("policy act runs one evaluation step per call for B runs") {
+  torch::manual_seed(4);
+  auto o = CecPolicyOptions::maze();
+  o.impala().channels({4}).out_dim(16);
+  o.txl().hidden(32).layers(1).heads(4).context_len(4).memory_size(8);
+  CecPolicy policy(o);
+  policy->eval();
+  auto state = policy->initial_state(3);
+  auto prev = torch::full({3}, -1, torch::kLong);
+  cec::core::Rng rng(1);
+  for (int t = 0; t < 5; ++t) {
+    ObsMap obs{{"rgb", torch::randint(0, 256, {3, 3, 72, 96}, torch::kUInt8)}};
+    const auto first = torch::full({3}, t == 0, torch::kBool);
+    const auto a = policy->act(obs, prev, first, state, /*deterministic=*/t % 2 == 0, &rng);
+    REQUIRE(a.sizes() == torch::IntArrayRef({3}));
+    REQUIRE(a.scalar_type() == torch::kLong);
+    REQUIRE(((a >= 0) & (a < 7)).all().item<bool>());
+    prev = a;
+  }
+  auto m = CecPolicyOptions::manip();
+  m.txl().hidden(16).layers(1).heads(2).context_len(2).memory_size(4);
+  m.gmm().hidden(8);
+  CecPolicy manip(m);
+  manip->eval();
+  auto ms = manip->initial_state(1);
+  ObsMap mobs;
+  for (const auto& k : m.observations()) {
+    std::vector<int64_t> shape{1};
+    shape.insert(shape.end(), k.shape.begin(), k.shape.end());
+    mobs[k.key] = k.dtype == "uint8" ? torch::zeros(shape, torch::kUInt8) : torch::zeros(shape);
+  }
+  REQUIRE_THROWS(manip->act(mobs, {}, torch::ones({1}, torch::kBool), ms, true, nullptr));
+  const auto act = manip->act(mobs, {}, torch::ones({1}, torch::kBool), ms, true, &rng);
+  REQUIRE(act.sizes() == torch::IntArrayRef({1, 7}));
+  REQUIRE(act.abs().max().item<double>() <= 1.0 + 1e-3);
+}
+
+TEST_CASE("policy rejects bad options and bad inputs naming the key") {
+  auto o = CecPolicyOptions::maze();
+  o.encoder("vit");
+  REQUIRE_THROWS_WITH(CecPolicy(o), Catch::Contains("encoder") && Catch::Contains("impala"));
+  auto g = CecPolicyOptions::manip();
+  g.use_prev_action(true);
+  REQUIRE_THROWS_WITH(CecPolicy(g), Catch::Contains("use_prev_action"));
+  auto bad_dtype = CecPolicyOptions::maze();
+  bad_dtype.observations()[0].dtype = "int16";
+  REQUIRE_THROWS_WITH(CecPolicy(bad_dtype), Catch::Contains("observations['rgb'].dtype"));
+
+  auto small = CecPolicyOptions::maze();
+  small.impala().channels({4}).out_dim(8);
+  small.txl().hidden(16).layers(1).heads(2).context_len(2).memory_size(4);
+  CecPolicy policy(small);
+  const auto first = first_flags(1, 2);
+  const auto prev = torch::full({1, 2}, -1, torch::kLong);
+  ObsMap none;
+  REQUIRE_THROWS_WITH(policy->forward(none, prev, first, policy->initial_state(1)), Catch::Contains("obs['rgb']"));
+  ObsMap wrong{{"rgb", torch::zeros({1, 2, 3, 72, 96}, torch::kFloat)}};
+  REQUIRE_THROWS_WITH(policy->forward(wrong, prev, first, policy->initial_state(1)),
+                      Catch::Contains("obs['rgb']") && Catch::Contains("uint8"));
+  ObsMap shape{{"rgb", torch::zeros({1, 2, 3, 72, 95}, torch::kUInt8)}};
+  REQUIRE_THROWS_AS(policy->forward(shape, prev, first, policy->initial_state(1)), cec::InputError);
+  ObsMap good{{"rgb", torch::zeros({1, 2, 3, 72, 96}, torch::kUInt8)}};
+  REQUIRE_THROWS_WITH(policy->forward(good, torch::Tensor(), first, policy->initial_state(1)),
+                      Catch::Contains("prev_actions"));
+}

@@ -1,0 +1,30 @@
+// IMPALA CNN: documented shapes, uint8 input scaled by 1/255, B*T flattening.
+#include <catch2/catch.hpp>
+
+#include "cec/core/error.h"
+#include "models/impala_cnn.h"
+
+using namespace cec::models;
+
+TEST_CASE("impala cnn maps [B, T, 3, 72, 96] uint8 to [B, T, 256]") {
+  torch::manual_seed(0);
+  ImpalaCnn cnn;
+  REQUIRE(cnn->trunk_shape() == std::vector<int64_t>{32, 9, 12});
+  const auto x = torch::randint(0, 256, {2, 3, 3, 72, 96}, torch::kUInt8);
+  const auto y = cnn->forward(x);
+  REQUIRE(y.sizes() == torch::IntArrayRef({2, 3, 256}));
+  REQUIRE((y >= 0).all().item<bool>());  // dense layer ends with ReLU
+  // uint8 is scaled by 1/255: the same images as floats in [0, 1] give the same features.
+  const auto yf = cnn->forward(x.to(torch::kFloat) / 255.0);
+  REQUIRE(torch::allclose(y, yf, 1e-5, 1e-6));
+  // Each step is encoded on its own: step (1, 2) alone gives the same row.
+  const auto one = cnn->forward(x[1][2].unsqueeze(0));
+  REQUIRE(torch::allclose(one[0], y[1][2], 1e-5, 1e-6));
+  REQUIRE_THROWS_AS(cnn->forward(torch::zeros({1, 1, 3, 64, 64}, torch::kUInt8)), cec::InputError);
+}
+
+TEST_CASE("impala cnn with other channels and blocks") {
+  ImpalaCnn cnn(ImpalaCnnOptions().in_shape({3, 20, 30}).channels({8, 16}).blocks(2).out_dim(32));
+  REQUIRE(cnn->trunk_shape() == std::vector<int64_t>{16, 5, 8});
+  REQUIRE(cnn->forward(torch::zeros({4, 3, 20, 30}, torch::kUInt8)).sizes() == torch::IntArrayRef({4, 32}));
+}
