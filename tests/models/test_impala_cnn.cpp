@@ -28,3 +28,13 @@ TEST_CASE("impala cnn with other channels and blocks") {
   REQUIRE(cnn->trunk_shape() == std::vector<int64_t>{16, 5, 8});
   REQUIRE(cnn->forward(torch::zeros({4, 3, 20, 30}, torch::kUInt8)).sizes() == torch::IntArrayRef({4, 32}));
 }
+
+TEST_CASE("impala cnn layer layout: parameter count of conv, one residual block per stack, dense") {
+  ImpalaCnn cnn;
+  int64_t n = 0;
+  for (const auto& p : cnn->parameters()) n += p.numel();
+  auto conv = [](int64_t in, int64_t out) { return in * out * 9 + out; };
+  const int64_t stacks = conv(3, 16) + 2 * conv(16, 16) + conv(16, 32) + 2 * conv(32, 32) + conv(32, 32) + 2 * conv(32, 32);
+  const int64_t dense = 32 * 9 * 12 * 256 + 256;
+  REQUIRE(n == stacks + dense);
+}

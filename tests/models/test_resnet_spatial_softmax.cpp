@@ -7,10 +7,16 @@
 
 using namespace cec::models;
 
-TEST_CASE("resnet18 trunk output size") {
+TEST_CASE("resnet18 trunk output size and torchvision's parameter count") {
   REQUIRE(ResNet18Impl::out_side(76) == 3);
   REQUIRE(ResNet18Impl::out_side(84) == 3);
   ResNet18 r(ResNet18Options().norm("group"));
+  // torchvision's resnet18 has 11,689,512 parameters, of which the classifier holds 512*1000+1000.
+  for (const auto& norm : {"batch", "group"}) {
+    int64_t n = 0;
+    for (const auto& p : ResNet18(ResNet18Options().norm(norm))->parameters()) n += p.numel();
+    REQUIRE(n == 11689512 - 513000);
+  }
   REQUIRE(r->forward(torch::zeros({1, 3, 76, 76})).sizes() == torch::IntArrayRef({1, 512, 3, 3}));
 }
 
