@@ -188,18 +188,24 @@ torch::Tensor CecPolicyImpl::nll(const HeadParams& params, const torch::Tensor& 
   return -masked.sum() / m.sum().clamp_min(1.0);
 }
 
-torch::Tensor CecPolicyImpl::act(const ObsMap& obs_b, const torch::Tensor& prev_action_b, const torch::Tensor& first_b,
-                                 PolicyState& state, bool deterministic, core::Rng* rng) {
+HeadParams CecPolicyImpl::step(const ObsMap& obs_b, const torch::Tensor& prev_action_b, const torch::Tensor& first_b,
+                               PolicyState& state, core::Rng* rng) {
   torch::NoGradGuard no_grad;
   check_inputs(obs_b, prev_action_b, first_b, 1);
-  // Checked before the step so that a refused call leaves the memory untouched.
-  check(rng != nullptr || (categorical_ && deterministic),
-        "CecPolicy::act: sampling (and the GMM's low-noise evaluation) needs a generator; rng is null");
   ObsMap obs_bt;
   for (const auto& k : options_.observations()) obs_bt[k.key] = obs_b.at(k.key).unsqueeze(1);
   const auto prev_bt = options_.use_prev_action() ? prev_action_b.unsqueeze(1) : torch::Tensor();
   const auto x_bd = encode(obs_bt, prev_bt, rng).squeeze(1);
-  const auto params = decode(txl_->step(x_bd, first_b, state.txl));
+  return decode(txl_->step(x_bd, first_b, state.txl));
+}
+
+torch::Tensor CecPolicyImpl::act(const ObsMap& obs_b, const torch::Tensor& prev_action_b, const torch::Tensor& first_b,
+                                 PolicyState& state, bool deterministic, core::Rng* rng) {
+  torch::NoGradGuard no_grad;
+  // Checked before the step so that a refused call leaves the memory untouched.
+  check(rng != nullptr || (categorical_ && deterministic),
+        "CecPolicy::act: sampling (and the GMM's low-noise evaluation) needs a generator; rng is null");
+  const auto params = step(obs_b, prev_action_b, first_b, state, rng);
   if (categorical_) return categorical_->act(params, deterministic, rng);
   return gmm_->act(params, deterministic, *rng);
 }

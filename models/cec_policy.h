@@ -115,6 +115,10 @@ class CecPolicyImpl : public torch::nn::Module {
   // call eval() first.
   torch::Tensor act(const ObsMap& obs_b, const torch::Tensor& prev_action_b, const torch::Tensor& first_b,
                     PolicyState& state, bool deterministic, core::Rng* rng = nullptr);
+  // The distribution act() draws from (leading dim [B]), for callers that need probabilities.
+  // Same inputs and in-place memory update as act().
+  HeadParams step(const ObsMap& obs_b, const torch::Tensor& prev_action_b, const torch::Tensor& first_b,
+                  PolicyState& state, core::Rng* rng = nullptr);
 
   const std::vector<ObsKeySpec>& observation_spec() const { return options_.observations(); }
   ActionSpec action_spec() const { return options_.action_spec(); }

@@ -207,3 +207,38 @@ TEST_CASE("policy rejects bad options and bad inputs naming the key") {
   REQUIRE_THROWS_WITH(policy->forward(good, torch::Tensor(), first, policy->initial_state(1)),
                       Catch::Contains("prev_actions"));
 }
+
+TEST_CASE("policy step (evaluation path) gives the chunk forward's distribution") {
+  torch::manual_seed(6);
+  auto o = CecPolicyOptions::maze();
+  o.impala().channels({4, 8}).out_dim(32);
+  o.txl().hidden(32).layers(2).heads(4).context_len(6).memory_size(12);
+  o.categorical().hidden(16).last_layer_gain(1.0);  // logits of order 1, not 0.01
+  CecPolicy policy(o);
+  policy->eval();
+  const int64_t B = 2, T = 6;
+  const auto obs = random_obs(o, B, T);
+  const auto prev = torch::randint(-1, 7, {B, T}, torch::kLong);
+  auto first = first_flags(B, T);
+  first[1][3] = true;  // row 1 restarts mid-sequence
+  torch::Tensor logits_btn;
+  {
+    torch::NoGradGuard g;
+    logits_btn = policy->forward(obs, prev, first, policy->initial_state(B)).params.logits_na;
+  }
+  auto state = policy->initial_state(B);
+  for (int64_t t = 0; t < T; ++t) {
+    ObsMap obs_b;
+    for (const auto& [k, v] : obs) obs_b[k] = v.select(1, t);
+    const auto p = policy->step(obs_b, prev.select(1, t), first.select(1, t), state);
+    // The fast path uses fp16 weight copies (models/transformer_xl.h): agreement to ~1e-2.
+    REQUIRE(torch::allclose(p.logits_na, logits_btn.select(1, t), 2e-2, 2e-2));
+  }
+  // The tolerance discriminates: step 2 on an empty memory (attending to itself only) lands
+  // outside it.
+  ObsMap obs_2;
+  for (const auto& [k, v] : obs) obs_2[k] = v.select(1, 2);
+  auto fresh = policy->initial_state(B);
+  const auto q = policy->step(obs_2, prev.select(1, 2), torch::zeros({B}, torch::kBool), fresh);
+  REQUIRE((q.logits_na - logits_btn.select(1, 2)).abs().max().item<double>() > 0.1);
+}
