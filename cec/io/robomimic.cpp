@@ -342,6 +342,13 @@ std::string RoboMimicWriter::add_demo(const RoboMimicDemo& demo) {
       }
     }
   };
+  if (!m.names.empty()) {
+    // robomimic's dataset class reads the same keys from every demo.
+    std::vector<std::string> want, got;
+    for (const auto& [k, s] : m.obs_specs) want.push_back(k);
+    for (const auto& [k, t] : demo.obs) got.push_back(k);
+    if (want != got) fail_input(where, name + "/obs", "the keys of earlier demos (" + list(want) + ")", list(got));
+  }
   check_obs("obs", demo.obs);
   check_obs("next_obs", demo.next_obs);
   for (const auto& [key, t] : demo.next_obs) {

@@ -31,8 +31,8 @@ std::string temp_dir(const std::string& name) {
 
 // A deterministic episode: every value follows from (index, step), so a reader can check it
 // without the writer's copy.
-Episode make_episode(int64_t index, bool discrete, int64_t image_hw = 6) {
-  const int64_t T = 3 + index % 5;
+Episode make_episode(int64_t index, bool discrete, int64_t image_hw = 6, int64_t min_steps = 3) {
+  const int64_t T = min_steps + index % 5;
   Episode ep;
   auto steps = torch::arange(T, torch::kFloat64).view({T, 1});
   ep.obs["rgb"] = ((torch::arange(T * image_hw * image_hw * 3).view({T, image_hw, image_hw, 3}) + index * 7) % 256)
@@ -210,7 +210,7 @@ namespace {
     o.fsync = false;  // SIGKILL keeps the page cache; fsync only guards against power loss
     EpisodeWriter w(dir, o);
     for (int64_t i = w.size();; ++i) {
-      w.append(make_episode(i, true, 48));
+      w.append(make_episode(i, true, 48, 60));
       const int64_t done = i;
       if (::write(fd, &done, sizeof done) != sizeof done) _exit(3);
     }
@@ -225,6 +225,7 @@ TEST_CASE("a writer killed with SIGKILL leaves every completed episode readable 
   const std::string dir = temp_dir("crash");
   std::mt19937 rng(1234);
   int64_t reported = -1;  // last index a child reported as committed
+  int killed_mid_write = 0;  // rounds whose kill left a half-written file behind
   for (int round = 0; round < 5; ++round) {
     INFO("round " << round);
     int fds[2];
@@ -252,6 +253,12 @@ TEST_CASE("a writer killed with SIGKILL leaves every completed episode readable 
     int64_t idx = -1;
     while (::read(fds[0], &idx, sizeof idx) == sizeof idx) reported = idx;
     ::close(fds[0]);
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      if (entry.path().extension() == ".tmp") {
+        ++killed_mid_write;
+        break;
+      }
+    }
 
     EpisodeReader r(dir);
     // Everything reported is there; at most one more (committed, killed before reporting).
@@ -259,20 +266,22 @@ TEST_CASE("a writer killed with SIGKILL leaves every completed episode readable 
     REQUIRE(r.size() <= reported + 2);
     for (int64_t i = 0; i < r.size(); ++i) {
       INFO("episode " << i);
-      require_same(make_episode(i, true, 48), r.read(i));
+      require_same(make_episode(i, true, 48, 60), r.read(i));
     }
     reported = r.size() - 1;
   }
+  // The kills did land inside writes (a child spends nearly all its time writing).
+  CHECK(killed_mid_write >= 1);
   // A normal writer resumes after the last killed one.
   const int64_t before = reported + 1;
   {
     EpisodeWriter w(dir);
     REQUIRE(w.size() == before);
-    REQUIRE(w.append(make_episode(before, true, 48)) == before);
+    REQUIRE(w.append(make_episode(before, true, 48, 60)) == before);
   }
   EpisodeReader r(dir);
   REQUIRE(r.size() == before + 1);
-  require_same(make_episode(before, true, 48), r.read(before));
+  require_same(make_episode(before, true, 48, 60), r.read(before));
   for (const auto& entry : fs::directory_iterator(dir)) {
     CHECK(entry.path().extension() != ".tmp");
   }

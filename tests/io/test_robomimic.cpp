@@ -218,7 +218,15 @@ TEST_CASE("a RoboMimic file written with the bare HDF5 API loads, demos in integ
 }
 
 TEST_CASE("a RoboMimic file written by h5py loads", "[io][robomimic][h5py]") {
-  if (std::system("python3 -c 'import h5py, numpy' > /dev/null 2>&1") != 0) {
+  // Debian's python3-h5py lives with the system interpreter, which may not be first on PATH.
+  std::string python;
+  for (const char* candidate : {"/usr/bin/python3", "python3"}) {
+    if (std::system((std::string(candidate) + " -c 'import h5py, numpy' > /dev/null 2>&1").c_str()) == 0) {
+      python = candidate;
+      break;
+    }
+  }
+  if (python.empty()) {
     WARN("python3-h5py is not installed: skipping the h5py cross-check");
     return;
   }
@@ -250,7 +258,7 @@ with h5py.File(sys.argv[1], "w") as f:
     f.create_dataset("mask/worse", data=np.array(["demo_11", "demo_0"], dtype="S"))
     f.create_dataset("mask/better", data=np.array(["demo_2"], dtype="S"))
 )PY";
-  REQUIRE(std::system(("python3 " + script + " " + path).c_str()) == 0);
+  REQUIRE(std::system((python + " " + script + " " + path).c_str()) == 0);
   RoboMimicReader r(path);
   REQUIRE(r.demos().size() == 4);
   CHECK(r.demos().back().name == "demo_11");
@@ -266,4 +274,36 @@ with h5py.File(sys.argv[1], "w") as f:
   CHECK(d.obs.at("agentview_image")[0][0][1][0].item<int>() == 3);
   CHECK(d.dones[13].item<int64_t>() == 1);
   CHECK(d.states.eq(11.0).all().item<bool>());
+
+  // The other way round: h5py reads a file the project wrote the way robomimic's dataset class
+  // does (json env_args, mask entries decoded from bytes, demos sorted by number).
+  const std::string ours = dir + "/ours.hdf5";
+  {
+    RoboMimicWriter w(ours, kEnvArgs);
+    for (int64_t k = 0; k < 12; ++k) w.add_demo(make_demo(k % 3, true));
+    w.add_filter_key("okay", {"demo_10", "demo_2"});
+    w.close();
+  }
+  const std::string check = dir + "/check.py";
+  std::ofstream(check) << R"PY(
+import json, sys
+import h5py, numpy as np
+with h5py.File(sys.argv[1], "r") as f:
+    env = json.loads(f["data"].attrs["env_args"])
+    assert env["env_name"] == "Lift" and env["type"] == 1, env
+    demos = sorted(f["data"].keys(), key=lambda x: int(x[5:]))
+    assert demos == ["demo_%d" % i for i in range(12)], demos
+    assert int(f["data"].attrs["total"]) == sum(int(f["data/" + d].attrs["num_samples"]) for d in demos)
+    keys = [e.decode("utf-8") for e in np.array(f["mask/okay"][:])]
+    assert keys == ["demo_10", "demo_2"], keys
+    g = f["data/demo_0"]
+    assert g["actions"].dtype == np.float64 and g["actions"].shape == (4, 7)
+    assert g["obs/agentview_image"].dtype == np.uint8 and g["obs/agentview_image"].shape == (4, 84, 84, 3)
+    assert g["obs/robot0_eef_pos"].dtype == np.float64
+    assert np.all(np.abs(g["actions"][:]) <= 1.0)
+    assert g.attrs["model_file"].startswith("<mujoco")
+    assert g["next_obs/object"].shape == (4, 10)
+print("ok")
+)PY";
+  CHECK(std::system((python + " " + check + " " + ours).c_str()) == 0);
 }
