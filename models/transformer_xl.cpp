@@ -2,6 +2,8 @@
 // (raw kernels over a ring-buffer memory) and the dense-mask reference pass used by the tests.
 #include "models/transformer_xl.h"
 
+#include <ATen/Parallel.h>
+
 #include <limits>
 #include <string>
 
@@ -282,14 +284,26 @@ torch::Tensor TransformerXLImpl::step(const torch::Tensor& x_bd, const torch::Te
     float* kmem = state.k_bmd[l].data_ptr<float>();
     float* vmem = state.v_bmd[l].data_ptr<float>();
     const float* basis = L.rel_basis_nm.data_ptr<float>();
-    for (int64_t b = 0; b < B; ++b) {
-      const float* row = qkvr + b * QW;
-      float* kb = kmem + b * M * D;
-      float* vb = vmem + b * M * D;
-      std::copy(row + D, row + 2 * D, kb + w * D);
-      std::copy(row + 2 * D, row + 3 * D, vb + w * D);
-      kernels::rel_bias(row + 3 * D, basis, H, options_.n_rel_basis(), M, bias_hm);
-      kernels::attend_ring(row, kb, vb, valid + b * M, bias_hm, M, D, H, w, scale, att + b * D, scratch_hm);
+    // Rows are independent and each reads its own memory (the traffic that bounds batched
+    // evaluation), so they are spread over the threads; one row stays on the calling thread.
+    auto attend_rows = [&](int64_t begin, int64_t end, float* bias_buf, float* scratch_buf) {
+      for (int64_t b = begin; b < end; ++b) {
+        const float* row = qkvr + b * QW;
+        float* kb = kmem + b * M * D;
+        float* vb = vmem + b * M * D;
+        std::copy(row + D, row + 2 * D, kb + w * D);
+        std::copy(row + 2 * D, row + 3 * D, vb + w * D);
+        kernels::rel_bias(row + 3 * D, basis, H, options_.n_rel_basis(), M, bias_buf);
+        kernels::attend_ring(row, kb, vb, valid + b * M, bias_buf, M, D, H, w, scale, att + b * D, scratch_buf);
+      }
+    };
+    if (B == 1) {
+      attend_rows(0, 1, bias_hm, scratch_hm);
+    } else {
+      at::parallel_for(0, B, 1, [&](int64_t begin, int64_t end) {
+        std::vector<float> local(static_cast<size_t>(2 * H * M));
+        attend_rows(begin, end, local.data(), local.data() + H * M);
+      });
     }
     step_linear(m.proj, att, yp, B, true, false);
     const float* gm = L.ln_mlp->weight.data_ptr<float>();
