@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <deque>
 #include <numeric>
 
 #include "cec/core/error.h"
@@ -245,15 +246,20 @@ GeneratedMaze generate_maze(const MazeGenOptions& o, core::Rng& rng) {
   for (int c0 = 0; c0 < side * side; ++c0) {
     const int x0 = c0 % side, y0 = c0 / side;
     if (g.at(x0, y0) != kFloor || room_of[c0] >= 0 || g.var(x0, y0) != kNoVariation) continue;
+    // Breadth-first flood of at most kSegmentCells cells, so that long corridors change colour
+    // along the way and places stay distinguishable.
+    constexpr int kSegmentCells = 10;
     const char letter = region_letter(next_region++);
-    std::vector<int> todo{c0};
+    std::deque<int> todo{c0};
     g.var(x0, y0) = letter;
+    int size = 1;
     while (!todo.empty()) {
-      const int c = todo.back();
-      todo.pop_back();
+      const int c = todo.front();
+      todo.pop_front();
       for (auto [dx, dy] : kDirs) {
         const int nx = c % side + dx, ny = c / side + dy;
-        if (g.at(nx, ny) == kFloor && room_of[ny * side + nx] < 0 && g.var(nx, ny) == kNoVariation) {
+        if (size < kSegmentCells && g.at(nx, ny) == kFloor && room_of[ny * side + nx] < 0 && g.var(nx, ny) == kNoVariation) {
+          ++size;
           g.var(nx, ny) = letter;
           todo.push_back(ny * side + nx);
         }

@@ -35,7 +35,7 @@ int maze_side_for_rooms(int rooms, int room_size = 3);
 
 // Walls '*', floor ' ', doors 'D' (open cells next to a room that join it to another region),
 // one 'G' and one 'P' candidate per room; variation layer: a letter per region (rooms 'A'...,
-// corridor segments after them). Every open cell is reachable from every other one.
+// then corridor segments of at most 10 cells). Every open cell is reachable from every other one.
 GeneratedMaze generate_maze(const MazeGenOptions& options, core::Rng& rng);
 
 // Region letter of index i (rooms first, then corridor segments); wraps after 52.

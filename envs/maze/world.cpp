@@ -43,6 +43,16 @@ void move_axis(const World& w, Pose& p, double delta, bool along_x) {
     }
     c = next;
   }
+  // The centre itself may only cross into a cell the agent may enter from its own: a body that
+  // overlaps a higher platform behind it must not walk its centre back onto it.
+  const int centre_old = along_x ? cx : cy, centre_new = static_cast<int>(std::floor(target));
+  if (centre_new != centre_old) {
+    const bool ok = along_x ? w.passable(cx, cy, centre_new, cy) : w.passable(cx, cy, cx, centre_new);
+    if (!ok) {
+      coord = delta > 0 ? centre_new - kEps : centre_old + kEps;
+      return;
+    }
+  }
   coord = target;
 }
 

@@ -32,7 +32,7 @@ struct World {
   WorldKind kind = WorldKind::kGrid;
   TextGrid grid;
   std::vector<int> height;  // per cell, platform height level (kSky); empty otherwise
-  double level_height = 0.25;  // world height of one platform level (kSky)
+  double level_height = 0.12;  // world height of one platform level (kSky)
   int goal_x = -1, goal_y = -1;  // goal cell (kGrid, kSky)
   // kArena: centre, wall radius, and the hidden platform (centre, half side).
   double arena_cx = 0, arena_cy = 0, arena_radius = 0;

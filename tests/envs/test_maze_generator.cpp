@@ -116,7 +116,19 @@ TEST_CASE("maze generator: no U-bends (a 3-segment detour around a single wall c
         for (auto [dx, dy] : {std::array<int, 2>{1, 0}, {0, 1}}) {
           const int ax = x - dx, ay = y - dy, bx = x + dx, by = y + dy;
           if (g.at(ax, ay) == '*' || g.at(bx, by) == '*' || in_room(m, ax, ay) || in_room(m, bx, by)) continue;
-          const auto d = bfs(g, ax, ay);
+          // Only plain corridor cells count: a detour through a room, or through a junction where
+          // another corridor or a door joins, is not a U-bend.
+          TextGrid corridors = g;
+          for (int cy = 1; cy < g.height - 1; ++cy)
+            for (int cx = 1; cx < g.width - 1; ++cx) {
+              const int deg = (g.at(cx + 1, cy) != '*') + (g.at(cx - 1, cy) != '*') + (g.at(cx, cy + 1) != '*') +
+                              (g.at(cx, cy - 1) != '*');
+              const bool end = (cx == ax && cy == ay) || (cx == bx && cy == by);
+              if (in_room(m, cx, cy) || g.at(cx, cy) == 'D' || (deg > 2 && !end)) corridors.at(cx, cy) = '*';
+            }
+          if (corridors.at(ax, ay) == '*' || corridors.at(bx, by) == '*') continue;
+          const auto d = bfs(corridors, ax, ay);
+          INFO("wall cell " << x << "," << y);
           CHECK(d[by * g.width + bx] != 6);
         }
       }

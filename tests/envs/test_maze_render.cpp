@@ -67,7 +67,10 @@ TEST_CASE("render: a wall of known colour at a known distance covers the project
         ++expected;
       }
     INFO("distance " << d << " expected rows " << expected);
-    for (int x : {0, 30, 47, 48, 70, 95}) {  // a flat wall: same span in every column
+    // Columns whose ray meets the east wall (|lateral offset| < 1.4 of the 1.5 to either side):
+    // a flat wall facing the camera has the same span in each of them.
+    for (int x = 0; x < W; ++x) {
+      if (std::abs((x + 0.5 - W / 2.0) / f * d) >= 1.4) continue;
       int first = -1;
       CHECK(rows_of(frame, x, red, &first) == expected);
       CHECK(first == expected_first);
@@ -159,13 +162,22 @@ TEST_CASE("render: irreversible path shows platforms below and sky above") {
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
       const Rgb p = pixel(frame, y, x);
-      if (p == kSky) CHECK(y + 0.5 < H / 2.0), ++sky;
+      if (p == kSky) {
+        CHECK(y + 0.5 < H / 2.0);
+        ++sky;
+      }
       if (!(p == kSky) && !(p == kVoid)) ++platform;
     }
   CHECK(sky > 0);
   CHECK(platform > 0);
-  // Standing on a platform, the bottom rows show the agent's own platform top.
-  const int cx = static_cast<int>(env.pose().x), cy = static_cast<int>(env.pose().y);
+  // Looking down 40 degrees from the centre of its platform, the bottom row (centre H - 0.5) sees
+  // its own level at depth eye * f / (H - 0.5 - horizon) < 0.5 cells: the agent's own platform top.
+  Pose down = env.pose();
+  down.pitch = -40 * M_PI / 180;
+  const double f = W / 2.0, horizon = H / 2.0 + f * std::tan(down.pitch);
+  REQUIRE(w.eye_height * f / (H - 0.5 - horizon) < 0.5);
+  r.render_rgb(w, down, frame.data());
+  const int cx = static_cast<int>(down.x), cy = static_cast<int>(down.y);
   Rgb own = w.palette[w.cell_height(cx, cy) % 16];
   if ((cx + cy) & 1) own = shade(own, kTexelShade);
   CHECK(pixel(frame, H - 1, 48) == own);
