@@ -21,6 +21,7 @@ struct Tally {
   int64_t count = 0, successes = 0, min_len = 0, max_len = 0;
   double sum_len = 0, sum_return = 0;
   bool has_success = true;
+  const char* noun = "episodes";
 
   void add(int64_t length, bool success, double ret) {
     min_len = count == 0 ? length : std::min(min_len, length);
@@ -33,8 +34,8 @@ struct Tally {
   std::string str() const {
     char buf[200];
     if (has_success) {
-      std::snprintf(buf, sizeof buf, "%6lld episodes  length min/mean/max %lld/%.1f/%lld  success %5.1f%%  mean return %.3f",
-                    static_cast<long long>(count), static_cast<long long>(min_len), sum_len / count,
+      std::snprintf(buf, sizeof buf, "%6lld %s  length min/mean/max %lld/%.1f/%lld  success %5.1f%%  mean return %.3f",
+                    static_cast<long long>(count), noun, static_cast<long long>(min_len), sum_len / count,
                     static_cast<long long>(max_len), 100.0 * successes / count, sum_return / count);
     } else {
       std::snprintf(buf, sizeof buf, "%6lld demos  length min/mean/max %lld/%.1f/%lld  mean return %.3f",
@@ -63,37 +64,45 @@ void store_info(const std::string& path, int64_t max_stages) {
               static_cast<long long>(cec::io::kEpisodeStoreVersion), static_cast<long long>(eps.size()));
   if (eps.empty()) return;
   Tally all;
-  std::map<std::string, Tally> by_task, by_difficulty;
+  std::map<std::string, Tally> by_task;
+  std::map<std::pair<std::string, double>, Tally> by_difficulty;  // numeric order of levels
   std::set<int64_t> updates;
   for (const auto& e : eps) {
     all.add(e.length, e.success, e.episode_return);
     by_task[e.task].add(e.length, e.success, e.episode_return);
-    by_difficulty[e.task + " @ " + number(e.difficulty)].add(e.length, e.success, e.episode_return);
+    by_difficulty[{e.task, e.difficulty}].add(e.length, e.success, e.episode_return);
     updates.insert(e.stage_update);
   }
   print_table("all", {{"(every episode)", all}});
   print_table("per task", by_task);
-  print_table("per task @ difficulty", by_difficulty);
+  std::printf("per task @ difficulty:\n");
+  for (const auto& [key, t] : by_difficulty) {
+    std::printf("  %-24s %s\n", (key.first + " @ " + number(key.second)).c_str(), t.str().c_str());
+  }
   // Learning stages: every PPO update index when few, else equal-count ranges of updates.
   const std::vector<int64_t> u(updates.begin(), updates.end());
   const size_t bins = std::min<size_t>(u.size(), static_cast<size_t>(std::max<int64_t>(1, max_stages)));
-  std::map<std::string, Tally> by_stage;
-  std::vector<std::string> labels(u.size());
+  // Keyed by bin so that stages print in learning order (not as sorted strings).
+  std::map<size_t, Tally> by_bin;
+  std::vector<std::string> bin_label(bins);
+  std::vector<size_t> bin_of(u.size());
   for (size_t b = 0; b < bins; ++b) {
     const size_t lo = b * u.size() / bins, hi = (b + 1) * u.size() / bins - 1;
     char label[64];
     if (lo == hi) {
-      std::snprintf(label, sizeof label, "update %08lld", static_cast<long long>(u[lo]));
+      std::snprintf(label, sizeof label, "update %lld", static_cast<long long>(u[lo]));
     } else {
       std::snprintf(label, sizeof label, "updates %lld..%lld", static_cast<long long>(u[lo]), static_cast<long long>(u[hi]));
     }
-    for (size_t k = lo; k <= hi; ++k) labels[k] = label;
+    bin_label[b] = label;
+    for (size_t k = lo; k <= hi; ++k) bin_of[k] = b;
   }
   for (const auto& e : eps) {
     const size_t k = static_cast<size_t>(std::lower_bound(u.begin(), u.end(), e.stage_update) - u.begin());
-    by_stage[labels[k]].add(e.length, e.success, e.episode_return);
+    by_bin[bin_of[k]].add(e.length, e.success, e.episode_return);
   }
-  print_table("per learning stage (PPO update; -1 = unknown)", by_stage);
+  std::printf("per learning stage (PPO update; -1 = unknown):\n");
+  for (const auto& [b, t] : by_bin) std::printf("  %-24s %s\n", bin_label[b].c_str(), t.str().c_str());
   std::map<std::string, std::set<std::string>> specs;
   std::map<std::string, std::set<std::string>> action_specs;
   for (const auto& e : eps) {
@@ -126,6 +135,7 @@ void robomimic_info(const std::string& path, bool check_values) {
   std::map<std::string, int64_t> length;
   Tally all;
   all.has_success = check_values;
+  all.noun = "demos";
   std::map<std::string, double> returns;
   std::map<std::string, bool> success;
   for (const auto& d : reader.demos()) {
@@ -146,6 +156,7 @@ void robomimic_info(const std::string& path, bool check_values) {
   for (const auto& key : reader.filter_keys()) {
     Tally t;
     t.has_success = check_values;
+    t.noun = "demos";
     for (const auto& name : reader.filter(key)) t.add(length[name], success[name], returns[name]);
     by_key[key] = t;
   }
