@@ -111,7 +111,7 @@ TEST_CASE("manip preset: forward shapes, nll falls on a fixed batch") {
   REQUIRE(after < before);
 }
 
-TEST_CASE("policy chunks carry the memory between calls; first wipes it") {
+TEST_CASE("policy chunks carry the memory between calls and first wipes it") {
   torch::manual_seed(2);
   auto o = CecPolicyOptions::maze();
   o.impala().channels({4, 8}).out_dim(32);

@@ -6,7 +6,7 @@
 
 using namespace cec::models;
 
-TEST_CASE("impala cnn maps [B, T, 3, 72, 96] uint8 to [B, T, 256]") {
+TEST_CASE("impala cnn maps B x T x 3x72x96 uint8 to B x T x 256") {
   torch::manual_seed(0);
   ImpalaCnn cnn;
   REQUIRE(cnn->trunk_shape() == std::vector<int64_t>{32, 9, 12});

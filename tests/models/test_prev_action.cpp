@@ -21,7 +21,7 @@ TEST_CASE("prev-action -1 uses the extra row and actions their own rows") {
   REQUIRE(!torch::equal(table[7], table[6]));
 }
 
-TEST_CASE("prev-action values outside [-1, n) are input errors") {
+TEST_CASE("prev-action values outside -1 .. n-1 are input errors") {
   PrevActionEmbedding emb(PrevActionOptions(7));
   REQUIRE_THROWS_WITH(emb->forward(torch::tensor({7}, torch::kLong).view({1, 1})), Catch::Contains("[-1, 7)"));
   REQUIRE_THROWS_AS(emb->forward(torch::tensor({-2}, torch::kLong).view({1, 1})), cec::InputError);

@@ -20,7 +20,7 @@ TEST_CASE("resnet18 trunk output size and torchvision's parameter count") {
   REQUIRE(r->forward(torch::zeros({1, 3, 76, 76})).sizes() == torch::IntArrayRef({1, 512, 3, 3}));
 }
 
-TEST_CASE("camera encoder: [B, T, 3, 84, 84] uint8 -> [B, T, 64], crops by mode") {
+TEST_CASE("camera encoder maps B x T x 3x84x84 uint8 to B x T x 64, crops by mode") {
   torch::manual_seed(2);
   ResNetSpatialSoftmax enc;
   REQUIRE(enc->out_dim() == 64);

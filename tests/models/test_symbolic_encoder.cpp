@@ -6,7 +6,7 @@
 
 using namespace cec::models;
 
-TEST_CASE("symbolic encoder maps [B, T, C, S, S] to [B, T, out_dim]") {
+TEST_CASE("symbolic encoder maps B x T x C x S x S to B x T x out_dim") {
   SymbolicEncoder enc(SymbolicEncoderOptions().in_shape({6, 9, 9}));
   const auto x = torch::randint(0, 2, {2, 4, 6, 9, 9}, torch::kUInt8);
   const auto y = enc->forward(x);
