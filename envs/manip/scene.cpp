@@ -17,6 +17,7 @@ struct Vec3 {
 
 std::string v3(Vec3 v) {
   std::ostringstream s;
+  s.precision(12);
   s << v.x << " " << v.y << " " << v.z;
   return s.str();
 }
@@ -32,12 +33,14 @@ constexpr DhRow kDh[8] = {{0, 0.333, 0},          {0, 0, -M_PI / 2},    {0, 0.31
 Vec3 dh_pos(const DhRow& r) { return {r.a, -r.d * std::sin(r.alpha), r.d * std::cos(r.alpha)}; }
 std::string dh_quat(const DhRow& r) {
   std::ostringstream s;
+  s.precision(12);
   s << std::cos(r.alpha / 2) << " " << std::sin(r.alpha / 2) << " 0 0";
   return s.str();
 }
 
 std::string capsule(Vec3 from, Vec3 to, double radius, const char* rgba) {
   std::ostringstream s;
+  s.precision(12);
   s << "<geom type=\"capsule\" fromto=\"" << v3(from) << " " << v3(to) << "\" size=\"" << radius
     << "\" rgba=\"" << rgba << "\" contype=\"0\" conaffinity=\"0\" group=\"1\"/>\n";
   return s.str();
@@ -65,6 +68,7 @@ std::string link_geoms(int i) {
 std::string box(const std::string& name, Vec3 pos, Vec3 half, const char* rgba,
                 const std::string& extra = "") {
   std::ostringstream s;
+  s.precision(12);
   s << "<geom";
   if (!name.empty()) s << " name=\"" << name << "\"";
   s << " type=\"box\" pos=\"" << v3(pos) << "\" size=\"" << v3(half) << "\" rgba=\"" << rgba
@@ -75,6 +79,7 @@ std::string box(const std::string& name, Vec3 pos, Vec3 half, const char* rgba,
 // The arm, hand, fingers and wrist camera, based at `base`.
 std::string robot_xml(Vec3 base) {
   std::ostringstream s;
+  s.precision(12);
   s << "<body name=\"robot0_base\" pos=\"" << v3(base) << "\">\n";
   // Pedestal down to the floor and the link-0 housing.
   s << box("", {0, 0, -base.z / 2}, {0.1, 0.1, base.z / 2}, "0.3 0.3 0.32 1",
@@ -120,6 +125,7 @@ std::string robot_xml(Vec3 base) {
 std::string table_xml(Vec3 half) {
   const double top = Layout::kTableTop;
   std::ostringstream s;
+  s.precision(12);
   s << box("table_top", {0, 0, top - half.z}, half, "0.55 0.42 0.3 1",
            "friction=\"1 0.005 0.0001\"");
   for (int sx : {-1, 1})
@@ -135,6 +141,7 @@ std::string bin_xml(const std::string& name, double y, const char* rgba) {
   const double floor_z = Layout::kBinFloorTop - t, wall_h = Layout::kBinWallHeight / 2;
   const double wall_z = Layout::kBinFloorTop + wall_h;
   std::ostringstream s;
+  s.precision(12);
   s << box(name + "_floor", {x, y, floor_z}, {h + 2 * t, h + 2 * t, t}, rgba);
   s << box(name + "_wall_xn", {x - h - t, y, wall_z}, {t, h + 2 * t, wall_h}, rgba);
   s << box(name + "_wall_xp", {x + h + t, y, wall_z}, {t, h + 2 * t, wall_h}, rgba);
@@ -163,6 +170,7 @@ std::array<double, 7> panda_init_qpos() {
 
 std::string scene_xml(Task task, int offscreen) {
   std::ostringstream s;
+  s.precision(12);
   s << "<mujoco model=\"cec_" << task_name(task) << "\">\n"
     << "<compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n"
     << "<option timestep=\"0.002\" cone=\"elliptic\" impratio=\"5\"/>\n"

@@ -2,6 +2,8 @@
 // the operational-space controller reaching commanded poses.
 #include <catch2/catch.hpp>
 
+#include "cec/core/error.h"
+
 #include <cmath>
 
 #include "envs/manip/manip_env.h"
@@ -114,11 +116,13 @@ TEST_CASE("manip controller: a zero action holds the pose against gravity", "[ma
 
 TEST_CASE("manip env: bad actions and states are input errors", "[manip]") {
   ManipEnv env{ManipEnvOptions{}};
-  CHECK_THROWS_AS(env.step({0, 0, NAN, 0, 0, 0, 0}), cec::InputError);
-  CHECK_THROWS_AS(env.set_state({1.0, 2.0}), cec::InputError);
+  const Action nan_action = {0, 0, NAN, 0, 0, 0, 0};
+  CHECK_THROWS_AS(env.step(nan_action), cec::InputError);
+  const std::vector<double> short_state = {1.0, 2.0};
+  CHECK_THROWS_AS(env.set_state(short_state), cec::InputError);
   ManipEnvOptions bad;
   bad.control_freq = 7;
-  CHECK_THROWS_AS(ManipEnv(bad), cec::InputError);
+  CHECK_THROWS_AS(ManipEnv{bad}, cec::InputError);
 }
 
 TEST_CASE("manip env: state() and set_state() round-trip and replay deterministically", "[manip]") {

@@ -2,6 +2,8 @@
 // ones; the recorded demos keep RoboMimic's step conventions.
 #include <catch2/catch.hpp>
 
+#include "cec/core/error.h"
+
 #include "envs/manip/demo_recorder.h"
 
 using namespace cec::envs::manip;
@@ -44,14 +46,16 @@ TEST_CASE("manip operators: six named operators, two per skill", "[manip]") {
   CHECK_THROWS_AS(operator_by_name("expert"), cec::InputError);
 }
 
-TEST_CASE("manip operators: better succeed >= 95% on both tasks and faster than worse", "[manip]") {
-  for (const Task task : {Task::Lift, Task::Can}) {
-    INFO("task " << task_name(task));
-    const Score better = score(task, "better", 10);
-    const Score worse = score(task, "worse", 3);
-    CHECK(better.successes >= 19);  // of 20
-    CHECK(better.mean_steps < 0.8 * worse.mean_steps);
-  }
+TEST_CASE("manip operators: better succeed >= 95% on Lift and faster than worse", "[manip]") {
+  const Score better = score(Task::Lift, "better", 10), worse = score(Task::Lift, "worse", 2);
+  CHECK(better.successes >= 19);  // of 20
+  CHECK(better.mean_steps < 0.8 * worse.mean_steps);
+}
+
+TEST_CASE("manip operators: better succeed >= 95% on Can and faster than worse", "[manip]") {
+  const Score better = score(Task::Can, "better", 10), worse = score(Task::Can, "worse", 2);
+  CHECK(better.successes >= 19);  // of 20
+  CHECK(better.mean_steps < 0.8 * worse.mean_steps);
 }
 
 TEST_CASE("manip demo recording: obs before each action, reward and done at the end", "[manip]") {

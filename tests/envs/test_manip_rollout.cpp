@@ -2,6 +2,8 @@
 // and the video file.
 #include <catch2/catch.hpp>
 
+#include "cec/core/error.h"
+
 #include <filesystem>
 #include <opencv2/videoio.hpp>
 
@@ -34,7 +36,8 @@ TEST_CASE("manip rollouts: success rate over episodes, early stop, video", "[man
   REQUIRE(cap.isOpened());
   CHECK(static_cast<int>(cap.get(cv::CAP_PROP_FRAME_COUNT)) == 2 * 16);
   ro.video_path = "rollout.gif";
-  CHECK_THROWS_AS(run_rollouts(env, [](const ManipObs&) { return Action{}; }, ro), cec::InputError);
+  const ManipPolicy idle = [](const ManipObs&) { return Action{}; };
+  CHECK_THROWS_AS(run_rollouts(env, idle, ro), cec::InputError);
 }
 
 TEST_CASE("manip rollouts: a policy that solves Lift stops early and scores 100%", "[manip]") {
