@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cec/core/error.h"
+#include "cec/train/batch_loss.h"
 #include "cec/train/checkpoint.h"
 #include "cec/train/schedule.h"
 #include "cec/train/trainer.h"
@@ -22,6 +23,7 @@
 extern char** environ;
 
 using cec::models::CecPolicy;
+using cec::train::batch_loss;
 using cec::train::SyntheticSource;
 using cec::train::Trainer;
 using cec::train::TrainerOptions;
