@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
@@ -15,7 +16,7 @@ constexpr const char* kFormat = "cec-checkpoint-1";
 void write_named(torch::serialize::OutputArchive& ar, const std::string& prefix,
                  const std::vector<std::pair<std::string, torch::Tensor>>& named) {
   c10::List<std::string> names;
-  std::vector<torch::Tensor> tensors;
+  c10::List<torch::Tensor> tensors;
   for (const auto& [name, t] : named) {
     names.push_back(name);
     tensors.push_back(t.detach().cpu());

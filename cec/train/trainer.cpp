@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
@@ -26,16 +27,21 @@ std::string sources_text(const data::Batch& batch) {
 void set_lr(torch::optim::Optimizer& opt, double lr) {
   for (auto& group : opt.param_groups()) group.options().set_lr(lr);
 }
+
+// Validates before the device string is parsed, so that a bad option is an InputError.
+torch::Device checked_device(const TrainerOptions& o) {
+  validate(o, "trainer options");
+  return torch::Device(o.device);
+}
 }  // namespace
 
 Trainer::Trainer(models::CecPolicy policy, TrainerOptions options, std::string run_dir)
     : policy_(std::move(policy)),
       options_(std::move(options)),
       run_dir_(std::move(run_dir)),
-      device_(options_.device),
+      device_(checked_device(options_)),
       rng_(core::mix_seed(static_cast<uint64_t>(options_.seed), 0x77a1)),
       start_(std::chrono::steady_clock::now()) {
-  validate(options_, "trainer options");
   policy_->to(device_);
   optimizer_ = std::make_unique<torch::optim::AdamW>(
       policy_->parameters(),
