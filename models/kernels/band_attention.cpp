@@ -68,6 +68,20 @@ void softmax_row<float>(float* s, const float* rb_shifted, int64_t clo, int64_t 
   softmax_band_row(s, rb_shifted, clo, chi, width, scale);
 }
 
+template <class scalar_t>
+void softmax_row_backward(const scalar_t* p, scalar_t* d, int64_t clo, int64_t chi, int64_t width) {
+  scalar_t delta = 0;
+  for (int64_t c = clo; c <= chi; ++c) delta += p[c] * d[c];
+  for (int64_t c = clo; c <= chi; ++c) d[c] = p[c] * (d[c] - delta);
+  std::fill(d, d + clo, scalar_t(0));
+  std::fill(d + chi + 1, d + width, scalar_t(0));
+}
+
+template <>
+void softmax_row_backward<float>(const float* p, float* d, int64_t clo, int64_t chi, int64_t width) {
+  softmax_band_row_backward(p, d, clo, chi, width);
+}
+
 class BandAttention : public torch::autograd::Function<BandAttention> {
  public:
   static torch::Tensor forward(torch::autograd::AutogradContext* ctx, torch::Tensor q, torch::Tensor k,
@@ -166,11 +180,7 @@ class BandAttention : public torch::autograd::Function<BandAttention> {
               const int64_t clo = lo_t[i0 + r] - i0 - 1, chi = r + g.M - 1;
               const scalar_t* prow = p0 + r * ldp;
               scalar_t* drow = ds0 + r * lds;
-              scalar_t delta = 0;
-              for (int64_t c = clo; c <= chi; ++c) delta += prow[c] * drow[c];
-              for (int64_t c = clo; c <= chi; ++c) drow[c] = prow[c] * (drow[c] - delta);
-              std::fill(drow, drow + clo, scalar_t(0));
-              std::fill(drow + chi + 1, drow + width, scalar_t(0));
+              softmax_row_backward(prow, drow, clo, chi, width);
               std::copy(drow + r, drow + r + g.M, drb0 + r * g.M);
             }
             torch::Tensor drel_blk = drelh.narrow(0, i0, rows);

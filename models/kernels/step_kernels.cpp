@@ -182,6 +182,23 @@ CEC_AVX512 void softmax_band_row_avx512(float* s, const float* bias, int64_t clo
   std::fill(s + end, s + width, 0.0f);
 }
 
+CEC_AVX512 void softmax_band_row_backward_avx512(const float* p, float* d, int64_t clo, int64_t chi, int64_t width) {
+  const int64_t end = chi + 1;
+  __m512 acc = _mm512_setzero_ps();
+  for (int64_t c = clo; c < end; c += 16) {
+    const __mmask16 m = end - c >= 16 ? static_cast<__mmask16>(0xFFFF) : tail_mask(end - c);
+    acc = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(m, p + c), _mm512_maskz_loadu_ps(m, d + c), acc);
+  }
+  const __m512 delta = _mm512_set1_ps(_mm512_reduce_add_ps(acc));
+  for (int64_t c = clo; c < end; c += 16) {
+    const __mmask16 m = end - c >= 16 ? static_cast<__mmask16>(0xFFFF) : tail_mask(end - c);
+    const __m512 g = _mm512_mul_ps(_mm512_maskz_loadu_ps(m, p + c), _mm512_sub_ps(_mm512_maskz_loadu_ps(m, d + c), delta));
+    _mm512_mask_storeu_ps(d + c, m, g);
+  }
+  std::fill(d, d + clo, 0.0f);
+  std::fill(d + end, d + width, 0.0f);
+}
+
 void attend_ring_portable(const float* q_d, const float* k_md, const float* v_md, const bool* valid_m,
                           const float* bias_hm, int64_t M, int64_t D, int64_t H, int64_t newest, float scale,
                           float* out_d, float* scratch_hm) {
@@ -267,6 +284,18 @@ void softmax_band_row(float* s, const float* bias, int64_t clo, int64_t chi, int
   for (int64_t c = clo; c <= chi; ++c) s[c] /= sum;
   std::fill(s, s + clo, 0.0f);
   std::fill(s + chi + 1, s + width, 0.0f);
+}
+
+void softmax_band_row_backward(const float* p, float* d, int64_t clo, int64_t chi, int64_t width) {
+  if (has_avx512()) {
+    softmax_band_row_backward_avx512(p, d, clo, chi, width);
+    return;
+  }
+  float delta = 0;
+  for (int64_t c = clo; c <= chi; ++c) delta += p[c] * d[c];
+  for (int64_t c = clo; c <= chi; ++c) d[c] = p[c] * (d[c] - delta);
+  std::fill(d, d + clo, 0.0f);
+  std::fill(d + chi + 1, d + width, 0.0f);
 }
 
 void attend_ring(const float* q_d, const float* k_md, const float* v_md, const bool* valid_m, const float* bias_hm,

@@ -30,4 +30,8 @@ void attend_ring(const float* q_d, const float* k_md, const float* v_md, const b
 // exactly 0 outside that range (the band softmax of kernels::band_attention, float rows).
 void softmax_band_row(float* s, const float* bias, int64_t clo, int64_t chi, int64_t width, float scale);
 
+// Backward of softmax_band_row in place: d[c] <- p[c] * (d[c] - sum_c' p[c'] d[c']) over
+// [clo, chi], 0 elsewhere in [0, width); d holds dL/dp on entry and dL/dlogit on exit.
+void softmax_band_row_backward(const float* p, float* d, int64_t clo, int64_t chi, int64_t width);
+
 }  // namespace cec::models::kernels
