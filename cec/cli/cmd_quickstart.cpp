@@ -12,8 +12,10 @@
 #include "cec/cli/policy_loading.h"
 #include "cec/config/yaml_bind.h"
 #include "cec/core/fs.h"
+#include "cec/core/progress.h"
 #include "cec/eval/eval_run.h"
 #include "cec/rl/ppo_learner.h"
+#include "cec/train/checkpoint.h"
 #include "cec/train/train_run.h"
 
 namespace {
