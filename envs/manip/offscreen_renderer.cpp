@@ -40,6 +40,9 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* m) : impl_(std::make_unique<
   mjv_defaultCamera(&impl_->camera);
   mjr_defaultContext(&impl_->context);
   mjv_makeScene(m, &impl_->scene, 2000);
+  // Shadows and reflections cost most of a software-rendered frame and carry no task information.
+  impl_->scene.flags[mjRND_SHADOW] = 0;
+  impl_->scene.flags[mjRND_REFLECTION] = 0;
   mjr_makeContext(m, &impl_->context, mjFONTSCALE_100);
   mjr_setBuffer(mjFB_OFFSCREEN, &impl_->context);
   check(impl_->context.currentBuffer == mjFB_OFFSCREEN,
