@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
@@ -22,7 +23,9 @@ std::string read_string_attr(hid_t obj, const char* name) {
     char* s = nullptr;
     const hid_t mt = H5Tcopy(H5T_C_S1);
     H5Tset_size(mt, H5T_VARIABLE);
-    H5Aread(a, mt, &s);
+    H5Tset_cset(mt, H5Tget_cset(t));  // HDF5 does not convert between character sets
+    REQUIRE(H5Aread(a, mt, &s) >= 0);
+    REQUIRE(s != nullptr);
     out = s;
     H5free_memory(s);
     H5Tclose(mt);
@@ -108,9 +111,7 @@ std::vector<std::string> children(hid_t group) {
 
 }  // namespace
 
-// Hidden ([.]) at the end of session 1: segfaults in the integrated build (first run of the real
-// `cec collect demos`); to be fixed first thing next session.
-TEST_CASE("cec collect demos writes a multi-human RoboMimic file", "[.][manip]") {
+TEST_CASE("cec collect demos writes a multi-human RoboMimic file", "[manip]") {
   const std::string bin = std::string(CEC_BINARY_DIR) + "/cec";
   REQUIRE(std::filesystem::exists(bin));  // build the `cec` target first
   const std::string out = std::string(CEC_BINARY_DIR) + "/test_manip_demos.hdf5";
@@ -122,7 +123,9 @@ TEST_CASE("cec collect demos writes a multi-human RoboMimic file", "[.][manip]")
   REQUIRE(f >= 0);
   const hid_t data = H5Gopen2(f, "data", H5P_DEFAULT);
   REQUIRE(data >= 0);
-  const std::string env_args = read_string_attr(data, "env_args");
+  std::string env_args = read_string_attr(data, "env_args");
+  // Compare without the JSON writer's spacing.
+  env_args.erase(std::remove_if(env_args.begin(), env_args.end(), [](char c) { return c == ' '; }), env_args.end());
   CHECK(env_args.find("\"env_name\":\"Lift\"") != std::string::npos);
   CHECK(env_args.find("\"type\":1") != std::string::npos);
   CHECK(env_args.find("\"env_kwargs\"") != std::string::npos);

@@ -221,14 +221,14 @@ namespace {
 
 }  // namespace
 
-// Hidden ([.]) at the end of session 1: failed once in the first integrated ctest -j2 run (passes
-// alone); to be investigated first thing next session. Run: build/tests/test_io "[crash]"
-TEST_CASE("a writer killed with SIGKILL leaves every completed episode readable and appendable", "[.][io][store][crash]") {
+TEST_CASE("a writer killed with SIGKILL leaves every completed episode readable and appendable", "[io][store][crash]") {
   const std::string dir = temp_dir("crash");
   std::mt19937 rng(1234);
   int64_t reported = -1;  // last index a child reported as committed
   int killed_mid_write = 0;  // rounds whose kill left a half-written file behind
-  for (int round = 0; round < 5; ++round) {
+  // At least 5 rounds, and more (up to 30) until a kill has landed inside a write: on a loaded
+  // machine a kill can fall between two writes by chance.
+  for (int round = 0; round < 30 && (round < 5 || killed_mid_write == 0); ++round) {
     INFO("round " << round);
     int fds[2];
     REQUIRE(::pipe(fds) == 0);

@@ -48,9 +48,7 @@ RoboMimicDemo make_demo(int64_t k, bool images) {
 
 }  // namespace
 
-// Hidden ([.]) at the end of session 1: fails in the integrated build (env_args attribute read as
-// null, line ~89); to be fixed first thing next session. Run: build/tests/test_io "[robomimic]"
-TEST_CASE("a RoboMimic file the project writes has exactly the documented layout", "[.][io][robomimic]") {
+TEST_CASE("a RoboMimic file the project writes has exactly the documented layout", "[io][robomimic]") {
   const std::string path = temp_path("layout.hdf5");
   std::vector<RoboMimicDemo> demos;
   {
@@ -83,11 +81,14 @@ TEST_CASE("a RoboMimic file the project writes has exactly the documented layout
   a = H5Aopen(data, "env_args", H5P_DEFAULT);
   at = H5Aget_type(a);
   CHECK(H5Tget_class(at) == H5T_STRING);
-  CHECK(H5Tis_variable_str(at) > 0);  // as h5py writes a Python str
+  CHECK(H5Tis_variable_str(at) > 0);  // as h5py writes a Python str:
+  CHECK(H5Tget_cset(at) == H5T_CSET_UTF8);  // variable-length UTF-8
   hid_t mem = H5Tcopy(H5T_C_S1);
   H5Tset_size(mem, H5T_VARIABLE);
+  H5Tset_cset(mem, H5T_CSET_UTF8);  // HDF5 does not convert between character sets
   char* env = nullptr;
-  H5Aread(a, mem, &env);
+  REQUIRE(H5Aread(a, mem, &env) >= 0);
+  REQUIRE(env != nullptr);
   CHECK(std::string(env) == kEnvArgs);
   H5free_memory(env);
   H5Tclose(mem);
