@@ -1,20 +1,430 @@
-// Tests of cec/export/policy_export: the exported TorchScript module against the native policy.
+// Tests of cec/export/policy_export: the exported TorchScript module against the native policy
+// (actions, distribution parameters, memory), input errors, save/load, Python, cec-run-policy.
 #include <catch2/catch.hpp>
 #include <torch/script.h>
 #include <torch/torch.h>
 
-#include "cec/export/policy_export.h"
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
 
+#include "cec/export/policy_export.h"
+#include "test_paths.h"
+
+namespace fs = std::filesystem;
+using cec::exporting::export_policy;
 using cec::models::CecPolicy;
 using cec::models::CecPolicyOptions;
+using cec::models::HeadParams;
+using cec::models::ObsMap;
+using cec::models::PolicyState;
+using Dict = c10::Dict<std::string, torch::Tensor>;
 
-TEST_CASE("export: the module compiles for a small maze policy", "[export]") {
+namespace {
+
+// Sizes chosen so that the native one-step path (act/step) runs in fp32 too: its fp16 weight
+// kernels only take input widths that are multiples of 16 (hidden 20, pointwise 60 are not).
+void small_txl(CecPolicyOptions& o) {
+  o.txl().hidden(20).layers(2).heads(4).pointwise_ratio(3).context_len(8).memory_size(40).n_rel_basis(5);
+}
+
+CecPolicyOptions small_maze(const std::string& encoder) {
   CecPolicyOptions o;
-  o.observations({{"symbolic", {4, 9, 9}, "uint8"}}).encoder("symbolic");
-  o.symbolic().channels({8}).out_dim(16);
-  o.txl().hidden(20).layers(2).heads(4).pointwise_ratio(3).context_len(4).memory_size(12);
-  o.categorical().hidden(16);
+  if (encoder == "symbolic") {
+    o.observations({{"symbolic", {4, 9, 9}, "uint8"}}).encoder("symbolic");
+    o.symbolic().channels({8, 8}).out_dim(24);
+  } else {
+    o.observations({{"rgb", {3, 20, 24}, "uint8"}}).encoder("impala");
+    o.impala().channels({4, 8}).out_dim(24);
+  }
+  small_txl(o);
+  o.categorical().hidden(16).last_layer_gain(1.0);
+  return o;
+}
+
+// One small camera (crop 20 of 24), the robomimic low-dim keys, GMM head.
+CecPolicyOptions small_manip(const std::string& norm, int cameras = 1, int64_t side = 24, int64_t crop = 20) {
+  CecPolicyOptions o = CecPolicyOptions::manip();
+  std::vector<cec::models::ObsKeySpec> obs;
+  if (cameras >= 1) obs.push_back({"agentview_image", {3, side, side}, "uint8"});
+  if (cameras >= 2) obs.push_back({"robot0_eye_in_hand_image", {3, side, side}, "uint8"});
+  obs.push_back({"robot0_eef_pos", {3}, "float32"});
+  obs.push_back({"robot0_eef_quat", {4}, "float32"});
+  obs.push_back({"robot0_gripper_qpos", {2}, "float32"});
+  o.observations(obs);
+  o.camera().crop_height(crop).crop_width(crop).feature_dim(16).spatial_softmax().keypoints(8);
+  o.camera().resnet().norm(norm);
+  small_txl(o);
+  o.gmm().hidden(16).modes(3).mean_last_layer_gain(1.0);
+  return o;
+}
+
+// Random BatchNorm statistics and affine parameters, so the export's eval-mode norms are tested
+// against something other than the identity.
+void randomise_norms(CecPolicy& policy) {
+  torch::NoGradGuard no_grad;
+  for (auto& b : policy->named_buffers()) {
+    if (b.key().find("running_mean") != std::string::npos) b.value().uniform_(-0.2, 0.2);
+    if (b.key().find("running_var") != std::string::npos) b.value().uniform_(0.5, 1.5);
+  }
+  for (auto& p : policy->named_parameters())
+    if (p.key().find("bn") != std::string::npos) p.value().uniform_(0.5, 1.5);
+}
+
+ObsMap random_obs(const CecPolicy& policy, int64_t B) {
+  ObsMap obs;
+  for (const auto& k : policy->observation_spec()) {
+    std::vector<int64_t> shape{B};
+    shape.insert(shape.end(), k.shape.begin(), k.shape.end());
+    obs[k.key] = k.dtype == "uint8" ? torch::randint(0, 256, shape, torch::kUInt8) : torch::randn(shape);
+  }
+  return obs;
+}
+
+Dict to_dict(const ObsMap& obs) {
+  Dict d;
+  for (const auto& [k, v] : obs) d.insert(k, v);
+  return d;
+}
+
+torch::Tensor linearize(const torch::Tensor& ring, int64_t offset) {
+  const int64_t m = ring.size(1);
+  return torch::cat({ring.narrow(1, offset, m - offset), ring.narrow(1, 0, offset)}, 1);
+}
+
+double max_diff(const torch::Tensor& a, const torch::Tensor& b) {
+  REQUIRE(a.sizes() == b.sizes());
+  return (a.to(torch::kFloat64) - b.to(torch::kFloat64)).abs().max().item<double>();
+}
+
+// The deterministic action of the export's semantics from native parameters: argmax, or the mean
+// of the most likely mode.
+torch::Tensor native_action(const HeadParams& p) {
+  if (p.is_categorical()) return p.logits_na.argmax(-1);
+  const auto mode = p.mix_logits_nk.argmax(-1);
+  const int64_t n = p.means_nka.size(0), a = p.means_nka.size(2);
+  return p.means_nka.gather(1, mode.view({n, 1, 1}).expand({n, 1, a})).squeeze(1);
+}
+
+// Gap between the best and the second best logit per row: where it is below the numerical noise
+// an argmax may legitimately differ between two correct implementations.
+torch::Tensor top_gap(const torch::Tensor& logits) {
+  const auto top = std::get<0>(logits.topk(2, -1));
+  return top.select(-1, 0) - top.select(-1, 1);
+}
+
+struct Comparison {
+  double params = 0, memory = 0, step_path = 0, actions = 0;
+  int64_t steps = 0, action_mismatches = 0, close_calls = 0, resets = 0;
+};
+
+// Runs the exported module and the native policy side by side for `steps` steps of B runs. The
+// reference is the native fp32 chunk path forward() with T = 1 (its memory comes back linearised,
+// oldest slot first); the native one-step path step() is compared too (fp32 at these sizes). Runs
+// restart (first = true, previous action -1) at staggered times so that every row crosses
+// several boundaries, and the memory wraps around its ring many times.
+Comparison compare(CecPolicy& policy, int64_t steps, int64_t B, uint64_t seed) {
+  torch::manual_seed(seed);
+  policy->eval();
+  torch::NoGradGuard no_grad;
+  auto m = export_policy(*policy);
+  const bool discrete = policy->action_spec().discrete;
+  const bool uses_prev = policy->options().use_prev_action();
+  PolicyState ref = policy->initial_state(B), fast = policy->initial_state(B);
+  c10::IValue ex = m.run_method("initial_state", B);
+  torch::Tensor prev = torch::full({B}, -1, torch::kInt64);
+  Comparison c;
+  for (int64_t t = 0; t < steps; ++t) {
+    torch::Tensor first = torch::zeros({B}, torch::kBool);
+    for (int64_t b = 0; b < B; ++b)
+      if (t == 0 || (t + 131 * b) % 277 == 0) {
+        first[b] = true;
+        prev[b] = -1;
+        c.resets += t > 0;
+      }
+    const ObsMap obs = random_obs(policy, B);
+    ObsMap obs_bt;
+    for (const auto& [k, v] : obs) obs_bt[k] = v.unsqueeze(1);
+    auto out = policy->forward(obs_bt, uses_prev ? prev.unsqueeze(1) : torch::Tensor(), first.unsqueeze(1), ref);
+    ref = out.state;
+    HeadParams p;
+    if (discrete) p.logits_na = out.params.logits_na.squeeze(1);
+    else {
+      p.means_nka = out.params.means_nka.squeeze(1);
+      p.scales_nka = out.params.scales_nka.squeeze(1);
+      p.mix_logits_nk = out.params.mix_logits_nk.squeeze(1);
+    }
+    const HeadParams q = policy->step(obs, uses_prev ? prev : torch::Tensor(), first, fast);
+
+    auto res = m.run_method("distribution", to_dict(obs), uses_prev ? c10::IValue(prev) : c10::IValue(), first, ex)
+                   .toTuple();
+    const auto params = res->elements()[0].toGenericDict();
+    ex = res->elements()[1];
+    const auto action = m.run_method("action_of", params).toTensor();
+    auto get = [&](const char* k) { return params.at(k).toTensor(); };
+    if (discrete) {
+      c.params = std::max(c.params, max_diff(get("logits"), p.logits_na));
+      c.step_path = std::max(c.step_path, max_diff(q.logits_na, p.logits_na));
+    } else {
+      c.params = std::max({c.params, max_diff(get("means"), p.means_nka), max_diff(get("scales"), p.scales_nka),
+                           max_diff(get("mix_logits"), p.mix_logits_nk)});
+      c.step_path = std::max({c.step_path, max_diff(q.means_nka, p.means_nka), max_diff(q.mix_logits_nk, p.mix_logits_nk)});
+    }
+    const auto want = native_action(p);
+    const auto gap = top_gap(discrete ? p.logits_na : p.mix_logits_nk);
+    for (int64_t b = 0; b < B; ++b) {
+      if (gap[b].item<double>() < 1e-4) {
+        ++c.close_calls;
+        continue;
+      }
+      if (discrete) c.action_mismatches += action[b].item<int64_t>() != want[b].item<int64_t>();
+      else c.actions = std::max(c.actions, max_diff(action[b], want[b]));
+    }
+
+    // Memory: the export's ring buffer, rotated oldest-first, against forward()'s memory, and
+    // slot for slot against step()'s ring (same layout).
+    const auto s = cec::exporting::from_state_dict(c10::impl::toTypedDict<std::string, torch::Tensor>(ex.toGenericDict()));
+    REQUIRE(s.offset == fast.txl.offset);
+    for (size_t l = 0; l < s.k_bmd.size(); ++l) {
+      c.memory = std::max({c.memory, max_diff(linearize(s.k_bmd[l], s.offset), ref.txl.k_bmd[l]),
+                           max_diff(linearize(s.v_bmd[l], s.offset), ref.txl.v_bmd[l]),
+                           max_diff(s.k_bmd[l], fast.txl.k_bmd[l]), max_diff(s.v_bmd[l], fast.txl.v_bmd[l])});
+    }
+    REQUIRE(torch::equal(linearize(s.valid_bm, s.offset), ref.txl.valid_bm));
+    REQUIRE(torch::equal(s.valid_bm, fast.txl.valid_bm));
+    if (discrete) prev = want.clone();
+    ++c.steps;
+  }
+  return c;
+}
+
+void check_close(const Comparison& c) {
+  INFO("max |params diff| " << c.params << ", memory " << c.memory << ", native step path " << c.step_path
+                             << ", continuous actions " << c.actions << ", argmax near-ties skipped " << c.close_calls
+                             << ", run restarts " << c.resets);
+  CHECK(c.params < 1e-5);
+  CHECK(c.memory < 1e-5);
+  CHECK(c.actions < 1e-5);
+  CHECK(c.step_path < 1e-5);
+  CHECK(c.action_mismatches == 0);
+  CHECK(c.close_calls < c.steps / 50 + 1);
+  CHECK(c.resets >= 4);
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("cec_export_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST_CASE("export: maze (symbolic encoder) matches the native policy over 1000 steps", "[export]") {
+  CecPolicy policy(small_maze("symbolic"));
+  check_close(compare(policy, 1000, 2, 1));
+}
+
+TEST_CASE("export: maze (IMPALA encoder) matches the native policy", "[export]") {
+  CecPolicy policy(small_maze("impala"));
+  check_close(compare(policy, 1000, 2, 2));
+}
+
+TEST_CASE("export: manip (ResNet-18 + spatial softmax, GMM) matches the native policy over 1000 steps", "[export]") {
+  CecPolicy policy(small_manip("batch"));
+  randomise_norms(policy);
+  check_close(compare(policy, 1000, 2, 3));
+}
+
+TEST_CASE("export: manip with two 84x84 cameras and GroupNorm matches the native policy", "[export]") {
+  CecPolicy policy(small_manip("group", 2, 84, 76));
+  randomise_norms(policy);
+  check_close(compare(policy, 40, 1, 4));
+}
+
+TEST_CASE("export: wrong keys, shapes and dtypes name the expected spec", "[export]") {
+  torch::NoGradGuard no_grad;
+  CecPolicy maze(small_maze("symbolic"));
+  auto m = export_policy(*maze);
+  const int64_t B = 2;
+  const auto state = m.run_method("initial_state", B);
+  const auto prev = torch::full({B}, -1, torch::kInt64);
+  const auto first = torch::ones({B}, torch::kBool);
+  auto call = [&](const Dict& obs, const c10::IValue& p, const torch::Tensor& f, const c10::IValue& s) {
+    return error_of([&] { m.forward({obs, p, f, s}); });
+  };
+  Dict ok;
+  ok.insert("symbolic", torch::zeros({B, 4, 9, 9}, torch::kUInt8));
+  CHECK(call(ok, prev, first, state).empty());
+
+  Dict missing;
+  missing.insert("rgb", torch::zeros({B, 3, 72, 96}, torch::kUInt8));
+  auto e = call(missing, prev, first, state);
+  CHECK_THAT(e, Catch::Contains("obs['symbolic']: expected a [B, 4, 9, 9] uint8 tensor") && Catch::Contains("no such key"));
+
+  Dict shape;
+  shape.insert("symbolic", torch::zeros({B, 4, 9, 8}, torch::kUInt8));
+  e = call(shape, prev, first, state);
+  CHECK_THAT(e, Catch::Contains("obs['symbolic']: expected a [B, 4, 9, 9] uint8 tensor with B = 2, found shape [2, 4, 9, 8]"));
+
+  Dict dtype;
+  dtype.insert("symbolic", torch::zeros({B, 4, 9, 9}));
+  e = call(dtype, prev, first, state);
+  CHECK_THAT(e, Catch::Contains("obs['symbolic']: expected a [B, 4, 9, 9] uint8 tensor") &&
+                    Catch::Contains("found shape [2, 4, 9, 9] dtype float32"));
+
+  e = call(ok, torch::full({B}, 7, torch::kInt64), first, state);
+  CHECK_THAT(e, Catch::Contains("prev_action: expected a [B] int64 tensor in [-1, 7)") && Catch::Contains("values in [7, 7]"));
+  e = call(ok, c10::IValue(), first, state);
+  CHECK_THAT(e, Catch::Contains("prev_action: expected a [B] int64 tensor") && Catch::Contains("found None"));
+  e = call(ok, prev, torch::ones({B}, torch::kInt64), state);
+  CHECK_THAT(e, Catch::Contains("first: expected a [B] bool tensor") && Catch::Contains("dtype int64"));
+  e = call(ok, prev, first, m.run_method("initial_state", int64_t{3}));
+  CHECK_THAT(e, Catch::Contains("state['k_0']: expected a [B, 32, 20] float32 tensor with B = 2, found shape [3, 32, 20]"));
+
+  CecPolicy manip(small_manip("batch"));
+  auto mm = export_policy(*manip);
+  Dict obs;
+  obs.insert("agentview_image", torch::zeros({1, 3, 24, 24}, torch::kUInt8));
+  obs.insert("robot0_eef_pos", torch::zeros({1, 3}, torch::kFloat64));
+  obs.insert("robot0_eef_quat", torch::zeros({1, 4}));
+  obs.insert("robot0_gripper_qpos", torch::zeros({1, 2}));
+  e = error_of([&] { mm.forward({obs, c10::IValue(), torch::ones({1}, torch::kBool), mm.run_method("initial_state", int64_t{1})}); });
+  CHECK_THAT(e, Catch::Contains("obs['robot0_eef_pos']: expected a [B, 3] float32 tensor with B = 1") &&
+                    Catch::Contains("dtype float64"));
+}
+
+TEST_CASE("export: save -> torch::jit::load round trip keeps the metadata and the actions", "[export]") {
+  torch::NoGradGuard no_grad;
+  CecPolicy policy(small_manip("batch"));
+  randomise_norms(policy);
+  policy->eval();
+  auto m = export_policy(*policy, {"", "unit test"});
+  const auto dir = temp_dir("roundtrip");
+  const auto path = (dir / "policy.pt").string();
+  cec::exporting::save_exported(m, path);
+
+  torch::jit::ExtraFilesMap extra{{cec::exporting::kMetadataFile, ""}};
+  auto loaded = torch::jit::load(path, torch::kCPU, extra);
+  const std::string meta = extra[cec::exporting::kMetadataFile];
+  CHECK_THAT(meta, Catch::Contains("\"preset\": \"manip\"") && Catch::Contains("\"source\": \"unit test\"") &&
+                       Catch::Contains("\"key\": \"agentview_image\"") && Catch::Contains("\"head\": \"gmm\"") &&
+                       Catch::Contains("\"action_dim\": 7"));
+  CHECK(loaded.attr("preset").toStringRef() == "manip");
+  CHECK(loaded.attr("action_discrete").toBool() == false);
+  CHECK(loaded.attr("obs_keys").toListRef().size() == 4);
+  CHECK(loaded.attr("obs_shapes").toListRef()[0].toIntVector() == std::vector<int64_t>{3, 24, 24});
+  std::string meta2;
+  auto again = cec::exporting::load_exported(path, &meta2);
+  CHECK(meta2 == meta);
+
+  c10::IValue s1 = m.run_method("initial_state", int64_t{1}), s2 = loaded.run_method("initial_state", int64_t{1});
+  for (int t = 0; t < 20; ++t) {
+    const Dict obs = to_dict(random_obs(policy, 1));
+    const auto first = torch::full({1}, t == 0, torch::kBool);
+    auto r1 = m.forward({obs, c10::IValue(), first, s1}).toTuple();
+    auto r2 = loaded.forward({obs, c10::IValue(), first, s2}).toTuple();
+    s1 = r1->elements()[1];
+    s2 = r2->elements()[1];
+    REQUIRE(torch::equal(r1->elements()[0].toTensor(), r2->elements()[0].toTensor()));
+  }
+  CHECK_THAT(error_of([&] { cec::exporting::load_exported((dir / "nope.pt").string()); }), Catch::Contains("no such file"));
+  fs::remove_all(dir);
+}
+
+// Deterministic inputs both the C++ side and tests/export/run_exported.py compute.
+Dict formula_obs(const torch::jit::Module& m, int64_t t) {
+  Dict d;
+  const auto keys = m.attr("obs_keys").toListRef();
+  const auto shapes = m.attr("obs_shapes").toListRef();
+  const auto dtypes = m.attr("obs_dtypes").toListRef();
+  for (size_t i = 0; i < keys.size(); ++i) {
+    auto shape = shapes[i].toIntVector();
+    shape.insert(shape.begin(), 1);
+    int64_t n = 1;
+    for (auto s : shape) n *= s;
+    const auto idx = torch::arange(n, torch::kInt64);
+    torch::Tensor x = dtypes[i].toStringRef() == "uint8"
+                          ? ((idx * 31 + t * 17 + static_cast<int64_t>(i) * 7) % 256).to(torch::kUInt8)
+                          : torch::sin(idx.to(torch::kFloat64) * 0.1 + static_cast<double>(t)).to(torch::kFloat32);
+    d.insert(keys[i].toStringRef(), x.reshape(shape));
+  }
+  return d;
+}
+
+TEST_CASE("export: Python's torch.jit.load gives the same actions", "[export][python]") {
+  if (std::system("python3 -c 'import torch' > /dev/null 2>&1") != 0) {
+    WARN("skipped: python3 cannot import torch (install python3-torch to run this check)");
+    return;
+  }
+  torch::NoGradGuard no_grad;
+  CecPolicy policy(small_maze("symbolic"));
+  policy->eval();
+  const auto dir = temp_dir("python");
+  const auto path = (dir / "policy.pt").string();
+  cec::exporting::save_exported(export_policy(*policy), path);
+  auto m = torch::jit::load(path);
+  const int64_t steps = 50;
+  std::ostringstream want;
+  c10::IValue s = m.run_method("initial_state", int64_t{1});
+  torch::Tensor prev = torch::full({1}, -1, torch::kInt64);
+  for (int64_t t = 0; t < steps; ++t) {
+    auto r = m.forward({formula_obs(m, t), prev, torch::full({1}, t == 0, torch::kBool), s}).toTuple();
+    s = r->elements()[1];
+    prev = r->elements()[0].toTensor();
+    want << prev.item<int64_t>() << "\n";
+  }
+  const auto out = dir / "python_actions.txt";
+  const std::string cmd = "python3 " + std::string(CEC_SOURCE_DIR) + "/tests/export/run_exported.py " + path + " " +
+                          std::to_string(steps) + " " + out.string();
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  CHECK(read_text(out) == want.str());
+  fs::remove_all(dir);
+}
+
+TEST_CASE("export: cec-run-policy drives a maze task", "[export][runner]") {
+  const fs::path runner = fs::path(CEC_BINARY_DIR) / "cec-run-policy";
+  REQUIRE(fs::exists(runner));
+  CecPolicyOptions o = small_maze("symbolic");
   CecPolicy policy(o);
-  auto m = cec::exporting::export_policy(*policy);
-  REQUIRE(m.find_method("forward"));
+  const auto dir = temp_dir("runner");
+  const auto path = (dir / "policy.pt").string();
+  cec::exporting::save_exported(export_policy(*policy), path);
+  const auto out = dir / "out.txt";
+  const std::string cmd = runner.string() + " " + path +
+                          " --env goal_maze --difficulty 1 --episodes 3 --seed 5 --horizon 40 > " + out.string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  const std::string text = read_text(out);
+  INFO(text);
+  REQUIRE(rc == 0);
+  CHECK_THAT(text, Catch::Contains("episode 0: success") && Catch::Contains("episode 2: success") &&
+                       Catch::Contains("summary: episodes 3"));
+
+  // A policy whose observations the env cannot produce is refused, naming the key.
+  CecPolicyOptions bad = small_maze("symbolic");
+  bad.observations({{"depth", {4, 9, 9}, "uint8"}});
+  CecPolicy bad_policy(bad);
+  cec::exporting::save_exported(export_policy(*bad_policy), path);
+  const int rc2 = std::system((runner.string() + " " + path + " --env goal_maze --episodes 1 > " + out.string() + " 2>&1").c_str());
+  CHECK(rc2 != 0);
+  CHECK_THAT(read_text(out), Catch::Contains("obs['depth']"));
+  fs::remove_all(dir);
 }
