@@ -124,8 +124,8 @@ struct Comparison {
 // reference is the native fp32 chunk path forward() with T = 1 (its memory comes back linearised,
 // oldest slot first); the native one-step path step() is compared too (fp32 at these sizes). Runs
 // restart (first = true, previous action -1) at staggered times so that every row crosses
-// several boundaries, and the memory wraps around its ring many times.
-Comparison compare(CecPolicy& policy, int64_t steps, int64_t B, uint64_t seed) {
+// several boundaries (every restart_period steps per row), and the memory wraps around its ring.
+Comparison compare(CecPolicy& policy, int64_t steps, int64_t B, uint64_t seed, int64_t restart_period = 277) {
   torch::manual_seed(seed);
   policy->eval();
   torch::NoGradGuard no_grad;
@@ -139,7 +139,7 @@ Comparison compare(CecPolicy& policy, int64_t steps, int64_t B, uint64_t seed) {
   for (int64_t t = 0; t < steps; ++t) {
     torch::Tensor first = torch::zeros({B}, torch::kBool);
     for (int64_t b = 0; b < B; ++b)
-      if (t == 0 || (t + 131 * b) % 277 == 0) {
+      if (t == 0 || (t + 131 * b) % restart_period == 0) {
         first[b] = true;
         prev[b] = -1;
         c.resets += t > 0;
@@ -248,16 +248,24 @@ TEST_CASE("export: maze (IMPALA encoder) matches the native policy", "[export]")
   check_close(compare(policy, 1000, 2, 2));
 }
 
-TEST_CASE("export: manip (ResNet-18 + spatial softmax, GMM) matches the native policy over 1000 steps", "[export]") {
+// The manip preset's 1000-step run uses its low-dim keys only (GMM head, Transformer-XL, low-dim
+// concatenation); the ResNet-18 camera encoder costs ~5 ms a call even on tiny images, so the
+// runs with cameras are shorter.
+TEST_CASE("export: manip (low-dim keys, GMM) matches the native policy over 1000 steps", "[export]") {
+  CecPolicy policy(small_manip("batch", 0));
+  check_close(compare(policy, 1000, 2, 3));
+}
+
+TEST_CASE("export: manip (ResNet-18 + spatial softmax camera, BatchNorm, GMM) matches the native policy", "[export]") {
   CecPolicy policy(small_manip("batch"));
   randomise_norms(policy);
-  check_close(compare(policy, 1000, 2, 3));
+  check_close(compare(policy, 160, 2, 4, 37));
 }
 
 TEST_CASE("export: manip with two 84x84 cameras and GroupNorm matches the native policy", "[export]") {
   CecPolicy policy(small_manip("group", 2, 84, 76));
   randomise_norms(policy);
-  check_close(compare(policy, 40, 1, 4));
+  check_close(compare(policy, 30, 2, 5, 7));
 }
 
 TEST_CASE("export: wrong keys, shapes and dtypes name the expected spec", "[export]") {
