@@ -5,6 +5,7 @@
 #include "cec/core/runtime.h"
 
 int main(int argc, char** argv) {
+  cec::core::use_passive_openmp(argv);
   cec::core::init_runtime(1);
   return Catch::Session().run(argc, argv);
 }

@@ -34,6 +34,7 @@ void print_usage() {
 
 int main(int argc, char** argv) {
   using namespace cec::cli;
+  cec::core::use_passive_openmp(argv);
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     print_usage();

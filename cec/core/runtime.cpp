@@ -2,13 +2,22 @@
 #include "cec/core/runtime.h"
 
 #include <malloc.h>
+#include <unistd.h>
 #include <torch/torch.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <string>
 #include <thread>
 
 namespace cec::core {
+
+void use_passive_openmp(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+  ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+  ::execv("/proc/self/exe", argv);
+  // exec failed (no /proc?): run on with the default policy.
+}
 
 void init_runtime(int threads) {
   // Keep big blocks in the heap instead of returning them to the kernel: measured 130 ms -> 1.8 ms
