@@ -80,6 +80,12 @@ int run_bench_export(const std::vector<std::string>& argv) {
     auto out = module.forward({obs_dict, prev_on ? c10::IValue(prev) : c10::IValue(), first, export_state}).toTuple();
     export_state = out->elements()[1];
   });
+  c10::IValue inplace_state = cec::exporting::to_state_dict(native_state.txl.clone());
+  const Timing inplace = time_steps(steps, [&] {
+    auto out = module.get_method("step_inplace")({obs_dict, prev_on ? c10::IValue(prev) : c10::IValue(), first, inplace_state})
+                   .toTuple();
+    inplace_state = out->elements()[1];
+  });
   const auto& t = policy->options().txl();
   auto line = [&](const std::string& path, const Timing& tm) {
     cec::core::JsonLine j;
@@ -91,6 +97,7 @@ int run_bench_export(const std::vector<std::string>& argv) {
   };
   line("native_act", native);
   line("exported_forward", exported);
+  line("exported_step_inplace", inplace);
   std::printf("%s\n", cec::core::JsonLine()
                           .add("bench", "export").add("figure", "exported_over_native").add("preset", preset)
                           .add("value", exported.wall_s / native.wall_s).str().c_str());

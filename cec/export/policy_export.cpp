@@ -323,12 +323,13 @@ void txl_method(Writer& W, const CecPolicyOptions& o) {
   const auto& t = o.txl();
   const int64_t M = t.max_len(), D = t.hidden(), H = t.heads(), dh = D / H, n = t.n_rel_basis();
   const std::string Ms = std::to_string(M), Ds = std::to_string(D), Hs = std::to_string(H), dhs = std::to_string(dh);
-  W.line(0, "def _transformer(self, x: Tensor, first: Tensor, state: Dict[str, Tensor]) -> Tuple[Tensor, Dict[str, Tensor]]:");
+  W.line(0, "def _transformer(self, x: Tensor, first: Tensor, state: Dict[str, Tensor], inplace: bool) -> Tuple[Tensor, Dict[str, Tensor]]:");
   W.line(1, "# models/transformer_xl step(): the new step overwrites ring slot w (the oldest), a `first`");
-  W.line(1, "# row forgets every other slot; slot s is (w - s) mod M steps old. Inputs are not modified.");
+  W.line(1, "# row forgets every other slot; slot s is (w - s) mod M steps old. Unless inplace, the");
+  W.line(1, "# state's tensors are copied first (the memory is then a pure input).");
   W.line(1, "B = x.size(0)");
   W.line(1, "w = int(state[\"offset\"])");
-  W.line(1, "valid = state[\"valid\"].clone()");
+  W.line(1, "valid = state[\"valid\"] if inplace else state[\"valid\"].clone()");
   W.line(1, "valid.masked_fill_(first.unsqueeze(1), 0)");
   W.line(1, "valid.select(1, w).fill_(1)");
   W.line(1, "hidden_mask = valid.logical_not().unsqueeze(1)");
@@ -338,8 +339,8 @@ void txl_method(Writer& W, const CecPolicyOptions& o) {
     const std::string p = "transformer.block" + std::to_string(l) + "_", ls = std::to_string(l);
     W.line(1, "# block " + ls);
     W.line(1, "h = " + layer_norm(W, "x", p + "ln_attn", D));
-    W.line(1, "k_" + ls + " = state[\"k_" + ls + "\"].clone()");
-    W.line(1, "v_" + ls + " = state[\"v_" + ls + "\"].clone()");
+    W.line(1, "k_" + ls + " = state[\"k_" + ls + "\"] if inplace else state[\"k_" + ls + "\"].clone()");
+    W.line(1, "v_" + ls + " = state[\"v_" + ls + "\"] if inplace else state[\"v_" + ls + "\"].clone()");
     W.line(1, "k_" + ls + ".select(1, w).copy_(" + linear(W, "h", p + "k") + ")");
     W.line(1, "v_" + ls + ".select(1, w).copy_(" + linear(W, "h", p + "v") + ")");
     W.line(1, "q = " + linear(W, "h", p + "q") + ".reshape([B, " + Hs + ", " + dhs + ", 1])");
@@ -358,8 +359,11 @@ void txl_method(Writer& W, const CecPolicyOptions& o) {
     const std::string ls = std::to_string(l);
     dict += "\"k_" + ls + "\": k_" + ls + ", \"v_" + ls + "\": v_" + ls + ", ";
   }
-  dict += "\"valid\": valid, \"offset\": torch.tensor((w + 1) % " + Ms + ", dtype=" + std::to_string(kInt64) +
-          ", device=state[\"offset\"].device)}";
+  dict += "\"valid\": valid, \"offset\": offset}";
+  W.line(1, "if inplace:");
+  W.line(2, "offset = state[\"offset\"].fill_((w + 1) % " + Ms + ")");
+  W.line(1, "else:");
+  W.line(2, "offset = torch.tensor((w + 1) % " + Ms + ", dtype=" + std::to_string(kInt64) + ", device=state[\"offset\"].device)");
   W.line(1, "new_state: Dict[str, Tensor] = " + dict);
   W.line(1, "return x, new_state");
   W.blank();
@@ -422,14 +426,25 @@ void public_methods(Writer& W, const CecPolicyOptions& o) {
   W.line(1, "return state");
   W.blank();
 
-  W.line(0, "def distribution(self, " + sig + ") -> Tuple[Dict[str, Tensor], Dict[str, Tensor]]:");
+  W.line(0, "def _distribution(self, " + sig + ", inplace: bool) -> Tuple[Dict[str, Tensor], Dict[str, Tensor]]:");
   W.line(1, "B = self._check(obs, prev_action, first, state)");
-  W.line(1, "y, new_state = self._transformer(self._encode(obs, prev_action), first, state)");
+  W.line(1, "y, new_state = self._transformer(self._encode(obs, prev_action), first, state, inplace)");
   W.line(1, "return self._head(y), new_state");
   W.blank();
 
+  W.line(0, "def distribution(self, " + sig + ") -> Tuple[Dict[str, Tensor], Dict[str, Tensor]]:");
+  W.line(1, "return self._distribution(obs, prev_action, first, state, False)");
+  W.blank();
+
   W.line(0, "def forward(self, " + sig + ") -> Tuple[Tensor, Dict[str, Tensor]]:");
-  W.line(1, "params, new_state = self.distribution(obs, prev_action, first, state)");
+  W.line(1, "params, new_state = self._distribution(obs, prev_action, first, state, False)");
+  W.line(1, "return self.action_of(params), new_state");
+  W.blank();
+
+  W.line(0, "def step_inplace(self, " + sig + ") -> Tuple[Tensor, Dict[str, Tensor]]:");
+  W.line(1, "# forward() without copying the memory: the new step is written into the state's tensors");
+  W.line(1, "# (the returned state holds the same tensors), as the native act() does.");
+  W.line(1, "params, new_state = self._distribution(obs, prev_action, first, state, True)");
   W.line(1, "return self.action_of(params), new_state");
   W.blank();
 }

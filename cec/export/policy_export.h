@@ -35,9 +35,11 @@ struct ExportOptions {
 //           state: Dict[str, Tensor]) -> Tuple[Tensor, Dict[str, Tensor]]   action, new state
 //   distribution(obs, prev_action, first, state) -> Tuple[Dict[str, Tensor], Dict[str, Tensor]]
 //   action_of(params: Dict[str, Tensor]) -> Tensor                     deterministic action
+//   step_inplace(obs, prev_action, first, state) -> like forward, but writes the new step into
+//           the state's own tensors instead of copying the memory (as the native act())
 // state keys: "k_<l>", "v_<l>" [B, max_len, hidden] float32 per layer (ring buffers), "valid"
 // [B, max_len] bool, "offset" int64 scalar (ring slot of the oldest step), exactly as TxlState.
-// forward/distribution never modify their inputs.
+// forward/distribution never modify their inputs; step_inplace modifies `state`.
 torch::jit::Module export_policy(models::CecPolicyImpl& policy, const ExportOptions& options = {});
 
 // The metadata JSON of an exported module (also stored in the archive as kMetadataFile).

@@ -268,6 +268,39 @@ TEST_CASE("export: manip with two 84x84 cameras and GroupNorm matches the native
   check_close(compare(policy, 30, 2, 5, 7));
 }
 
+TEST_CASE("export: forward leaves its input state alone; step_inplace gives the same steps in place", "[export]") {
+  torch::NoGradGuard no_grad;
+  CecPolicy policy(small_maze("symbolic"));
+  policy->eval();
+  auto m = export_policy(*policy);
+  auto step_inplace = m.get_method("step_inplace");
+  c10::IValue pure = m.run_method("initial_state", int64_t{2}), inplace = m.run_method("initial_state", int64_t{2});
+  torch::Tensor prev = torch::full({2}, -1, torch::kInt64);
+  for (int t = 0; t < 60; ++t) {
+    const Dict obs = to_dict(random_obs(policy, 2));
+    const auto first = torch::full({2}, t == 0, torch::kBool);
+    const auto before = cec::exporting::from_state_dict(
+        c10::impl::toTypedDict<std::string, torch::Tensor>(pure.toGenericDict())).clone();
+    auto a = m.forward({obs, prev, first, pure}).toTuple();
+    const auto after = cec::exporting::from_state_dict(
+        c10::impl::toTypedDict<std::string, torch::Tensor>(pure.toGenericDict()));
+    REQUIRE(after.offset == before.offset);
+    REQUIRE(torch::equal(after.k_bmd[0], before.k_bmd[0]));
+    REQUIRE(torch::equal(after.valid_bm, before.valid_bm));
+    const auto k_in = inplace.toGenericDict().at("k_1").toTensor();
+    auto b = step_inplace({obs, prev, first, inplace}).toTuple();
+    CHECK(b->elements()[1].toGenericDict().at("k_1").toTensor().data_ptr() == k_in.data_ptr());
+    REQUIRE(torch::equal(a->elements()[0].toTensor(), b->elements()[0].toTensor()));
+    pure = a->elements()[1];
+    inplace = b->elements()[1];
+    prev = a->elements()[0].toTensor();
+  }
+  const auto s1 = cec::exporting::from_state_dict(c10::impl::toTypedDict<std::string, torch::Tensor>(pure.toGenericDict()));
+  const auto s2 = cec::exporting::from_state_dict(c10::impl::toTypedDict<std::string, torch::Tensor>(inplace.toGenericDict()));
+  CHECK(s1.offset == s2.offset);
+  CHECK(torch::equal(s1.k_bmd[1], s2.k_bmd[1]));
+}
+
 TEST_CASE("export: wrong keys, shapes and dtypes name the expected spec", "[export]") {
   torch::NoGradGuard no_grad;
   CecPolicy maze(small_maze("symbolic"));
