@@ -201,6 +201,12 @@ Comparison compare(CecPolicy& policy, int64_t steps, int64_t B, uint64_t seed, i
 }
 
 void check_close(const Comparison& c) {
+  if (std::getenv("CEC_TEST_VERBOSE"))
+    std::printf("steps %lld: params %.3g, memory %.3g, native step path %.3g, continuous actions %.3g, argmax "
+                "mismatches %lld, near-ties %lld, restarts %lld\n",
+                static_cast<long long>(c.steps), c.params, c.memory, c.step_path, c.actions,
+                static_cast<long long>(c.action_mismatches), static_cast<long long>(c.close_calls),
+                static_cast<long long>(c.resets));
   INFO("max |params diff| " << c.params << ", memory " << c.memory << ", native step path " << c.step_path
                              << ", continuous actions " << c.actions << ", argmax near-ties skipped " << c.close_calls
                              << ", run restarts " << c.resets);
@@ -459,6 +465,16 @@ TEST_CASE("export: cec-run-policy drives a maze task", "[export][runner]") {
   CHECK_THAT(text, Catch::Contains("episode 0: success") && Catch::Contains("episode 2: success") &&
                        Catch::Contains("summary: episodes 3"));
 
+  // A manipulation policy (low-dim keys, GMM) on Lift.
+  CecPolicy manip(small_manip("batch", 0));
+  cec::exporting::save_exported(export_policy(*manip), path);
+  const int rc_manip = std::system(
+      (runner.string() + " " + path + " --env lift --episodes 2 --horizon 5 > " + out.string() + " 2>&1").c_str());
+  const std::string manip_text = read_text(out);
+  INFO(manip_text);
+  CHECK(rc_manip == 0);
+  CHECK_THAT(manip_text, Catch::Contains("episode 1: success 0 return 0.000 steps 5") && Catch::Contains("summary: episodes 2"));
+
   // A policy whose observations the env cannot produce is refused, naming the key.
   CecPolicyOptions bad = small_maze("symbolic");
   bad.observations({{"depth", {4, 9, 9}, "uint8"}});
@@ -467,5 +483,35 @@ TEST_CASE("export: cec-run-policy drives a maze task", "[export][runner]") {
   const int rc2 = std::system((runner.string() + " " + path + " --env goal_maze --episodes 1 > " + out.string() + " 2>&1").c_str());
   CHECK(rc2 != 0);
   CHECK_THAT(read_text(out), Catch::Contains("obs['depth']"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("export: `cec export` writes a trained run's policy", "[export][cli]") {
+  const fs::path cec_bin = fs::path(CEC_BINARY_DIR) / "cec";
+  if (!fs::exists(cec_bin)) {
+    WARN("skipped: " << cec_bin << " is not built");
+    return;
+  }
+  const auto dir = temp_dir("cli");
+  const std::string config = std::string(CEC_SOURCE_DIR) + "/scripts/configs/train_synthetic.yaml";
+  const std::string log = (dir / "log.txt").string();
+  REQUIRE(std::system(("CEC_THREADS=1 " + cec_bin.string() + " train " + config + " runs_dir=" + dir.string() +
+                       " train.total_steps=30 train.warmup_steps=5 train.checkpoint_every=30 > " + log + " 2>&1")
+                          .c_str()) == 0);
+  const std::string out = (dir / "policy.pt").string();
+  const int rc = std::system((cec_bin.string() + " export " + (dir / "synthetic").string() + " --out " + out + " > " + log +
+                              " 2>&1").c_str());
+  const std::string text = read_text(log);
+  INFO(text);
+  REQUIRE(rc == 0);
+  CHECK_THAT(text, Catch::Contains("\"exported\"") && Catch::Contains("step_00000030.pt"));
+  std::string meta;
+  auto m = cec::exporting::load_exported(out, &meta);
+  CHECK_THAT(meta, Catch::Contains("\"key\": \"state\"") && Catch::Contains("step_00000030.pt") &&
+                       Catch::Contains("\"n_actions\": 4"));
+  CHECK(m.attr("memory_slots").toInt() == 16);
+  CHECK(std::system((cec_bin.string() + " export " + (dir / "missing").string() + " --out " + out + " > " + log + " 2>&1")
+                        .c_str()) != 0);
+  CHECK_THAT(read_text(log), Catch::Contains("missing: expected a CEC run folder or checkpoint file"));
   fs::remove_all(dir);
 }
