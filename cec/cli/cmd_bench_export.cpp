@@ -3,6 +3,7 @@
 #include <torch/script.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -98,6 +99,24 @@ int run_bench_export(const std::vector<std::string>& argv) {
   line("native_act", native);
   line("exported_forward", exported);
   line("exported_step_inplace", inplace);
+  // Agreement at these sizes: the native step path reads fp16 weight copies (AVX-512 machines),
+  // the export computes in fp32 throughout, so their distribution parameters differ slightly.
+  auto s_native = native_state.clone();
+  c10::IValue s_export = cec::exporting::to_state_dict(native_state.txl.clone());
+  double diff = 0;
+  for (int i = 0; i < 20; ++i) {
+    const auto p = policy->step(obs, prev_on ? prev : torch::Tensor(), first, s_native);
+    auto out = module.run_method("distribution", obs_dict, prev_on ? c10::IValue(prev) : c10::IValue(), first, s_export)
+                   .toTuple();
+    s_export = out->elements()[1];
+    const auto params = out->elements()[0].toGenericDict();
+    const auto mine = params.at(p.is_categorical() ? "logits" : "mix_logits").toTensor();
+    const auto theirs = p.is_categorical() ? p.logits_na : p.mix_logits_nk;
+    diff = std::max(diff, (mine - theirs).abs().max().item<double>());
+  }
+  std::printf("%s\n", cec::core::JsonLine()
+                          .add("bench", "export").add("figure", "max_abs_logit_diff_vs_native_step").add("preset", preset)
+                          .add("steps", 20).add("value", diff).str().c_str());
   std::printf("%s\n", cec::core::JsonLine()
                           .add("bench", "export").add("figure", "exported_over_native").add("preset", preset)
                           .add("value", exported.wall_s / native.wall_s).str().c_str());
