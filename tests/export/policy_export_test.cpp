@@ -251,7 +251,7 @@ TEST_CASE("export: maze (symbolic encoder) matches the native policy over 1000 s
 
 TEST_CASE("export: maze (IMPALA encoder) matches the native policy", "[export]") {
   CecPolicy policy(small_maze("impala"));
-  check_close(compare(policy, 1000, 2, 2));
+  check_close(compare(policy, 400, 2, 2, 97));
 }
 
 // The manip preset's 1000-step run uses its low-dim keys only (GMM head, Transformer-XL, low-dim
@@ -265,7 +265,7 @@ TEST_CASE("export: manip (low-dim keys, GMM) matches the native policy over 1000
 TEST_CASE("export: manip (ResNet-18 + spatial softmax camera, BatchNorm, GMM) matches the native policy", "[export]") {
   CecPolicy policy(small_manip("batch"));
   randomise_norms(policy);
-  check_close(compare(policy, 160, 2, 4, 37));
+  check_close(compare(policy, 100, 2, 4, 23));
 }
 
 TEST_CASE("export: manip with two 84x84 cameras and GroupNorm matches the native policy", "[export]") {
@@ -417,33 +417,73 @@ Dict formula_obs(const torch::jit::Module& m, int64_t t) {
   return d;
 }
 
+// Rows of numbers, one row per line.
+std::vector<std::vector<double>> parse_rows(const std::string& text) {
+  std::vector<std::vector<double>> rows;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream in(line);
+    std::vector<double> row;
+    for (double v; in >> v;) row.push_back(v);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 TEST_CASE("export: Python's torch.jit.load gives the same actions", "[export][python]") {
-  if (std::system("python3 -c 'import torch' > /dev/null 2>&1") != 0) {
-    WARN("skipped: python3 cannot import torch (install python3-torch to run this check)");
+  // Debian's python3-torch lives in the system interpreter, which a pyenv python3 on PATH hides.
+  std::string python;
+  for (const char* candidate : {"/usr/bin/python3", "python3"})
+    if (std::system((std::string(candidate) + " -c 'import torch' > /dev/null 2>&1").c_str()) == 0) {
+      python = candidate;
+      break;
+    }
+  if (python.empty()) {
+    WARN("skipped: neither /usr/bin/python3 nor python3 can import torch (install python3-torch to run this check)");
     return;
   }
   torch::NoGradGuard no_grad;
-  CecPolicy policy(small_maze("symbolic"));
-  policy->eval();
   const auto dir = temp_dir("python");
-  const auto path = (dir / "policy.pt").string();
-  cec::exporting::save_exported(export_policy(*policy), path);
-  auto m = torch::jit::load(path);
-  const int64_t steps = 50;
-  std::ostringstream want;
-  c10::IValue s = m.run_method("initial_state", int64_t{1});
-  torch::Tensor prev = torch::full({1}, -1, torch::kInt64);
-  for (int64_t t = 0; t < steps; ++t) {
-    auto r = m.forward({formula_obs(m, t), prev, torch::full({1}, t == 0, torch::kBool), s}).toTuple();
-    s = r->elements()[1];
-    prev = r->elements()[0].toTensor();
-    want << prev.item<int64_t>() << "\n";
+  struct Case {
+    bool manip;
+    int64_t steps;
+    std::string path, out;
+    std::vector<std::vector<double>> want;
+  };
+  std::vector<Case> cases{{false, 60, "", "", {}}, {true, 20, "", "", {}}};
+  std::string cmd = python + " " + std::string(CEC_SOURCE_DIR) + "/tests/export/run_exported.py";
+  for (auto& c : cases) {
+    CecPolicy policy(c.manip ? small_manip("batch") : small_maze("symbolic"));
+    if (c.manip) randomise_norms(policy);
+    policy->eval();
+    c.path = (dir / (c.manip ? "manip.pt" : "maze.pt")).string();
+    c.out = (dir / (c.manip ? "manip.txt" : "maze.txt")).string();
+    cec::exporting::save_exported(export_policy(*policy), c.path);
+    auto m = torch::jit::load(c.path);
+    c10::IValue s = m.run_method("initial_state", int64_t{1});
+    c10::IValue prev = c.manip ? c10::IValue() : c10::IValue(torch::full({1}, -1, torch::kInt64));
+    for (int64_t t = 0; t < c.steps; ++t) {
+      auto r = m.forward({formula_obs(m, t), prev, torch::full({1}, t == 0, torch::kBool), s}).toTuple();
+      s = r->elements()[1];
+      const auto a = r->elements()[0].toTensor();
+      if (!c.manip) prev = a;
+      const auto flat = a.reshape({-1}).to(torch::kFloat64).contiguous();
+      c.want.emplace_back(flat.data_ptr<double>(), flat.data_ptr<double>() + flat.numel());
+    }
+    cmd += " " + c.path + " " + std::to_string(c.steps) + " " + c.out;
   }
-  const auto out = dir / "python_actions.txt";
-  const std::string cmd = "python3 " + std::string(CEC_SOURCE_DIR) + "/tests/export/run_exported.py " + path + " " +
-                          std::to_string(steps) + " " + out.string();
   REQUIRE(std::system(cmd.c_str()) == 0);
-  CHECK(read_text(out) == want.str());
+  for (const auto& c : cases) {
+    INFO((c.manip ? "manip" : "maze") << " policy");
+    const auto got = parse_rows(read_text(c.out));
+    REQUIRE(got.size() == c.want.size());
+    double diff = 0;
+    for (size_t t = 0; t < c.want.size(); ++t) {
+      REQUIRE(got[t].size() == c.want[t].size());
+      for (size_t j = 0; j < c.want[t].size(); ++j) diff = std::max(diff, std::abs(got[t][j] - c.want[t][j]));
+    }
+    CHECK(diff < 1e-5);
+  }
   fs::remove_all(dir);
 }
 

@@ -1,5 +1,6 @@
 """Runs a cec exported policy with Python's torch.jit.load on the deterministic inputs of
-tests/export/policy_export_test.cpp (formula_obs) and writes one action per line."""
+tests/export/policy_export_test.cpp (formula_obs) and writes one action per line
+(an integer, or the continuous action's values separated by spaces)."""
 import sys
 
 import torch
@@ -21,19 +22,30 @@ def formula_obs(m, t):
     return obs
 
 
-def main():
-    path, steps, out = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+def run(path, steps, out):
     m = torch.jit.load(path)
     state = m.initial_state(1)
-    prev = torch.full([1], -1, dtype=torch.int64)
+    prev = torch.full([1], -1, dtype=torch.int64) if m.uses_prev_action else None
     lines = []
     with torch.no_grad():
         for t in range(steps):
             action, state = m(formula_obs(m, t), prev, torch.tensor([t == 0]), state)
-            prev = action
-            lines.append(str(int(action.item())))
+            if m.uses_prev_action:
+                prev = action
+            if m.action_discrete:
+                lines.append(str(int(action.item())))
+            else:
+                lines.append(" ".join("%.9g" % v for v in action.reshape(-1).tolist()))
     with open(out, "w") as f:
         f.write("\n".join(lines) + "\n")
+
+
+def main():
+    args = sys.argv[1:]
+    if not args or len(args) % 3:
+        sys.exit("usage: run_exported.py POLICY.pt STEPS OUT.txt [POLICY.pt STEPS OUT.txt ...]")
+    for i in range(0, len(args), 3):
+        run(args[i], int(args[i + 1]), args[i + 2])
 
 
 if __name__ == "__main__":
