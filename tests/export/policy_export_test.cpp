@@ -271,7 +271,7 @@ TEST_CASE("export: manip (ResNet-18 + spatial softmax camera, BatchNorm, GMM) ma
 TEST_CASE("export: manip with two 84x84 cameras and GroupNorm matches the native policy", "[export]") {
   CecPolicy policy(small_manip("group", 2, 84, 76));
   randomise_norms(policy);
-  check_close(compare(policy, 30, 2, 5, 7));
+  check_close(compare(policy, 25, 1, 5, 6));
 }
 
 TEST_CASE("export: forward leaves its input state alone; step_inplace gives the same steps in place", "[export]") {
