@@ -1,8 +1,10 @@
 // `cec export RUN_OR_CHECKPOINT --out policy.pt`: writes a trained CEC policy as a TorchScript
-// module (cec/export, docs/export.md), then loads the file back and runs one step as a check.
+// module (cec/export, docs/export.md), then loads the file back and checks one step against the
+// native model.
 #include <torch/script.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "cec/cli/command.h"
@@ -14,23 +16,37 @@
 
 namespace {
 
-// One step of the file as loaded back, on zero observations: proves the archive is complete.
-void self_check(const std::string& path) {
+// One step of the file as loaded back, on zero observations from an empty memory, against the
+// native fp32 path (forward with T = 1): proves the archive is complete and the weights are the
+// policy's. Returns the largest difference of the distribution parameters.
+double self_check(const std::string& path, cec::models::CecPolicyImpl& policy) {
   torch::NoGradGuard no_grad;
   auto m = cec::exporting::load_exported(path);
   c10::Dict<std::string, torch::Tensor> obs;
-  const auto keys = m.attr("obs_keys").toListRef();
-  const auto shapes = m.attr("obs_shapes").toListRef();
-  const auto dtypes = m.attr("obs_dtypes").toListRef();
-  for (size_t i = 0; i < keys.size(); ++i) {
-    auto shape = shapes[i].toIntVector();
-    shape.insert(shape.begin(), 1);
-    obs.insert(keys[i].toStringRef(),
-               torch::zeros(shape, dtypes[i].toStringRef() == "uint8" ? torch::kUInt8 : torch::kFloat32));
+  cec::models::ObsMap obs_bt;
+  for (const auto& k : policy.observation_spec()) {
+    std::vector<int64_t> shape{1};
+    shape.insert(shape.end(), k.shape.begin(), k.shape.end());
+    const auto x = torch::zeros(shape, k.dtype == "uint8" ? torch::kUInt8 : torch::kFloat32);
+    obs.insert(k.key, x);
+    obs_bt[k.key] = x.unsqueeze(1);
   }
-  const c10::IValue prev = m.attr("uses_prev_action").toBool() ? c10::IValue(torch::full({1}, -1, torch::kInt64))
-                                                               : c10::IValue();
-  m.forward({obs, prev, torch::ones({1}, torch::kBool), m.run_method("initial_state", int64_t{1})});
+  const bool uses_prev = policy.options().use_prev_action();
+  const auto prev = torch::full({1}, -1, torch::kInt64);
+  const auto first = torch::ones({1}, torch::kBool);
+  auto out = m.run_method("distribution", obs, uses_prev ? c10::IValue(prev) : c10::IValue(), first,
+                          m.run_method("initial_state", int64_t{1}))
+                 .toTuple();
+  const auto params = out->elements()[0].toGenericDict();
+  const auto native = policy.forward(obs_bt, uses_prev ? prev.unsqueeze(1) : torch::Tensor(), first.unsqueeze(1),
+                                     policy.initial_state(1));
+  auto diff = [](const torch::Tensor& a, const torch::Tensor& b) {
+    return (a - b.reshape(a.sizes())).abs().max().item<double>();
+  };
+  if (native.params.is_categorical()) return diff(params.at("logits").toTensor(), native.params.logits_na);
+  return std::max({diff(params.at("means").toTensor(), native.params.means_nka),
+                   diff(params.at("scales").toTensor(), native.params.scales_nka),
+                   diff(params.at("mix_logits").toTensor(), native.params.mix_logits_nk)});
 }
 
 int run_export(const std::vector<std::string>& argv) {
@@ -44,7 +60,10 @@ int run_export(const std::vector<std::string>& argv) {
   policy->eval();
   auto module = cec::exporting::export_policy(*policy, {args.get("--preset", ""), checkpoint});
   cec::exporting::save_exported(module, out);
-  self_check(out);
+  const double check_diff = self_check(out, *policy);
+  if (!(check_diff < 1e-4))
+    throw cec::Error("cec export: " + out + " does not reproduce the policy: its first step differs by " +
+                     std::to_string(check_diff) + " (tolerance 1e-4) from the native model");
   int64_t params = 0;
   for (const auto& p : policy->parameters()) params += p.numel();
   std::printf("%s\n", cec::core::JsonLine()
@@ -53,6 +72,7 @@ int run_export(const std::vector<std::string>& argv) {
                           .add("preset", module.attr("preset").toStringRef())
                           .add("parameters", params)
                           .add("memory_slots", module.attr("memory_slots").toInt())
+                          .add("check_max_abs_diff", check_diff)
                           .add_raw("observation_spec", module.attr("observation_spec_json").toStringRef())
                           .add_raw("action_spec", module.attr("action_spec_json").toStringRef())
                           .str()
@@ -68,6 +88,6 @@ CEC_COMMAND("export", "write a trained CEC policy as a TorchScript module (docs/
             "                     the policy options come from the run's config.yaml\n"
             "  --out              the file to write (TorchScript archive with the metadata)\n"
             "  --preset           name recorded in the metadata (default: maze for categorical, manip for GMM)\n"
-            "The file is loaded back and stepped once before the command reports success.\n"
+            "The file is loaded back and its first step compared with the native model's (within 1e-4).\n"
             "Run it with `cec-run-policy policy.pt --env TASK` or torch.jit.load in Python.",
             run_export);

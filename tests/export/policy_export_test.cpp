@@ -544,7 +544,7 @@ TEST_CASE("export: `cec export` writes a trained run's policy", "[export][cli]")
   const std::string text = read_text(log);
   INFO(text);
   REQUIRE(rc == 0);
-  CHECK_THAT(text, Catch::Contains("\"exported\"") && Catch::Contains("step_00000030.pt"));
+  CHECK_THAT(text, Catch::Contains("\"exported\"") && Catch::Contains("step_00000030.pt") && Catch::Contains("check_max_abs_diff"));
   std::string meta;
   auto m = cec::exporting::load_exported(out, &meta);
   CHECK_THAT(meta, Catch::Contains("\"key\": \"state\"") && Catch::Contains("step_00000030.pt") &&
