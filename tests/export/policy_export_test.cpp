@@ -1,5 +1,5 @@
 // Tests of cec/export/policy_export: the exported TorchScript module against the native policy
-// (actions, distribution parameters, memory), input errors, save/load, Python, cec-run-policy.
+// (actions, distribution parameters, memory), input errors, save/load, Python's torch.jit.load.
 #include <catch2/catch.hpp>
 #include <torch/script.h>
 #include <torch/torch.h>
@@ -11,6 +11,7 @@
 #include <string>
 
 #include "cec/export/policy_export.h"
+#include "export/fixtures.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;
@@ -20,74 +21,9 @@ using cec::models::CecPolicyOptions;
 using cec::models::HeadParams;
 using cec::models::ObsMap;
 using cec::models::PolicyState;
-using Dict = c10::Dict<std::string, torch::Tensor>;
+using namespace cec::export_test;
 
 namespace {
-
-// Sizes chosen so that the native one-step path (act/step) runs in fp32 too: its fp16 weight
-// kernels only take input widths that are multiples of 16 (hidden 20, pointwise 60 are not).
-void small_txl(CecPolicyOptions& o) {
-  o.txl().hidden(20).layers(2).heads(4).pointwise_ratio(3).context_len(8).memory_size(40).n_rel_basis(5);
-}
-
-CecPolicyOptions small_maze(const std::string& encoder) {
-  CecPolicyOptions o;
-  if (encoder == "symbolic") {
-    o.observations({{"symbolic", {4, 9, 9}, "uint8"}}).encoder("symbolic");
-    o.symbolic().channels({8, 8}).out_dim(24);
-  } else {
-    o.observations({{"rgb", {3, 20, 24}, "uint8"}}).encoder("impala");
-    o.impala().channels({4, 8}).out_dim(24);
-  }
-  small_txl(o);
-  o.categorical().hidden(16).last_layer_gain(1.0);
-  return o;
-}
-
-// One small camera (crop 20 of 24), the robomimic low-dim keys, GMM head.
-CecPolicyOptions small_manip(const std::string& norm, int cameras = 1, int64_t side = 24, int64_t crop = 20) {
-  CecPolicyOptions o = CecPolicyOptions::manip();
-  std::vector<cec::models::ObsKeySpec> obs;
-  if (cameras >= 1) obs.push_back({"agentview_image", {3, side, side}, "uint8"});
-  if (cameras >= 2) obs.push_back({"robot0_eye_in_hand_image", {3, side, side}, "uint8"});
-  obs.push_back({"robot0_eef_pos", {3}, "float32"});
-  obs.push_back({"robot0_eef_quat", {4}, "float32"});
-  obs.push_back({"robot0_gripper_qpos", {2}, "float32"});
-  o.observations(obs);
-  o.camera().crop_height(crop).crop_width(crop).feature_dim(16).spatial_softmax().keypoints(8);
-  o.camera().resnet().norm(norm);
-  small_txl(o);
-  o.gmm().hidden(16).modes(3).mean_last_layer_gain(1.0);
-  return o;
-}
-
-// Random BatchNorm statistics and affine parameters, so the export's eval-mode norms are tested
-// against something other than the identity.
-void randomise_norms(CecPolicy& policy) {
-  torch::NoGradGuard no_grad;
-  for (auto& b : policy->named_buffers()) {
-    if (b.key().find("running_mean") != std::string::npos) b.value().uniform_(-0.2, 0.2);
-    if (b.key().find("running_var") != std::string::npos) b.value().uniform_(0.5, 1.5);
-  }
-  for (auto& p : policy->named_parameters())
-    if (p.key().find("bn") != std::string::npos) p.value().uniform_(0.5, 1.5);
-}
-
-ObsMap random_obs(const CecPolicy& policy, int64_t B) {
-  ObsMap obs;
-  for (const auto& k : policy->observation_spec()) {
-    std::vector<int64_t> shape{B};
-    shape.insert(shape.end(), k.shape.begin(), k.shape.end());
-    obs[k.key] = k.dtype == "uint8" ? torch::randint(0, 256, shape, torch::kUInt8) : torch::randn(shape);
-  }
-  return obs;
-}
-
-Dict to_dict(const ObsMap& obs) {
-  Dict d;
-  for (const auto& [k, v] : obs) d.insert(k, v);
-  return d;
-}
 
 torch::Tensor linearize(const torch::Tensor& ring, int64_t offset) {
   const int64_t m = ring.size(1);
@@ -226,20 +162,6 @@ std::string error_of(const std::function<void()>& f) {
     return e.what();
   }
   return "";
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("cec_export_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 }  // namespace
@@ -484,74 +406,5 @@ TEST_CASE("export: Python's torch.jit.load gives the same actions", "[export][py
     }
     CHECK(diff < 1e-5);
   }
-  fs::remove_all(dir);
-}
-
-TEST_CASE("export: cec-run-policy drives a maze task", "[export][runner]") {
-  const fs::path runner = fs::path(CEC_BINARY_DIR) / "cec-run-policy";
-  REQUIRE(fs::exists(runner));
-  CecPolicyOptions o = small_maze("symbolic");
-  CecPolicy policy(o);
-  const auto dir = temp_dir("runner");
-  const auto path = (dir / "policy.pt").string();
-  cec::exporting::save_exported(export_policy(*policy), path);
-  const auto out = dir / "out.txt";
-  const std::string cmd = runner.string() + " " + path +
-                          " --env goal_maze --difficulty 1 --episodes 3 --seed 5 --horizon 40 > " + out.string() + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  const std::string text = read_text(out);
-  INFO(text);
-  REQUIRE(rc == 0);
-  CHECK_THAT(text, Catch::Contains("episode 0: success") && Catch::Contains("episode 2: success") &&
-                       Catch::Contains("summary: episodes 3"));
-
-  // A manipulation policy (low-dim keys, GMM) on Lift.
-  CecPolicy manip(small_manip("batch", 0));
-  cec::exporting::save_exported(export_policy(*manip), path);
-  const int rc_manip = std::system(
-      (runner.string() + " " + path + " --env lift --episodes 2 --horizon 5 > " + out.string() + " 2>&1").c_str());
-  const std::string manip_text = read_text(out);
-  INFO(manip_text);
-  CHECK(rc_manip == 0);
-  CHECK_THAT(manip_text, Catch::Contains("episode 1: success 0 return 0.000 steps 5") && Catch::Contains("summary: episodes 2"));
-
-  // A policy whose observations the env cannot produce is refused, naming the key.
-  CecPolicyOptions bad = small_maze("symbolic");
-  bad.observations({{"depth", {4, 9, 9}, "uint8"}});
-  CecPolicy bad_policy(bad);
-  cec::exporting::save_exported(export_policy(*bad_policy), path);
-  const int rc2 = std::system((runner.string() + " " + path + " --env goal_maze --episodes 1 > " + out.string() + " 2>&1").c_str());
-  CHECK(rc2 != 0);
-  CHECK_THAT(read_text(out), Catch::Contains("obs['depth']"));
-  fs::remove_all(dir);
-}
-
-TEST_CASE("export: `cec export` writes a trained run's policy", "[export][cli]") {
-  const fs::path cec_bin = fs::path(CEC_BINARY_DIR) / "cec";
-  if (!fs::exists(cec_bin)) {
-    WARN("skipped: " << cec_bin << " is not built");
-    return;
-  }
-  const auto dir = temp_dir("cli");
-  const std::string config = std::string(CEC_SOURCE_DIR) + "/scripts/configs/train_synthetic.yaml";
-  const std::string log = (dir / "log.txt").string();
-  REQUIRE(std::system(("CEC_THREADS=1 " + cec_bin.string() + " train " + config + " runs_dir=" + dir.string() +
-                       " train.total_steps=30 train.warmup_steps=5 train.checkpoint_every=30 > " + log + " 2>&1")
-                          .c_str()) == 0);
-  const std::string out = (dir / "policy.pt").string();
-  const int rc = std::system((cec_bin.string() + " export " + (dir / "synthetic").string() + " --out " + out + " > " + log +
-                              " 2>&1").c_str());
-  const std::string text = read_text(log);
-  INFO(text);
-  REQUIRE(rc == 0);
-  CHECK_THAT(text, Catch::Contains("\"exported\"") && Catch::Contains("step_00000030.pt") && Catch::Contains("check_max_abs_diff"));
-  std::string meta;
-  auto m = cec::exporting::load_exported(out, &meta);
-  CHECK_THAT(meta, Catch::Contains("\"key\": \"state\"") && Catch::Contains("step_00000030.pt") &&
-                       Catch::Contains("\"n_actions\": 4"));
-  CHECK(m.attr("memory_slots").toInt() == 16);
-  CHECK(std::system((cec_bin.string() + " export " + (dir / "missing").string() + " --out " + out + " > " + log + " 2>&1")
-                        .c_str()) != 0);
-  CHECK_THAT(read_text(log), Catch::Contains("missing: expected a CEC run folder or checkpoint file"));
   fs::remove_all(dir);
 }
