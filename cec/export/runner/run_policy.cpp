@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -225,12 +226,13 @@ int run(const std::vector<std::string>& argv) {
   cec::core::Args args(argv);
   args.allow_only({"--env", "--difficulty", "--episodes", "--seed", "--horizon", "--threads"});
   const std::string path = args.positional(0, "POLICY.pt (a file written by `cec export`)");
-  if (!args.has("--env")) cec::fail_input("cec-run-policy", "--env", "a task name", "none");
+  if (!args.has("--env")) cec::fail_input("arguments", "--env", "a task name", "none");
   const int64_t episodes = args.get_int("--episodes", 10);
-  if (episodes < 1) cec::fail_input("cec-run-policy", "--episodes", "a positive integer", std::to_string(episodes));
+  if (episodes < 1) cec::fail_input("arguments", "--episodes", "a positive integer", std::to_string(episodes));
   const uint64_t seed = static_cast<uint64_t>(args.get_int("--seed", 0));
   cec::core::init_runtime(static_cast<int>(args.get_int("--threads", 1)));
 
+  if (!std::filesystem::is_regular_file(path)) cec::fail_input(path, "", "a file written by `cec export`", "no such file");
   torch::jit::ExtraFilesMap extra{{"cec_metadata.json", ""}};
   torch::jit::Module m;
   try {
