@@ -52,7 +52,7 @@ torch::Tensor top_gap(const torch::Tensor& logits) {
 }
 
 struct Comparison {
-  double params = 0, memory = 0, step_path = 0, actions = 0;
+  double params = 0, memory = 0, step_path = 0, step_memory = 0, actions = 0;
   int64_t steps = 0, action_mismatches = 0, close_calls = 0, resets = 0;
 };
 
@@ -125,8 +125,9 @@ Comparison compare(CecPolicy& policy, int64_t steps, int64_t B, uint64_t seed, i
     REQUIRE(s.offset == fast.txl.offset);
     for (size_t l = 0; l < s.k_bmd.size(); ++l) {
       c.memory = std::max({c.memory, max_diff(linearize(s.k_bmd[l], s.offset), ref.txl.k_bmd[l]),
-                           max_diff(linearize(s.v_bmd[l], s.offset), ref.txl.v_bmd[l]),
-                           max_diff(s.k_bmd[l], fast.txl.k_bmd[l]), max_diff(s.v_bmd[l], fast.txl.v_bmd[l])});
+                           max_diff(linearize(s.v_bmd[l], s.offset), ref.txl.v_bmd[l])});
+      c.step_memory = std::max({c.step_memory, max_diff(s.k_bmd[l], fast.txl.k_bmd[l]),
+                                max_diff(s.v_bmd[l], fast.txl.v_bmd[l])});
     }
     REQUIRE(torch::equal(linearize(s.valid_bm, s.offset), ref.txl.valid_bm));
     REQUIRE(torch::equal(s.valid_bm, fast.txl.valid_bm));
@@ -136,23 +137,29 @@ Comparison compare(CecPolicy& policy, int64_t steps, int64_t B, uint64_t seed, i
   return c;
 }
 
-void check_close(const Comparison& c) {
+// fp32_step_path: the native step() ran in fp32 (the small test sizes); at the presets' widths it
+// reads fp16 weights, and its difference is only reported.
+void check_close(const Comparison& c, bool fp32_step_path = true, int64_t min_resets = 4) {
   if (std::getenv("CEC_TEST_VERBOSE"))
-    std::printf("steps %lld: params %.3g, memory %.3g, native step path %.3g, continuous actions %.3g, argmax "
-                "mismatches %lld, near-ties %lld, restarts %lld\n",
-                static_cast<long long>(c.steps), c.params, c.memory, c.step_path, c.actions,
+    std::printf("steps %lld: params %.3g, memory %.3g, native step path %.3g (memory %.3g), continuous actions %.3g, "
+                "argmax mismatches %lld, near-ties %lld, restarts %lld\n",
+                static_cast<long long>(c.steps), c.params, c.memory, c.step_path, c.step_memory, c.actions,
                 static_cast<long long>(c.action_mismatches), static_cast<long long>(c.close_calls),
                 static_cast<long long>(c.resets));
   INFO("max |params diff| " << c.params << ", memory " << c.memory << ", native step path " << c.step_path
+                             << " (memory " << c.step_memory << ")"
                              << ", continuous actions " << c.actions << ", argmax near-ties skipped " << c.close_calls
                              << ", run restarts " << c.resets);
   CHECK(c.params < 1e-5);
   CHECK(c.memory < 1e-5);
   CHECK(c.actions < 1e-5);
-  CHECK(c.step_path < 1e-5);
+  if (fp32_step_path) {
+    CHECK(c.step_path < 1e-5);
+    CHECK(c.step_memory < 1e-5);
+  }
   CHECK(c.action_mismatches == 0);
   CHECK(c.close_calls < c.steps / 50 + 1);
-  CHECK(c.resets >= 4);
+  CHECK(c.resets >= min_resets);
 }
 
 std::string error_of(const std::function<void()>& f) {
@@ -194,6 +201,16 @@ TEST_CASE("export: manip with two 84x84 cameras and GroupNorm matches the native
   CecPolicy policy(small_manip("group", 2, 84, 76));
   randomise_norms(policy);
   check_close(compare(policy, 25, 1, 5, 6));
+}
+
+// The paper presets at full size (IMPALA 3x72x96 + TXL 256/4 layers/memory 500; two ResNet-18
+// cameras 84x84 + TXL 400/2 layers/memory 200 + GMM) for a few steps, against forward().
+TEST_CASE("export: the maze and manip presets at full size match forward()", "[export]") {
+  CecPolicy maze(CecPolicyOptions::maze());
+  check_close(compare(maze, 12, 1, 6, 5), false, 2);
+  CecPolicy manip(CecPolicyOptions::manip());
+  randomise_norms(manip);
+  check_close(compare(manip, 6, 1, 7, 2), false, 2);
 }
 
 TEST_CASE("export: forward leaves its input state alone; step_inplace gives the same steps in place", "[export]") {
