@@ -50,13 +50,8 @@ std::string num(double v) {
   return s;
 }
 
-std::string ints(const std::vector<int64_t>& v) {
-  std::string s = "[";
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
-  return s + "]";
-}
-
-// "[B, 3, 72, 96]"-style spec text used in the error messages.
+// "[B, 3, 72, 96]": the spec text of the error messages, and the TorchScript list the shape is
+// compared with (B is the batch variable there).
 std::string lead_shape(const std::vector<int64_t>& shape) {
   std::string s = "[B";
   for (auto d : shape) s += ", " + std::to_string(d);
@@ -246,10 +241,7 @@ void check_method(Writer& W, const CecPolicyOptions& o) {
     const std::string spec = "a " + lead_shape(k.shape) + " " + k.dtype + " tensor";
     W.line(1, "if " + py_str(k.key) + " not in obs:");
     W.line(2, fail(key, spec, "\"no such key (keys: \" + str(obs.keys()) + \")\""));
-    std::vector<int64_t> shape = k.shape;
-    std::string want = "[B";
-    for (auto d : shape) want += ", " + std::to_string(d);
-    want += "]";
+    const std::string want = lead_shape(k.shape);
     const int code = k.dtype == "uint8" ? kUInt8 : kFloat32;
     W.line(1, "x = obs[" + py_str(k.key) + "]");
     W.line(1, "if x.shape != " + want + " or x.dtype != " + std::to_string(code) + ":");
@@ -294,7 +286,7 @@ void check_method(Writer& W, const CecPolicyOptions& o) {
   W.blank();
 }
 
-void encode_method(Writer& W, const CecPolicyImpl& policy, const CecPolicyOptions& o) {
+void encode_method(Writer& W, const CecPolicyOptions& o) {
   std::vector<ObsKeySpec> images, low_dim;
   for (const auto& k : o.observations()) (k.is_image() ? images : low_dim).push_back(k);
   auto by_key = [](const ObsKeySpec& a, const ObsKeySpec& b) { return a.key < b.key; };
@@ -316,7 +308,6 @@ void encode_method(Writer& W, const CecPolicyImpl& policy, const CecPolicyOption
   }
   W.line(1, "return " + linear(W, "torch.cat(feats, -1)", "in_proj"));
   W.blank();
-  (void)policy;
 }
 
 void txl_method(Writer& W, const CecPolicyOptions& o) {
@@ -458,7 +449,7 @@ std::string policy_source(CecPolicyImpl& policy) {
   Writer W(policy);
   dtype_name(W);
   check_method(W, o);
-  encode_method(W, policy, o);
+  encode_method(W, o);
   txl_method(W, o);
   head_methods(W, o);
   public_methods(W, o);
