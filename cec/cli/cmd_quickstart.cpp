@@ -6,7 +6,9 @@
 
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
+#include <thread>
 
 #include "cec/cli/command.h"
 #include "cec/cli/policy_loading.h"
@@ -27,13 +29,15 @@ using namespace cec;
 struct QuickstartConfig {
   std::string out = "runs/quickstart";
   envs::maze::MazeEnvOptions env;
-  double test_difficulty = 4;                 // rooms at test time (paper: 20)
-  std::vector<double> train_levels{1, 2, 3};  // task-difficulty levels (paper: 5, 10, 15)
+  // PPO improves on one room within a CPU budget but not on two (docs/ppo.md), so the quickstart's
+  // ladder is 1 room (train) -> 2 rooms (test); the paper's is 5/10/15 -> 20.
+  double test_difficulty = 2;              // rooms at test time (paper: 20)
+  std::vector<double> train_levels{1};     // task-difficulty levels (paper: 5, 10, 15)
   rl::PpoOptions ppo;
-  int64_t lp_frames = 400000;                 // PPO at the test level: LP data + RL oracle
-  int64_t td_frames_per_level = 150000;       // curriculum PPO per level (train levels + test)
-  int64_t lp_episodes = 270;                  // LP curriculum: evenly spaced episodes ...
-  int64_t lp_levels = 9;                      // ... split by stage into levels, one per sequence slot
+  int64_t lp_frames = 240000;              // PPO at the test level: LP data + RL oracle
+  int64_t td_frames_per_level = 120000;    // curriculum PPO per level (train levels + test)
+  int64_t lp_episodes = 180;                  // LP curriculum: evenly spaced episodes ...
+  int64_t lp_levels = 6;                      // ... split by stage into levels, one per sequence slot
   int64_t td_episodes_per_level = 100;
   int64_t td_c_max = 3;
   int64_t bc_episodes = 100;                  // BC w/ expert data: the RL oracle's last episodes
@@ -45,18 +49,22 @@ struct QuickstartConfig {
   QuickstartConfig() {
     env.task = "goal_maze";
     env.observation = "symbolic";
-    env.horizon = 150;
-    ppo.num_envs = 32;
-    ppo.env_threads = 2;
-    ppo.rollout = 64;
+    env.horizon = 60;
+    // The settings of the PPO learning test (tests/rl/test_ppo_learns.cpp), which learns one room.
+    ppo.num_envs = 16;
+    ppo.env_threads = 1;
+    ppo.rollout = 32;
     ppo.bptt = 16;
-    ppo.hidden = 128;
-    ppo.checkpoint_every = 10;
+    ppo.hidden = 64;
+    ppo.symbolic.channels({16, 32}).out_dim(64);
+    ppo.lr = 5e-4;
+    ppo.gamma = 0.97;
+    ppo.checkpoint_every = 20;
     policy = models::CecPolicyOptions::maze();
     policy.encoder("symbolic");
     policy.observations({models::ObsKeySpec{"symbolic", {4, 9, 9}, "uint8"}});
     policy.txl().hidden(64).layers(2).heads(4).context_len(200).memory_size(400);
-    policy.symbolic().out_dim(128);
+    policy.symbolic().channels({16, 32}).out_dim(128);
     policy.categorical().hidden(64);
     loader.chunk_len = 200;
     loader.max_chunks = 4;
@@ -64,10 +72,11 @@ struct QuickstartConfig {
     loader.threads = 1;
     train = train::TrainerOptions::maze();
     train.lr = 1e-3;
-    train.warmup_steps = 50;
-    train.total_steps = 600;
-    train.steps = 600;
-    train.checkpoint_every = 200;
+    // 250 steps: about 70 s per model on 2 cores (3.6 steps/s on the LP curriculum's two chunks).
+    train.warmup_steps = 25;
+    train.total_steps = 250;
+    train.steps = 250;
+    train.checkpoint_every = 125;
     train.log_every = 20;
     eval.runs = 20;
     eval.batch = 20;
@@ -165,6 +174,13 @@ std::string run_cec(const QuickstartConfig& qs, const std::string& name, const c
 
 int run_quickstart(const std::vector<std::string>& argv) {
   const auto t0 = std::chrono::steady_clock::now();
+  auto stage_done = [&, last = t0](const char* stage) mutable {
+    const auto now = std::chrono::steady_clock::now();
+    spdlog::info("quickstart: {} done in {:.1f} min ({:.1f} min in all)", stage,
+                 std::chrono::duration<double>(now - last).count() / 60.0,
+                 std::chrono::duration<double>(now - t0).count() / 60.0);
+    last = now;
+  };
   const core::Args args(argv);
   args.allow_only({});
   const std::string file = args.positionals().empty() ? "" : args.positionals()[0];
@@ -180,13 +196,36 @@ int run_quickstart(const std::vector<std::string>& argv) {
   lp.levels.clear();
   lp.frames_per_level.clear();
   lp.total_frames = qs.lp_frames;
-  run_ppo(lp, qs.out + "/ppo_lp");
   rl::PpoOptions td = lp;
   td.levels = qs.train_levels;
   td.levels.push_back(qs.test_difficulty);
   td.frames_per_level.assign(td.levels.size(), qs.td_frames_per_level);
   td.seed = lp.seed + 1;
-  run_ppo(td, qs.out + "/ppo_td");
+  // The two source agents are small networks: one LibTorch thread each, side by side on the two
+  // cores, is faster than both threads for one agent after the other.
+  {
+    const int threads = torch::get_num_threads();
+    torch::set_num_threads(1);
+    std::exception_ptr td_error;
+    std::thread td_thread([&] {
+      try {
+        run_ppo(td, qs.out + "/ppo_td");
+      } catch (...) {
+        td_error = std::current_exception();
+      }
+    });
+    std::exception_ptr lp_error;
+    try {
+      run_ppo(lp, qs.out + "/ppo_lp");
+    } catch (...) {
+      lp_error = std::current_exception();
+    }
+    td_thread.join();
+    torch::set_num_threads(threads);
+    if (lp_error) std::rethrow_exception(lp_error);
+    if (td_error) std::rethrow_exception(td_error);
+  }
+  stage_done("1. source agents");
 
   // 2. CEC and the baselines.
   curricula::CurriculumSpec lp_curriculum;
@@ -220,6 +259,7 @@ int run_quickstart(const std::vector<std::string>& argv) {
   const std::string cec_td = run_cec(qs, "cec_td", td_curriculum, qs.td_c_max, true);
   const std::string bc = run_cec(qs, "bc_expert", bc_curriculum, 5, false);
   const std::string no_xattn = run_cec(qs, "cec_lp_no_cross_episodic", lp_curriculum, 1, false);
+  stage_done("2. imitation training");
 
   // 3. Evaluation.
   struct Method {
@@ -256,6 +296,8 @@ int run_quickstart(const std::vector<std::string>& argv) {
     spdlog::info("quickstart: {}: {:.1f} +- {:.1f}", m.label, 100 * row.score.mean, 100 * row.score.std);
     rows.push_back(row);
   }
+
+  stage_done("3. evaluation");
 
   // 4. Report.
   const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60.0;

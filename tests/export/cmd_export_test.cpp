@@ -13,7 +13,7 @@
 using namespace cec::export_test;
 using cec::exporting::export_policy;
 
-TEST_CASE("export: `cec export` writes a trained run's policy", "[export][cli]") {
+TEST_CASE("`cec export` writes a trained run's policy", "[export][cli]") {
   const fs::path cec_bin = fs::path(CEC_BINARY_DIR) / "cec";
   if (!fs::exists(cec_bin)) {
     WARN("skipped: " << cec_bin << " is not built");

@@ -173,12 +173,12 @@ std::string error_of(const std::function<void()>& f) {
 
 }  // namespace
 
-TEST_CASE("export: maze (symbolic encoder) matches the native policy over 1000 steps", "[export]") {
+TEST_CASE("maze (symbolic encoder) matches the native policy over 1000 steps", "[export]") {
   CecPolicy policy(small_maze("symbolic"));
   check_close(compare(policy, 1000, 2, 1));
 }
 
-TEST_CASE("export: maze (IMPALA encoder) matches the native policy", "[export]") {
+TEST_CASE("maze (IMPALA encoder) matches the native policy", "[export]") {
   CecPolicy policy(small_maze("impala"));
   check_close(compare(policy, 400, 2, 2, 97));
 }
@@ -186,18 +186,18 @@ TEST_CASE("export: maze (IMPALA encoder) matches the native policy", "[export]")
 // The manip preset's 1000-step run uses its low-dim keys only (GMM head, Transformer-XL, low-dim
 // concatenation); the ResNet-18 camera encoder costs ~5 ms a call even on tiny images, so the
 // runs with cameras are shorter.
-TEST_CASE("export: manip (low-dim keys, GMM) matches the native policy over 1000 steps", "[export]") {
+TEST_CASE("manip (low-dim keys, GMM) matches the native policy over 1000 steps", "[export]") {
   CecPolicy policy(small_manip("batch", 0));
   check_close(compare(policy, 1000, 2, 3));
 }
 
-TEST_CASE("export: manip (ResNet-18 + spatial softmax camera, BatchNorm, GMM) matches the native policy", "[export]") {
+TEST_CASE("manip (ResNet-18 + spatial softmax camera, BatchNorm, GMM) matches the native policy", "[export]") {
   CecPolicy policy(small_manip("batch"));
   randomise_norms(policy);
   check_close(compare(policy, 100, 2, 4, 23));
 }
 
-TEST_CASE("export: manip with two 84x84 cameras and GroupNorm matches the native policy", "[export]") {
+TEST_CASE("manip with two 84x84 cameras and GroupNorm matches the native policy", "[export]") {
   CecPolicy policy(small_manip("group", 2, 84, 76));
   randomise_norms(policy);
   check_close(compare(policy, 25, 1, 5, 6));
@@ -205,7 +205,7 @@ TEST_CASE("export: manip with two 84x84 cameras and GroupNorm matches the native
 
 // The paper presets at full size (IMPALA 3x72x96 + TXL 256/4 layers/memory 500; two ResNet-18
 // cameras 84x84 + TXL 400/2 layers/memory 200 + GMM) for a few steps, against forward().
-TEST_CASE("export: the maze and manip presets at full size match forward()", "[export]") {
+TEST_CASE("the maze and manip presets at full size match forward()", "[export]") {
   CecPolicy maze(CecPolicyOptions::maze());
   check_close(compare(maze, 12, 1, 6, 5), false, 2);
   CecPolicy manip(CecPolicyOptions::manip());
@@ -213,7 +213,7 @@ TEST_CASE("export: the maze and manip presets at full size match forward()", "[e
   check_close(compare(manip, 6, 1, 7, 2), false, 2);
 }
 
-TEST_CASE("export: forward leaves its input state alone; step_inplace gives the same steps in place", "[export]") {
+TEST_CASE("forward leaves its input state alone; step_inplace gives the same steps in place", "[export]") {
   torch::NoGradGuard no_grad;
   CecPolicy policy(small_maze("symbolic"));
   policy->eval();
@@ -246,7 +246,7 @@ TEST_CASE("export: forward leaves its input state alone; step_inplace gives the 
   CHECK(torch::equal(s1.k_bmd[1], s2.k_bmd[1]));
 }
 
-TEST_CASE("export: wrong keys, shapes and dtypes name the expected spec", "[export]") {
+TEST_CASE("wrong keys, shapes and dtypes name the expected spec", "[export]") {
   torch::NoGradGuard no_grad;
   CecPolicy maze(small_maze("symbolic"));
   auto m = export_policy(*maze);
@@ -298,7 +298,7 @@ TEST_CASE("export: wrong keys, shapes and dtypes name the expected spec", "[expo
                     Catch::Contains("dtype float64"));
 }
 
-TEST_CASE("export: save -> torch::jit::load round trip keeps the metadata and the actions", "[export]") {
+TEST_CASE("save -> torch::jit::load round trip keeps the metadata and the actions", "[export]") {
   torch::NoGradGuard no_grad;
   CecPolicy policy(small_manip("batch"));
   randomise_norms(policy);
@@ -369,7 +369,7 @@ std::vector<std::vector<double>> parse_rows(const std::string& text) {
   return rows;
 }
 
-TEST_CASE("export: Python's torch.jit.load gives the same actions", "[export][python]") {
+TEST_CASE("Python's torch.jit.load gives the same actions", "[export][python]") {
   // Debian's python3-torch lives in the system interpreter, which a pyenv python3 on PATH hides.
   std::string python;
   for (const char* candidate : {"/usr/bin/python3", "python3"})

@@ -13,7 +13,7 @@
 using namespace cec::export_test;
 using cec::exporting::export_policy;
 
-TEST_CASE("export: cec-run-policy drives a maze task", "[export][runner]") {
+TEST_CASE("cec-run-policy drives a maze task", "[export][runner]") {
   const fs::path runner = fs::path(CEC_BINARY_DIR) / "cec-run-policy";
   REQUIRE(fs::exists(runner));
   CecPolicyOptions o = small_maze("symbolic");
