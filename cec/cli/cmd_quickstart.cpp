@@ -50,15 +50,7 @@ struct QuickstartConfig {
     env.task = "goal_maze";
     env.observation = "symbolic";
     env.horizon = 60;
-    // The settings of the PPO learning test (tests/rl/test_ppo_learns.cpp), which learns one room.
-    ppo.num_envs = 16;
-    ppo.env_threads = 1;
-    ppo.rollout = 32;
-    ppo.bptt = 16;
-    ppo.hidden = 64;
-    ppo.symbolic.channels({16, 32}).out_dim(64);
-    ppo.lr = 5e-4;
-    ppo.gamma = 0.97;
+    ppo = rl::PpoOptions::cpu_small();  // learns one room (tests/rl/test_ppo_learns.cpp)
     ppo.checkpoint_every = 20;
     policy = models::CecPolicyOptions::maze();
     policy.encoder("symbolic");

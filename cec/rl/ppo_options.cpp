@@ -7,6 +7,23 @@
 
 namespace cec::rl {
 
+PpoOptions PpoOptions::cpu_small() {
+  PpoOptions o;
+  o.env.task = "goal_maze";
+  o.env.observation = "symbolic";
+  o.num_envs = 16;
+  o.env_threads = 1;
+  o.rollout = 32;
+  o.bptt = 16;
+  o.epochs = 4;
+  o.minibatches = 4;
+  o.hidden = 64;
+  o.symbolic.channels({16, 32}).out_dim(64);
+  o.lr = 5e-4;
+  o.gamma = 0.97;
+  return o;
+}
+
 namespace {
 void need(bool ok, const std::string& where, const std::string& key, const std::string& expected,
           const std::string& found) {

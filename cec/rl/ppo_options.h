@@ -51,6 +51,11 @@ struct PpoOptions {
   int checkpoint_every = 10;      // updates between checkpoints (and at each level end)
   std::string device = "cpu";
 
+  // A small agent for CPU-scale runs on the goal maze's symbolic view: 16 envs on one thread,
+  // rollout 32, BPTT 16, GRU 64, symbolic encoder [16, 32] -> 64, lr 5e-4, gamma 0.97. It learns
+  // one room within ~30k frames (tests/rl/test_ppo_learns.cpp); the quickstart uses it.
+  static PpoOptions cpu_small();
+
   template <class V>
   void fields(V& v) {
     v("env", env);

@@ -254,3 +254,40 @@ TEST_CASE("A PPO run killed with SIGKILL and resumed records no episode missing 
   auto pa = a.net()->parameters(), pb = b.net()->parameters();
   for (size_t i = 0; i < pa.size(); ++i) CHECK(torch::equal(pa[i], pb[i]));
 }
+
+// The quickstart builds its two source agents on two threads at once; the initial weights must be
+// those of each run's seed whatever the interleaving (they come from the process-wide generator).
+TEST_CASE("PPO learners built on two threads at once get their seeds' weights", "[rl][ppo]") {
+  auto flat = [](PpoLearner& l) {
+    std::vector<torch::Tensor> ps;
+    for (const auto& p : l.policy().net()->parameters()) ps.push_back(p.detach().flatten());
+    return torch::cat(ps);
+  };
+  PpoOptions a = tiny_options(), b = tiny_options();
+  a.record = b.record = false;
+  b.seed = a.seed + 1;
+  const std::string dir = std::string(CEC_BINARY_DIR) + "/tests/rl_scratch/threads";
+  torch::Tensor want_a, want_b;
+  {
+    PpoLearner la(a, dir + "/a", "test");
+    want_a = flat(la);
+    PpoLearner lb(b, dir + "/b", "test");
+    want_b = flat(lb);
+  }
+  REQUIRE_FALSE(torch::equal(want_a, want_b));
+  for (int round = 0; round < 8; ++round) {
+    torch::Tensor got_a, got_b;
+    std::thread t([&] {
+      PpoLearner lb(b, dir + "/b", "test");
+      got_b = flat(lb);
+    });
+    {
+      PpoLearner la(a, dir + "/a", "test");
+      got_a = flat(la);
+    }
+    t.join();
+    INFO("round " << round);
+    CHECK(torch::equal(got_a, want_a));
+    CHECK(torch::equal(got_b, want_b));
+  }
+}

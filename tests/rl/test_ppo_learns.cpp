@@ -14,24 +14,12 @@ using namespace cec::rl;
 namespace {
 
 PpoOptions learn_options() {
-  PpoOptions o;
-  o.env.task = "goal_maze";
+  PpoOptions o = PpoOptions::cpu_small();
   // One room with a tight horizon: the untrained policy finds the goal in about a third of the
   // episodes, a trained one in about nine of ten (measured: 0.35 -> 0.9 within 30k frames).
   // Two rooms are beyond a test's budget: PPO did not improve on them within 250k frames (docs/ppo.md).
   o.env.difficulty = 1;
-  o.env.observation = "symbolic";
   o.env.horizon = 40;
-  o.num_envs = 16;
-  o.rollout = 32;
-  o.bptt = 16;
-  o.epochs = 4;
-  o.minibatches = 4;
-  o.lr = 5e-4;
-  o.gamma = 0.97;
-  o.entropy_coef = 0.01;
-  o.hidden = 64;
-  o.symbolic.channels({16, 32}).out_dim(64);
   o.total_frames = 60000;
   o.record = false;
   o.checkpoint_every = 1000;
