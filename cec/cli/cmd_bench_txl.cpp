@@ -2,10 +2,12 @@
 // tokens/s, one-step inference latency at batch 1 with a full memory, batched inference steps/s.
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "cec/cli/command.h"
 #include "cec/core/args.h"
@@ -50,7 +52,14 @@ struct Timer {
 
 struct Timing {
   double wall_s, cpu_s;
+  double median_wall_s = 0;  // of one repetition (train: one iteration)
 };
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 
 cec::core::JsonLine base_line(const Preset& p, const std::string& figure, int64_t batch) {
   const auto& o = p.options;
@@ -85,8 +94,13 @@ Timing train_time(const Preset& p, TransformerXL& model, int64_t iters) {
   };
   iteration();  // warm-up: allocator and weight layout
   const Timer timer;
-  for (int64_t i = 0; i < iters; ++i) iteration();
-  return {timer.wall(), timer.cpu()};
+  std::vector<double> walls;
+  for (int64_t i = 0; i < iters; ++i) {
+    const Timer one;
+    iteration();
+    walls.push_back(one.wall());
+  }
+  return {timer.wall(), timer.cpu(), median(walls)};
 }
 
 // Time of `steps` step() calls at `batch` rows after the memory was filled.
@@ -115,16 +129,20 @@ int run_bench_txl(const std::vector<std::string>& argv) {
   const std::string figure = args.get("--figure", "all");
   if (figure != "all" && figure != "train" && figure != "step" && figure != "batched")
     cec::fail_input("cec bench txl", "--figure", "all, train, step or batched", figure);
-  const int64_t iters = args.get_int("--iters", 3), steps = args.get_int("--steps", 2000);
+  const int64_t iters = args.get_int("--iters", 10), steps = args.get_int("--steps", 2000);
   if (iters < 1) cec::fail_input("cec bench txl", "--iters", "a positive integer", std::to_string(iters));
   if (steps < 10) cec::fail_input("cec bench txl", "--steps", "an integer >= 10", std::to_string(steps));
   torch::manual_seed(0);
   TransformerXL model(p.options);
   if (figure == "all" || figure == "train") {
     const Timing t = train_time(p, model, iters);
-    const double tokens = static_cast<double>(iters * p.batch * p.chunks * p.options.context_len());
+    const double tokens_per_iter = static_cast<double>(p.batch * p.chunks * p.options.context_len());
+    // value: at the median iteration time (robust to other tenants of a shared VM); mean_value:
+    // over the whole timed region.
     std::printf("%s\n", base_line(p, "train_tokens_per_s", p.batch)
-                            .add("chunks", p.chunks).add("iters", iters).add("value", tokens / t.wall_s)
+                            .add("chunks", p.chunks).add("iters", iters)
+                            .add("value", tokens_per_iter / t.median_wall_s)
+                            .add("mean_value", tokens_per_iter * static_cast<double>(iters) / t.wall_s)
                             .add("wall_s", t.wall_s).add("cpu_s", t.cpu_s).str().c_str());
   }
   if (figure == "all" || figure == "step") {
@@ -150,7 +168,7 @@ CEC_COMMAND("bench txl", "Transformer-XL training and inference speed (one JSON 
             "  --preset   maze: hidden 256, 4 layers, 8 heads, context 500, memory 1000, batch 4, 2 chunks\n"
             "             manip: hidden 400, 2 layers, 8 heads, context 200, memory 400, batch 1, 4 chunks\n"
             "  --figure   which figure(s) to measure (default all)\n"
-            "  --iters    timed training iterations (default 3)\n"
+            "  --iters    timed training iterations (default 10; the figure is at the median iteration)\n"
             "  --steps    timed inference steps (default 2000 at batch 1, a tenth of it at batch 20)\n"
             "Threads: CEC_THREADS (default all cores).",
             run_bench_txl);
