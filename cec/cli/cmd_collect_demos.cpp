@@ -139,7 +139,8 @@ int run(const std::vector<std::string>& argv) {
   std::map<std::string, std::vector<std::string>> keys;
   std::vector<std::string> all;
   cec::core::Progress progress("collect demos " + task_name(task), total, "demos");
-  int64_t attempts = 0;
+  int64_t attempts = 0, implausible = 0;
+  constexpr int kMinDemoSteps = 10;
   for (size_t o = 0; o < operators.size(); ++o) {
     const auto& op = operators[o];
     int64_t kept = 0, tries = 0;
@@ -152,6 +153,13 @@ int run(const std::vector<std::string>& argv) {
       ++tries;
       const DemoRecord rec = record_demo(env, op, rng, max_steps);
       if (!rec.success) continue;
+      // No operator can reach, grasp and lift in fewer steps; such a "success" is the object
+      // thrown by a physics glitch at reset (seen twice in 300 Lift attempts; docs/manipulation.md),
+      // and it must not enter the file as a demonstration.
+      if (static_cast<int>(rec.size()) < kMinDemoSteps) {
+        ++implausible;
+        continue;
+      }
       const std::string name = writer.add_demo(to_robomimic(rec, env.model_xml()));
       keys[op.name].push_back(name);
       keys[op.skill].push_back(name);
@@ -188,7 +196,7 @@ int run(const std::vector<std::string>& argv) {
   writer.close();
   cec::core::JsonLine j;
   j.add("command", "collect demos").add("task", task_name(task)).add("out", out);
-  j.add("demos", static_cast<int64_t>(all.size())).add("attempts", attempts).add("images", images);
+  j.add("demos", static_cast<int64_t>(all.size())).add("attempts", attempts).add("rejected_too_short", implausible).add("images", images);
   j.add("seed", static_cast<int64_t>(seed));
   std::printf("%s\n", j.str().c_str());
   return 0;

@@ -137,6 +137,7 @@ TEST_CASE("cec collect demos writes a multi-human RoboMimic file", "[manip]") {
     const std::string g = "data/" + demo;
     const hid_t dg = H5Gopen2(f, g.c_str(), H5P_DEFAULT);
     const long long n = read_int_attr(dg, "num_samples");
+    CHECK(n >= 10);  // no operator solves Lift in fewer steps: shorter "demos" are reset glitches
     CHECK(read_string_attr(dg, "model_file").find("<mujoco") != std::string::npos);
     H5Gclose(dg);
     samples += n;
