@@ -96,7 +96,9 @@ ManipObs ManipEnv::reset(core::Rng& rng) {
     model_->geom_rbound[object_geom_] = std::sqrt(3.0) * cube_half_;
     const double x = (2.0 * rng.uniform() - 1.0) * Layout::kCubeXYRange;
     const double y = (2.0 * rng.uniform() - 1.0) * Layout::kCubeXYRange;
-    place_object({x, y, Layout::kTableTop + cube_half_}, quat);
+    // Dropped from 0.5 mm (Layout::kCubeDropClearance; tests/envs/test_manip_reset.cpp): in exact
+    // contact, seed 364 rose 5 mm under a zero action. robosuite drops its objects too.
+    place_object({x, y, Layout::kTableTop + cube_half_ + Layout::kCubeDropClearance}, quat);
   } else {
     const double x = Layout::kBinX + (2.0 * rng.uniform() - 1.0) * Layout::kCanSpawnRange;
     const double y = Layout::kSourceBinY + (2.0 * rng.uniform() - 1.0) * Layout::kCanSpawnRange;

@@ -20,6 +20,9 @@ struct Layout {
   static constexpr double kCubeHalfMin = 0.020;       // Lift cube half-size range
   static constexpr double kCubeHalfMax = 0.022;
   static constexpr double kCubeXYRange = 0.03;        // Lift cube x, y in +-0.03
+  // The cube is placed this far above the table and settles in the first physics steps: placed
+  // in exact contact, some yawed cubes were thrown by the box-box contact (up to 12 cm).
+  static constexpr double kCubeDropClearance = 0.0005;
   static constexpr double kLiftHeight = 0.04;         // success: centre this far above the table
   static constexpr double kCanRadius = 0.033;
   static constexpr double kCanHalfHeight = 0.06;

@@ -54,7 +54,7 @@ TEST_CASE("manip lift: placement follows robosuite's ranges", "[manip]") {
     const Eigen::Vector3d p = env.object_pos();
     CHECK(std::abs(p.x()) <= Layout::kCubeXYRange);
     CHECK(std::abs(p.y()) <= Layout::kCubeXYRange);
-    CHECK(p.z() == Approx(Layout::kTableTop + env.object_half_size()));
+    CHECK(p.z() == Approx(Layout::kTableTop + env.object_half_size() + Layout::kCubeDropClearance));
     const Eigen::Vector3d x = env.object_quat().toRotationMatrix().col(0);
     const double yaw = std::atan2(x.y(), x.x());
     min_yaw = std::min(min_yaw, yaw), max_yaw = std::max(max_yaw, yaw);
