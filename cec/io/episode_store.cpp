@@ -517,6 +517,18 @@ std::pair<int64_t, int64_t> clamp_range(const std::string& where, int64_t length
 
 }  // namespace
 
+namespace {
+// Rows [begin, end) of one per-step dataset of an episode of `length` steps (range clamped and
+// checked), optionally refusing NaN or inf with the file, the dataset and the step.
+torch::Tensor read_steps(const h5::File& f, const std::string& p, int64_t length, int64_t begin, int64_t end,
+                         bool finite) {
+  const auto [b, e] = clamp_range(f.path + ":" + p, length, begin, end);
+  torch::Tensor t = h5::read_rows(f, p, b, e);
+  if (finite) require_finite(f.path, p, t, b);
+  return t;
+}
+}  // namespace
+
 torch::Tensor EpisodeReader::read_obs(int64_t episode, const std::string& key, int64_t begin, int64_t end) const {
   const EpisodeInfo& i = info(episode);
   const h5::File& f = impl_->files[impl_->file_of[static_cast<size_t>(episode)]];
@@ -526,38 +538,25 @@ torch::Tensor EpisodeReader::read_obs(int64_t episode, const std::string& key, i
     for (const auto& [k, s] : i.obs_specs) keys += (keys.empty() ? "" : ", ") + k;
     fail_input(f.path, p, "an observation key (one of: " + keys + ")", "missing");
   }
-  const auto [b, e] = clamp_range(f.path + ":" + p, i.length, begin, end);
-  torch::Tensor t = h5::read_rows(f, p, b, e);
-  require_finite(f.path, p, t, b);
-  return t;
+  return read_steps(f, p, i.length, begin, end, /*finite=*/true);
 }
 
 torch::Tensor EpisodeReader::read_actions(int64_t episode, int64_t begin, int64_t end) const {
   const EpisodeInfo& i = info(episode);
   const h5::File& f = impl_->files[impl_->file_of[static_cast<size_t>(episode)]];
-  const std::string p = group_path(episode) + "/actions";
-  const auto [b, e] = clamp_range(f.path + ":" + p, i.length, begin, end);
-  torch::Tensor t = h5::read_rows(f, p, b, e);
-  require_finite(f.path, p, t, b);
-  return t;
+  return read_steps(f, group_path(episode) + "/actions", i.length, begin, end, /*finite=*/true);
 }
 
 torch::Tensor EpisodeReader::read_rewards(int64_t episode, int64_t begin, int64_t end) const {
   const EpisodeInfo& i = info(episode);
   const h5::File& f = impl_->files[impl_->file_of[static_cast<size_t>(episode)]];
-  const std::string p = group_path(episode) + "/rewards";
-  const auto [b, e] = clamp_range(f.path + ":" + p, i.length, begin, end);
-  torch::Tensor t = h5::read_rows(f, p, b, e);
-  require_finite(f.path, p, t, b);
-  return t;
+  return read_steps(f, group_path(episode) + "/rewards", i.length, begin, end, /*finite=*/true);
 }
 
 torch::Tensor EpisodeReader::read_dones(int64_t episode, int64_t begin, int64_t end) const {
   const EpisodeInfo& i = info(episode);
   const h5::File& f = impl_->files[impl_->file_of[static_cast<size_t>(episode)]];
-  const std::string p = group_path(episode) + "/dones";
-  const auto [b, e] = clamp_range(f.path + ":" + p, i.length, begin, end);
-  return h5::read_rows(f, p, b, e);
+  return read_steps(f, group_path(episode) + "/dones", i.length, begin, end, /*finite=*/false);
 }
 
 Episode EpisodeReader::read(int64_t episode, const std::vector<std::string>& keys) const {
