@@ -153,9 +153,8 @@ int run(const std::vector<std::string>& argv) {
       ++tries;
       const DemoRecord rec = record_demo(env, op, rng, max_steps);
       if (!rec.success) continue;
-      // No operator can reach, grasp and lift in fewer steps; such a "success" is the object
-      // thrown by a physics glitch at reset (seen twice in 300 Lift attempts; docs/manipulation.md),
-      // and it must not enter the file as a demonstration.
+      // No operator can reach, grasp and lift in fewer steps: such a "success" is the env's fault
+      // (as the Lift reset glitch was, docs/manipulation.md) and must not enter the file.
       if (static_cast<int>(rec.size()) < kMinDemoSteps) {
         ++implausible;
         continue;
@@ -196,7 +195,8 @@ int run(const std::vector<std::string>& argv) {
   writer.close();
   cec::core::JsonLine j;
   j.add("command", "collect demos").add("task", task_name(task)).add("out", out);
-  j.add("demos", static_cast<int64_t>(all.size())).add("attempts", attempts).add("rejected_too_short", implausible).add("images", images);
+  j.add("demos", static_cast<int64_t>(all.size())).add("attempts", attempts);
+  j.add("rejected_too_short", implausible).add("images", images);
   j.add("seed", static_cast<int64_t>(seed));
   std::printf("%s\n", j.str().c_str());
   return 0;

@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <thread>
+#include <future>
 
 #include "cec/cli/command.h"
 #include "cec/cli/policy_loading.h"
@@ -36,11 +36,11 @@ struct QuickstartConfig {
   rl::PpoOptions ppo;
   int64_t lp_frames = 240000;              // PPO at the test level: LP data + RL oracle
   int64_t td_frames_per_level = 120000;    // curriculum PPO per level (train levels + test)
-  int64_t lp_episodes = 180;                  // LP curriculum: evenly spaced episodes ...
-  int64_t lp_levels = 6;                      // ... split by stage into levels, one per sequence slot
+  int64_t lp_episodes = 180;               // LP curriculum: evenly spaced episodes ...
+  int64_t lp_levels = 6;                   // ... split by stage into levels, one per sequence slot
   int64_t td_episodes_per_level = 100;
   int64_t td_c_max = 3;
-  int64_t bc_episodes = 100;                  // BC w/ expert data: the RL oracle's last episodes
+  int64_t bc_episodes = 100;               // BC w/ expert data: the RL oracle's last episodes
   models::CecPolicyOptions policy;
   data::LoaderOptions loader;
   train::TrainerOptions train;
@@ -198,24 +198,17 @@ int run_quickstart(const std::vector<std::string>& argv) {
   {
     const int threads = torch::get_num_threads();
     torch::set_num_threads(1);
-    std::exception_ptr td_error;
-    std::thread td_thread([&] {
-      try {
-        run_ppo(td, qs.out + "/ppo_td");
-      } catch (...) {
-        td_error = std::current_exception();
-      }
-    });
+    auto td_run = std::async(std::launch::async, [&] { run_ppo(td, qs.out + "/ppo_td"); });
     std::exception_ptr lp_error;
     try {
       run_ppo(lp, qs.out + "/ppo_lp");
     } catch (...) {
       lp_error = std::current_exception();
     }
-    td_thread.join();
+    td_run.wait();
     torch::set_num_threads(threads);
     if (lp_error) std::rethrow_exception(lp_error);
-    if (td_error) std::rethrow_exception(td_error);
+    td_run.get();  // rethrows the curriculum agent's error, if any
   }
   stage_done("1. source agents");
 

@@ -21,7 +21,7 @@ void use_passive_openmp(char** argv) {
 
 void init_runtime(int threads) {
   // Keep big blocks in the heap instead of returning them to the kernel: measured 130 ms -> 1.8 ms
-  // for an elementwise op on a 16M-element tensor on this machine kind (see docs/performance.md).
+  // for an elementwise op on a 16M-element tensor on this machine kind (DESIGN.md, performance).
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_TOP_PAD, 256 << 20);

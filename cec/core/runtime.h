@@ -6,7 +6,7 @@ namespace cec::core {
 
 // First thing in main(): LibTorch's OpenMP threads spin-wait between parallel regions by default,
 // and on a 2-core machine shared with env worker threads or another process that spinning made
-// PPO 13x slower (measured: 76 vs 977 frames/s, docs/performance.md). libgomp reads its wait
+// PPO 13x slower (measured: 76 vs 977 frames/s, docs/benchmarks.md). libgomp reads its wait
 // policy only when it is loaded, so unless OMP_WAIT_POLICY is already set this sets it to PASSIVE
 // and re-executes the program with the same arguments (once; a failed exec just goes on).
 void use_passive_openmp(char** argv);

@@ -67,6 +67,14 @@ struct EpisodeResult {
   int64_t steps = 0;
 };
 
+// Prints one episode's line as it ends (flushed: a long run shows progress) and keeps its result.
+void report(int64_t episode, const EpisodeResult& r, std::vector<EpisodeResult>& results) {
+  results.push_back(r);
+  std::printf("episode %lld: success %d return %.3f steps %lld\n", static_cast<long long>(episode), r.success ? 1 : 0,
+              r.ret, static_cast<long long>(r.steps));
+  std::fflush(stdout);
+}
+
 // One policy step on B = 1: (action, new state).
 struct Stepper {
   torch::jit::Module& module;
@@ -151,10 +159,7 @@ std::vector<EpisodeResult> run_maze(torch::jit::Module& m, const PolicySpec& spe
       r.steps = res.info.episode_step;
       done = res.done;
     }
-    results.push_back(r);
-    std::printf("episode %lld: success %d return %.3f steps %lld\n", static_cast<long long>(e), r.success ? 1 : 0,
-                r.ret, static_cast<long long>(r.steps));
-    std::fflush(stdout);
+    report(e, r, results);
   }
   return results;
 }
@@ -214,10 +219,7 @@ std::vector<EpisodeResult> run_manip(torch::jit::Module& m, const PolicySpec& sp
       r.steps += 1;
       done = res.done;
     }
-    results.push_back(r);
-    std::printf("episode %lld: success %d return %.3f steps %lld\n", static_cast<long long>(e), r.success ? 1 : 0,
-                r.ret, static_cast<long long>(r.steps));
-    std::fflush(stdout);
+    report(e, r, results);
   }
   return results;
 }
