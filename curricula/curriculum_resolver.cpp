@@ -4,6 +4,7 @@
 #include <glob.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <sstream>
@@ -72,6 +73,29 @@ std::string ResolvedCurriculum::summary() const {
        << smax << "], " << steps << " steps, " << succ << " successful\n";
   }
   return os.str();
+}
+
+std::pair<ResolvedCurriculum, ResolvedCurriculum> split_holdout(const ResolvedCurriculum& curriculum, double fraction) {
+  check(fraction >= 0.0 && fraction <= 0.5, "split_holdout: fraction must be in [0, 0.5]");
+  ResolvedCurriculum train = curriculum, held = curriculum;
+  if (fraction == 0.0) {
+    for (auto& l : held.levels) l.episodes.clear();
+    return {train, held};
+  }
+  const int64_t k = std::max<int64_t>(2, std::llround(1.0 / fraction));
+  for (size_t li = 0; li < curriculum.levels.size(); ++li) {
+    const auto& all = curriculum.levels[li].episodes;
+    auto& tr = train.levels[li].episodes;
+    auto& ho = held.levels[li].episodes;
+    tr.clear();
+    ho.clear();
+    const int64_t n = static_cast<int64_t>(all.size());
+    for (int64_t i = 0; i < n; ++i) {
+      const bool out = n >= 2 && (i % k == k / 2 || (n <= k / 2 && i == n - 1));
+      (out ? ho : tr).push_back(all[i]);
+    }
+  }
+  return {train, held};
 }
 
 ResolvedCurriculum resolve_curriculum(const CurriculumSpec& spec, const std::string& where) {

@@ -3,6 +3,7 @@
 #pragma once
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "curricula/curriculum_spec.h"
@@ -25,6 +26,12 @@ struct ResolvedCurriculum {
   // One line per level: name, episode count, stage range, total steps.
   std::string summary() const;
 };
+
+// Held-out episodes for validation: from every level with at least two episodes, every k-th
+// episode in curriculum order (k = round(1 / fraction), starting at k / 2, at least one, never all),
+// so the held-out set spans the level's learning stages. first = the rest (training), second = the
+// held-out ones (same levels, same files). fraction 0 holds out nothing; it must be in [0, 0.5].
+std::pair<ResolvedCurriculum, ResolvedCurriculum> split_holdout(const ResolvedCurriculum& curriculum, double fraction);
 
 // `where` names the spec (its YAML file) in errors. Relative source paths are taken from
 // spec.data_dir; a pattern with * ? or [ is a glob (sorted matches, at least one required).

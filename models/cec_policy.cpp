@@ -6,6 +6,7 @@
 #include <set>
 
 #include "cec/core/error.h"
+#include "models/fan_in_init.h"
 
 namespace cec::models {
 
@@ -106,9 +107,12 @@ CecPolicyImpl::CecPolicyImpl(CecPolicyOptions options) : options_(std::move(opti
 
   const int64_t d = options_.txl().hidden();
   in_proj_ = register_module("in_proj", torch::nn::Linear(feature_dim_, d));
+  fan_in_init(in_proj_, 1.0);  // our choice (the release is silent): docs/transformer_xl.md
   txl_ = register_module("transformer", TransformerXL(options_.txl()));
   post_ln0_ = register_module("post_ln0", torch::nn::LayerNorm(torch::nn::LayerNormOptions({d})));
-  post_linear_ = register_module("post_linear", torch::nn::Linear(d, d));
+  // The release's last layer is a fan-in-initialised layer with its LayerNorm first, hence no bias.
+  post_linear_ = register_module("post_linear", torch::nn::Linear(torch::nn::LinearOptions(d, d).bias(false)));
+  fan_in_init(post_linear_, 1.0);
   post_ln1_ = register_module("post_ln1", torch::nn::LayerNorm(torch::nn::LayerNormOptions({d})));
   if (head == "categorical") categorical_ = register_module("head", CategoricalHead(d, options_.categorical()));
   else gmm_ = register_module("head", GmmHead(d, options_.gmm()));

@@ -5,21 +5,12 @@
 #include <cmath>
 
 #include "cec/core/error.h"
+#include "models/fan_in_init.h"
 #include "models/image_ops.h"
 
 namespace cec::models {
 
 namespace {
-template <class M>
-void fan_in_init(M& layer, double scale) {
-  torch::NoGradGuard no_grad;
-  auto& w = layer->weight;
-  std::vector<int64_t> dims;
-  for (int64_t d = 1; d < w.dim(); ++d) dims.push_back(d);
-  w.mul_(scale / w.norm(2, dims, /*keepdim=*/true));
-  layer->bias.zero_();
-}
-
 torch::nn::Conv2d conv3x3(int64_t in, int64_t out) {
   return torch::nn::Conv2d(torch::nn::Conv2dOptions(in, out, 3).padding(1));
 }

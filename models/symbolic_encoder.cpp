@@ -5,9 +5,24 @@
 
 namespace cec::models {
 
+PlaneNorm symbolic_plane_norm(const std::string& view, int64_t planes) {
+  if (view == "raw") return {std::vector<double>(planes, 0.0), std::vector<double>(planes, 1.0)};
+  if (view != "maze") fail_input("SymbolicEncoderOptions", "symbolic.view", "one of: maze, raw", "\"" + view + "\"");
+  if (planes != 4)
+    fail_input("SymbolicEncoderOptions", "symbolic.view",
+               "a 4-plane observation for view 'maze' (solid, region, goal, level; or view: raw)",
+               std::to_string(planes) + " planes");
+  // Region ids are 1 + region index (0 = none) and rarely exceed 2 x rooms; levels are stored as
+  // 128 + (cell level - agent level) and differ by a few levels at most.
+  return {{0.0, 0.0, 0.0, 128.0}, {1.0, 1.0 / 16.0, 1.0, 0.25}};
+}
+
 SymbolicEncoderImpl::SymbolicEncoderImpl(const SymbolicEncoderOptions& options) : options_(options) {
   check(options_.in_shape().size() == 3, "SymbolicEncoder: in_shape must be [C, H, W]");
   check(!options_.channels().empty() && options_.out_dim() >= 1, "SymbolicEncoder: needs channels and out_dim >= 1");
+  const PlaneNorm norm = symbolic_plane_norm(options_.view(), options_.in_shape()[0]);
+  offset_c11_ = torch::tensor(norm.offset, torch::kFloat32).view({-1, 1, 1});
+  scale_c11_ = torch::tensor(norm.scale, torch::kFloat32).view({-1, 1, 1});
   int64_t in = options_.in_shape()[0];
   for (size_t i = 0; i < options_.channels().size(); ++i) {
     const int64_t out = options_.channels()[i];
@@ -27,12 +42,16 @@ torch::Tensor SymbolicEncoderImpl::forward(const torch::Tensor& x) {
                "[B, T, " + std::to_string(s[0]) + ", " + std::to_string(s[1]) + ", " + std::to_string(s[2]) +
                    "] or [N, C, H, W]",
                c10::str(x.sizes()));
-  auto h = x.reshape({-1, s[0], s[1], s[2]}).to(torch::kFloat32);
-  if (options_.input_scale() != 1.0) h = h * options_.input_scale();
+  auto h = normalise(x.reshape({-1, s[0], s[1], s[2]}));
   for (auto& c : convs_) h = torch::relu(c->forward(h));
   auto y = torch::relu(dense_->forward(h.flatten(1)));
   if (seq) return y.view({x.size(0), x.size(1), options_.out_dim()});
   return y;
+}
+
+torch::Tensor SymbolicEncoderImpl::normalise(const torch::Tensor& x_nchw) const {
+  const auto h = x_nchw.to(torch::kFloat32);
+  return (h - offset_c11_.to(h.device())) * scale_c11_.to(h.device());
 }
 
 }  // namespace cec::models

@@ -1,8 +1,10 @@
 // Encoder for the maze suite's cheap symbolic ego-centric view ([C, S, S] planes, docs/maze.md):
-// a small conv stack (3x3, stride 1, ReLU) then dense + ReLU; a fast stand-in for the IMPALA CNN.
+// per-plane normalisation to O(1) values, a small conv stack (3x3, stride 1, ReLU) then dense +
+// ReLU; a fast stand-in for the IMPALA CNN.
 #pragma once
 #include <torch/torch.h>
 
+#include <string>
 #include <vector>
 
 namespace cec::models {
@@ -12,17 +14,28 @@ struct SymbolicEncoderOptions {
   TORCH_ARG(std::vector<int64_t>, in_shape) = std::vector<int64_t>{8, 9, 9};
   TORCH_ARG(std::vector<int64_t>, channels) = std::vector<int64_t>{32, 64};
   TORCH_ARG(int64_t, out_dim) = 256;
-  // Inputs are multiplied by this after conversion to float (1: planes hold 0/1 values).
-  TORCH_ARG(double, input_scale) = 1.0;
+  // How the planes are scaled before the convs:
+  //   "maze" (default): the maze suite's 4-plane view (envs/maze/renderer.h), each plane mapped to
+  //     O(1): solid 0/1 as is, region id / 16, goal 0/1 as is, relative level (v - 128) / 4. Needs
+  //     exactly 4 planes.
+  //   "raw": planes as stored, cast to float (for views that already hold O(1) values).
+  TORCH_ARG(std::string, view) = "maze";
 
  public:
   template <class V>
   void fields(V& v) {
     v("channels", channels_);
     v("out_dim", out_dim_);
-    v("input_scale", input_scale_);
+    v("view", view_);
   }
 };
+
+// Per-plane (offset, scale) of a view: the encoder computes (x - offset) * scale. Throws
+// cec::InputError naming `symbolic.view` for an unknown view or a plane count it does not fit.
+struct PlaneNorm {
+  std::vector<double> offset, scale;
+};
+PlaneNorm symbolic_plane_norm(const std::string& view, int64_t planes);
 
 class SymbolicEncoderImpl : public torch::nn::Module {
  public:
@@ -30,11 +43,14 @@ class SymbolicEncoderImpl : public torch::nn::Module {
 
   // x [B, T, C, H, W] (uint8 or float) -> [B, T, out_dim]; also [N, C, H, W] -> [N, out_dim].
   torch::Tensor forward(const torch::Tensor& x);
+  // The normalised float planes the convs see, [N, C, H, W] -> [N, C, H, W].
+  torch::Tensor normalise(const torch::Tensor& x_nchw) const;
 
   const SymbolicEncoderOptions& options() const { return options_; }
 
  private:
   SymbolicEncoderOptions options_;
+  torch::Tensor offset_c11_, scale_c11_;  // [C, 1, 1], constants of the view (not parameters)
   std::vector<torch::nn::Conv2d> convs_;
   torch::nn::Linear dense_{nullptr};
 };

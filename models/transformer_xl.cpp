@@ -4,10 +4,13 @@
 
 #include <ATen/Parallel.h>
 
+#include <cmath>
+
 #include <limits>
 #include <string>
 
 #include "cec/core/error.h"
+#include "models/fan_in_init.h"
 #include "models/kernels/band_attention.h"
 #include "models/kernels/step_kernels.h"
 
@@ -111,33 +114,46 @@ void step_linear(const Mat& m, const float* x_bi, float* y_bo, int64_t B, bool a
 
 }  // namespace
 
+TransformerXLImpl::InitNorms TransformerXLImpl::release_init_norms(int64_t layers) {
+  // The release's block init scale is n_block^-0.5; the pointwise output layer and the attention
+  // layer get init_scale * 2^-0.5 (two residual branches per block), the attention's value and
+  // output projections the square root of that. Queries, keys and the relative-bias coefficients
+  // have fixed norms. For 4 blocks: q 0.1, k 0.2, v 0.595, proj 0.595, rel 0.1, W1 1, W2 0.354.
+  const double branch = std::pow(static_cast<double>(layers), -0.5) * std::sqrt(0.5);
+  return InitNorms{0.1, 0.2, std::sqrt(branch), std::sqrt(branch), 0.1, 1.0, branch};
+}
+
 TransformerXLImpl::TransformerXLImpl(TransformerXLOptions options)
     : options_(std::move(options)), inference_(std::make_shared<InferenceCache>()) {
   validate(options_);
   const int64_t d = options_.hidden(), f = d * options_.pointwise_ratio();
   const int64_t nrel = options_.n_rel_basis() * options_.heads();
+  const InitNorms norms = release_init_norms(options_.layers());
   using torch::nn::LayerNormOptions;
   using torch::nn::LinearOptions;
-  ln_pre_ = register_module("ln_pre", torch::nn::LayerNorm(LayerNormOptions({d})));
   for (int64_t l = 0; l < options_.layers(); ++l) {
     const std::string p = "block" + std::to_string(l) + "_";
     Layer L;
+    L.ln_pre = register_module(p + "ln_pre", torch::nn::LayerNorm(LayerNormOptions({d})));
     L.ln_attn = register_module(p + "ln_attn", torch::nn::LayerNorm(LayerNormOptions({d})));
-    // As VPT: queries and the output projection have biases, keys and values do not.
+    // As the release (VPT): queries and the output projection have biases, keys and values do not.
     L.q = register_module(p + "q", torch::nn::Linear(LinearOptions(d, d)));
     L.k = register_module(p + "k", torch::nn::Linear(LinearOptions(d, d).bias(false)));
     L.v = register_module(p + "v", torch::nn::Linear(LinearOptions(d, d).bias(false)));
     L.proj = register_module(p + "proj", torch::nn::Linear(LinearOptions(d, d)));
     L.rel = register_module(p + "rel", torch::nn::Linear(LinearOptions(d, nrel)));
     L.ln_mlp = register_module(p + "ln_mlp", torch::nn::LayerNorm(LayerNormOptions({d})));
-    L.w1 = register_module(p + "w1", torch::nn::Linear(LinearOptions(d, f)));
+    // The release's first pointwise layer gets `bias = norm is None`: its LayerNorm comes first.
+    L.w1 = register_module(p + "w1", torch::nn::Linear(LinearOptions(d, f).bias(false)));
     L.w2 = register_module(p + "w2", torch::nn::Linear(LinearOptions(f, d)));
-    {
-      // Small initial relative bias (VPT scales: coefficient layer 0.1, basis 0.2).
-      torch::NoGradGuard no_grad;
-      L.rel->weight.mul_(0.1);
-      L.rel->bias.zero_();
-    }
+    fan_in_init(L.q, norms.q);
+    fan_in_init(L.k, norms.k);
+    fan_in_init(L.v, norms.v);
+    fan_in_init(L.proj, norms.proj);
+    fan_in_init(L.rel, norms.rel);
+    fan_in_init(L.w1, norms.w1);
+    fan_in_init(L.w2, norms.w2);
+    // Basis of the relative bias: N(0, 0.2^2) (REFERENCE.md is silent; docs/transformer_xl.md).
     L.rel_basis_nm = register_parameter(p + "rel_basis", torch::randn({options_.n_rel_basis(), options_.max_len()}) * 0.2);
     layers_.push_back(L);
   }
@@ -145,7 +161,7 @@ TransformerXLImpl::TransformerXLImpl(TransformerXLOptions options)
 
 TxlState TransformerXLImpl::initial_state(int64_t batch, torch::Device device) const {
   cec::check(batch >= 1, "TransformerXL::initial_state: batch must be >= 1");
-  const auto opts = torch::TensorOptions().dtype(ln_pre_->weight.scalar_type()).device(device);
+  const auto opts = torch::TensorOptions().dtype(layers_[0].q->weight.scalar_type()).device(device);
   TxlState s;
   for (int64_t l = 0; l < options_.layers(); ++l) {
     s.k_bmd.push_back(torch::zeros({batch, options_.max_len(), options_.hidden()}, opts));
@@ -180,16 +196,17 @@ std::pair<torch::Tensor, TxlState> TransformerXLImpl::forward(const torch::Tenso
       std::get<0>(torch::where(first, pos_t.unsqueeze(0) + M, torch::zeros({}, lopts)).cummax(1));
   const torch::Tensor lo_bt = torch::maximum(torch::maximum(pos_t.unsqueeze(0) + 1, memstart_b.unsqueeze(1)), lastfirst_bt);
 
-  torch::Tensor x = ln_pre_(x_btd);
+  torch::Tensor x = x_btd;
   TxlState out;
   for (int64_t l = 0; l < options_.layers(); ++l) {
     Layer& L = layers_[l];
+    x = L.ln_pre(x);
     const torch::Tensor h = L.ln_attn(x);
     const torch::Tensor k_bLd = torch::cat({linearize(state.k_bmd[l], state.offset), L.k(h)}, 1);
     const torch::Tensor v_bLd = torch::cat({linearize(state.v_bmd[l], state.offset), L.v(h)}, 1);
     const torch::Tensor a = kernels::band_attention(L.q(h), k_bLd, v_bLd, L.rel(h), L.rel_basis_nm, lo_bt, options_.heads());
     x = x + L.proj(a);
-    x = x + L.w2(torch::relu(L.w1(L.ln_mlp(x))));
+    x = x + torch::relu(L.w2(torch::relu(L.w1(L.ln_mlp(x)))));
     torch::Tensor k_new = k_bLd.narrow(1, T, M), v_new = v_bLd.narrow(1, T, M);
     if (options_.detach_memory()) {
       k_new = k_new.detach();
@@ -233,7 +250,7 @@ torch::Tensor TransformerXLImpl::step(const torch::Tensor& x_bd, const torch::Te
       m.qkvr = make_mat(torch::cat({L.q->weight, L.k->weight, L.v->weight, L.rel->weight}, 0),
                         torch::cat({L.q->bias, zeros, L.rel->bias}, 0));
       m.proj = make_mat(L.proj->weight, L.proj->bias);
-      m.w1 = make_mat(L.w1->weight, L.w1->bias);
+      m.w1 = make_mat(L.w1->weight, torch::Tensor());
       m.w2 = make_mat(L.w2->weight, L.w2->bias);
       C.layers.push_back(std::move(m));
     }
@@ -258,25 +275,26 @@ torch::Tensor TransformerXLImpl::step(const torch::Tensor& x_bd, const torch::Te
   }
 
   const int64_t QW = 3 * D + NR;
-  C.buf.resize(static_cast<size_t>(B * (D + QW + D + F) + H * M * 2));
+  C.buf.resize(static_cast<size_t>(B * (D + QW + D + F + D) + H * M * 2));
   float* hbuf = C.buf.data();
   float* qkvr = hbuf + B * D;
   float* att = qkvr + B * QW;
   float* mid = att + B * D;
-  float* bias_hm = mid + B * F;
+  float* branch = mid + B * F;
+  float* bias_hm = branch + B * D;
   float* scratch_hm = bias_hm + H * M;
 
-  torch::Tensor y = torch::empty({B, D});
+  torch::Tensor y = xin.clone();
   float* yp = y.data_ptr<float>();
-  const float* xp = xin.data_ptr<float>();
-  const float* g0 = ln_pre_->weight.data_ptr<float>();
-  const float* b0 = ln_pre_->bias.data_ptr<float>();
-  for (int64_t b = 0; b < B; ++b) kernels::layer_norm_row(xp + b * D, g0, b0, yp + b * D, D, kLnEps);
 
   const float scale = 1.0f / static_cast<float>(D / H);
   for (int64_t l = 0; l < options_.layers(); ++l) {
     Layer& L = layers_[l];
     const InferenceCache::LayerMats& m = C.layers[l];
+    const float* gp = L.ln_pre->weight.data_ptr<float>();
+    const float* bp = L.ln_pre->bias.data_ptr<float>();
+    // In place: the kernel reads the whole row (mean, variance) before writing it.
+    for (int64_t b = 0; b < B; ++b) kernels::layer_norm_row(yp + b * D, gp, bp, yp + b * D, D, kLnEps);
     const float* ga = L.ln_attn->weight.data_ptr<float>();
     const float* ba = L.ln_attn->bias.data_ptr<float>();
     for (int64_t b = 0; b < B; ++b) kernels::layer_norm_row(yp + b * D, ga, ba, hbuf + b * D, D, kLnEps);
@@ -310,7 +328,8 @@ torch::Tensor TransformerXLImpl::step(const torch::Tensor& x_bd, const torch::Te
     const float* bm = L.ln_mlp->bias.data_ptr<float>();
     for (int64_t b = 0; b < B; ++b) kernels::layer_norm_row(yp + b * D, gm, bm, hbuf + b * D, D, kLnEps);
     step_linear(m.w1, hbuf, mid, B, false, true);
-    step_linear(m.w2, mid, yp, B, true, false);
+    step_linear(m.w2, mid, branch, B, false, true);  // the release's ReLU after W2, then the residual add
+    for (int64_t i = 0; i < B * D; ++i) yp[i] += branch[i];
   }
   state.offset = (w + 1) % M;
   return y;
@@ -335,8 +354,9 @@ torch::Tensor TransformerXLImpl::forward_reference(const torch::Tensor& x_bLd, c
   auto heads_of = [&](const torch::Tensor& t, int64_t width) {  // [B, L, H*width] -> [B, H, L, width]
     return t.view({B, L, H, width}).permute({0, 2, 1, 3});
   };
-  torch::Tensor x = ln_pre_(x_bLd);
+  torch::Tensor x = x_bLd;
   for (auto& Lr : layers_) {
+    x = Lr.ln_pre(x);
     const torch::Tensor h = Lr.ln_attn(x);
     const torch::Tensor q = heads_of(Lr.q(h), dh), k = heads_of(Lr.k(h), dh), v = heads_of(Lr.v(h), dh);
     const torch::Tensor r_bhLn = heads_of(Lr.rel(h), n);
@@ -346,7 +366,7 @@ torch::Tensor TransformerXLImpl::forward_reference(const torch::Tensor& x_bLd, c
     logits = logits.masked_fill(~mask_bLL.unsqueeze(1), -std::numeric_limits<double>::infinity());
     const torch::Tensor a = torch::matmul(torch::softmax(logits, 3), v).permute({0, 2, 1, 3}).reshape({B, L, D});
     x = x + Lr.proj(a);
-    x = x + Lr.w2(torch::relu(Lr.w1(Lr.ln_mlp(x))));
+    x = x + torch::relu(Lr.w2(torch::relu(Lr.w1(Lr.ln_mlp(x)))));
   }
   return x;
 }

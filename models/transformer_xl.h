@@ -1,8 +1,14 @@
-// Transformer-XL backbone with an explicit key/value memory (REFERENCE.md §2): pre-norm blocks,
-// band-diagonal causal attention over [memory ++ chunk], `first` resets, learned relative bias.
+// Transformer-XL backbone with an explicit key/value memory (REFERENCE.md §2): the release's block
+// (per block x = LN_pre(x); x += Proj(Attn(LN(x))); x += relu(W2(relu(W1(LN(x)))))), band-diagonal
+// causal attention over [memory ++ chunk], `first` resets, learned relative bias, and the release's
+// fan-in initialisation (fixed row norms, zero biases). docs/transformer_xl.md.
 //
 // Output is the residual stream after the last block (no final norm): the post-block
 // ReLU, LN, Linear, ReLU, LN of the release belong to the policy (models/cec_policy).
+//
+// Thread safety: forward() and forward_reference() are safe to call from several threads on one
+// module (no module state is written). step() writes the module's inference cache: one thread at
+// a time per module.
 #pragma once
 #include <torch/torch.h>
 
@@ -92,17 +98,25 @@ class TransformerXLImpl : public torch::nn::Module {
 
   const TransformerXLOptions& options() const { return options_; }
 
+  // Row norms of the release's initialisation for a net of `layers` blocks (REFERENCE.md §2; the
+  // 4-block values are the release's measured ones). Public so that tests state them once.
+  struct InitNorms {
+    double q, k, v, proj, rel, w1, w2;
+  };
+  static InitNorms release_init_norms(int64_t layers);
+
   struct InferenceCache;  // fp16 weight copies and scratch for step() (defined in the .cpp)
 
  private:
   struct Layer {
-    torch::nn::LayerNorm ln_attn{nullptr}, ln_mlp{nullptr};
+    // ln_pre replaces the residual stream at the top of the block (release); ln_attn and ln_mlp
+    // normalise the inputs of attention and of the pointwise MLP.
+    torch::nn::LayerNorm ln_pre{nullptr}, ln_attn{nullptr}, ln_mlp{nullptr};
     torch::nn::Linear q{nullptr}, k{nullptr}, v{nullptr}, proj{nullptr}, rel{nullptr};
-    torch::nn::Linear w1{nullptr}, w2{nullptr};
+    torch::nn::Linear w1{nullptr}, w2{nullptr};  // w1 has no bias (release)
     torch::Tensor rel_basis_nm;  // [n_rel_basis, max_len]: bias row n at offset d (0 = self)
   };
   TransformerXLOptions options_;
-  torch::nn::LayerNorm ln_pre_{nullptr};
   std::vector<Layer> layers_;
   std::shared_ptr<InferenceCache> inference_;
 };

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <atomic>
 #include <future>
 
 #include "cec/cli/command.h"
@@ -19,6 +20,7 @@
 #include "cec/rl/ppo_learner.h"
 #include "cec/train/checkpoint.h"
 #include "cec/train/train_run.h"
+#include "curricula/curriculum_resolver.h"
 
 namespace {
 
@@ -29,18 +31,21 @@ using namespace cec;
 struct QuickstartConfig {
   std::string out = "runs/quickstart";
   envs::maze::MazeEnvOptions env;
-  // PPO improves on one room within a CPU budget but not on two (docs/ppo.md), so the quickstart's
-  // ladder is 1 room (train) -> 2 rooms (test); the paper's is 5/10/15 -> 20.
-  double test_difficulty = 2;              // rooms at test time (paper: 20)
-  std::vector<double> train_levels{1};     // task-difficulty levels (paper: 5, 10, 15)
+  // The paper's ladder 5/10/15 -> 20 rooms scaled down to 2/4 -> 6 (distinct maze sizes 11, 13,
+  // 15), on which PPO with normalised symbolic planes improves level by level (docs/ppo.md).
+  double test_difficulty = 6;              // rooms at test time (paper: 20)
+  std::vector<double> train_levels{2, 4};  // task-difficulty levels (paper: 5, 10, 15)
   rl::PpoOptions ppo;
-  int64_t lp_frames = 240000;              // PPO at the test level: LP data + RL oracle
+  int64_t lp_frames = 300000;              // PPO at the test level: LP data + RL oracle
   int64_t td_frames_per_level = 120000;    // curriculum PPO per level (train levels + test)
-  int64_t lp_episodes = 180;               // LP curriculum: evenly spaced episodes ...
+  int64_t lp_episodes = 1200;              // LP curriculum: evenly spaced episodes ...
   int64_t lp_levels = 6;                   // ... split by stage into levels, one per sequence slot
-  int64_t td_episodes_per_level = 100;
+  int64_t td_episodes_per_level = 300;
   int64_t td_c_max = 3;
-  int64_t bc_episodes = 100;               // BC w/ expert data: the RL oracle's last episodes
+  // BC w/ expert data: the last episodes at the test level of the better RL oracle (the paper's
+  // "best performing RL oracle"), as many as the task-difficulty curriculum holds.
+  int64_t bc_episodes = 600;
+  int imitation_parallel = 2;              // imitation runs trained side by side, one thread each
   models::CecPolicyOptions policy;
   data::LoaderOptions loader;
   train::TrainerOptions train;
@@ -50,7 +55,13 @@ struct QuickstartConfig {
     env.task = "goal_maze";
     env.observation = "symbolic";
     env.horizon = 60;
+    // One decision per 3 steps of 0.3 cells / 15 degrees: the oracle needs a median 28 decisions
+    // on 2 rooms instead of 57 (docs/quickstart.md), so a 60-decision horizon fits the levels.
+    env.action_repeat = 3;
     ppo = rl::PpoOptions::cpu_small();  // learns one room (tests/rl/test_ppo_learns.cpp)
+    // Longer credit assignment and more exploration: at 0.97 / 0.01 entropy collapsed on 4+ rooms.
+    ppo.gamma = 0.99;
+    ppo.entropy_coef = 0.03;
     ppo.checkpoint_every = 20;
     policy = models::CecPolicyOptions::maze();
     policy.encoder("symbolic");
@@ -62,6 +73,7 @@ struct QuickstartConfig {
     loader.max_chunks = 4;
     loader.batch_size = 8;
     loader.threads = 1;
+    loader.holdout = 0.1;  // every 10th episode of each level scores the validation loss
     train = train::TrainerOptions::maze();
     train.lr = 1e-3;
     // 250 steps: about 70 s per model on 2 cores (3.6 steps/s on the LP curriculum's two chunks).
@@ -90,6 +102,7 @@ struct QuickstartConfig {
     v("td_episodes_per_level", td_episodes_per_level);
     v("td_c_max", td_c_max);
     v("bc_episodes", bc_episodes);
+    v("imitation_parallel", imitation_parallel);
     v("policy", policy);
     v("loader", loader);
     v("train", train);
@@ -104,9 +117,9 @@ const char* kHelp =
     "defaults unless CONFIG or overrides change them:\n"
     "  1. PPO at the test level (learning-progress data, RL oracle) and curriculum PPO over the\n"
     "     train levels up to the test level (task-difficulty data, curriculum RL oracle);\n"
-    "  2. CEC on the learning-progress and task-difficulty curricula, \"BC w/ expert data\" and\n"
-    "     \"Ours w/o cross-episodic attention\";\n"
-    "  3. evaluation of all six with memory across episodes (20 runs);\n"
+    "  2. CEC on the learning-progress and task-difficulty curricula, each also without\n"
+    "     cross-episodic attention, and \"BC w/ expert data\" (two runs side by side);\n"
+    "  3. evaluation of all seven with memory across episodes (20 runs);\n"
     "  4. the markdown table on stdout, <out>/report.md and <out>/success.png.\n"
     "Every stage resumes: a second run reuses the collected data and trained checkpoints.\n"
     "Results are on the project's re-created maze, not DeepMind Lab.";
@@ -232,18 +245,72 @@ int run_quickstart(const std::vector<std::string>& argv) {
     td_curriculum.levels.push_back(l);
   }
 
+  // BC's expert: whichever oracle's last episodes at the test level succeed more often.
   curricula::CurriculumSpec bc_curriculum;
   bc_curriculum.name = "quickstart expert data";
   bc_curriculum.data_dir = qs.out;
-  auto bc_level = level("expert", "ppo_lp/episodes", qs.test_difficulty);
-  bc_level.pick = "last";
-  bc_level.count = qs.bc_episodes;
-  bc_curriculum.levels = {bc_level};
+  std::string expert_store;
+  double expert_success = -1;
+  for (const char* store : {"ppo_lp/episodes", "ppo_td/episodes"}) {
+    auto l = level("expert", store, qs.test_difficulty);
+    l.pick = "last";
+    l.count = qs.bc_episodes;
+    curricula::CurriculumSpec probe = bc_curriculum;
+    probe.levels = {l};
+    const auto resolved = curricula::resolve_curriculum(probe, "quickstart");
+    double wins = 0;
+    for (const auto& e : resolved.levels[0].episodes) wins += e.success;
+    const double rate = wins / std::max<size_t>(1, resolved.levels[0].episodes.size());
+    spdlog::info("quickstart: {} last {} episodes at the test level: success {:.3f}", store, qs.bc_episodes, rate);
+    if (rate > expert_success) {
+      expert_success = rate;
+      expert_store = store;
+      bc_curriculum.levels = {l};
+    }
+  }
+  spdlog::info("quickstart: BC w/ expert data trains on {}", expert_store);
 
-  const std::string cec_lp = run_cec(qs, "cec_lp", lp_curriculum, 1, true);
-  const std::string cec_td = run_cec(qs, "cec_td", td_curriculum, qs.td_c_max, true);
-  const std::string bc = run_cec(qs, "bc_expert", bc_curriculum, 5, false);
-  const std::string no_xattn = run_cec(qs, "cec_lp_no_cross_episodic", lp_curriculum, 1, false);
+  // Side by side, one LibTorch thread each (small models: faster than one after the other).
+  struct Job {
+    std::string name;
+    const curricula::CurriculumSpec* curriculum;
+    int64_t c_max;
+    bool cross_episodic;
+  };
+  const std::vector<Job> jobs{{"cec_lp", &lp_curriculum, 1, true},
+                              {"cec_td", &td_curriculum, qs.td_c_max, true},
+                              {"cec_lp_no_cross_episodic", &lp_curriculum, 1, false},
+                              {"cec_td_no_cross_episodic", &td_curriculum, qs.td_c_max, false},
+                              {"bc_expert", &bc_curriculum, qs.td_c_max, false}};
+  std::vector<std::string> dirs(jobs.size());
+  {
+    const int threads = torch::get_num_threads();
+    torch::set_num_threads(std::max(1, threads / std::max(1, qs.imitation_parallel)));
+    std::atomic<size_t> next{0};
+    auto worker = [&] {
+      for (size_t i; (i = next++) < jobs.size();) {
+        try {
+          dirs[i] = run_cec(qs, jobs[i].name, *jobs[i].curriculum, jobs[i].c_max, jobs[i].cross_episodic);
+        } catch (...) {
+          next = jobs.size();  // the other worker starts no new run
+          throw;
+        }
+      }
+    };
+    std::vector<std::future<void>> workers;
+    for (int w = 0; w < std::max(1, qs.imitation_parallel); ++w) workers.push_back(std::async(std::launch::async, worker));
+    std::exception_ptr error;
+    for (auto& w : workers) {
+      try {
+        w.get();
+      } catch (...) {
+        if (!error) error = std::current_exception();
+      }
+    }
+    torch::set_num_threads(threads);
+    if (error) std::rethrow_exception(error);
+  }
+  const std::string &cec_lp = dirs[0], &cec_td = dirs[1], &no_xattn = dirs[2], &td_no_xattn = dirs[3], &bc = dirs[4];
   stage_done("2. imitation training");
 
   // 3. Evaluation.
@@ -255,7 +322,8 @@ int run_quickstart(const std::vector<std::string>& argv) {
   const std::vector<Method> methods{
       {"Ours (TD, fixed)", "cec", cec_td, false, "fixed"},
       {"Ours (LP)", "cec", cec_lp, false, "none"},
-      {"Ours w/o cross-episodic attention", "cec", no_xattn, true, "none"},
+      {"Ours (TD) w/o cross-episodic attention", "cec", td_no_xattn, true, "fixed"},
+      {"Ours (LP) w/o cross-episodic attention", "cec", no_xattn, true, "none"},
       {"BC w/ expert data", "cec", bc, true, "none"},
       {"RL oracle", "ppo", qs.out + "/ppo_lp", false, "none"},
       {"Curriculum RL oracle", "ppo", qs.out + "/ppo_td", false, "none"},

@@ -211,8 +211,25 @@ void SequenceLoader::set_state(const std::string& state) {
 }
 
 std::unique_ptr<SequenceLoader> make_loader(const DataOptions& options, const std::string& where) {
-  return std::make_unique<SequenceLoader>(curricula::resolve_curriculum(options.curriculum, where), options.loader,
-                                          where);
+  return make_loaders(options, where).train;
+}
+
+Loaders make_loaders(const DataOptions& options, const std::string& where) {
+  const double f = options.loader.holdout;
+  if (!(f >= 0.0 && f <= 0.5)) fail_input(where, "loader.holdout", "a fraction in [0, 0.5]", std::to_string(f));
+  auto resolved = curricula::resolve_curriculum(options.curriculum, where);
+  Loaders out;
+  if (f == 0.0) {
+    out.train = std::make_unique<SequenceLoader>(std::move(resolved), options.loader, where);
+    return out;
+  }
+  auto [train, held] = curricula::split_holdout(resolved, f);
+  out.train = std::make_unique<SequenceLoader>(std::move(train), options.loader, where);
+  LoaderOptions vo = options.loader;
+  vo.threads = 0;
+  vo.seed = options.loader.seed + 1000003;  // other sequences than the training stream's
+  out.validation = std::make_unique<SequenceLoader>(std::move(held), vo, where + " (validation episodes)");
+  return out;
 }
 
 }  // namespace cec::data

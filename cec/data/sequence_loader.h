@@ -33,6 +33,9 @@ struct LoaderOptions {
   int64_t prefetch = 3;        // batches built ahead of the consumer
   std::vector<std::string> obs_keys;  // observation keys; empty: every key of the first episode
   std::vector<std::string> hwc_keys;  // episode-store keys stored HWC, turned into CHW
+  // Share of each level's episodes held out for the trainer's validation loss (curricula::
+  // split_holdout: every k-th episode of a level); 0 = train on all, no validation.
+  double holdout = 0.0;
 
   template <class V>
   void fields(V& v) {
@@ -49,6 +52,7 @@ struct LoaderOptions {
     v("prefetch", prefetch);
     v("obs_keys", obs_keys);
     v("hwc_keys", hwc_keys);
+    v("holdout", holdout);
   }
   curricula::SamplerOptions sampler() const { return {c_min, c_max, shared_c, consecutive}; }
 };
@@ -119,6 +123,16 @@ struct DataOptions {
 };
 
 // Resolves the curriculum against its files and builds the loader; `where` names the config.
+// With loader.holdout > 0 the loader draws from the training part only.
 std::unique_ptr<SequenceLoader> make_loader(const DataOptions& options, const std::string& where);
+
+// The training loader and, with loader.holdout > 0, a validation loader over the held-out
+// episodes (same options but no worker threads and its own seed; batches built on demand with
+// make_batch). One resolution of the curriculum serves both.
+struct Loaders {
+  std::unique_ptr<SequenceLoader> train;
+  std::unique_ptr<SequenceLoader> validation;  // null without holdout
+};
+Loaders make_loaders(const DataOptions& options, const std::string& where);
 
 }  // namespace cec::data

@@ -22,7 +22,7 @@ MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const 
 
   core::ensure_dir(out_dir);
   write_episode_csv(result, out_dir + "/episodes.csv");
-  MethodResult row{config.label.empty() ? source : config.label, result.score, config.eval.runs, source};
+  MethodResult row{config.label.empty() ? source : config.label, result.score, config.eval.runs, source, result.plain};
   std::string scores = "[";
   for (size_t i = 0; i < result.run_scores.size(); ++i)
     scores += (i ? ", " : "") + std::to_string(result.run_scores[i]);
@@ -37,6 +37,8 @@ MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const 
       .add("success_mean", result.score.mean)
       .add("success_std", result.score.std)
       .add_raw("run_scores", scores)
+      .add("plain_success_mean", result.plain.mean)
+      .add("plain_success_std", result.plain.std)
       .add("policy_steps", result.steps)
       .add("seconds", result.seconds)
       .add("steps_per_s", result.seconds > 0 ? result.steps / result.seconds : 0.0);

@@ -1,6 +1,7 @@
 // The evaluator: batched runs with memory across episodes, sequencing and the sliding-window score.
 #include "cec/eval/evaluator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <fstream>
@@ -136,9 +137,12 @@ EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int)>& make_e
       if (e.test) test_successes.push_back(e.success);
     }
     scores.push_back(max_window_success(test_successes, window_width(static_cast<int>(test_successes.size()))));
+    const auto wins = std::count(test_successes.begin(), test_successes.end(), true);
+    result.run_plain.push_back(test_successes.empty() ? 0.0 : static_cast<double>(wins) / test_successes.size());
   }
   result.run_scores = scores;
   result.score = mean_std(scores);
+  result.plain = mean_std(result.run_plain);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

@@ -47,6 +47,8 @@ struct EvalResult {
   std::vector<EpisodeRecord> episodes;  // in (run, episode) order
   std::vector<double> run_scores;       // max sliding-window success rate of each run
   MeanStd score;                        // over runs, as a fraction in [0, 1]
+  std::vector<double> run_plain;        // plain success rate of each run's test episodes
+  MeanStd plain;                        // over runs, as a fraction in [0, 1]
   int64_t steps = 0;                    // policy steps taken
   double seconds = 0;
 };

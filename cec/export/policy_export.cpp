@@ -153,7 +153,16 @@ void image_encoder(Writer& W, const CecPolicyOptions& o, const ObsKeySpec& k, si
     W.line(1, "return torch.relu(" + linear(W, "torch.flatten(h, 1)", p + ".dense") + ")");
   } else if (o.encoder() == "symbolic") {
     W.line(1, "h = x.to(" + std::to_string(kFloat32) + ")");
-    if (o.symbolic().input_scale() != 1.0) W.line(1, "h = h * " + num(o.symbolic().input_scale()));
+    // models/symbolic_encoder normalise(): (x - offset) * scale per plane.
+    const auto pn = models::symbolic_plane_norm(o.symbolic().view(), k.shape[0]);
+    std::string off = "[", sc = "[";
+    for (size_t c = 0; c < pn.offset.size(); ++c) {
+      off += (c ? ", " : "") + num(pn.offset[c]);
+      sc += (c ? ", " : "") + num(pn.scale[c]);
+    }
+    W.line(1, "h = (h - torch.tensor(" + off + "], dtype=" + std::to_string(kFloat32) +
+                  ", device=h.device).view([-1, 1, 1])) * torch.tensor(" + sc + "], dtype=" + std::to_string(kFloat32) +
+                  ", device=h.device).view([-1, 1, 1])");
     for (size_t i = 0; i < o.symbolic().channels().size(); ++i)
       W.line(1, "h = torch.relu(" + conv(W, "h", p + ".conv" + std::to_string(i), 1, 1) + ")");
     W.line(1, "return torch.relu(" + linear(W, "torch.flatten(h, 1)", p + ".dense") + ")");
@@ -325,10 +334,10 @@ void txl_method(Writer& W, const CecPolicyOptions& o) {
   W.line(1, "valid.select(1, w).fill_(1)");
   W.line(1, "hidden_mask = valid.logical_not().unsqueeze(1)");
   W.line(1, "age = torch.remainder(torch.arange(" + Ms + ", dtype=" + std::to_string(kInt64) + ", device=x.device).neg() + w, " + Ms + ")");
-  W.line(1, "x = " + layer_norm(W, "x", "transformer.ln_pre", D));
   for (int64_t l = 0; l < t.layers(); ++l) {
     const std::string p = "transformer.block" + std::to_string(l) + "_", ls = std::to_string(l);
-    W.line(1, "# block " + ls);
+    W.line(1, "# block " + ls + " (release: LN_pre replaces the residual stream; ReLU after W2)");
+    W.line(1, "x = " + layer_norm(W, "x", p + "ln_pre", D));
     W.line(1, "h = " + layer_norm(W, "x", p + "ln_attn", D));
     W.line(1, "k_" + ls + " = state[\"k_" + ls + "\"] if inplace else state[\"k_" + ls + "\"].clone()");
     W.line(1, "v_" + ls + " = state[\"v_" + ls + "\"] if inplace else state[\"v_" + ls + "\"].clone()");
@@ -343,7 +352,9 @@ void txl_method(Writer& W, const CecPolicyOptions& o) {
     W.line(1, "values = v_" + ls + ".reshape([B, " + Ms + ", " + Hs + ", " + dhs + "]).transpose(1, 2)");
     W.line(1, "att = torch.matmul(probs.unsqueeze(2), values).reshape([B, " + Ds + "])");
     W.line(1, "x = x + " + linear(W, "att", p + "proj"));
-    W.line(1, "x = x + " + linear(W, "torch.relu(" + linear(W, layer_norm(W, "x", p + "ln_mlp", D), p + "w1") + ")", p + "w2"));
+    W.line(1, "x = x + torch.relu(" +
+                  linear(W, "torch.relu(" + linear(W, layer_norm(W, "x", p + "ln_mlp", D), p + "w1") + ")", p + "w2") +
+                  ")");
   }
   std::string dict = "{";
   for (int64_t l = 0; l < t.layers(); ++l) {

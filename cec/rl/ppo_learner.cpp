@@ -6,7 +6,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <mutex>
 #include <sstream>
 
 #include "cec/core/error.h"
@@ -15,6 +14,7 @@
 #include "cec/rl/learning_curve.h"
 #include "cec/rl/ppo_loss.h"
 #include "envs/wrappers.h"
+#include "models/seeded_init.h"
 
 namespace cec::rl {
 
@@ -73,14 +73,7 @@ PpoLearner::PpoLearner(const PpoOptions& options, const std::string& run_dir, co
   arch.task = options_.env.task;
   arch.difficulty = plan_.difficulty.front();
   // The initial weights come from the run seed, not from the global torch generator's history.
-  // The generator is process-wide: learners built on several threads at once (the quickstart's
-  // two source agents) take turns, or their weights would depend on the interleaving.
-  {
-    static std::mutex init_mutex;
-    const std::lock_guard<std::mutex> lock(init_mutex);
-    torch::manual_seed(options_.seed);
-    policy_ = std::make_unique<PpoPolicy>(arch, build_actor_critic(arch));
-  }
+  policy_ = models::seeded_init(options_.seed, [&] { return std::make_unique<PpoPolicy>(arch, build_actor_critic(arch)); });
   optimizer_ = std::make_unique<torch::optim::Adam>(
       policy_->net()->parameters(), torch::optim::AdamOptions(options_.lr).eps(options_.adam_eps));
   h_nh_ = policy_->initial_state(options_.num_envs);

@@ -8,7 +8,8 @@ namespace cec::rl {
 
 namespace {
 constexpr const char* kFormat = "cec-ppo-policy";
-constexpr int64_t kVersion = 1;
+// 2: the symbolic encoder normalises its planes (arch.symbolic.view); 1 fed them raw.
+constexpr int64_t kVersion = 2;
 
 torch::Tensor int_list(const std::vector<int64_t>& v) { return torch::tensor(v, torch::kInt64); }
 std::vector<int64_t> to_list(const torch::Tensor& t) {
@@ -45,7 +46,7 @@ void write_arch(torch::serialize::OutputArchive& ar, const PolicyArch& a) {
   ar.write("arch.impala.out_dim", c10::IValue(a.impala.out_dim()));
   ar.write("arch.symbolic.channels", int_list(a.symbolic.channels()));
   ar.write("arch.symbolic.out_dim", c10::IValue(a.symbolic.out_dim()));
-  ar.write("arch.symbolic.input_scale", c10::IValue(a.symbolic.input_scale()));
+  ar.write("arch.symbolic.view", c10::IValue(a.symbolic.view()));
   ar.write("meta.task", c10::IValue(a.task));
   ar.write("meta.difficulty", c10::IValue(a.difficulty));
   ar.write("meta.frames", c10::IValue(a.frames));
@@ -66,6 +67,10 @@ PolicyArch read_arch(torch::serialize::InputArchive& ar, const std::string& wher
   if (!format.isString() || format.toStringRef() != kFormat)
     fail_input(where, "format", std::string("'") + kFormat + "'", format.isString() ? format.toStringRef() : "another value");
   const auto version = get("version").toInt();
+  if (version == 1)
+    fail_input(where, "version",
+               std::to_string(kVersion) + " (symbolic planes normalised per plane, docs/ppo.md)",
+               "1: a policy trained on the raw symbolic planes, which this version does not run; retrain it");
   if (version != kVersion) fail_input(where, "version", std::to_string(kVersion), std::to_string(version));
   PolicyArch a;
   a.field = get("arch.field").toStringRef();
@@ -77,7 +82,7 @@ PolicyArch read_arch(torch::serialize::InputArchive& ar, const std::string& wher
   a.impala.out_dim(get("arch.impala.out_dim").toInt());
   a.symbolic.channels(to_list(get_tensor("arch.symbolic.channels")));
   a.symbolic.out_dim(get("arch.symbolic.out_dim").toInt());
-  a.symbolic.input_scale(get("arch.symbolic.input_scale").toDouble());
+  a.symbolic.view(get("arch.symbolic.view").toStringRef());
   a.task = get("meta.task").toStringRef();
   a.difficulty = get("meta.difficulty").toDouble();
   a.frames = get("meta.frames").toInt();

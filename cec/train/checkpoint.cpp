@@ -11,7 +11,10 @@
 namespace cec::train {
 
 namespace {
-constexpr const char* kFormat = "cec-checkpoint-1";
+// 2: the release's Transformer-XL block (per-block LN_pre, W1 without bias, ReLU after W2).
+constexpr const char* kFormat = "cec-checkpoint-2";
+// Format 1 files hold the earlier pre-norm block; their weights would load into no current model.
+constexpr const char* kFormatPreRelease = "cec-checkpoint-1";
 
 void write_named(torch::serialize::OutputArchive& ar, const std::string& prefix,
                  const std::vector<std::pair<std::string, torch::Tensor>>& named) {
@@ -68,8 +71,14 @@ torch::serialize::InputArchive open_archive(const std::string& path) {
     fail_input(path, "", "a checkpoint written by `cec train`", std::string("an unreadable file (") + e.what() + ")");
   }
   c10::IValue format;
-  if (!ar.try_read("format", format) || !format.isString() || format.toStringRef() != kFormat)
-    fail_input(path, "format", kFormat, format.isString() ? format.toStringRef() : "no format tag");
+  const bool tagged = ar.try_read("format", format) && format.isString();
+  if (tagged && format.toStringRef() == kFormatPreRelease)
+    fail_input(path, "format", std::string(kFormat) + " (the release's Transformer-XL block)",
+               std::string(kFormatPreRelease) +
+                   ": a policy of the pre-release block (one LayerNorm before block 0, W1 with a bias, no ReLU "
+                   "after W2) that this version cannot run; retrain it (docs/transformer_xl.md)");
+  if (!tagged || format.toStringRef() != kFormat)
+    fail_input(path, "format", kFormat, tagged ? format.toStringRef() : "no format tag");
   return ar;
 }
 

@@ -2,6 +2,7 @@
 #include "cec/train/metrics_log.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 
@@ -21,7 +22,7 @@ MetricsLog::MetricsLog(std::string path, int64_t keep_up_to) : path_(std::move(p
       if (line.empty()) continue;
       long long step = -1;
       // A row cut short by a kill has no newline-terminated successor; it is kept only if whole.
-      if (std::sscanf(line.c_str(), "%lld,", &step) != 1 || std::count(line.begin(), line.end(), ',') != 5) continue;
+      if (std::sscanf(line.c_str(), "%lld,", &step) != 1 || std::count(line.begin(), line.end(), ',') != 6) continue;
       if (step <= keep_up_to) kept += line + "\n";
     }
   }
@@ -35,8 +36,10 @@ MetricsLog::~MetricsLog() {
 }
 
 void MetricsLog::append(const MetricsRow& r) {
-  std::fprintf(file_, "%lld,%.9g,%.9g,%.9g,%.6g,%.3f\n", static_cast<long long>(r.step), r.loss, r.lr, r.grad_norm,
-               r.tokens_per_s, r.elapsed_s);
+  char val[32] = "";
+  if (!std::isnan(r.val_loss)) std::snprintf(val, sizeof val, "%.9g", r.val_loss);
+  std::fprintf(file_, "%lld,%.9g,%.9g,%.9g,%.6g,%.3f,%s\n", static_cast<long long>(r.step), r.loss, r.lr, r.grad_norm,
+               r.tokens_per_s, r.elapsed_s, val);
   if (std::fflush(file_) != 0) throw Error(path_ + ": write failed: " + std::strerror(errno));
 }
 

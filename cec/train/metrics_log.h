@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 namespace cec::train {
@@ -12,11 +13,12 @@ struct MetricsRow {
   double loss = 0, lr = 0, grad_norm = 0;
   double tokens_per_s = 0;  // valid (unpadded) steps trained per second since the previous row
   double elapsed_s = 0;     // wall time of the whole run, across resumes
+  double val_loss = std::numeric_limits<double>::quiet_NaN();  // held-out NLL; NaN = not computed (empty field)
 };
 
 class MetricsLog {
  public:
-  static constexpr const char* kHeader = "step,loss,lr,grad_norm,tokens_per_s,elapsed_s";
+  static constexpr const char* kHeader = "step,loss,lr,grad_norm,tokens_per_s,elapsed_s,val_loss";
   // Opens PATH for appending; rows with step > keep_up_to are removed first (keep_up_to < 0
   // starts a fresh file).
   MetricsLog(std::string path, int64_t keep_up_to);

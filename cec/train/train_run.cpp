@@ -10,6 +10,7 @@
 #include "cec/core/fs.h"
 #include "cec/train/checkpoint.h"
 #include "cec/train/trainer.h"
+#include "models/seeded_init.h"
 
 namespace cec::train {
 
@@ -26,13 +27,21 @@ RunResult run_training(const TrainConfig& config, bool resume, const std::string
   core::atomic_write_text((std::filesystem::path(result.run_dir) / "config.yaml").string(), resolved_yaml);
 
   std::unique_ptr<data::BatchSource> source;
-  if (config.source == "synthetic") source = std::make_unique<SyntheticSource>(config.synthetic);
-  else source = data::make_loader(config.data, where);
+  std::unique_ptr<data::SequenceLoader> validation;
+  if (config.source == "synthetic") {
+    source = std::make_unique<SyntheticSource>(config.synthetic);
+  } else {
+    auto loaders = data::make_loaders(config.data, where);
+    source = std::move(loaders.train);
+    validation = std::move(loaders.validation);
+  }
 
-  // Parameter initialisation draws from LibTorch's global generator: seed it for a reproducible run.
-  torch::manual_seed(static_cast<uint64_t>(config.train.seed));
-  models::CecPolicy policy(config.policy);
+  // Parameter initialisation draws from LibTorch's global generator: seeded for a reproducible run,
+  // and guarded so that runs started on several threads at once get the same weights.
+  models::CecPolicy policy =
+      models::seeded_init(static_cast<uint64_t>(config.train.seed), [&] { return models::CecPolicy(config.policy); });
   Trainer trainer(policy, config.train, result.run_dir);
+  if (validation) trainer.set_validation([&validation](int64_t i) { return validation->make_batch(i); });
   if (resume) {
     if (trainer.resume(*source))
       spdlog::info("resuming {} from step {}", result.run_dir, trainer.steps_done());

@@ -117,6 +117,24 @@ void Trainer::save_checkpoint(const data::BatchSource& source) {
   }
 }
 
+void Trainer::set_validation(std::function<data::Batch(int64_t)> batch) { validation_ = std::move(batch); }
+
+double Trainer::validation_loss() {
+  if (!validation_) return std::numeric_limits<double>::quiet_NaN();
+  torch::NoGradGuard no_grad;
+  policy_->eval();
+  double nll_sum = 0;
+  int64_t steps = 0;
+  for (int64_t i = 0; i < options_.validate_batches; ++i) {
+    const data::Batch batch = validation_(i);
+    const BatchLoss bl = batch_loss(*policy_, batch, options_.cross_episodic, device_, nullptr);
+    nll_sum += bl.loss.item<double>() * static_cast<double>(bl.valid_steps);
+    steps += bl.valid_steps;
+  }
+  policy_->train();
+  return steps > 0 ? nll_sum / static_cast<double>(steps) : std::numeric_limits<double>::quiet_NaN();
+}
+
 void Trainer::run(data::BatchSource& source, const std::function<void(const StepStats&)>& after_step) {
   core::ensure_dir(run_dir_);
   MetricsLog metrics(metrics_path(), resumed_ ? step_ : -1);
@@ -125,21 +143,27 @@ void Trainer::run(data::BatchSource& source, const std::function<void(const Step
   double window_start = elapsed_s();
   int64_t window_tokens = 0;
   StepStats last;
+  double val_loss = std::numeric_limits<double>::quiet_NaN();  // latest, shown in the progress bar
   while (step_ < total) {
     const data::Batch batch = source.next();
     last = step(batch);
     window_tokens += last.tokens;
     const bool final_step = step_ == total;
-    if (step_ % options_.log_every == 0 || final_step) {
+    const bool validate = validation_ && options_.validate_every > 0 &&
+                          (step_ % options_.validate_every == 0 || final_step);
+    if (validate) val_loss = validation_loss();
+    if (step_ % options_.log_every == 0 || final_step || validate) {
       const double now = elapsed_s();
       metrics.append(MetricsRow{step_, last.loss, last.lr, last.grad_norm,
-                                window_tokens / std::max(now - window_start, 1e-9), now});
+                                window_tokens / std::max(now - window_start, 1e-9), now,
+                                validate ? val_loss : std::numeric_limits<double>::quiet_NaN()});
       window_start = now;
       window_tokens = 0;
     }
     if (step_ % options_.checkpoint_every == 0 || final_step) save_checkpoint(source);
     char extra[96];
-    std::snprintf(extra, sizeof extra, "loss %.4f, lr %.2e", last.loss, last.lr);
+    if (std::isnan(val_loss)) std::snprintf(extra, sizeof extra, "loss %.4f, lr %.2e", last.loss, last.lr);
+    else std::snprintf(extra, sizeof extra, "loss %.4f, val %.4f, lr %.2e", last.loss, val_loss, last.lr);
     progress.update(step_, extra);
     if (after_step) after_step(last);
   }

@@ -40,6 +40,13 @@ class Trainer {
   // before any parameter changes.
   StepStats step(const data::Batch& batch);
 
+  // Held-out batches for the validation loss: batch(i) must return the same batch for the same i
+  // (SequenceLoader::make_batch). Without it, metrics.csv's val_loss column stays empty.
+  void set_validation(std::function<data::Batch(int64_t)> batch);
+  // Mean NLL per valid step over validation batches 0 .. validate_batches - 1, without autograd,
+  // in eval mode, with the run's cross_episodic setting; NaN without validation batches.
+  double validation_loss();
+
   // Trains until options.steps_to_train() steps are done, logging every log_every steps,
   // checkpointing every checkpoint_every steps and at the end. after_step (optional) runs after
   // each step's logging and checkpointing.
@@ -64,6 +71,7 @@ class Trainer {
   std::string run_dir_;
   torch::Device device_;
   std::unique_ptr<torch::optim::AdamW> optimizer_;
+  std::function<data::Batch(int64_t)> validation_;
   core::Rng rng_;
   int64_t step_ = 0;
   bool resumed_ = false;

@@ -39,6 +39,10 @@ void validate(const TrainerOptions& o, const std::string& where) {
   if (o.log_every <= 0) fail_input(where, "train.log_every", "an integer > 0", std::to_string(o.log_every));
   if (o.checkpoint_every <= 0)
     fail_input(where, "train.checkpoint_every", "an integer > 0", std::to_string(o.checkpoint_every));
+  if (o.validate_every < 0)
+    fail_input(where, "train.validate_every", "an integer >= 0 (0 = never)", std::to_string(o.validate_every));
+  if (o.validate_batches <= 0)
+    fail_input(where, "train.validate_batches", "an integer > 0", std::to_string(o.validate_batches));
   if (o.keep_checkpoints < 0)
     fail_input(where, "train.keep_checkpoints", "an integer >= 0 (0 = keep all)", std::to_string(o.keep_checkpoints));
   try {

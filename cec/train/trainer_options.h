@@ -29,6 +29,11 @@ struct TrainerOptions {
   // sequence acts as a `first` flag (memory wiped, previous action reset), so attention never
   // crosses an episode boundary.
   bool cross_episodic = true;
+  // Validation loss (metrics.csv column val_loss) every this many steps and at the end, over the
+  // first `validate_batches` batches of the held-out episodes (data.loader.holdout > 0); the
+  // same batches every time, so the column is comparable along the run. 0 = never.
+  int64_t validate_every = 50;
+  int64_t validate_batches = 4;
   // torch device string ("cpu", "cuda:0"); batches are moved there chunk by chunk.
   std::string device = "cpu";
 
@@ -54,6 +59,8 @@ struct TrainerOptions {
     v("keep_checkpoints", keep_checkpoints);
     v("seed", seed);
     v("cross_episodic", cross_episodic);
+    v("validate_every", validate_every);
+    v("validate_batches", validate_batches);
     v("device", device);
   }
 };

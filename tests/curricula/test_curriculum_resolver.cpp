@@ -2,6 +2,8 @@
 // RoboMimic filter-key intersections, level order, and the errors for bad sources and selections.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "cec/core/error.h"
 #include "curricula/curriculum_resolver.h"
 #include "fixtures.h"
@@ -112,4 +114,41 @@ TEST_CASE("bad sources and selections are input errors naming the file and key")
   spec.sources = {junk};
   spec.levels[0].task.clear();
   CHECK_THROWS_WITH(resolve_curriculum(spec, "s.yaml"), Catch::Contains("junk.h5"));
+}
+
+TEST_CASE("split_holdout keeps every k-th episode of each level apart, in order, never a whole level") {
+  ResolvedCurriculum r;
+  for (int64_t n : {1, 2, 10, 25}) {
+    Level l;
+    l.name = "n" + std::to_string(n);
+    for (int64_t i = 0; i < n; ++i) {
+      EpisodeRef e;
+      e.index = 100 * n + i;
+      l.episodes.push_back(e);
+    }
+    r.levels.push_back(l);
+  }
+  auto indices = [](const Level& l) {
+    std::vector<int64_t> v;
+    for (const auto& e : l.episodes) v.push_back(e.index % 100);
+    return v;
+  };
+  const auto [train, held] = split_holdout(r, 0.1);  // k = 10: positions 5, 15, 25, ...
+  CHECK(indices(held.levels[0]).empty());             // a single episode stays in training
+  CHECK(indices(held.levels[1]) == std::vector<int64_t>{1});  // short level: its last episode
+  CHECK(indices(held.levels[2]) == std::vector<int64_t>{5});
+  CHECK(indices(held.levels[3]) == std::vector<int64_t>{5, 15});
+  CHECK(indices(train.levels[3]).size() == 23);
+  for (size_t li = 0; li < r.levels.size(); ++li) {
+    // Disjoint, and together the level in its order.
+    auto all = indices(train.levels[li]);
+    for (auto i : indices(held.levels[li])) all.push_back(i);
+    std::sort(all.begin(), all.end());
+    CHECK(all == indices(r.levels[li]));
+    CHECK_FALSE(train.levels[li].episodes.empty());
+  }
+  const auto [same, none] = split_holdout(r, 0.0);
+  CHECK(same.num_episodes() == r.num_episodes());
+  CHECK(none.num_episodes() == 0);
+  CHECK_THROWS(split_holdout(r, 0.7));
 }

@@ -154,6 +154,18 @@ TEST_CASE("batched and one-at-a-time evaluation give the same results for the sa
   }
   REQUIRE(batched.run_scores == single.run_scores);
   REQUIRE(batched.score.mean > 0.0);
+  // Plain success per run, recounted from the episode records: wins / test episodes.
+  std::vector<int> wins(6, 0), tests(6, 0);
+  for (const auto& e : batched.episodes)
+    if (e.test) ++tests[e.run], wins[e.run] += e.success;
+  REQUIRE(batched.run_plain.size() == 6);
+  double sum = 0;
+  for (int r = 0; r < 6; ++r) {
+    CHECK(batched.run_plain[r] == Approx(static_cast<double>(wins[r]) / tests[r]));
+    CHECK(batched.run_plain[r] <= batched.run_scores[r] + 1e-12);  // the best window is at least the mean
+    sum += batched.run_plain[r];
+  }
+  CHECK(batched.plain.mean == Approx(sum / 6));
 }
 
 TEST_CASE("auto sequencing in the evaluator scores only test-level episodes") {

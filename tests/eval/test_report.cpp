@@ -8,11 +8,11 @@
 #include "cec/eval/report.h"
 
 TEST_CASE("markdown table has one row per method with percentages and sources") {
-  std::vector<cec::eval::MethodResult> rows{{"Ours (LP)", {0.652, 0.05}, 20, "runs/qs/cec_lp"},
+  std::vector<cec::eval::MethodResult> rows{{"Ours (LP)", {0.652, 0.05}, 20, "runs/qs/cec_lp", {0.31, 0.025}},
                                             {"RL oracle", {0.4, 0.1}, 20, "runs/qs/ppo"}};
   const std::string t = cec::eval::markdown_table(rows);
-  REQUIRE_THAT(t, Catch::Contains("| Ours (LP) | 65.2 ± 5.0 | 20 | runs/qs/cec_lp |"));
-  REQUIRE_THAT(t, Catch::Contains("| RL oracle | 40.0 ± 10.0 | 20 | runs/qs/ppo |"));
+  REQUIRE_THAT(t, Catch::Contains("| Ours (LP) | 65.2 ± 5.0 | 31.0 ± 2.5 | 20 | runs/qs/cec_lp |"));
+  REQUIRE_THAT(t, Catch::Contains("| RL oracle | 40.0 ± 10.0 | - | 20 | runs/qs/ppo |"));
 }
 
 TEST_CASE("bar chart is a readable PNG whose bar height follows the score") {

@@ -69,6 +69,17 @@ inline void randomise_norms(CecPolicy& policy) {
     if (p.key().find("bn") != std::string::npos) p.value().uniform_(0.5, 1.5);
 }
 
+// An untrained categorical head starts near uniform (last-layer gain 0.01), so argmax near-ties
+// would make most actions incomparable; a trained head's logits differ by O(1): scale the last
+// layer up to that.
+inline void spread_logits(CecPolicy& policy) {
+  torch::NoGradGuard no_grad;
+  std::string last;
+  for (auto& p : policy->named_parameters())
+    if (p.key().rfind("head.mlp.", 0) == 0 && p.key().find(".weight") != std::string::npos) last = p.key();
+  if (!last.empty()) policy->named_parameters()[last].mul_(100.0);
+}
+
 inline ObsMap random_obs(const CecPolicy& policy, int64_t B) {
   ObsMap obs;
   for (const auto& k : policy->observation_spec()) {

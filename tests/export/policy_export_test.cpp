@@ -207,6 +207,7 @@ TEST_CASE("manip with two 84x84 cameras and GroupNorm matches the native policy"
 // cameras 84x84 + TXL 400/2 layers/memory 200 + GMM) for a few steps, against forward().
 TEST_CASE("the maze and manip presets at full size match forward()", "[export]") {
   CecPolicy maze(CecPolicyOptions::maze());
+  spread_logits(maze);
   check_close(compare(maze, 12, 1, 6, 5), false, 2);
   CecPolicy manip(CecPolicyOptions::manip());
   randomise_norms(manip);

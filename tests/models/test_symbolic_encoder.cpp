@@ -1,4 +1,7 @@
-// Symbolic-view encoder: documented shapes for uint8 and float planes.
+// Symbolic-view encoder: documented shapes for uint8 and float planes, the per-plane
+// normalisation of the maze view, and an output that responds to the goal plane.
+#include <torch/torch.h>
+// After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
 #include <catch2/catch.hpp>
 
 #include "cec/core/error.h"
@@ -7,12 +10,70 @@
 using namespace cec::models;
 
 TEST_CASE("symbolic encoder maps B x T x C x S x S to B x T x out_dim") {
-  SymbolicEncoder enc(SymbolicEncoderOptions().in_shape({6, 9, 9}));
+  SymbolicEncoder enc(SymbolicEncoderOptions().in_shape({6, 9, 9}).view("raw"));
   const auto x = torch::randint(0, 2, {2, 4, 6, 9, 9}, torch::kUInt8);
   const auto y = enc->forward(x);
   REQUIRE(y.sizes() == torch::IntArrayRef({2, 4, 256}));
   REQUIRE(torch::allclose(enc->forward(x.to(torch::kFloat)), y));
-  SymbolicEncoder small(SymbolicEncoderOptions().in_shape({3, 5, 5}).channels({4}).out_dim(16));
+  SymbolicEncoder small(SymbolicEncoderOptions().in_shape({3, 5, 5}).channels({4}).out_dim(16).view("raw"));
   REQUIRE(small->forward(torch::zeros({7, 3, 5, 5})).sizes() == torch::IntArrayRef({7, 16}));
   REQUIRE_THROWS_AS(small->forward(torch::zeros({7, 3, 5, 6})), cec::InputError);
+}
+
+TEST_CASE("the maze view's planes reach the convs at O(1): solid, region / 16, goal, (level - 128) / 4") {
+  SymbolicEncoder enc(SymbolicEncoderOptions().in_shape({4, 9, 9}));
+  auto x = torch::zeros({1, 4, 9, 9}, torch::kUInt8);
+  x[0][0][1][2] = 1;    // solid
+  x[0][1][3][3] = 16;   // region id 16
+  x[0][1][3][4] = 4;    // region id 4
+  x[0][2][0][4] = 1;    // goal
+  x[0][3].fill_(128);   // same level as the agent ...
+  x[0][3][5][5] = 132;  // ... one cell 4 levels up
+  x[0][3][6][5] = 126;  // ... one 2 levels down
+  const auto h = enc->normalise(x);
+  CHECK(h[0][0][1][2].item<float>() == 1.0f);
+  CHECK(h[0][1][3][3].item<float>() == 1.0f);
+  CHECK(h[0][1][3][4].item<float>() == 0.25f);
+  CHECK(h[0][2][0][4].item<float>() == 1.0f);
+  CHECK(h[0][3][0][0].item<float>() == 0.0f);  // a flat maze's level plane is all zeros
+  CHECK(h[0][3][5][5].item<float>() == 1.0f);
+  CHECK(h[0][3][6][5].item<float>() == -0.5f);
+  CHECK(h.abs().max().item<float>() <= 1.0f);
+
+  // A plane count the maze view does not have, or an unknown view, names the key.
+  REQUIRE_THROWS_WITH(SymbolicEncoder(SymbolicEncoderOptions().in_shape({6, 9, 9})),
+                      Catch::Contains("symbolic.view") && Catch::Contains("6 planes"));
+  REQUIRE_THROWS_WITH(SymbolicEncoder(SymbolicEncoderOptions().in_shape({4, 9, 9}).view("rgb")),
+                      Catch::Contains("symbolic.view") && Catch::Contains("maze, raw"));
+}
+
+TEST_CASE("the encoder's output responds to the goal plane as much as to the walls") {
+  // With the raw level plane (128 everywhere) the first conv's response was dominated by a
+  // constant 128 input, and one goal cell moved the output by well under 1% (issue 20). After the
+  // normalisation, toggling the goal cell changes the output by a share of its norm comparable to
+  // toggling one wall cell.
+  torch::manual_seed(5);
+  SymbolicEncoder enc(SymbolicEncoderOptions().in_shape({4, 9, 9}).channels({16, 32}).out_dim(64));
+  auto base = torch::zeros({64, 4, 9, 9}, torch::kUInt8);
+  base.select(1, 0).copy_(torch::randint(0, 2, {64, 9, 9}, torch::kUInt8));
+  base.select(1, 1).copy_(torch::randint(1, 6, {64, 9, 9}, torch::kUInt8));
+  base.select(1, 3).fill_(128);
+  auto with_goal = base.clone();
+  with_goal.select(1, 2).select(1, 2).select(1, 4).fill_(1);
+  auto with_wall = base.clone();
+  with_wall.select(1, 0).select(1, 2).select(1, 4).bitwise_xor_(1);
+  const auto y = enc->forward(base);
+  const double goal = (enc->forward(with_goal) - y).norm().item<double>() / y.norm().item<double>();
+  const double wall = (enc->forward(with_wall) - y).norm().item<double>() / y.norm().item<double>();
+  INFO("goal " << goal << " wall " << wall);
+  CHECK(goal > 0.02);
+  CHECK(goal > 0.3 * wall);
+  // The same network fed raw planes (the old behaviour) barely sees the goal.
+  SymbolicEncoder raw(SymbolicEncoderOptions().in_shape({4, 9, 9}).channels({16, 32}).out_dim(64).view("raw"));
+  torch::NoGradGuard no_grad;
+  for (size_t i = 0; i < raw->parameters().size(); ++i) raw->parameters()[i].copy_(enc->parameters()[i]);
+  const auto yr = raw->forward(base);
+  const double goal_raw = (raw->forward(with_goal) - yr).norm().item<double>() / yr.norm().item<double>();
+  INFO("raw goal " << goal_raw);
+  CHECK(goal_raw < 0.25 * goal);
 }

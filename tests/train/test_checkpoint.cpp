@@ -108,3 +108,19 @@ TEST_CASE("loading a checkpoint into another architecture or from a non-checkpoi
   REQUIRE_THROWS_AS(load_model_weights(junk, *net), cec::InputError);
   REQUIRE_THROWS_WITH(load_model_weights(dir + "/none.pt", *net), Catch::Contains("no such file"));
 }
+
+TEST_CASE("a checkpoint of the pre-release block is refused naming the block") {
+  // A file as the format-1 writer left it: the format tag, then the model's tensors.
+  const std::string dir = fresh_dir("pre_release");
+  const std::string path = dir + "/step_00000001.pt";
+  Net net(4);
+  {
+    torch::serialize::OutputArchive ar;
+    ar.write("format", c10::IValue(std::string("cec-checkpoint-1")));
+    ar.save_to(path);
+  }
+  REQUIRE_THROWS_AS(load_model_weights(path, *net), cec::InputError);
+  REQUIRE_THROWS_WITH(load_model_weights(path, *net), Catch::Contains(path) && Catch::Contains("cec-checkpoint-2") &&
+                                                          Catch::Contains("pre-release block") &&
+                                                          Catch::Contains("retrain"));
+}

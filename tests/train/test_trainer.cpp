@@ -263,3 +263,46 @@ TEST_CASE("training N steps straight equals training, SIGKILL, and resume (bitwi
     REQUIRE(resume_and_compare(dir) >= 4);
   }
 }
+
+TEST_CASE("the validation loss is logged on held-out batches and equals an independent computation") {
+  const std::string dir = fresh_dir("trainer_validation");
+  auto opts = tiny_trainer(6);
+  opts.log_every = 4;
+  opts.validate_every = 3;
+  opts.validate_batches = 2;
+  Trainer trainer(make_policy(1), opts, dir);
+  // Batch i of the held-out stream: the (i+1)-th batch of a synthetic source of another seed.
+  auto held_out = [](int64_t i) {
+    SyntheticSource s(tiny_source(77));
+    cec::data::Batch b;
+    for (int64_t k = 0; k <= i; ++k) b = s.next();
+    return b;
+  };
+  trainer.set_validation(held_out);
+  SyntheticSource src(tiny_source());
+  trainer.run(src);
+  const auto rows = csv_rows(dir + "/metrics.csv");
+  REQUIRE(rows.size() == 4);  // header, steps 3 (validation), 4 (log), 6 (final + validation)
+  auto last_field = [](const std::string& row) { return row.substr(row.rfind(',') + 1); };
+  CHECK(rows[1].rfind("3,", 0) == 0);
+  CHECK_FALSE(last_field(rows[1]).empty());
+  CHECK(rows[2].rfind("4,", 0) == 0);
+  CHECK(last_field(rows[2]).empty());  // no validation at a plain logging step
+  REQUIRE(rows[3].rfind("6,", 0) == 0);
+  const double logged = std::stod(last_field(rows[3]));
+  // Second code path: the valid-step-weighted NLL over the same two batches, in eval mode.
+  auto& policy = trainer.policy();
+  policy->eval();
+  torch::NoGradGuard no_grad;
+  double sum = 0;
+  int64_t n = 0;
+  for (int64_t i = 0; i < 2; ++i) {
+    const auto bl = batch_loss(*policy, held_out(i), true, torch::kCPU, nullptr);
+    sum += bl.loss.item<double>() * bl.valid_steps;
+    n += bl.valid_steps;
+  }
+  CHECK(std::abs(logged - sum / n) < 1e-6 * std::max(1.0, std::abs(logged)));
+  // Without validation batches the column stays empty and validation_loss() is NaN.
+  Trainer plain(make_policy(1), opts, fresh_dir("trainer_no_validation"));
+  CHECK(std::isnan(plain.validation_loss()));
+}
