@@ -31,7 +31,8 @@ int run_eval(const std::vector<std::string>& argv) {
   const auto config = cec::config::load_options<cec::eval::EvalConfig>(file, args.overrides());
   std::string resolved;
   auto policy =
-      cec::cli::load_eval_policy(config.policy, checkpoint, config.reset_each_episode, config.label, &resolved);
+      cec::cli::load_eval_policy(config.policy, checkpoint, config.reset_each_episode, config.label, &resolved,
+                                 config.greedy, config.eval.seed);
   const std::string out_dir = config.runs_dir + "/" + config.name;
   cec::core::ensure_dir(out_dir);
   cec::core::atomic_write_text(out_dir + "/config.yaml", cec::config::dump(cec::config::to_yaml(config)));

@@ -16,6 +16,7 @@
 #include "cec/config/yaml_bind.h"
 #include "cec/core/fs.h"
 #include "cec/core/progress.h"
+#include "cec/core/runtime.h"
 #include "cec/eval/eval_run.h"
 #include "cec/rl/ppo_learner.h"
 #include "cec/train/checkpoint.h"
@@ -31,10 +32,10 @@ using namespace cec;
 struct QuickstartConfig {
   std::string out = "runs/quickstart";
   envs::maze::MazeEnvOptions env;
-  // The paper's ladder 5/10/15 -> 20 rooms scaled down to 2/4 -> 6 (distinct maze sizes 11, 13,
-  // 15), on which PPO with normalised symbolic planes improves level by level (docs/ppo.md).
-  double test_difficulty = 6;              // rooms at test time (paper: 20)
-  std::vector<double> train_levels{2, 4};  // task-difficulty levels (paper: 5, 10, 15)
+  // The paper's ladder 5/10/15 -> 20 rooms scaled down to 2/3 -> 4 (distinct maze sizes 9, 11,
+  // 13), on which PPO with normalised symbolic planes improves within the budget (docs/ppo.md).
+  double test_difficulty = 4;              // rooms at test time (paper: 20)
+  std::vector<double> train_levels{2, 3};  // task-difficulty levels (paper: 5, 10, 15)
   rl::PpoOptions ppo;
   int64_t lp_frames = 300000;              // PPO at the test level: LP data + RL oracle
   int64_t td_frames_per_level = 120000;    // curriculum PPO per level (train levels + test)
@@ -76,11 +77,12 @@ struct QuickstartConfig {
     loader.holdout = 0.1;  // every 10th episode of each level scores the validation loss
     train = train::TrainerOptions::maze();
     train.lr = 1e-3;
-    // 250 steps: about 70 s per model on 2 cores (3.6 steps/s on the LP curriculum's two chunks).
-    train.warmup_steps = 25;
-    train.total_steps = 250;
-    train.steps = 250;
-    train.checkpoint_every = 125;
+    // 400 steps: the held-out loss of every model has flattened by then (docs/quickstart.md);
+    // 1-2.5 min per model, two side by side.
+    train.warmup_steps = 40;
+    train.total_steps = 400;
+    train.steps = 400;
+    train.checkpoint_every = 200;
     train.log_every = 20;
     eval.runs = 20;
     eval.batch = 20;
@@ -209,8 +211,8 @@ int run_quickstart(const std::vector<std::string>& argv) {
   // The two source agents are small networks: one LibTorch thread each, side by side on the two
   // cores, is faster than both threads for one agent after the other.
   {
-    const int threads = torch::get_num_threads();
-    torch::set_num_threads(1);
+    const int threads = core::compute_threads();
+    core::set_compute_threads(1);
     auto td_run = std::async(std::launch::async, [&] { run_ppo(td, qs.out + "/ppo_td"); });
     std::exception_ptr lp_error;
     try {
@@ -219,7 +221,7 @@ int run_quickstart(const std::vector<std::string>& argv) {
       lp_error = std::current_exception();
     }
     td_run.wait();
-    torch::set_num_threads(threads);
+    core::set_compute_threads(threads);
     if (lp_error) std::rethrow_exception(lp_error);
     td_run.get();  // rethrows the curriculum agent's error, if any
   }
@@ -284,8 +286,8 @@ int run_quickstart(const std::vector<std::string>& argv) {
                               {"bc_expert", &bc_curriculum, qs.td_c_max, false}};
   std::vector<std::string> dirs(jobs.size());
   {
-    const int threads = torch::get_num_threads();
-    torch::set_num_threads(std::max(1, threads / std::max(1, qs.imitation_parallel)));
+    const int threads = core::compute_threads();
+    core::set_compute_threads(std::max(1, threads / std::max(1, qs.imitation_parallel)));
     std::atomic<size_t> next{0};
     auto worker = [&] {
       for (size_t i; (i = next++) < jobs.size();) {
@@ -307,7 +309,7 @@ int run_quickstart(const std::vector<std::string>& argv) {
         if (!error) error = std::current_exception();
       }
     }
-    torch::set_num_threads(threads);
+    core::set_compute_threads(threads);
     if (error) std::rethrow_exception(error);
   }
   const std::string &cec_lp = dirs[0], &cec_td = dirs[1], &no_xattn = dirs[2], &td_no_xattn = dirs[3], &bc = dirs[4];
@@ -343,7 +345,7 @@ int run_quickstart(const std::vector<std::string>& argv) {
     ec.eval.sequencing.levels = m.sequencing == "none" ? std::vector<double>{} : qs.train_levels;
     ec.eval.sequencing.test_difficulty = qs.test_difficulty;
     std::string resolved;
-    auto policy = cli::load_eval_policy(m.kind, m.path, m.reset_each_episode, m.label, &resolved);
+    auto policy = cli::load_eval_policy(m.kind, m.path, m.reset_each_episode, m.label, &resolved, ec.greedy, ec.eval.seed);
     const std::string out_dir = qs.out + "/" + ec.name;
     auto row = eval::run_evaluation(ec, *policy, m.path, out_dir);
     spdlog::info("quickstart: {}: {:.1f} +- {:.1f}", m.label, 100 * row.score.mean, 100 * row.score.std);

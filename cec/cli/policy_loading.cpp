@@ -40,19 +40,20 @@ models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::str
 
 std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, const std::string& path,
                                                    bool reset_each_episode, const std::string& label,
-                                                   std::string* resolved_path) {
+                                                   std::string* resolved_path, bool greedy, uint64_t seed) {
   if (kind == "cec") {
     std::string used;
     auto policy = load_cec_policy(path, &used);
     if (resolved_path) *resolved_path = used;
-    return std::make_unique<eval::CecEvalPolicy>(policy, reset_each_episode, label.empty() ? used : label);
+    return std::make_unique<eval::CecEvalPolicy>(policy, reset_each_episode, label.empty() ? used : label, greedy,
+                                                  seed);
   }
   if (kind == "ppo") {
     std::string file = path;
     if (fs::is_directory(path)) file = (fs::path(path) / "policy_final.pt").string();
     if (!fs::exists(file)) fail_input(path, "policy", "a PPO policy file or run folder with policy_final.pt", "none");
     if (resolved_path) *resolved_path = file;
-    return std::make_unique<eval::PpoEvalPolicy>(rl::PpoPolicy::load(file), label.empty() ? file : label);
+    return std::make_unique<eval::PpoEvalPolicy>(rl::PpoPolicy::load(file), label.empty() ? file : label, greedy, seed);
   }
   fail_input("eval config", "policy", "one of: cec, ppo", "'" + kind + "'");
 }

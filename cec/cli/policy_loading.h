@@ -17,6 +17,7 @@ models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::str
 // policy). Errors name the path and the kind.
 std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, const std::string& path,
                                                    bool reset_each_episode, const std::string& label,
-                                                   std::string* resolved_path = nullptr);
+                                                   std::string* resolved_path = nullptr, bool greedy = true,
+                                                   uint64_t seed = 0);
 
 }  // namespace cec::cli

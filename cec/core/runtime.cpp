@@ -1,6 +1,7 @@
 // Process-wide runtime settings.
 #include "cec/core/runtime.h"
 
+#include <dlfcn.h>
 #include <malloc.h>
 #include <unistd.h>
 #include <torch/torch.h>
@@ -11,6 +12,16 @@
 #include <thread>
 
 namespace cec::core {
+
+namespace {
+// openblas_set_num_threads when the BLAS behind LibTorch is OpenBLAS (looked up at run time, so
+// other BLAS libraries simply have no such call).
+void set_openblas_threads(int threads) {
+  using Fn = void (*)(int);
+  static const auto fn = reinterpret_cast<Fn>(::dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  if (fn) fn(threads);
+}
+}  // namespace
 
 void use_passive_openmp(char** argv) {
   if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
@@ -28,12 +39,22 @@ void init_runtime(int threads) {
   if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
   if (threads <= 0) threads = 1;
   torch::set_num_threads(threads);
+  // OpenBLAS follows unless the user chose its pool size (OPENBLAS_NUM_THREADS).
+  if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) set_openblas_threads(threads);
   static bool interop_set = false;
   if (!interop_set) {
     torch::set_num_interop_threads(1);
     interop_set = true;
   }
 }
+
+void set_compute_threads(int threads) {
+  if (threads < 1) threads = 1;
+  torch::set_num_threads(threads);
+  set_openblas_threads(threads);
+}
+
+int compute_threads() { return torch::get_num_threads(); }
 
 long long peak_rss_bytes() {
   std::ifstream in("/proc/self/status");

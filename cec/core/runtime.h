@@ -14,6 +14,13 @@ void use_passive_openmp(char** argv);
 // Call once at program start, before any tensor work. threads <= 0 means all cores.
 void init_runtime(int threads);
 
+// LibTorch's intra-op threads and OpenBLAS's own thread pool, together (OpenBLAS's pthread build
+// ignores LibTorch's setting). Two computations side by side on 2 cores each need 1: with OpenBLAS
+// at 2 threads, two trainers calling sgemm at once spin in its thread server (sched_yield) and ran
+// 10x slower than one after the other (measured: 0.35 vs about 3.5 steps/s, docs/quickstart.md).
+void set_compute_threads(int threads);
+int compute_threads();
+
 // Peak resident set size of this process in bytes (from /proc/self/status VmHWM).
 long long peak_rss_bytes();
 

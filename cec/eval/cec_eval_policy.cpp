@@ -3,8 +3,13 @@
 
 namespace cec::eval {
 
-CecEvalPolicy::CecEvalPolicy(models::CecPolicy policy, bool reset_each_episode, std::string name)
-    : policy_(std::move(policy)), reset_each_episode_(reset_each_episode), name_(std::move(name)) {
+CecEvalPolicy::CecEvalPolicy(models::CecPolicy policy, bool reset_each_episode, std::string name, bool greedy,
+                             uint64_t seed)
+    : policy_(std::move(policy)),
+      reset_each_episode_(reset_each_episode),
+      name_(std::move(name)),
+      greedy_(greedy),
+      seed_(seed) {
   policy_->eval();
 }
 
@@ -13,6 +18,7 @@ void CecEvalPolicy::begin(int64_t runs) {
   // -1: "no previous action" at the start of a run, as at the start of a training sequence.
   prev_action_r_ = torch::full({runs}, -1, torch::kInt64);
   run_start_ = true;
+  rng_ = core::Rng(core::mix_seed(seed_, 0x5a3e));
 }
 
 torch::Tensor CecEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs_r,
@@ -29,7 +35,7 @@ torch::Tensor CecEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs
     auto it = obs_r.find(key.key);
     if (it != obs_r.end()) obs[key.key] = it->second;
   }
-  torch::Tensor actions_r = policy_->act(obs, prev_action_r_, first_r, state_, /*deterministic=*/true);
+  torch::Tensor actions_r = policy_->act(obs, prev_action_r_, first_r, state_, /*deterministic=*/greedy_, &rng_);
   prev_action_r_ = actions_r.to(torch::kInt64).clone();
   return prev_action_r_;
 }

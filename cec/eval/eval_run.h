@@ -18,6 +18,9 @@ struct EvalConfig {
   // attention); CEC keeps the memory for the whole run.
   bool reset_each_episode = false;
   std::string label;  // method name in tables; empty = the checkpoint path
+  // true: argmax actions for CEC, baselines and RL oracles alike (the release's evaluation, used by
+  // every table); false: actions sampled from each policy, as the PPO agents acted while recording.
+  bool greedy = true;
   envs::maze::MazeEnvOptions env;
   EvaluatorOptions eval;
 
@@ -28,6 +31,7 @@ struct EvalConfig {
     v("policy", policy);
     v("reset_each_episode", reset_each_episode);
     v("label", label);
+    v("greedy", greedy);
     v("env", env);
     v("eval", eval);
   }

@@ -5,10 +5,13 @@
 
 namespace cec::eval {
 
-PpoEvalPolicy::PpoEvalPolicy(rl::PpoPolicy policy, std::string name)
-    : policy_(std::move(policy)), name_(std::move(name)) {}
+PpoEvalPolicy::PpoEvalPolicy(rl::PpoPolicy policy, std::string name, bool greedy, uint64_t seed)
+    : policy_(std::move(policy)), name_(std::move(name)), greedy_(greedy), seed_(seed) {}
 
-void PpoEvalPolicy::begin(int64_t runs) { h_rh_ = policy_.initial_state(runs); }
+void PpoEvalPolicy::begin(int64_t runs) {
+  h_rh_ = policy_.initial_state(runs);
+  rng_ = core::Rng(core::mix_seed(seed_, 0x77e5));
+}
 
 torch::Tensor PpoEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs_r,
                                  const torch::Tensor& episode_start_r) {
@@ -19,7 +22,7 @@ torch::Tensor PpoEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs
     for (const auto& kv : obs_r) have += (have.empty() ? "" : ", ") + kv.first;
     fail_input(name_, "observation field", "'" + field + "' (the field the PPO agent was trained on)", have);
   }
-  rl::PolicyAct out = policy_.act(it->second, h_rh_, episode_start_r, /*greedy=*/true);
+  rl::PolicyAct out = policy_.act(it->second, h_rh_, episode_start_r, greedy_, &rng_);
   h_rh_ = out.h_nh;
   return out.actions_n;
 }

@@ -1,8 +1,9 @@
-// A PPO source agent (the RL oracles) as an EvalPolicy: greedy actions, its GRU state reset at
-// every episode start, as it was trained.
+// A PPO source agent (the RL oracles) as an EvalPolicy: greedy actions (or, with greedy false,
+// samples as it acted while learning), its GRU state reset at every episode start, as trained.
 #pragma once
 #include <string>
 
+#include "cec/core/rng.h"
 #include "cec/eval/eval_policy.h"
 #include "cec/rl/ppo_policy.h"
 
@@ -10,7 +11,7 @@ namespace cec::eval {
 
 class PpoEvalPolicy : public EvalPolicy {
  public:
-  PpoEvalPolicy(rl::PpoPolicy policy, std::string name);
+  PpoEvalPolicy(rl::PpoPolicy policy, std::string name, bool greedy = true, uint64_t seed = 0);
   void begin(int64_t runs) override;
   torch::Tensor act(const std::map<std::string, torch::Tensor>& obs_r, const torch::Tensor& episode_start_r) override;
   std::string name() const override { return name_; }
@@ -19,6 +20,9 @@ class PpoEvalPolicy : public EvalPolicy {
   rl::PpoPolicy policy_;
   std::string name_;
   torch::Tensor h_rh_;
+  bool greedy_ = true;
+  uint64_t seed_ = 0;
+  core::Rng rng_{0};
 };
 
 }  // namespace cec::eval

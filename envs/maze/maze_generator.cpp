@@ -130,7 +130,9 @@ int maze_side_for_rooms(int rooms, int room_size) {
   const double pitch = room_size + 1;
   int side = static_cast<int>(std::ceil(std::sqrt(rooms * pitch * pitch * 2.0))) + 1;
   if (side % 2 == 0) ++side;
-  return std::max(side, 11);
+  // Smallest maze that holds one room with a wall around it; below 5 rooms every count gets its
+  // own size (1: 7, 2: 9, 3: 11, 4: 13), so the levels of a small ladder are distinct mazes.
+  return std::max(side, room_size + 4);
 }
 
 GeneratedMaze generate_maze(const MazeGenOptions& o, core::Rng& rng) {

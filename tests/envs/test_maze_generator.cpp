@@ -136,6 +136,10 @@ TEST_CASE("maze generator: no U-bends (a 3-segment detour around a single wall c
 }
 
 TEST_CASE("maze generator: the maze grows with the room count") {
+  CHECK(maze_side_for_rooms(1) < maze_side_for_rooms(2));  // small ladders are distinct mazes
+  CHECK(maze_side_for_rooms(2) < maze_side_for_rooms(3));
+  CHECK(maze_side_for_rooms(3) < maze_side_for_rooms(4));
+  CHECK(maze_side_for_rooms(4) < maze_side_for_rooms(5));
   CHECK(maze_side_for_rooms(5) < maze_side_for_rooms(10));
   CHECK(maze_side_for_rooms(10) < maze_side_for_rooms(20));
   CHECK(maze_side_for_rooms(20) % 2 == 1);
