@@ -166,6 +166,16 @@ TEST_CASE("PpoPolicy file round trip acts identically; bad files are input error
   CHECK_THROWS_AS(PpoPolicy::load(dir + "/missing.pt"), cec::InputError);
   { std::ofstream(dir + "/junk.pt") << "not a policy"; }
   CHECK_THROWS_AS(PpoPolicy::load(dir + "/junk.pt"), cec::InputError);
+  // A version-1 file (raw symbolic planes) is refused with the reason, not run with new semantics.
+  {
+    torch::serialize::OutputArchive ar;
+    ar.write("format", c10::IValue(std::string("cec-ppo-policy")));
+    ar.write("version", c10::IValue(int64_t{1}));
+    ar.save_to(dir + "/v1.pt");
+  }
+  CHECK_THROWS_WITH(PpoPolicy::load(dir + "/v1.pt"), Catch::Contains("v1.pt") && Catch::Contains("version") &&
+                                                         Catch::Contains("raw symbolic planes") &&
+                                                         Catch::Contains("retrain"));
 }
 
 TEST_CASE("Bad PPO options are input errors naming the key", "[rl][ppo]") {
