@@ -113,7 +113,14 @@ void step_linear(const Mat& m, const float* x_bi, float* y_bo, int64_t B, bool a
 
 }  // namespace
 
-TransformerXLImpl::InitNorms TransformerXLImpl::release_init_norms(int64_t layers) {
+namespace {
+// Row norms of the release's initialisation for a net of `layers` blocks (REFERENCE.md §2; the
+// 4-block values are the release's measured ones, which the tests check as literals).
+struct InitNorms {
+  double q, k, v, proj, rel, w1, w2;
+};
+
+InitNorms release_init_norms(int64_t layers) {
   // The release's block init scale is n_block^-0.5; the pointwise output layer and the attention
   // layer get init_scale * 2^-0.5 (two residual branches per block), the attention's value and
   // output projections the square root of that. Queries, keys and the relative-bias coefficients
@@ -121,6 +128,7 @@ TransformerXLImpl::InitNorms TransformerXLImpl::release_init_norms(int64_t layer
   const double branch = std::pow(static_cast<double>(layers), -0.5) * std::sqrt(0.5);
   return InitNorms{0.1, 0.2, std::sqrt(branch), std::sqrt(branch), 0.1, 1.0, branch};
 }
+}  // namespace
 
 TransformerXLImpl::TransformerXLImpl(TransformerXLOptions options)
     : options_(std::move(options)), inference_(std::make_shared<InferenceCache>()) {

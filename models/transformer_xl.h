@@ -98,13 +98,6 @@ class TransformerXLImpl : public torch::nn::Module {
 
   const TransformerXLOptions& options() const { return options_; }
 
-  // Row norms of the release's initialisation for a net of `layers` blocks (REFERENCE.md §2; the
-  // 4-block values are the release's measured ones). Public so that tests state them once.
-  struct InitNorms {
-    double q, k, v, proj, rel, w1, w2;
-  };
-  static InitNorms release_init_norms(int64_t layers);
-
   struct InferenceCache;  // fp16 weight copies and scratch for step() (defined in the .cpp)
 
  private:
