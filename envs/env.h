@@ -1,5 +1,6 @@
-// The generic discrete-action environment interface shared by the maze suite, the vectorised env,
-// PPO and the evaluator: a constant Spec, reset(EpisodeConfig) -> observation, step(action).
+// The environment interface shared by both suites (the maze tasks with discrete actions, Lift and
+// Can with continuous ones), the vectorised env, PPO and the evaluator: a constant Spec,
+// reset(EpisodeConfig) -> observation, step(action).
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -27,13 +28,42 @@ struct ObsSpec {
   size_t bytes() const { return static_cast<size_t>(numel()) * dtype_size(dtype); }
 };
 
+// The actions an env takes: either `num_actions` discrete actions (integers in [0, num_actions),
+// with names) or continuous vectors of `dim` floats within [low[i], high[i]] per dimension.
+struct ActionSpec {
+  int num_actions = 0;             // discrete: > 0; continuous: 0
+  std::vector<std::string> names;  // discrete: num_actions names; continuous: dim names (may be empty)
+  int dim = 0;                     // continuous: > 0; discrete: 0
+  std::vector<float> low, high;    // continuous: dim bounds each
+
+  bool continuous() const { return dim > 0; }
+  // "7 discrete actions: 0=forward 1=backward ..." or "7-D continuous in [-1, 1] (dx dy ...)".
+  std::string describe() const;
+  static ActionSpec discrete(std::vector<std::string> names);
+  static ActionSpec box(int dim, float low, float high, std::vector<std::string> names = {});
+};
+
+// One action: an index for a discrete spec, a vector of values for a continuous one. Implicit from
+// either, so `env.step(3)` and `env.step(std::vector<float>{...})` both read naturally.
+struct Action {
+  int64_t index = -1;         // discrete
+  std::vector<float> values;  // continuous
+  Action(int64_t i) : index(i) {}  // NOLINT(google-explicit-constructor)
+  Action(int i) : index(i) {}      // NOLINT(google-explicit-constructor)
+  Action(std::vector<float> v) : values(std::move(v)), is_continuous_(true) {}  // NOLINT
+  bool continuous() const { return is_continuous_; }
+  std::string describe() const;
+
+ private:
+  bool is_continuous_ = false;
+};
+
 // What stays constant over the life of an env (MuJoCo's "model" side).
 struct Spec {
-  std::string task;                       // e.g. "goal_maze"
-  std::vector<ObsSpec> observations;      // fields of every observation, in this order
-  int num_actions = 0;                    // actions are integers in [0, num_actions)
-  std::vector<std::string> action_names;  // num_actions names, for errors and docs
-  int horizon = 0;                        // episode length limit in agent steps
+  std::string task;                   // e.g. "goal_maze", "lift"
+  std::vector<ObsSpec> observations;  // fields of every observation, in this order
+  ActionSpec action;
+  int horizon = 0;                    // episode length limit in agent steps
 
   // Index of the field called `name`, or -1.
   int field(const std::string& name) const {
@@ -87,16 +117,18 @@ class Env {
   virtual const Spec& spec() const = 0;
   // Starts a new episode; returns its first observation (owned by the env).
   virtual const Observation& reset(const EpisodeConfig& config) = 0;
-  // Advances one agent step. An action outside [0, num_actions) is a cec::InputError naming the
-  // valid actions; stepping after done without reset is a cec::Error.
-  virtual StepResult step(int64_t action) = 0;
+  // Advances one agent step. An action that does not fit spec().action (the other kind, a
+  // discrete index outside [0, num_actions), a vector of the wrong size or with a non-finite
+  // value) is a cec::InputError naming the spec; stepping after done without reset is a
+  // cec::Error. Continuous values outside the bounds are clipped, as robosuite clips them.
+  virtual StepResult step(const Action& action) = 0;
   // The current observation (the one returned by the last reset/step).
   virtual const Observation& observation() const = 0;
 };
 
-// Throws cec::InputError (where: `where`, key "action") unless 0 <= action < num_actions, listing
-// the valid actions by index and name.
-void check_action(const Spec& spec, int64_t action, const std::string& where);
+// Throws cec::InputError (where: `where`, key "action") unless `action` fits spec.action (see
+// Env::step), with spec.action.describe() as the expected value.
+void check_action(const Spec& spec, const Action& action, const std::string& where);
 
 // Allocates an observation with one zeroed buffer per field of `spec`.
 inline Observation make_observation(const Spec& spec) {

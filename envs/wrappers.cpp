@@ -23,7 +23,7 @@ const Observation& ActionRepeat::reset(const EpisodeConfig& config) {
   return inner_->reset(config);
 }
 
-StepResult ActionRepeat::step(int64_t action) {
+StepResult ActionRepeat::step(const Action& action) {
   check_action(spec_, action, "ActionRepeat");
   StepResult out;
   double raw = 0.0, reward = 0.0;
@@ -56,7 +56,7 @@ const Observation& RewardShaping::reset(const EpisodeConfig& config) {
   return inner_->reset(config);
 }
 
-StepResult RewardShaping::step(int64_t action) {
+StepResult RewardShaping::step(const Action& action) {
   StepResult r = inner_->step(action);
   r.reward = static_cast<float>(shape_reward(r.reward));
   return_ += r.reward;

@@ -14,7 +14,7 @@ class Wrapper : public Env {
   explicit Wrapper(std::unique_ptr<Env> inner);
   const Spec& spec() const override { return inner_->spec(); }
   const Observation& reset(const EpisodeConfig& config) override { return inner_->reset(config); }
-  StepResult step(int64_t action) override { return inner_->step(action); }
+  StepResult step(const Action& action) override { return inner_->step(action); }
   const Observation& observation() const override { return inner_->observation(); }
   Env& inner() { return *inner_; }
   const Env& inner() const { return *inner_; }
@@ -30,7 +30,7 @@ class ActionRepeat : public Wrapper {
   ActionRepeat(std::unique_ptr<Env> inner, int repeat);
   const Spec& spec() const override { return spec_; }
   const Observation& reset(const EpisodeConfig& config) override;
-  StepResult step(int64_t action) override;
+  StepResult step(const Action& action) override;
 
  private:
   int repeat_;
@@ -47,7 +47,7 @@ class RewardShaping : public Wrapper {
  public:
   explicit RewardShaping(std::unique_ptr<Env> inner);
   const Observation& reset(const EpisodeConfig& config) override;
-  StepResult step(int64_t action) override;
+  StepResult step(const Action& action) override;
 
  private:
   double return_ = 0.0;

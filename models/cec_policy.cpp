@@ -209,7 +209,12 @@ torch::Tensor CecPolicyImpl::act(const ObsMap& obs_b, const torch::Tensor& prev_
   // Checked before the step so that a refused call leaves the memory untouched.
   check(rng != nullptr || (categorical_ && deterministic),
         "CecPolicy::act: sampling (and the GMM's low-noise evaluation) needs a generator; rng is null");
-  const auto params = step(obs_b, prev_action_b, first_b, state, rng);
+  return sample(step(obs_b, prev_action_b, first_b, state, rng), deterministic, rng);
+}
+
+torch::Tensor CecPolicyImpl::sample(const HeadParams& params, bool deterministic, core::Rng* rng) const {
+  check(rng != nullptr || (categorical_ && deterministic),
+        "CecPolicy::sample: sampling (and the GMM's low-noise evaluation) needs a generator; rng is null");
   if (categorical_) return categorical_->act(params, deterministic, rng);
   return gmm_->act(params, deterministic, *rng);
 }

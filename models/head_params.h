@@ -15,6 +15,11 @@ struct HeadParams {
 
   bool is_categorical() const { return logits_na.defined(); }
   bool is_gmm() const { return means_nka.defined(); }
+  // Rows [begin, begin + n) of the leading dim (views, no copy).
+  HeadParams rows(int64_t begin, int64_t n = 1) const {
+    auto cut = [&](const torch::Tensor& t) { return t.defined() ? t.narrow(0, begin, n) : t; };
+    return {cut(logits_na), cut(means_nka), cut(scales_nka), cut(mix_logits_nk)};
+  }
 };
 
 }  // namespace cec::models

@@ -50,7 +50,7 @@ int run(const std::vector<std::string>& argv) {
       const auto t0 = Clock::now();
       const double c0 = thread_cpu_seconds();
       for (int64_t t = 0; t < steps; ++t) {
-        if (env->step(rng.uniform_int(0, env->spec().num_actions - 1)).done) env->reset({episode++}), ++episodes;
+        if (env->step(rng.uniform_int(0, env->spec().action.num_actions - 1)).done) env->reset({episode++}), ++episodes;
       }
       const double cpu = thread_cpu_seconds() - c0;
       const double secs = seconds_since(t0);
@@ -72,7 +72,7 @@ int run(const std::vector<std::string>& argv) {
         std::vector<int64_t> actions(vector_n);
         const auto t1 = Clock::now();
         for (int64_t t = 0; t < vsteps; ++t) {
-          for (auto& a : actions) a = rng.uniform_int(0, v.spec().num_actions - 1);
+          for (auto& a : actions) a = rng.uniform_int(0, v.spec().action.num_actions - 1);
           v.step(actions);
         }
         const double vs = seconds_since(t1);

@@ -101,7 +101,7 @@ int run_render(const std::vector<std::string>& argv) {
   int t = 0;
   bool success = false;
   for (; t < steps && !env.done(); ++t) {
-    const int64_t a = policy == "oracle" ? oracle.act(env) : rng.uniform_int(0, env.spec().num_actions - 1);
+    const int64_t a = policy == "oracle" ? oracle.act(env) : rng.uniform_int(0, env.spec().action.num_actions - 1);
     success |= env.step(a).success;
     put(frame_of(env, scale, view));
   }
@@ -124,7 +124,7 @@ int run_show(const std::vector<std::string>& argv) {
     for (auto d : f.shape) shape += (shape.empty() ? "" : "x") + std::to_string(d);
     std::printf("observation %s: %s %s\n", f.name.c_str(), shape.c_str(), dtype_name(f.dtype));
   }
-  for (int i = 0; i < s.num_actions; ++i) std::printf("action %d: %s\n", i, s.action_names[i].c_str());
+  for (int i = 0; i < s.action.num_actions; ++i) std::printf("action %d: %s\n", i, s.action.names[i].c_str());
   std::printf("spawn (%.2f, %.2f) heading %.1f deg\n%s", env.pose().x, env.pose().y, env.pose().heading * 180 / M_PI,
               env.world().grid.str().c_str());
   return 0;

@@ -1,43 +1,103 @@
-// `cec eval CONFIG --checkpoint PATH [key.sub=value ...]`: evaluates a trained run or an RL oracle
-// with the paper's protocol and writes episodes.csv and summary.json into runs/<name>/.
+// `cec eval CONFIG --checkpoint PATH [--all-checkpoints] [--video FILE] [key.sub=value ...]`:
+// evaluates a trained run or an RL oracle with the paper's protocol (maze tasks) or robomimic's
+// (Lift, Can) and writes episodes.csv and summary.json into runs/<name>/.
 #include <cstdio>
+#include <filesystem>
 
 #include "cec/cli/command.h"
 #include "cec/cli/policy_loading.h"
 #include "cec/config/yaml_bind.h"
+#include "cec/core/error.h"
 #include "cec/core/fs.h"
+#include "cec/core/json.h"
 #include "cec/eval/eval_run.h"
+#include "cec/train/checkpoint.h"
 
 namespace {
 
+namespace fs = std::filesystem;
+
 const char* kHelp =
-    "cec eval CONFIG --checkpoint PATH [key.sub=value ...]\n"
+    "cec eval CONFIG --checkpoint PATH [--all-checkpoints] [--video FILE.mp4] [key.sub=value ...]\n"
     "\n"
     "Evaluates a policy with memory carried across the test episodes of each run (docs/evaluation.md).\n"
-    "  CONFIG          YAML with name, runs_dir, policy (cec|ppo), reset_each_episode, label,\n"
-    "                  env (maze options) and eval (runs, batch, threads, seed, sequencing);\n"
+    "  CONFIG          YAML with name, runs_dir, policy (cec|ppo), reset_each_episode, label, greedy,\n"
+    "                  suite (maze|manip), env (maze options) or manip (task lift|can, horizon,\n"
+    "                  cameras), eval (runs, batch, threads, seed, sequencing), checkpoints, video;\n"
     "                  see scripts/configs/eval_*.yaml\n"
     "  --checkpoint    cec: a training run folder (newest checkpoint) or a checkpoint file;\n"
     "                  ppo: a policy file or a `cec collect ppo` run folder (policy_final.pt)\n"
+    "  --all-checkpoints  (= checkpoints=all) evaluate every checkpoint of the run folder into\n"
+    "                  <name>/step_<N>/ and report the best by plain success (robomimic's rule)\n"
+    "  --video FILE    (= video=FILE) MP4/AVI of run 0's first video_episodes episodes\n"
     "Writes runs/<name>/episodes.csv (run,level,difficulty,episode,test,return,success,length),\n"
     "summary.json, and prints the result as a markdown table row.";
 
+std::string with_suffix(const std::string& path, const std::string& suffix) {
+  if (path.empty()) return path;
+  const fs::path p(path);
+  return (p.parent_path() / (p.stem().string() + suffix + p.extension().string())).string();
+}
+
 int run_eval(const std::vector<std::string>& argv) {
-  const cec::core::Args args(argv);
-  args.allow_only({"--checkpoint"});
+  const cec::core::Args args(argv, {"--all-checkpoints"});
+  args.allow_only({"--checkpoint", "--all-checkpoints", "--video"});
   const std::string file = args.positional(0, "CONFIG");
   const std::string checkpoint = args.get("--checkpoint");
   if (checkpoint.empty()) cec::fail_input("command line", "--checkpoint", "a run folder or checkpoint", "nothing");
-  const auto config = cec::config::load_options<cec::eval::EvalConfig>(file, args.overrides());
-  std::string resolved;
-  auto policy =
-      cec::cli::load_eval_policy(config.policy, checkpoint, config.reset_each_episode, config.label, &resolved,
-                                 config.greedy, config.eval.seed);
+  std::vector<std::string> overrides = args.overrides();
+  if (args.has("--all-checkpoints")) overrides.push_back("checkpoints=all");
+  if (args.has("--video")) overrides.push_back("video=" + args.get("--video"));
+  auto config = cec::config::load_options<cec::eval::EvalConfig>(file, overrides);
+  cec::eval::validate(config, file);
   const std::string out_dir = config.runs_dir + "/" + config.name;
   cec::core::ensure_dir(out_dir);
   cec::core::atomic_write_text(out_dir + "/config.yaml", cec::config::dump(cec::config::to_yaml(config)));
-  const auto row = cec::eval::run_evaluation(config, *policy, resolved, out_dir);
-  std::printf("%s", cec::eval::markdown_table({row}).c_str());
+
+  if (config.checkpoints == "newest") {
+    std::string resolved;
+    auto policy = cec::cli::load_eval_policy(config.policy, checkpoint, config.reset_each_episode, config.label,
+                                             &resolved, config.greedy, config.eval.seed);
+    const auto row = cec::eval::run_evaluation(config, *policy, resolved, out_dir);
+    std::printf("%s", cec::eval::markdown_table({row}).c_str());
+    return 0;
+  }
+
+  // Every checkpoint of the run, then robomimic's maximum.
+  if (!fs::is_directory(checkpoint))
+    cec::fail_input("command line", "--checkpoint", "a training run folder (checkpoints=all)", "'" + checkpoint + "'");
+  const auto all = cec::train::list_checkpoints(checkpoint + "/checkpoints");
+  if (all.empty()) cec::fail_input(checkpoint, "checkpoints/", "at least one checkpoint", "none");
+  const std::string label = config.label.empty() ? checkpoint : config.label;
+  std::vector<cec::eval::MethodResult> rows;
+  std::string csv = "step,checkpoint,success_mean,success_std,plain_success_mean,plain_success_std\n";
+  for (const auto& [step, path] : all) {
+    auto c = config;
+    c.label = label + " @ step " + std::to_string(step);
+    c.video = with_suffix(config.video, "_step" + std::to_string(step));
+    auto policy = cec::cli::load_eval_policy(c.policy, path, c.reset_each_episode, c.label, nullptr, c.greedy,
+                                             c.eval.seed);
+    rows.push_back(cec::eval::run_evaluation(c, *policy, path, out_dir + "/step_" + std::to_string(step)));
+    char line[512];
+    std::snprintf(line, sizeof line, "%lld,%s,%.6f,%.6f,%.6f,%.6f\n", static_cast<long long>(step), path.c_str(),
+                  rows.back().score.mean, rows.back().score.std, rows.back().plain.mean, rows.back().plain.std);
+    csv += line;
+  }
+  cec::core::atomic_write_text(out_dir + "/checkpoints.csv", csv);
+  const size_t best = cec::eval::best_checkpoint(rows);
+  auto result = rows[best];
+  result.method = label + " (max over " + std::to_string(rows.size()) + " checkpoints: step " +
+                  std::to_string(all[best].first) + ")";
+  const std::string best_dir = out_dir + "/step_" + std::to_string(all[best].first);
+  std::string summary = cec::core::read_text(best_dir + "/summary.json");
+  while (!summary.empty() && summary.back() == '\n') summary.pop_back();
+  cec::check(!summary.empty() && summary.back() == '}', best_dir + "/summary.json: not a JSON object");
+  summary.pop_back();
+  summary += ", \"selected_by\": \"max plain success over checkpoints\", \"selected_step\": " +
+             std::to_string(all[best].first) + ", \"checkpoints_evaluated\": " + std::to_string(rows.size()) + "}\n";
+  cec::core::atomic_write_text(out_dir + "/summary.json", summary);
+  rows.push_back(result);
+  std::printf("%s", cec::eval::markdown_table(rows).c_str());
   return 0;
 }
 

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "cec/cli/command.h"
+#include "cec/config/train_config_file.h"
 #include "cec/config/yaml_bind.h"
 #include "cec/core/args.h"
 #include "cec/train/train_run.h"
@@ -32,19 +33,7 @@ int run_train(const std::vector<std::string>& argv) {
   if (args.positionals().size() > 1)
     cec::fail_input("command line", "arguments", "one CONFIG file and key.sub=value overrides",
                     "'" + args.positionals()[1] + "'");
-  YAML::Node root = cec::config::load_with_overrides(file, args.overrides());
-  std::string preset;
-  if (root["preset"]) cec::config::from_yaml(root["preset"], preset, "preset", file);
-  cec::train::TrainConfig config = cec::train::TrainConfig::from_preset(preset, file);
-  // data_file first, so that the config's own data keys (and overrides) refine the preset.
-  if (root["data_file"]) {
-    cec::config::from_yaml(root["data_file"], config.data_file, "data_file", file);
-    if (!config.data_file.empty()) {
-      const YAML::Node data = cec::config::load_with_overrides(config.data_file, {});
-      cec::config::from_yaml(data, config.data, "", config.data_file);
-    }
-  }
-  cec::config::from_yaml(root, config, "", file);
+  const cec::train::TrainConfig config = cec::config::load_train_config(file, args.overrides());
   const std::string resolved = cec::config::dump(cec::config::to_yaml(config));
   const auto result = cec::train::run_training(config, args.has("--resume"), resolved, file);
   std::printf("trained %s: steps %lld -> %lld\n", result.run_dir.c_str(), static_cast<long long>(result.start_step),

@@ -13,12 +13,14 @@ CecEvalPolicy::CecEvalPolicy(models::CecPolicy policy, bool reset_each_episode, 
   policy_->eval();
 }
 
-void CecEvalPolicy::begin(int64_t runs) {
+void CecEvalPolicy::begin(int64_t runs, int64_t first_run) {
   state_ = policy_->initial_state(runs);
   // -1: "no previous action" at the start of a run, as at the start of a training sequence.
   prev_action_r_ = torch::full({runs}, -1, torch::kInt64);
   run_start_ = true;
-  rng_ = core::Rng(core::mix_seed(seed_, 0x5a3e));
+  rngs_.clear();
+  for (int64_t r = 0; r < runs; ++r)
+    rngs_.emplace_back(core::mix_seed(core::mix_seed(seed_, 0x5a3e), static_cast<uint64_t>(first_run + r)));
 }
 
 torch::Tensor CecEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs_r,
@@ -35,7 +37,16 @@ torch::Tensor CecEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs
     auto it = obs_r.find(key.key);
     if (it != obs_r.end()) obs[key.key] = it->second;
   }
-  torch::Tensor actions_r = policy_->act(obs, prev_action_r_, first_r, state_, /*deterministic=*/greedy_, &rng_);
+  const models::HeadParams params = policy_->step(obs, prev_action_r_, first_r, state_);
+  if (params.is_categorical() && greedy_) {
+    prev_action_r_ = policy_->sample(params, true, nullptr).to(torch::kInt64).clone();
+    return prev_action_r_;
+  }
+  std::vector<torch::Tensor> rows;
+  const int64_t runs = static_cast<int64_t>(rngs_.size());
+  for (int64_t r = 0; r < runs; ++r) rows.push_back(policy_->sample(params.rows(r), greedy_, &rngs_[r]));
+  const torch::Tensor actions_r = torch::cat(rows, 0);
+  if (params.is_gmm()) return actions_r.to(torch::kFloat32);
   prev_action_r_ = actions_r.to(torch::kInt64).clone();
   return prev_action_r_;
 }

@@ -1,8 +1,9 @@
-// The CEC policy (and its same-architecture baselines) as an EvalPolicy: argmax actions (or,
-// with greedy false, samples), the Transformer-XL memory and the previous action carried across
-// the episodes of a run.
+// The CEC policy (and its same-architecture baselines) as an EvalPolicy: argmax actions for the
+// categorical head, the low-noise mode for the GMM head (or, with greedy false, full samples of
+// either), the Transformer-XL memory and the previous action carried across the episodes of a run.
 #pragma once
 #include <string>
+#include <vector>
 
 #include "cec/core/rng.h"
 #include "cec/eval/eval_policy.h"
@@ -14,11 +15,13 @@ class CecEvalPolicy : public EvalPolicy {
  public:
   // reset_each_episode: wipe the memory at every episode start, as the baselines "BC w/ expert
   // data" and "w/o cross-episodic attention" are trained; CEC itself keeps it for the whole run.
-  // greedy: argmax actions (the release's evaluation); false: actions sampled from the policy, from
-  // a generator seeded with `seed` at every begin() (so results depend on the batch of runs).
+  // greedy: argmax actions (the release's evaluation) or the GMM's low-noise evaluation (a mode
+  // drawn from the mixture, its mean plus 1e-4 noise: REFERENCE §2); false: full samples. Every
+  // draw of run r comes from its own generator seeded with mix_seed(seed, r), so a run's actions
+  // do not depend on the batch it was evaluated in.
   CecEvalPolicy(models::CecPolicy policy, bool reset_each_episode, std::string name, bool greedy = true,
                 uint64_t seed = 0);
-  void begin(int64_t runs) override;
+  void begin(int64_t runs, int64_t first_run) override;
   torch::Tensor act(const std::map<std::string, torch::Tensor>& obs_r, const torch::Tensor& episode_start_r) override;
   std::string name() const override { return name_; }
 
@@ -31,7 +34,7 @@ class CecEvalPolicy : public EvalPolicy {
   bool run_start_ = true;
   bool greedy_ = true;
   uint64_t seed_ = 0;
-  core::Rng rng_{0};
+  std::vector<core::Rng> rngs_;  // one per run of the batch
 };
 
 }  // namespace cec::eval

@@ -1,47 +1,105 @@
 // One evaluation with its outputs.
 #include "cec/eval/eval_run.h"
 
+#include <cmath>
 #include <cstdio>
 
+#include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/core/json.h"
+#include "envs/video.h"
 
 namespace cec::eval {
+
+void validate(const EvalConfig& c, const std::string& where) {
+  if (c.suite != "maze" && c.suite != "manip") fail_input(where, "suite", "one of: maze, manip", "'" + c.suite + "'");
+  if (c.checkpoints != "newest" && c.checkpoints != "all")
+    fail_input(where, "checkpoints", "one of: newest, all", "'" + c.checkpoints + "'");
+  if (c.checkpoints == "all" && c.policy != "cec")
+    fail_input(where, "checkpoints", "'newest' for policy " + c.policy + " (only CEC runs have checkpoints)", "'all'");
+  if (c.video_size < 16 || c.video_size > 2048)
+    fail_input(where, "video_size", "16..2048 pixels", std::to_string(c.video_size));
+  if (c.video_episodes < 1) fail_input(where, "video_episodes", ">= 1", std::to_string(c.video_episodes));
+  if (!(c.video_fps > 0)) fail_input(where, "video_fps", "> 0", std::to_string(c.video_fps));
+  if (c.suite == "manip" && c.eval.sequencing.mode != "none")
+    fail_input(where, "eval.sequencing.mode", "none (Lift and Can have no difficulty levels)",
+               "'" + c.eval.sequencing.mode + "'");
+  c.eval.validate(where);
+}
+
+std::unique_ptr<envs::Env> make_eval_env(const EvalConfig& config, const std::string& where) {
+  if (config.suite == "manip")
+    return std::make_unique<envs::manip::ManipTaskEnv>(config.manip.env_options(where));
+  return envs::maze::make_env(config.env, where);
+}
+
+size_t best_checkpoint(const std::vector<MethodResult>& results) {
+  check(!results.empty(), "best_checkpoint: no results");
+  size_t best = 0;
+  for (size_t i = 1; i < results.size(); ++i)
+    if (results[i].plain.mean > results[best].plain.mean) best = i;
+  return best;
+}
 
 MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const std::string& source,
                             const std::string& out_dir) {
   const std::string where = "eval config '" + config.name + "'";
-  config.eval.validate(where);
+  validate(config, where);
   // Builds one env first so that a bad task or difficulty fails before any run starts.
-  auto probe = envs::maze::make_env(config.env, where);
-  const auto* maze = envs::maze::find_maze_env(*probe);
+  auto probe = make_eval_env(config, where);
   double test_difficulty = config.eval.sequencing.test_difficulty;
-  if (test_difficulty < 0) test_difficulty = maze ? maze->difficulty() : config.env.difficulty;
-  auto make = [&](int) { return envs::maze::make_env(config.env, where); };
-  const EvalResult result = evaluate(make, policy, config.eval, test_difficulty);
+  if (test_difficulty < 0) {
+    const auto* maze = envs::maze::find_maze_env(*probe);
+    test_difficulty = config.suite == "manip" ? 0.0 : (maze ? maze->difficulty() : config.env.difficulty);
+  }
+  probe.reset();
+  auto make = [&](int) { return make_eval_env(config, where); };
 
   core::ensure_dir(out_dir);
+  std::unique_ptr<envs::VideoWriter> video;
+  EnvObserver observer;
+  if (!config.video.empty()) {
+    // The frame size is fixed by the first picture (maze maps differ in width per task size).
+    observer = [&](int run, int64_t episode, envs::Env& env) {
+      if (run != 0 || episode >= config.video_episodes) return;
+      const envs::Frame f = envs::render_frame(env, config.video_size);
+      if (!video) {
+        const int w = (f.width + 1) / 2 * 2, h = (f.height + 1) / 2 * 2;  // even sides for mp4v
+        video = std::make_unique<envs::VideoWriter>(config.video, w, h, config.video_fps);
+      }
+      video->write(f);
+    };
+  }
+  const EvalResult result = evaluate(make, policy, config.eval, test_difficulty, observer);
+  if (video) video->close();
+
   write_episode_csv(result, out_dir + "/episodes.csv");
   MethodResult row{config.label.empty() ? source : config.label, result.score, config.eval.runs, source, result.plain};
-  std::string scores = "[";
-  for (size_t i = 0; i < result.run_scores.size(); ++i)
+  std::string scores = "[", plain = "[";
+  for (size_t i = 0; i < result.run_scores.size(); ++i) {
     scores += (i ? ", " : "") + std::to_string(result.run_scores[i]);
-  scores += "]";
+    plain += (i ? ", " : "") + std::to_string(result.run_plain[i]);
+  }
+  scores += "]", plain += "]";
   core::JsonLine summary;
   summary.add("method", row.method)
       .add("source", source)
-      .add("task", config.env.task)
+      .add("suite", config.suite)
+      .add("task", config.suite == "manip" ? config.manip.task : config.env.task)
       .add("test_difficulty", test_difficulty)
       .add("sequencing", config.eval.sequencing.mode)
       .add("runs", config.eval.runs)
+      .add("test_episodes", config.eval.sequencing.test_episodes)
       .add("success_mean", result.score.mean)
       .add("success_std", result.score.std)
       .add_raw("run_scores", scores)
       .add("plain_success_mean", result.plain.mean)
       .add("plain_success_std", result.plain.std)
+      .add_raw("run_plain", plain)
       .add("policy_steps", result.steps)
       .add("seconds", result.seconds)
       .add("steps_per_s", result.seconds > 0 ? result.steps / result.seconds : 0.0);
+  if (!config.video.empty()) summary.add("video", config.video);
   core::atomic_write_text(out_dir + "/summary.json", summary.str() + "\n");
   return row;
 }

@@ -1,11 +1,14 @@
-// One evaluation as `cec eval` and the quickstart perform it: the env from maze options, the
-// evaluator, and the run folder's outputs (episodes.csv, summary.json, the printed table row).
+// One evaluation as `cec eval` and the quickstart perform it: the env of either suite (maze tasks
+// from `env`, Lift/Can from `manip`), the evaluator, an optional video of run 0, and the run
+// folder's outputs (episodes.csv, summary.json, the printed table row).
 #pragma once
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cec/eval/evaluator.h"
 #include "cec/eval/report.h"
+#include "envs/manip/manip_task_env.h"
 #include "envs/maze/maze_env.h"
 
 namespace cec::eval {
@@ -21,8 +24,22 @@ struct EvalConfig {
   // true: argmax actions for CEC, baselines and RL oracles alike (the release's evaluation, used by
   // every table); false: actions sampled from each policy, as the PPO agents acted while recording.
   bool greedy = true;
+  // "maze": the maze task of `env`; "manip": Lift or Can from `manip` (no difficulty levels: the
+  // sequencing must be "none"; robomimic's protocol is runs x test_episodes, plain success).
+  std::string suite = "maze";
   envs::maze::MazeEnvOptions env;
+  envs::manip::ManipTaskOptions manip;
   EvaluatorOptions eval;
+  // cec only. "newest": the run folder's newest checkpoint; "all": every checkpoint of the run
+  // folder is evaluated (into <name>/step_<N>/) and the best by plain success is the result
+  // (robomimic's "maximum over training checkpoints").
+  std::string checkpoints = "newest";
+  // A video of run 0's first `video_episodes` episodes (.mp4 or .avi; empty = none), frames of
+  // video_size pixels high (maze: map beside the first-person view; manip: the agentview camera).
+  std::string video;
+  int video_size = 256;
+  int video_episodes = 3;
+  double video_fps = 20;
 
   template <class V>
   void fields(V& v) {
@@ -32,14 +49,33 @@ struct EvalConfig {
     v("reset_each_episode", reset_each_episode);
     v("label", label);
     v("greedy", greedy);
+    v("suite", suite);
     v("env", env);
+    v("manip", manip);
     v("eval", eval);
+    v("checkpoints", checkpoints);
+    v("video", video);
+    v("video_size", video_size);
+    v("video_episodes", video_episodes);
+    v("video_fps", video_fps);
   }
 };
 
-// Evaluates `policy` on config.env and writes <out_dir>/episodes.csv and summary.json.
-// The test difficulty is eval.sequencing.test_difficulty, or the env's when that is < 0.
+// Checks the suite-level keys (suite, checkpoints, video options, manip sequencing); errors name
+// `where` and the key.
+void validate(const EvalConfig& config, const std::string& where);
+
+// The env of config.suite, built the same way for every run.
+std::unique_ptr<envs::Env> make_eval_env(const EvalConfig& config, const std::string& where);
+
+// Evaluates `policy` on the config's env and writes <out_dir>/episodes.csv and summary.json (and
+// config.video when set). The test difficulty is eval.sequencing.test_difficulty, or the env's
+// when that is < 0 (manip: none, 0).
 MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const std::string& source,
                             const std::string& out_dir);
+
+// robomimic's rule over a run's checkpoints: the index of the best result by plain success mean
+// (the first of equals, so the earliest checkpoint wins a tie). results must not be empty.
+size_t best_checkpoint(const std::vector<MethodResult>& results);
 
 }  // namespace cec::eval

@@ -10,7 +10,7 @@
 #include "cec/core/fs.h"
 #include "cec/core/progress.h"
 #include "cec/core/rng.h"
-#include "cec/core/thread_pool.h"
+#include "envs/vector_env.h"
 
 namespace cec::eval {
 
@@ -21,110 +21,79 @@ void EvaluatorOptions::validate(const std::string& where) const {
   sequencing.validate(where);
 }
 
-namespace {
-
-torch::ScalarType torch_dtype(envs::DType d) { return d == envs::DType::kUInt8 ? torch::kUInt8 : torch::kFloat32; }
-
-struct RunState {
-  int run = 0;
-  std::unique_ptr<envs::Env> env;
-  Sequencer sequencer;
-  int episode = 0;
-  double ret = 0;
-  int64_t length = 0;
-  bool active = true;
-  bool episode_start = true;
-};
-
-void start_episode(RunState& rs, uint64_t seed) {
-  envs::EpisodeConfig cfg;
-  cfg.seed = core::mix_seed(core::mix_seed(seed, rs.run), rs.episode);
-  cfg.difficulty = rs.sequencer.difficulty();
-  rs.env->reset(cfg);
-  rs.ret = 0;
-  rs.length = 0;
-  rs.episode_start = true;
+void check_policy_actions(const torch::Tensor& actions_r, const envs::ActionSpec& spec, int64_t runs,
+                          const std::string& policy) {
+  std::string found = std::string(actions_r.is_floating_point() ? "floating" : "integer") + " [";
+  for (int64_t d = 0; d < actions_r.dim(); ++d) found += (d ? ", " : "") + std::to_string(actions_r.size(d));
+  found += "]";
+  const bool ok = spec.continuous()
+                      ? actions_r.dim() == 2 && actions_r.size(0) == runs && actions_r.size(1) == spec.dim &&
+                            actions_r.is_floating_point()
+                      : actions_r.dim() == 1 && actions_r.size(0) == runs && !actions_r.is_floating_point();
+  if (!ok) {
+    const std::string expected = spec.continuous()
+                                     ? "floating [" + std::to_string(runs) + ", " + std::to_string(spec.dim) + "]"
+                                     : "integer [" + std::to_string(runs) + "]";
+    fail_input("policy " + policy, "actions", expected + " (the env takes " + spec.describe() + ")", found);
+  }
 }
 
-}  // namespace
-
 EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int)>& make_env, EvalPolicy& policy,
-                    const EvaluatorOptions& options, double test_difficulty) {
+                    const EvaluatorOptions& options, double test_difficulty, const EnvObserver& observer) {
   options.validate("evaluator options");
   const auto t0 = std::chrono::steady_clock::now();
   EvalResult result;
   std::vector<std::vector<EpisodeRecord>> per_run(options.runs);
-  core::ThreadPool pool(options.threads);
   core::Progress progress("eval " + policy.name(), options.runs, "runs");
   int runs_done = 0;
 
   for (int group_start = 0; group_start < options.runs; group_start += options.batch) {
     const int g = std::min(options.batch, options.runs - group_start);
-    std::vector<RunState> runs;
-    runs.reserve(g);
-    for (int i = 0; i < g; ++i) {
-      RunState rs{group_start + i, make_env(group_start + i), Sequencer(options.sequencing, test_difficulty)};
-      start_episode(rs, options.seed);
-      runs.push_back(std::move(rs));
-    }
-    const envs::Spec& spec = runs.front().env->spec();
-    std::vector<torch::Tensor> obs_buffers;
-    std::map<std::string, torch::Tensor> obs_r;
-    for (const auto& f : spec.observations) {
-      std::vector<int64_t> shape{g};
-      shape.insert(shape.end(), f.shape.begin(), f.shape.end());
-      obs_buffers.push_back(torch::zeros(shape, torch::TensorOptions().dtype(torch_dtype(f.dtype))));
-      obs_r[f.name] = obs_buffers.back();
-    }
-    policy.begin(g);
-    int active = g;
-    while (active > 0) {
-      auto start_r = torch::zeros({g}, torch::kBool);
-      auto* start = start_r.data_ptr<bool>();
-      for (int i = 0; i < g; ++i) {
-        const envs::Observation& o = runs[i].env->observation();
-        for (size_t f = 0; f < spec.observations.size(); ++f) {
-          const size_t bytes = spec.observations[f].bytes();
-          std::memcpy(static_cast<uint8_t*>(obs_buffers[f].data_ptr()) + i * bytes, o.data(f), bytes);
-        }
-        start[i] = runs[i].episode_start;
-      }
-      const torch::Tensor actions_r = policy.act(obs_r, start_r).to(torch::kInt64).contiguous();
-      check(actions_r.numel() == g, "policy " + policy.name() + " returned " + std::to_string(actions_r.numel()) +
-                                        " actions for " + std::to_string(g) + " runs");
-      const int64_t* actions = actions_r.data_ptr<int64_t>();
-      std::vector<envs::StepResult> steps(g);
-      pool.parallel_for(g, [&](int64_t i) {
-        if (runs[i].active) steps[i] = runs[i].env->step(actions[i]);
-      });
-      for (int i = 0; i < g; ++i) {
-        RunState& rs = runs[i];
-        if (!rs.active) continue;
-        ++result.steps;
-        rs.episode_start = false;
-        rs.ret += steps[i].reward;
-        ++rs.length;
-        if (!steps[i].done) continue;
+    std::vector<Sequencer> sequencers(g, Sequencer(options.sequencing, test_difficulty));
+    envs::VectorEnv venv([&](int i) { return make_env(group_start + i); },
+                         envs::VectorEnvOptions{g, options.threads, options.seed, group_start});
+    // Before every episode of run i: score the one that ended, then ask the run's sequencer.
+    venv.set_episode_hook([&](int i, int64_t, const envs::FinishedEpisode* last, envs::EpisodeConfig& c) {
+      Sequencer& seq = sequencers[i];
+      const int run = group_start + i;
+      if (last) {
+        if (observer) observer(run, last->episode, venv.env(i));  // the last state, before the reset
         EpisodeRecord rec;
-        rec.run = rs.run;
-        rec.level = rs.sequencer.level();
-        rec.difficulty = rs.sequencer.difficulty();
-        rec.episode = rs.episode;
-        rec.test = rs.sequencer.at_test_level();
-        rec.ret = rs.ret;
-        rec.success = steps[i].success;
-        rec.length = rs.length;
-        per_run[rs.run].push_back(rec);
-        rs.sequencer.record(steps[i].success);
-        ++rs.episode;
-        if (rs.sequencer.finished()) {
-          rs.active = false;
-          --active;
-          progress.update(++runs_done);
-        } else {
-          start_episode(rs, options.seed);
-        }
+        rec.run = run;
+        rec.level = seq.level();
+        rec.difficulty = seq.difficulty();
+        rec.episode = static_cast<int>(last->episode);
+        rec.test = seq.at_test_level();
+        rec.ret = last->ret;
+        rec.success = last->success;
+        rec.length = last->length;
+        per_run[run].push_back(rec);
+        seq.record(last->success);
       }
+      if (seq.finished()) return false;
+      c.difficulty = seq.difficulty();
+      return true;
+    });
+    const envs::Spec& spec = venv.spec();
+    const envs::VectorBatch& batch = venv.reset();
+    auto observe_all = [&]() {
+      if (!observer) return;
+      const bool* active = batch.active.data_ptr<bool>();
+      for (int i = 0; i < g; ++i)
+        if (active[i]) observer(group_start + i, batch.episode_index[i], venv.env(i));
+    };
+    observe_all();
+    policy.begin(g, group_start);
+    int active = venv.active_count();
+    while (active > 0) {
+      const torch::Tensor actions_r = policy.act(batch.obs, batch.first);
+      check_policy_actions(actions_r, spec.action, g, policy.name());
+      venv.step(actions_r);
+      result.steps += active;
+      const int now = venv.active_count();
+      for (int k = 0; k < active - now; ++k) progress.update(++runs_done);
+      active = now;
+      observe_all();
     }
   }
   progress.finish();

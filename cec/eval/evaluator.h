@@ -53,11 +53,22 @@ struct EvalResult {
   double seconds = 0;
 };
 
-// make_env(run) builds the env of a run. Episode k of run r is reset with seed
-// mix_seed(mix_seed(seed, r), k) and the sequencer's difficulty, so results depend on
-// (seed, r, k) only, never on the batch size or thread count.
+// Sees the env of a run whenever it shows a new state of the run's episode `episode`: after each
+// reset, after each step, and at the end of each episode before the next reset (e.g. to record a
+// video of run 0). May be called from an env-stepping thread, never twice at once for one run.
+using EnvObserver = std::function<void(int run, int64_t episode, envs::Env& env)>;
+
+// make_env(run) builds the env of a run. The runs of a batch step through one envs::VectorEnv
+// whose seed rule resets episode k of run r with mix_seed(mix_seed(seed, r), k), at the
+// sequencer's difficulty, so results depend on (seed, r, k) only, never on the batch size or
+// thread count. The policy's actions are checked against the env's action spec.
 EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int run)>& make_env, EvalPolicy& policy,
-                    const EvaluatorOptions& options, double test_difficulty);
+                    const EvaluatorOptions& options, double test_difficulty, const EnvObserver& observer = {});
+
+// Throws cec::InputError (where "policy <name>", key "actions") unless actions_r is [runs] integer
+// for a discrete spec or [runs, dim] floating for a continuous one.
+void check_policy_actions(const torch::Tensor& actions_r, const envs::ActionSpec& spec, int64_t runs,
+                          const std::string& policy);
 
 // Per-episode CSV: run,level,difficulty,episode,test,return,success,length (written atomically).
 void write_episode_csv(const EvalResult& result, const std::string& path);

@@ -8,9 +8,9 @@ namespace cec::eval {
 PpoEvalPolicy::PpoEvalPolicy(rl::PpoPolicy policy, std::string name, bool greedy, uint64_t seed)
     : policy_(std::move(policy)), name_(std::move(name)), greedy_(greedy), seed_(seed) {}
 
-void PpoEvalPolicy::begin(int64_t runs) {
+void PpoEvalPolicy::begin(int64_t runs, int64_t first_run) {
   h_rh_ = policy_.initial_state(runs);
-  rng_ = core::Rng(core::mix_seed(seed_, 0x77e5));
+  rng_ = core::Rng(core::mix_seed(core::mix_seed(seed_, 0x77e5), static_cast<uint64_t>(first_run)));
 }
 
 torch::Tensor PpoEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs_r,

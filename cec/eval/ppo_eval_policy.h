@@ -1,5 +1,6 @@
 // A PPO source agent (the RL oracles) as an EvalPolicy: greedy actions (or, with greedy false,
-// samples as it acted while learning), its GRU state reset at every episode start, as trained.
+// samples as it acted while learning, from one generator per batch of runs seeded with the
+// batch's first run), its GRU state reset at every episode start, as trained.
 #pragma once
 #include <string>
 
@@ -12,7 +13,7 @@ namespace cec::eval {
 class PpoEvalPolicy : public EvalPolicy {
  public:
   PpoEvalPolicy(rl::PpoPolicy policy, std::string name, bool greedy = true, uint64_t seed = 0);
-  void begin(int64_t runs) override;
+  void begin(int64_t runs, int64_t first_run) override;
   torch::Tensor act(const std::map<std::string, torch::Tensor>& obs_r, const torch::Tensor& episode_start_r) override;
   std::string name() const override { return name_; }
 

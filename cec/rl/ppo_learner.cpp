@@ -66,7 +66,7 @@ PpoLearner::PpoLearner(const PpoOptions& options, const std::string& run_dir, co
   PolicyArch arch;
   arch.field = options_.env.observation;
   arch.obs_shape = envs_->spec().observations[envs_->spec().field(arch.field)].shape;
-  arch.num_actions = envs_->spec().num_actions;
+  arch.num_actions = envs_->spec().action.num_actions;
   arch.hidden = options_.hidden;
   arch.impala = options_.impala;
   arch.symbolic = options_.symbolic;

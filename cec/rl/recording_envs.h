@@ -1,6 +1,7 @@
-// N envs stepped together on a thread pool for PPO, each keeping its running episode whole: the
-// finished episodes are handed over for recording, and the running ones can be rebuilt exactly
-// after a kill by replaying their logged actions (so a resumed run plays the same episodes).
+// N envs stepped together for PPO (through envs::VectorEnv: its thread pool, seed rule and
+// auto-reset), each keeping its running episode whole: the finished episodes are handed over for
+// recording, and the running ones can be rebuilt exactly after a kill by replaying their logged
+// actions (so a resumed run plays the same episodes).
 #pragma once
 #include <torch/torch.h>
 
@@ -9,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "cec/core/thread_pool.h"
 #include "envs/env.h"
+#include "envs/vector_env.h"
 
 namespace cec::rl {
 
@@ -48,8 +49,8 @@ class RecordingEnvs {
   // `field`: the observation field the policy reads (and that is recorded).
   RecordingEnvs(const Factory& make_env, int num_envs, int threads, uint64_t seed, std::string field);
 
-  const envs::Spec& spec() const { return envs_.front()->spec(); }
-  int size() const { return static_cast<int>(envs_.size()); }
+  const envs::Spec& spec() const { return envs_.spec(); }
+  int size() const { return envs_.size(); }
   const std::string& field() const { return field_; }
   // Level of every env's next episode (running episodes finish at their level).
   void set_difficulty(double difficulty);
@@ -61,6 +62,7 @@ class RecordingEnvs {
   // The batched observation [N, ...] (overwritten in place by step) and first flags [N].
   const torch::Tensor& obs() const { return obs_; }
   const torch::Tensor& first() const { return first_; }
+  envs::VectorEnv& vector_env() { return envs_; }
   EnvBatchStep step(const torch::Tensor& actions_n);
 
   std::vector<RunningEpisodeState> running_state() const;
@@ -71,18 +73,17 @@ class RecordingEnvs {
  private:
   struct Slot {
     PlayedEpisode running;
+    PlayedEpisode finished;  // set by the hook when the running one ended in this step
+    bool ended = false;
   };
-  void begin_episode(int i, int64_t k, double difficulty);
-  void write_obs(int i, const envs::Observation& o);
+  // Appends the current observation row of every env to its running episode.
+  void log_obs();
 
-  std::vector<std::unique_ptr<envs::Env>> envs_;
-  std::unique_ptr<core::ThreadPool> pool_;
-  uint64_t seed_;
+  envs::VectorEnv envs_;
   std::string field_;
-  int field_index_ = -1;
   double difficulty_ = 0;
   std::vector<Slot> slots_;
-  torch::Tensor obs_, first_;
+  torch::Tensor obs_, first_;  // views of the vector env's batch (field rows, first flags)
 };
 
 }  // namespace cec::rl

@@ -30,8 +30,7 @@ MazeEnv::MazeEnv(const MazeEnvOptions& o, const std::string& where)
     symbolic_field_ = static_cast<int>(spec_.observations.size());
     spec_.observations.push_back({"symbolic", {kSymbolicChannels, o.symbolic_size, o.symbolic_size}, DType::kUInt8});
   }
-  spec_.num_actions = static_cast<int>(actions_->names.size());
-  spec_.action_names = actions_->names;
+  spec_.action = ActionSpec::discrete(actions_->names);
   spec_.horizon = o.horizon > 0 ? o.horizon : task_->horizon;
   obs_ = make_observation(spec_);
 }
@@ -51,10 +50,10 @@ const Observation& MazeEnv::reset(const EpisodeConfig& config) {
   return obs_;
 }
 
-StepResult MazeEnv::step(int64_t action) {
+StepResult MazeEnv::step(const Action& action) {
   check_action(spec_, action, where_ + " (" + task_->name + ")");
   check(!done_, "MazeEnv::step: the episode is over; call reset() first");
-  apply_motion(world_, pose_, actions_->motions[action]);
+  apply_motion(world_, pose_, actions_->motions[action.index]);
   ++steps_;
   StepResult r;
   r.success = at_goal(world_, pose_);

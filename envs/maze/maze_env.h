@@ -52,7 +52,7 @@ class MazeEnv : public Env {
   MazeEnv(const MazeEnvOptions& options, const std::string& where);
   const Spec& spec() const override { return spec_; }
   const Observation& reset(const EpisodeConfig& config) override;
-  StepResult step(int64_t action) override;
+  StepResult step(const Action& action) override;
   const Observation& observation() const override { return obs_; }
 
   const TaskDef& task() const { return *task_; }

@@ -133,7 +133,7 @@ TEST_CASE("watermaze: platform within the spawn radius, spawn near the wall faci
       CHECK(std::hypot(w.spawn.x - w.arena_cx, w.spawn.y - w.arena_cy) == Approx(7.0));
       const double to_centre = std::atan2(w.arena_cy - w.spawn.y, w.arena_cx - w.spawn.x);
       CHECK(std::abs(std::remainder(to_centre - w.spawn.heading, 2 * M_PI)) < 1e-9);
-      CHECK(env.spec().num_actions == 15);
+      CHECK(env.spec().action.num_actions == 15);
     }
   }
 }
@@ -166,7 +166,7 @@ TEST_CASE("the same seed gives the same episode; another seed another layout") {
     REQUIRE(a.observation() == b.observation());
     cec::core::Rng rng(5);
     for (int t = 0; t < 60 && !a.done(); ++t) {
-      const int64_t act = rng.uniform_int(0, a.spec().num_actions - 1);
+      const int64_t act = rng.uniform_int(0, a.spec().action.num_actions - 1);
       const StepResult ra = a.step(act), rb = b.step(act);
       REQUIRE(*ra.obs == *rb.obs);
       REQUIRE(ra.reward == rb.reward);

@@ -85,7 +85,7 @@ TEST_CASE("vector env: batch shapes, dtypes and bad actions") {
   CHECK(b.obs.at("rgb").dtype() == torch::kUInt8);
   CHECK(b.obs.at("symbolic").sizes() == torch::IntArrayRef({3, 4, 9, 9}));
   CHECK(b.reward.sizes() == torch::IntArrayRef({3}));
-  CHECK(v.spec().num_actions == 15);
+  CHECK(v.spec().action.num_actions == 15);
   CHECK_THROWS_AS(v.step(std::vector<int64_t>{0, 1}), cec::InputError);
   CHECK_THROWS_AS(v.step(std::vector<int64_t>{0, 1, 15}), cec::InputError);
   CHECK_THROWS_AS(v.step(torch::zeros({3}, torch::kFloat32)), cec::InputError);

@@ -5,6 +5,8 @@
 #include <catch2/catch.hpp>
 
 #include "cec/eval/cec_eval_policy.h"
+#include "cec/eval/evaluator.h"
+#include "envs/manip/manip_task_env.h"
 
 using namespace cec;
 
@@ -25,7 +27,7 @@ std::map<std::string, torch::Tensor> obs_at(int t) {
 
 // Actions of 12 steps of 3 runs, one episode start at step 0.
 std::vector<torch::Tensor> play(eval::EvalPolicy& p) {
-  p.begin(3);
+  p.begin(3, 0);
   std::vector<torch::Tensor> out;
   for (int t = 0; t < 12; ++t) out.push_back(p.act(obs_at(t), torch::full({3}, t == 0, torch::kBool)).clone());
   return out;
@@ -62,4 +64,81 @@ TEST_CASE("greedy evaluation takes the argmax of the policy's distribution, samp
   // An untrained head is near uniform over 7 actions: 3 sampled actions rarely all match.
   CHECK(other_seed_equal < 6);
   CHECK(equal_to_greedy < 6);
+}
+
+namespace {
+
+// Records each run's actions by global run index, whatever the batching.
+class Recorder : public eval::EvalPolicy {
+ public:
+  explicit Recorder(eval::EvalPolicy& inner) : inner_(inner) {}
+  void begin(int64_t runs, int64_t first_run) override {
+    first_ = first_run;
+    runs_ = runs;
+    inner_.begin(runs, first_run);
+  }
+  torch::Tensor act(const std::map<std::string, torch::Tensor>& obs_r, const torch::Tensor& start_r) override {
+    const auto a = inner_.act(obs_r, start_r);
+    for (int64_t r = 0; r < runs_; ++r) actions[first_ + r].push_back(a[r].clone());
+    return a;
+  }
+  std::string name() const override { return inner_.name(); }
+  std::map<int64_t, std::vector<torch::Tensor>> actions;
+
+ private:
+  eval::EvalPolicy& inner_;
+  int64_t first_ = 0, runs_ = 0;
+};
+
+models::CecPolicyOptions tiny_gmm() {
+  models::CecPolicyOptions o = models::CecPolicyOptions::manip();
+  o.observations({{"robot0_eef_pos", {3}, "float32"}, {"object", {10}, "float32"}});
+  o.txl().hidden(16).layers(1).heads(2).context_len(8).memory_size(16);
+  o.gmm().hidden(16).modes(3).mean_last_layer_gain(1.0);
+  return o;
+}
+
+std::map<int64_t, std::vector<torch::Tensor>> play_lift(models::CecPolicy policy, bool reset_each_episode,
+                                                        uint64_t seed, int batch) {
+  eval::CecEvalPolicy p(policy, reset_each_episode, "gmm", /*greedy=*/true, seed);
+  Recorder rec(p);
+  envs::manip::ManipEnvOptions lift;
+  lift.horizon = 3;
+  eval::EvaluatorOptions o;
+  o.runs = 3;
+  o.batch = batch;
+  o.sequencing.test_episodes = 2;
+  eval::evaluate([&](int) { return std::make_unique<envs::manip::ManipTaskEnv>(lift); }, rec, o, 0.0);
+  return rec.actions;
+}
+
+bool same(const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>& b, size_t from, size_t to) {
+  for (size_t t = from; t < to; ++t)
+    if (!torch::equal(a[t], b[t])) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("GMM policy on Lift: low-noise actions reproducible per seed and run, memory across episodes", "[manip]") {
+  torch::manual_seed(3);
+  models::CecPolicy policy(tiny_gmm());
+  const auto a = play_lift(policy, false, 5, 3);
+  const auto b = play_lift(policy, false, 5, 1);  // one run at a time: same per-run generators
+  const auto c = play_lift(policy, false, 6, 3);
+  const auto wiped = play_lift(policy, true, 5, 3);
+  REQUIRE(a.size() == 3);
+  for (int64_t r = 0; r < 3; ++r) {
+    REQUIRE(a.at(r).size() == 6);  // 2 episodes of 3 steps
+    CHECK(a.at(r)[0].sizes() == torch::IntArrayRef({7}));
+    CHECK(a.at(r)[0].dtype() == torch::kFloat32);
+    CHECK(a.at(r)[0].abs().max().item<float>() <= 1.0f + 1e-3f);  // tanh means + 1e-4 noise
+    CHECK(same(a.at(r), b.at(r), 0, 6));
+    CHECK_FALSE(same(a.at(r), c.at(r), 0, 6));
+    // The first episode is played from the same empty memory either way; in the second, CEC still
+    // attends to the first episode while the wiped policy starts afresh.
+    CHECK(same(a.at(r), wiped.at(r), 0, 3));
+    CHECK_FALSE(same(a.at(r), wiped.at(r), 3, 6));
+  }
+  CHECK_FALSE(same(a.at(0), a.at(1), 0, 6));  // runs draw from their own generators
 }

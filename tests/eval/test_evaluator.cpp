@@ -15,8 +15,7 @@ class HiddenTargetEnv : public envs::Env {
   explicit HiddenTargetEnv(int target) : target_(target) {
     spec_.task = "hidden_target";
     spec_.observations = {{"x", {1}, envs::DType::kFloat32}};
-    spec_.num_actions = 4;
-    spec_.action_names = {"a0", "a1", "a2", "a3"};
+    spec_.action = envs::ActionSpec::discrete({"a0", "a1", "a2", "a3"});
     spec_.horizon = 1;
     obs_ = envs::make_observation(spec_);
   }
@@ -27,11 +26,11 @@ class HiddenTargetEnv : public envs::Env {
     *reinterpret_cast<float*>(obs_.data(0)) = static_cast<float>(c.seed % 97);
     return obs_;
   }
-  envs::StepResult step(int64_t action) override {
+  envs::StepResult step(const envs::Action& action) override {
     envs::check_action(spec_, action, "hidden_target");
     envs::StepResult r;
     r.obs = &obs_;
-    r.success = action == target_;
+    r.success = action.index == target_;
     r.reward = r.success ? 1.0f : 0.0f;
     r.done = true;
     r.info.difficulty = difficulty_;
@@ -52,7 +51,7 @@ class HiddenTargetEnv : public envs::Env {
 class GuessingPolicy : public eval::EvalPolicy {
  public:
   explicit GuessingPolicy(bool forget) : forget_(forget) {}
-  void begin(int64_t runs) override {
+  void begin(int64_t runs, int64_t) override {
     guess_.assign(runs, 0);
     steps_.assign(runs, 0);
   }
@@ -80,7 +79,7 @@ class GuessingPolicy : public eval::EvalPolicy {
 class FeedbackEnv : public HiddenTargetEnv {
  public:
   FeedbackEnv(int target, GuessingPolicy* policy, size_t slot) : HiddenTargetEnv(target), policy_(policy), slot_(slot) {}
-  envs::StepResult step(int64_t action) override {
+  envs::StepResult step(const envs::Action& action) override {
     auto r = HiddenTargetEnv::step(action);
     policy_->observe(slot_, r.success);
     return r;
@@ -104,7 +103,7 @@ eval::EvaluatorOptions options(int runs, int batch, int threads) {
 // seeds or episode order between batched and sequential evaluation changes its actions.
 class HashPolicy : public eval::EvalPolicy {
  public:
-  void begin(int64_t runs) override { t_.assign(runs, 0); }
+  void begin(int64_t runs, int64_t) override { t_.assign(runs, 0); }
   torch::Tensor act(const std::map<std::string, torch::Tensor>& obs_r, const torch::Tensor&) override {
     const auto x = obs_r.at("x");
     auto out = torch::zeros({x.size(0)}, torch::kInt64);

@@ -2,35 +2,18 @@
 // config, metrics and checkpoints it leaves, --resume, and config errors naming the key.
 #include <catch2/catch.hpp>
 
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
 
 #include "cec/core/fs.h"
 #include "cec/train/checkpoint.h"
+#include "cli_run.h"
 #include "train_fixtures.h"
 
 namespace {
-struct Run {
-  int code = -1;
-  std::string output;
-};
-
-// Runs the built `cec` binary with CEC_THREADS=1; stdout and stderr together.
-Run cec_cli(const std::string& args) {
-  const std::string exe = std::string(CEC_BINARY_DIR) + "/cec";
-  REQUIRE(cec::core::file_exists(exe));  // built by scripts/test.sh (the `cec` target)
-  Run r;
-  FILE* p = ::popen(("cd " + std::string(CEC_SOURCE_DIR) + " && CEC_THREADS=1 " + exe + " " + args + " 2>&1").c_str(), "r");
-  REQUIRE(p);
-  char buf[4096];
-  for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) r.output.append(buf, n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using cec::test::cec_cli;
+using cec::test::Run;
 
 size_t lines(const std::string& path) {
   const std::string t = cec::core::read_text(path);

@@ -118,8 +118,8 @@ std::vector<EpisodeResult> run_maze(torch::jit::Module& m, const PolicySpec& spe
   o.observation = rgb && sym ? "rgb+symbolic" : rgb ? "rgb" : "symbolic";
   auto env = cec::envs::maze::make_env(o, "cec-run-policy");
   const auto& es = env->spec();
-  if (es.num_actions != spec.n_actions)
-    cec::fail_input(path, "n_actions", std::to_string(es.num_actions) + " (the actions of " + o.task + ")",
+  if (es.action.num_actions != spec.n_actions)
+    cec::fail_input(path, "n_actions", std::to_string(es.action.num_actions) + " (the actions of " + o.task + ")",
                     std::to_string(spec.n_actions));
   std::vector<int> fields;
   for (size_t i = 0; i < spec.keys.size(); ++i) {

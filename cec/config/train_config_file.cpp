@@ -1,0 +1,25 @@
+// `cec train` config files (see train_config_file.h).
+#include "cec/config/train_config_file.h"
+
+#include "cec/config/yaml_bind.h"
+
+namespace cec::config {
+
+train::TrainConfig load_train_config(const std::string& file, const std::vector<std::string>& overrides) {
+  YAML::Node root = load_with_overrides(file, overrides);
+  std::string preset;
+  if (root["preset"]) from_yaml(root["preset"], preset, "preset", file);
+  train::TrainConfig config = train::TrainConfig::from_preset(preset, file);
+  // data_file first, so that the config's own data keys (and overrides) refine the preset.
+  if (root["data_file"]) {
+    from_yaml(root["data_file"], config.data_file, "data_file", file);
+    if (!config.data_file.empty()) {
+      const YAML::Node data = load_with_overrides(config.data_file, {});
+      from_yaml(data, config.data, "", config.data_file);
+    }
+  }
+  from_yaml(root, config, "", file);
+  return config;
+}
+
+}  // namespace cec::config

@@ -1,0 +1,25 @@
+# robomimic's protocol on our Lift (envs/manip, MuJoCo): 5 runs x 10 episodes, horizon 500, the
+# GMM head's low-noise evaluation, memory carried across the episodes of each run (CEC); success
+# is the plain success rate of each run, mean +- std over runs (docs/evaluation.md).
+#   cec eval scripts/configs/eval_lift.yaml --checkpoint runs/lift_mh                 # newest
+#   cec eval scripts/configs/eval_lift.yaml --checkpoint runs/lift_mh --all-checkpoints
+#   cec eval scripts/configs/eval_lift.yaml --checkpoint runs/lift_mh --video lift.mp4
+# The ablation trained without cross-episodic attention: reset_each_episode=true.
+# A policy with cameras: manip.cameras=true (the run's observation keys must match the env's).
+name: eval_lift
+runs_dir: runs
+policy: cec
+reset_each_episode: false
+label: ""
+greedy: true
+suite: manip
+manip: {task: lift, horizon: 500, cameras: false, image_size: 84}
+eval:
+  runs: 5
+  batch: 5
+  threads: 1
+  seed: 12345
+  sequencing: {mode: none, test_episodes: 10}
+video_size: 256
+video_episodes: 3
+video_fps: 20

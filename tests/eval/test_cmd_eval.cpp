@@ -1,0 +1,110 @@
+// `cec eval --all-checkpoints` on a hand-made run folder (a config.yaml and three checkpoints of
+// a tiny maze policy with different weights): every checkpoint is evaluated into step_<N>/, the
+// table lists them, and the result is the one with the best plain success (robomimic's rule),
+// checked against the per-step summaries; best_checkpoint's rule on hand-made results.
+#include <torch/torch.h>
+// After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "cec/core/fs.h"
+#include "cec/eval/eval_run.h"
+#include "cec/train/checkpoint.h"
+#include "cli_run.h"
+#include "models/cec_policy.h"
+
+using namespace cec;
+namespace fs = std::filesystem;
+
+namespace {
+
+models::CecPolicyOptions tiny_maze() {
+  models::CecPolicyOptions o = models::CecPolicyOptions::maze();
+  o.observations({models::ObsKeySpec{"symbolic", {4, 9, 9}, "uint8"}}).encoder("symbolic");
+  o.symbolic().channels({4}).out_dim(16);
+  o.txl().hidden(16).layers(1).heads(2).context_len(8).memory_size(16);
+  o.categorical().hidden(16).last_layer_gain(1.0);
+  return o;
+}
+
+const char* kRunConfig = R"(name: hand
+policy:
+  observations:
+    - {key: symbolic, shape: [4, 9, 9], dtype: uint8}
+  encoder: symbolic
+  symbolic: {channels: [4], out_dim: 16}
+  txl: {hidden: 16, layers: 1, heads: 2, context_len: 8, memory_size: 16}
+  categorical: {hidden: 16, last_layer_gain: 1.0}
+)";
+
+double json_number(const std::string& json, const std::string& key) {
+  std::smatch m;
+  REQUIRE(std::regex_search(json, m, std::regex("\"" + key + "\": ?(-?[0-9.eE+-]+)")));
+  return std::stod(m[1]);
+}
+
+}  // namespace
+
+TEST_CASE("best_checkpoint: the highest plain success, the earliest of equals") {
+  auto r = [](double plain, double window) {
+    eval::MethodResult m;
+    m.plain = {plain, 0.1};
+    m.score = {window, 0.1};
+    return m;
+  };
+  CHECK(eval::best_checkpoint({r(0.2, 0.9), r(0.6, 0.1), r(0.4, 0.95)}) == 1);  // plain, not the window
+  CHECK(eval::best_checkpoint({r(0.5, 0), r(0.5, 0), r(0.3, 0)}) == 0);
+  CHECK(eval::best_checkpoint({r(0.0, 0)}) == 0);
+}
+
+TEST_CASE("cec eval --all-checkpoints evaluates every checkpoint and reports the best") {
+  const std::string root = std::string(CEC_BINARY_DIR) + "/test_cmd_eval";
+  fs::remove_all(root);
+  const std::string run = root + "/hand";
+  fs::create_directories(run + "/checkpoints");
+  std::ofstream(run + "/config.yaml") << kRunConfig;
+  for (int64_t step : {10, 20, 30}) {
+    torch::manual_seed(step);
+    models::CecPolicy p(tiny_maze());
+    torch::optim::AdamW opt(p->parameters());
+    train::CheckpointMeta meta;
+    meta.step = meta.schedule_step = step;
+    meta.torch_rng_state = torch::zeros({1}, torch::kUInt8);
+    train::save_checkpoint(train::checkpoint_path(run + "/checkpoints", step), *p, opt, meta);
+  }
+  std::ofstream(root + "/eval.yaml") << "name: sweep\nruns_dir: " << root
+                                     << "\npolicy: cec\nlabel: hand\n"
+                                        "env: {task: goal_maze, observation: symbolic, symbolic_size: 9, "
+                                        "difficulty: 1, horizon: 30}\n"
+                                        "eval: {runs: 4, batch: 4, threads: 1, seed: 3, "
+                                        "sequencing: {mode: none, test_episodes: 6}}\n";
+  const auto r = test::cec_cli("eval " + root + "/eval.yaml --checkpoint " + run + " --all-checkpoints");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  std::vector<double> plain;
+  for (int step : {10, 20, 30}) {
+    const std::string s = core::read_text(root + "/sweep/step_" + std::to_string(step) + "/summary.json");
+    plain.push_back(json_number(s, "plain_success_mean"));
+    CHECK_THAT(r.output, Catch::Contains("hand @ step " + std::to_string(step)));
+  }
+  const size_t best = static_cast<size_t>(std::max_element(plain.begin(), plain.end()) - plain.begin());
+  const std::string summary = core::read_text(root + "/sweep/summary.json");
+  CHECK(json_number(summary, "selected_step") == 10.0 * (best + 1));
+  CHECK(json_number(summary, "plain_success_mean") == Approx(plain[best]));
+  CHECK(json_number(summary, "checkpoints_evaluated") == 3);
+  CHECK_THAT(r.output, Catch::Contains("max over 3 checkpoints: step " + std::to_string(10 * (best + 1))));
+  const std::string csv = core::read_text(root + "/sweep/checkpoints.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 4);
+
+  // A checkpoint file (not a run folder) cannot be swept; a PPO policy has no checkpoints.
+  const auto bad = test::cec_cli("eval " + root + "/eval.yaml --checkpoint " + run +
+                                 "/checkpoints/step_00000010.pt --all-checkpoints");
+  CHECK(bad.code != 0);
+  CHECK_THAT(bad.output, Catch::Contains("a training run folder"));
+  const auto ppo = test::cec_cli("eval " + root + "/eval.yaml --checkpoint " + run + " --all-checkpoints policy=ppo");
+  CHECK(ppo.code != 0);
+  CHECK_THAT(ppo.output, Catch::Contains("checkpoints"));
+}
