@@ -212,6 +212,11 @@ torch::Tensor CecPolicyImpl::act(const ObsMap& obs_b, const torch::Tensor& prev_
   return sample(step(obs_b, prev_action_b, first_b, state, rng), deterministic, rng);
 }
 
+torch::Tensor CecPolicyImpl::most_likely_action(const HeadParams& params) const {
+  if (categorical_) return params.logits_na.argmax(-1);
+  return gmm_->mode_mean(params);
+}
+
 torch::Tensor CecPolicyImpl::sample(const HeadParams& params, bool deterministic, core::Rng* rng) const {
   check(rng != nullptr || (categorical_ && deterministic),
         "CecPolicy::sample: sampling (and the GMM's low-noise evaluation) needs a generator; rng is null");

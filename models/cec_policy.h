@@ -118,6 +118,9 @@ class CecPolicyImpl : public torch::nn::Module {
   // The head's action for `params` (any leading dims): what act() returns after step(). Same
   // deterministic / rng rules as act().
   torch::Tensor sample(const HeadParams& params, bool deterministic, core::Rng* rng) const;
+  // The exported policy's action (docs/export.md): argmax (categorical) or the mean of the most
+  // likely mode (GMM); no randomness.
+  torch::Tensor most_likely_action(const HeadParams& params) const;
   // The distribution act() draws from (leading dim [B]), for callers that need probabilities.
   // Same inputs and in-place memory update as act().
   HeadParams step(const ObsMap& obs_b, const torch::Tensor& prev_action_b, const torch::Tensor& first_b,

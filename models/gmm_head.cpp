@@ -54,6 +54,17 @@ torch::Tensor GmmHeadImpl::log_prob(const HeadParams& params, const torch::Tenso
   return torch::logsumexp(torch::log_softmax(params.mix_logits_nk, -1) + log_n_nk, -1);
 }
 
+torch::Tensor GmmHeadImpl::mode_mean(const HeadParams& params) const {
+  check(params.is_gmm(), "GmmHead::mode_mean: params are not a Gaussian mixture");
+  const int64_t k = options_.modes(), a_dim = options_.action_dim();
+  auto out_shape = params.mix_logits_nk.sizes().slice(0, params.mix_logits_nk.dim() - 1).vec();
+  out_shape.push_back(a_dim);
+  const auto mu_nka = params.means_nka.detach().reshape({-1, k, a_dim});
+  const int64_t n = mu_nka.size(0);
+  const auto mode_n = params.mix_logits_nk.detach().reshape({n, k}).argmax(-1);
+  return mu_nka.gather(1, mode_n.view({n, 1, 1}).expand({n, 1, a_dim})).squeeze(1).reshape(out_shape);
+}
+
 torch::Tensor GmmHeadImpl::act(const HeadParams& params, bool low_noise, core::Rng& rng) const {
   check(params.is_gmm(), "GmmHead::act: params are not a Gaussian mixture");
   const int64_t k = options_.modes(), a_dim = options_.action_dim();

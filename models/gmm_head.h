@@ -49,6 +49,9 @@ class GmmHeadImpl : public torch::nn::Module {
   // mixture weights, then its mean plus 1e-4 noise: effectively that mode's mean); otherwise a
   // full sample of the mixture. Both draw from rng (required). Returns [..., action_dim].
   torch::Tensor act(const HeadParams& params, bool low_noise, core::Rng& rng) const;
+  // The mean of the most likely mode (argmax of the mixture logits): a pure function of params,
+  // as the exported policy acts (docs/export.md). Returns [..., action_dim].
+  torch::Tensor mode_mean(const HeadParams& params) const;
 
   const GmmHeadOptions& options() const { return options_; }
 

@@ -57,7 +57,7 @@ int run_eval(const std::vector<std::string>& argv) {
   if (config.checkpoints == "newest") {
     std::string resolved;
     auto policy = cec::cli::load_eval_policy(config.policy, checkpoint, config.reset_each_episode, config.label,
-                                             &resolved, config.greedy, config.eval.seed);
+                                             &resolved, config.greedy, config.eval.seed, config.gmm_eval == "mode");
     const auto row = cec::eval::run_evaluation(config, *policy, resolved, out_dir);
     std::printf("%s", cec::eval::markdown_table({row}).c_str());
     return 0;
@@ -76,7 +76,7 @@ int run_eval(const std::vector<std::string>& argv) {
     c.label = label + " @ step " + std::to_string(step);
     c.video = with_suffix(config.video, "_step" + std::to_string(step));
     auto policy = cec::cli::load_eval_policy(c.policy, path, c.reset_each_episode, c.label, nullptr, c.greedy,
-                                             c.eval.seed);
+                                             c.eval.seed, c.gmm_eval == "mode");
     rows.push_back(cec::eval::run_evaluation(c, *policy, path, out_dir + "/step_" + std::to_string(step)));
     char line[512];
     std::snprintf(line, sizeof line, "%lld,%s,%.6f,%.6f,%.6f,%.6f\n", static_cast<long long>(step), path.c_str(),

@@ -40,13 +40,14 @@ models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::str
 
 std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, const std::string& path,
                                                    bool reset_each_episode, const std::string& label,
-                                                   std::string* resolved_path, bool greedy, uint64_t seed) {
+                                                   std::string* resolved_path, bool greedy, uint64_t seed,
+                                                   bool gmm_mode) {
   if (kind == "cec") {
     std::string used;
     auto policy = load_cec_policy(path, &used);
     if (resolved_path) *resolved_path = used;
     return std::make_unique<eval::CecEvalPolicy>(policy, reset_each_episode, label.empty() ? used : label, greedy,
-                                                  seed);
+                                                  seed, gmm_mode);
   }
   if (kind == "ppo") {
     std::string file = path;

@@ -18,6 +18,6 @@ models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::str
 std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, const std::string& path,
                                                    bool reset_each_episode, const std::string& label,
                                                    std::string* resolved_path = nullptr, bool greedy = true,
-                                                   uint64_t seed = 0);
+                                                   uint64_t seed = 0, bool gmm_mode = false);
 
 }  // namespace cec::cli

@@ -4,12 +4,13 @@
 namespace cec::eval {
 
 CecEvalPolicy::CecEvalPolicy(models::CecPolicy policy, bool reset_each_episode, std::string name, bool greedy,
-                             uint64_t seed)
+                             uint64_t seed, bool gmm_mode)
     : policy_(std::move(policy)),
       reset_each_episode_(reset_each_episode),
       name_(std::move(name)),
       greedy_(greedy),
-      seed_(seed) {
+      seed_(seed),
+      gmm_mode_(gmm_mode) {
   policy_->eval();
 }
 
@@ -38,6 +39,7 @@ torch::Tensor CecEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs
     if (it != obs_r.end()) obs[key.key] = it->second;
   }
   const models::HeadParams params = policy_->step(obs, prev_action_r_, first_r, state_);
+  if (params.is_gmm() && greedy_ && gmm_mode_) return policy_->most_likely_action(params).to(torch::kFloat32);
   if (params.is_categorical() && greedy_) {
     prev_action_r_ = policy_->sample(params, true, nullptr).to(torch::kInt64).clone();
     return prev_action_r_;

@@ -19,8 +19,11 @@ class CecEvalPolicy : public EvalPolicy {
   // drawn from the mixture, its mean plus 1e-4 noise: REFERENCE §2); false: full samples. Every
   // draw of run r comes from its own generator seeded with mix_seed(seed, r), so a run's actions
   // do not depend on the batch it was evaluated in.
+  // gmm_mode (GMM head, greedy): the mean of the most likely mode instead of the low-noise draw,
+  // as the exported policy acts (so `cec eval` and `cec-run-policy` can be compared episode by
+  // episode); the tables use the low-noise draw.
   CecEvalPolicy(models::CecPolicy policy, bool reset_each_episode, std::string name, bool greedy = true,
-                uint64_t seed = 0);
+                uint64_t seed = 0, bool gmm_mode = false);
   void begin(int64_t runs, int64_t first_run) override;
   torch::Tensor act(const std::map<std::string, torch::Tensor>& obs_r, const torch::Tensor& episode_start_r) override;
   std::string name() const override { return name_; }
@@ -34,6 +37,7 @@ class CecEvalPolicy : public EvalPolicy {
   bool run_start_ = true;
   bool greedy_ = true;
   uint64_t seed_ = 0;
+  bool gmm_mode_ = false;
   std::vector<core::Rng> rngs_;  // one per run of the batch
 };
 

@@ -13,6 +13,8 @@ namespace cec::eval {
 
 void validate(const EvalConfig& c, const std::string& where) {
   if (c.suite != "maze" && c.suite != "manip") fail_input(where, "suite", "one of: maze, manip", "'" + c.suite + "'");
+  if (c.gmm_eval != "low_noise" && c.gmm_eval != "mode")
+    fail_input(where, "gmm_eval", "one of: low_noise, mode", "'" + c.gmm_eval + "'");
   if (c.checkpoints != "newest" && c.checkpoints != "all")
     fail_input(where, "checkpoints", "one of: newest, all", "'" + c.checkpoints + "'");
   if (c.checkpoints == "all" && c.policy != "cec")

@@ -24,6 +24,10 @@ struct EvalConfig {
   // true: argmax actions for CEC, baselines and RL oracles alike (the release's evaluation, used by
   // every table); false: actions sampled from each policy, as the PPO agents acted while recording.
   bool greedy = true;
+  // GMM policies with greedy: "low_noise" (robomimic's evaluation: a mode drawn from the mixture,
+  // its mean plus 1e-4 noise; used by every table) or "mode" (the most likely mode's mean, as the
+  // exported policy and cec-run-policy act).
+  std::string gmm_eval = "low_noise";
   // "maze": the maze task of `env`; "manip": Lift or Can from `manip` (no difficulty levels: the
   // sequencing must be "none"; robomimic's protocol is runs x test_episodes, plain success).
   std::string suite = "maze";
@@ -49,6 +53,7 @@ struct EvalConfig {
     v("reset_each_episode", reset_each_episode);
     v("label", label);
     v("greedy", greedy);
+    v("gmm_eval", gmm_eval);
     v("suite", suite);
     v("env", env);
     v("manip", manip);

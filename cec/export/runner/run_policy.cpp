@@ -1,6 +1,7 @@
 // cec-run-policy: a standalone runner for an exported policy (cec export). It loads the file with
 // torch::jit::load, reads the observation/action specs stored in the module, builds the matching
-// environment and drives it, keeping the memory across episodes; one line per episode, a summary.
+// environment (envs::Env of either suite) and drives it, keeping the memory across episodes; one
+// line per episode, a summary. Episode e is the evaluator's episode e of run 0 for the same seed.
 // Depends on the environments and LibTorch only, not on the model code.
 #include <torch/script.h>
 #include <torch/torch.h>
@@ -16,8 +17,7 @@
 #include "cec/core/error.h"
 #include "cec/core/rng.h"
 #include "cec/core/runtime.h"
-#include "envs/manip/manip_env.h"
-#include "envs/manip/scene.h"
+#include "envs/manip/manip_task_env.h"
 #include "envs/maze/maze_env.h"
 
 namespace {
@@ -30,7 +30,8 @@ const char* kUsage =
     "                manipulation: lift | can (the policy's observation keys must match the env's)\n"
     "  --difficulty  maze tasks: the task's difficulty knob (default: its test level)\n"
     "  --episodes    episodes to run (default 10); the memory is kept across them\n"
-    "  --seed        seed of the episode draws (default 0)\n"
+    "  --seed        seed of the episode draws (default 0): episode e is episode e of run 0 of\n"
+    "                `cec eval` with eval.seed = S\n"
     "  --horizon     episode step limit (default: the task's)\n"
     "  --threads     LibTorch intra-op threads (default 1)\n";
 
@@ -92,14 +93,23 @@ struct Stepper {
   }
 };
 
-std::vector<EpisodeResult> run_maze(torch::jit::Module& m, const PolicySpec& spec, const std::string& path,
-                                    const cec::core::Args& args, int64_t episodes, uint64_t seed) {
-  if (!spec.discrete)
-    cec::fail_input(path, "action_spec", "discrete actions for a maze task", "continuous " + std::to_string(spec.action_dim) + "-D actions");
+// The env the policy's observation spec asks for: a maze task (its rgb/symbolic keys set the
+// view) or Lift/Can (cameras when the policy reads images).
+std::unique_ptr<cec::envs::Env> make_env(const PolicySpec& spec, const std::string& path, const cec::core::Args& args) {
+  const std::string task = args.get("--env");
+  const int horizon = static_cast<int>(args.get_int("--horizon", 0));
+  if (task == "lift" || task == "can") {
+    cec::envs::manip::ManipEnvOptions o;
+    o.task = cec::envs::manip::task_from_name(task, "--env");
+    if (horizon > 0) o.horizon = horizon;
+    for (const auto& sh : spec.shapes)
+      if (sh.size() == 3) o.cameras = true, o.image_size = static_cast<int>(sh[1]);
+    return std::make_unique<cec::envs::manip::ManipTaskEnv>(o);
+  }
   cec::envs::maze::MazeEnvOptions o;
-  o.task = args.get("--env");
+  o.task = task;
   o.difficulty = args.get_double("--difficulty", -1.0);
-  o.horizon = static_cast<int>(args.get_int("--horizon", 0));
+  o.horizon = horizon;
   bool rgb = false, sym = false;
   for (size_t i = 0; i < spec.keys.size(); ++i) {
     const auto& sh = spec.shapes[i];
@@ -116,14 +126,24 @@ std::vector<EpisodeResult> run_maze(torch::jit::Module& m, const PolicySpec& spe
     }
   }
   o.observation = rgb && sym ? "rgb+symbolic" : rgb ? "rgb" : "symbolic";
-  auto env = cec::envs::maze::make_env(o, "cec-run-policy");
-  const auto& es = env->spec();
-  if (es.action.num_actions != spec.n_actions)
-    cec::fail_input(path, "n_actions", std::to_string(es.action.num_actions) + " (the actions of " + o.task + ")",
-                    std::to_string(spec.n_actions));
+  return cec::envs::maze::make_env(o, "cec-run-policy");
+}
+
+// Episode e is reset as episode e of run 0 of `cec eval` with eval.seed = seed, so the runner and
+// the evaluator play the same episodes (docs/export.md).
+std::vector<EpisodeResult> run_episodes(torch::jit::Module& m, const PolicySpec& spec, const std::string& path,
+                                        const cec::core::Args& args, int64_t episodes, uint64_t seed) {
+  auto env = make_env(spec, path, args);
+  const cec::envs::Spec& es = env->spec();
+  const cec::envs::ActionSpec& as = es.action;
+  if (spec.discrete != !as.continuous() || (spec.discrete ? spec.n_actions != as.num_actions : spec.action_dim != as.dim))
+    cec::fail_input(path, "action_spec", "the actions of " + es.task + ": " + as.describe(),
+                    spec.discrete ? std::to_string(spec.n_actions) + " discrete actions"
+                                  : std::to_string(spec.action_dim) + "-D continuous actions");
   std::vector<int> fields;
   for (size_t i = 0; i < spec.keys.size(); ++i) {
     const int f = es.field(spec.keys[i]);
+    if (f < 0) cec::fail_input(path, "obs['" + spec.keys[i] + "']", "a field of " + es.task, "no such field");
     const auto& os = es.observations[f];
     if (os.shape != spec.shapes[i] || spec.dtypes[i] != cec::envs::dtype_name(os.dtype))
       cec::fail_input(path, "obs['" + spec.keys[i] + "']",
@@ -131,13 +151,12 @@ std::vector<EpisodeResult> run_maze(torch::jit::Module& m, const PolicySpec& spe
                       shape_str(spec.shapes[i]) + " " + spec.dtypes[i]);
     fields.push_back(f);
   }
-
   Stepper stepper{m, m.run_method("initial_state", int64_t{1}), torch::full({1}, -1, torch::kInt64), true,
                   spec.uses_prev_action};
   std::vector<EpisodeResult> results;
   for (int64_t e = 0; e < episodes; ++e) {
     cec::envs::EpisodeConfig cfg;
-    cfg.seed = cec::core::mix_seed(seed, static_cast<uint64_t>(e));
+    cfg.seed = cec::core::mix_seed(cec::core::mix_seed(seed, 0), static_cast<uint64_t>(e));
     const cec::envs::Observation* obs = &env->reset(cfg);
     EpisodeResult r;
     for (bool done = false; !done;) {
@@ -147,76 +166,22 @@ std::vector<EpisodeResult> run_maze(torch::jit::Module& m, const PolicySpec& spe
         std::vector<int64_t> shape{1};
         shape.insert(shape.end(), os.shape.begin(), os.shape.end());
         const auto dt = os.dtype == cec::envs::DType::kUInt8 ? torch::kUInt8 : torch::kFloat32;
-        d.insert(spec.keys[i],
-                 torch::from_blob(const_cast<uint8_t*>(obs->data(fields[i])), shape, dt).clone());
+        d.insert(spec.keys[i], torch::from_blob(const_cast<uint8_t*>(obs->data(fields[i])), shape, dt).clone());
       }
-      const int64_t action = stepper.step(d).item<int64_t>();
-      stepper.prev = torch::full({1}, action, torch::kInt64);
-      const auto res = env->step(action);
+      const torch::Tensor out = stepper.step(d);
+      cec::envs::StepResult res;
+      if (spec.discrete) {
+        const int64_t action = out.item<int64_t>();
+        stepper.prev = torch::full({1}, action, torch::kInt64);
+        res = env->step(action);
+      } else {
+        const torch::Tensor a = out.reshape({-1}).to(torch::kFloat32).contiguous();
+        res = env->step(std::vector<float>(a.data_ptr<float>(), a.data_ptr<float>() + a.numel()));
+      }
       obs = res.obs;
       r.ret += res.reward;
       r.success = r.success || res.success;
       r.steps = res.info.episode_step;
-      done = res.done;
-    }
-    report(e, r, results);
-  }
-  return results;
-}
-
-std::vector<EpisodeResult> run_manip(torch::jit::Module& m, const PolicySpec& spec, const std::string& path,
-                                     const cec::core::Args& args, int64_t episodes, uint64_t seed) {
-  namespace manip = cec::envs::manip;
-  if (spec.discrete || spec.action_dim != 7)
-    cec::fail_input(path, "action_spec", "continuous 7-D actions for a manipulation task",
-                    spec.discrete ? "discrete actions" : std::to_string(spec.action_dim) + "-D actions");
-  manip::ManipEnvOptions o;
-  o.task = manip::task_from_name(args.get("--env"), "--env");
-  if (args.get_int("--horizon", 0) > 0) o.horizon = static_cast<int>(args.get_int("--horizon", 0));
-  for (size_t i = 0; i < spec.keys.size(); ++i) {
-    if (spec.shapes[i].size() == 3) {
-      o.cameras = true;
-      o.image_size = static_cast<int>(spec.shapes[i][1]);
-    }
-  }
-  manip::ManipEnv env(o);
-  cec::core::Rng rng(seed);
-  auto to_dict = [&](const manip::ManipObs& obs) {
-    c10::Dict<std::string, torch::Tensor> d;
-    for (size_t i = 0; i < spec.keys.size(); ++i) {
-      const auto& key = spec.keys[i];
-      const auto& sh = spec.shapes[i];
-      if (sh.size() == 3) {
-        const auto it = obs.images.find(key);
-        if (it == obs.images.end() || sh[0] != 3 || sh[1] != obs.image_size || sh[2] != obs.image_size)
-          cec::fail_input(path, "obs['" + key + "']", "a camera image of the env (3 x size x size)",
-                          shape_str(sh) + (it == obs.images.end() ? " (no such camera)" : ""));
-        const auto hwc = torch::from_blob(const_cast<uint8_t*>(it->second.data()), {sh[1], sh[2], 3}, torch::kUInt8);
-        d.insert(key, hwc.permute({2, 0, 1}).unsqueeze(0).contiguous());
-      } else {
-        const auto it = obs.low_dim.find(key);
-        if (it == obs.low_dim.end() || static_cast<int64_t>(it->second.size()) != sh[0])
-          cec::fail_input(path, "obs['" + key + "']", "a low-dim key of the env with " + std::to_string(sh[0]) + " values",
-                          it == obs.low_dim.end() ? "no such key" : std::to_string(it->second.size()) + " values");
-        d.insert(key, torch::tensor(it->second, torch::kFloat64).to(torch::kFloat32).unsqueeze(0));
-      }
-    }
-    return d;
-  };
-  Stepper stepper{m, m.run_method("initial_state", int64_t{1}), torch::full({1}, -1, torch::kInt64), true, false};
-  std::vector<EpisodeResult> results;
-  for (int64_t e = 0; e < episodes; ++e) {
-    manip::ManipObs obs = env.reset(rng);
-    EpisodeResult r;
-    for (bool done = false; !done;) {
-      const torch::Tensor a = stepper.step(to_dict(obs)).reshape({-1}).to(torch::kFloat64).contiguous();
-      manip::Action action;
-      for (int j = 0; j < 7; ++j) action[j] = a[j].item<double>();
-      auto res = env.step(action);
-      obs = std::move(res.obs);
-      r.ret += res.reward;
-      r.success = r.success || res.success;
-      r.steps += 1;
       done = res.done;
     }
     report(e, r, results);
@@ -245,12 +210,9 @@ int run(const std::vector<std::string>& argv) {
   m.eval();
   const PolicySpec spec = read_spec(m, path);
   torch::NoGradGuard no_grad;
-  const std::string env = args.get("--env");
-  const bool manip_task = env == "lift" || env == "can";
   std::printf("policy %s (preset %s), env %s, %lld episodes, seed %llu\n", path.c_str(), spec.preset.c_str(),
-              env.c_str(), static_cast<long long>(episodes), static_cast<unsigned long long>(seed));
-  const auto results = manip_task ? run_manip(m, spec, path, args, episodes, seed)
-                                  : run_maze(m, spec, path, args, episodes, seed);
+              args.get("--env").c_str(), static_cast<long long>(episodes), static_cast<unsigned long long>(seed));
+  const auto results = run_episodes(m, spec, path, args, episodes, seed);
   double successes = 0, ret = 0, steps = 0;
   for (const auto& r : results) {
     successes += r.success ? 1 : 0;
