@@ -11,6 +11,7 @@
 #include "envs/manip/manip_task_env.h"
 #include "envs/maze/maze_env.h"
 #include "envs/vector_env.h"
+#include "envs/video.h"
 
 using namespace cec::envs;
 using Catch::Matchers::Contains;
@@ -167,4 +168,36 @@ TEST_CASE("vector env: continuous batches, the next-episode hook and finished ep
   CHECK(seen[2] == std::vector<int64_t>{0, 1, 2});
   CHECK(bad_seeds == std::vector<int>(n, 0));
   CHECK_FALSE(b.active.any().item<bool>());
+}
+
+TEST_CASE("video frames: the maze map beside the first-person view, Lift's agentview camera", "[manip]") {
+  maze::MazeEnvOptions mo;
+  mo.task = "goal_maze";
+  mo.observation = "rgb";
+  mo.height = 16;
+  mo.width = 24;
+  auto env = maze::make_env(mo);
+  env->reset({3});
+  const Frame f = render_frame(*env, 64);
+  CHECK(f.height == 64);
+  REQUIRE(f.rgb.size() == static_cast<size_t>(f.width) * f.height * 3);
+  // The right-most 96 columns are the 16x24 view scaled 4x (nearest): pixel (y, x) of the frame is
+  // view pixel (y / 4, x / 4), CHW in the observation.
+  const uint8_t* chw = env->observation().data(0);
+  for (int y : {0, 30, 63})
+    for (int x : {0, 50, 95}) {
+      const size_t fp = (static_cast<size_t>(y) * f.width + (f.width - 96 + x)) * 3;
+      for (int c = 0; c < 3; ++c) CHECK(f.rgb[fp + c] == chw[c * 16 * 24 + (y / 4) * 24 + x / 4]);
+    }
+  mo.observation = "symbolic";
+  auto sym = maze::make_env(mo);
+  sym->reset({3});
+  CHECK(render_frame(*sym, 64).width < f.width);  // the map alone
+
+  manip::ManipTaskEnv lift_env(lift());
+  lift_env.reset({1});
+  const Frame l = render_frame(lift_env, 48);
+  CHECK(l.width == 48);
+  CHECK(l.height == 48);
+  CHECK(l.rgb.size() == 48u * 48u * 3u);
 }

@@ -142,5 +142,16 @@ TEST_CASE("cec-run-policy plays the evaluator's episodes of run 0: same successe
   const auto lift_native =
       evaluator_episodes(manip, [&] { return std::make_unique<cec::envs::manip::ManipTaskEnv>(lo); }, 2, 7, 0.0);
   same(run("--env lift --episodes 2 --seed 7 --horizon 8"), lift_native);
+  // With a camera (24x24 agentview; the env renders both cameras at the policy's size).
+  torch::manual_seed(6);
+  CecPolicy camera(small_manip("batch", 1));
+  camera->eval();
+  cec::exporting::save_exported(export_policy(*camera), path);
+  lo.horizon = 4;
+  lo.cameras = true;
+  lo.image_size = 24;
+  const auto camera_native =
+      evaluator_episodes(camera, [&] { return std::make_unique<cec::envs::manip::ManipTaskEnv>(lo); }, 2, 9, 0.0);
+  same(run("--env lift --episodes 2 --seed 9 --horizon 4"), camera_native);
   fs::remove_all(dir);
 }
