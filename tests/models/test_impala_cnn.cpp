@@ -17,9 +17,15 @@ TEST_CASE("impala cnn maps B x T x 3x72x96 uint8 to B x T x 256") {
   // uint8 is scaled by 1/255: the same images as floats in [0, 1] give the same features.
   const auto yf = cnn->forward(x.to(torch::kFloat) / 255.0);
   REQUIRE(torch::allclose(y, yf, 1e-5, 1e-6));
-  // Each step is encoded on its own: step (1, 2) alone gives the same row.
+  // Each step is encoded on its own: step (1, 2) alone gives the same row, up to float32 rounding:
+  // the convolution kernels chosen for a batch of 1 and of 6 differ per CPU (an AMD EPYC without
+  // AVX-512: 1.9e-6 absolute on features up to 4.5, over the former 1e-6 floor near zero); a row
+  // mix-up would differ by O(1).
   const auto one = cnn->forward(x[1][2].unsqueeze(0));
-  REQUIRE(torch::allclose(one[0], y[1][2], 1e-5, 1e-6));
+  INFO("max abs diff " << (one[0] - y[1][2]).abs().max().item<float>() << ", max value "
+                       << y[1][2].abs().max().item<float>());
+  REQUIRE(torch::allclose(one[0], y[1][2], 1e-4, 1e-5));
+  REQUIRE_FALSE(torch::allclose(one[0], y[1][1], 1e-2, 1e-3));
   REQUIRE_THROWS_AS(cnn->forward(torch::zeros({1, 1, 3, 64, 64}, torch::kUInt8)), cec::InputError);
 }
 
