@@ -13,6 +13,14 @@ namespace cec::envs {
 namespace {
 torch::ScalarType torch_dtype(DType d) { return d == DType::kUInt8 ? torch::kUInt8 : torch::kFloat32; }
 
+// Adds one step to the running episode's tallies.
+void tally(FinishedEpisode& e, const StepResult& r) {
+  e.ret += r.reward;
+  e.raw_return += r.info.raw_reward;
+  ++e.length;
+  e.difficulty = r.info.difficulty;
+}
+
 bool same_spec(const Spec& a, const Spec& b) {
   if (a.action.num_actions != b.action.num_actions || a.action.dim != b.action.dim ||
       a.observations.size() != b.observations.size())
@@ -161,10 +169,7 @@ const VectorBatch& VectorEnv::step_checked(const std::vector<Action>& actions) {
     batch_.info[i] = r.info;
     first[i] = false;
     FinishedEpisode& e = running_[i];
-    e.ret += r.reward;
-    e.raw_return += r.info.raw_reward;
-    ++e.length;
-    e.difficulty = r.info.difficulty;
+    tally(e, r);
     if (!r.done) {
       write_obs(static_cast<int>(i), *r.obs);
       return;
@@ -224,11 +229,7 @@ void VectorEnv::replay(int i, int64_t k, double difficulty, const std::vector<Ac
     const StepResult r = envs_[i]->step(actions[t]);
     check(!r.done, "VectorEnv::replay: env " + std::to_string(i) +
                        " ended its episode while replaying (the env is not deterministic per seed?)");
-    FinishedEpisode& e = running_[i];
-    e.ret += r.reward;
-    e.raw_return += r.info.raw_reward;
-    ++e.length;
-    e.difficulty = r.info.difficulty;
+    tally(running_[i], r);
     write_obs(i, *r.obs);
     batch_.first.data_ptr<bool>()[i] = false;
     if (on_obs) on_obs(t + 1, &r);

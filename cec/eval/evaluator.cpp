@@ -3,8 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstring>
-#include <fstream>
+#include <cstdio>
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
