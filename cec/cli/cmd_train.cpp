@@ -1,6 +1,8 @@
-// `cec train CONFIG [key.sub=value ...] [--resume]`: trains a CEC policy into runs/<name>/.
+// `cec train CONFIG [key.sub=value ...] [--resume]`: trains a CEC policy, or one of the paper's
+// baselines (`method: dt|at|bc_rnn|bcq|cql`), into runs/<name>/.
 #include <cstdio>
 
+#include "cec/baselines/baseline_config.h"
 #include "cec/cli/command.h"
 #include "cec/config/train_config_file.h"
 #include "cec/config/yaml_bind.h"
@@ -12,7 +14,8 @@ namespace {
 const char* kHelp =
     "cec train CONFIG [key.sub=value ...] [--resume]\n"
     "\n"
-    "Trains a CEC policy on curricular sequences (docs/training.md).\n"
+    "Trains a CEC policy on curricular sequences (docs/training.md), or with `method: dt|at|bc_rnn|bcq|cql`\n"
+    "one of the paper's baselines on the episodes of a curriculum (docs/baselines.md).\n"
     "  CONFIG            YAML file with the sections name, runs_dir, preset, source, policy, data,\n"
     "                    synthetic, train (see scripts/configs/train_*.yaml)\n"
     "  key.sub=value     overrides any config key, e.g. train.steps=2000 name=goal_maze_td\n"
@@ -22,6 +25,8 @@ const char* kHelp =
     "`preset: maze|manip` starts policy, data.loader and train from the paper's values (REFERENCE\n"
     "section 2) before the file's keys apply. `source: synthetic` trains on generated sequences\n"
     "(no dataset needed: smoke runs, trainer benchmarks).\n"
+    "Baseline configs: name, runs_dir, method, data_file, data, train (steps, seed, log_every,\n"
+    "checkpoint_every, keep_checkpoints) and the method's section (scripts/configs/train_<method>_*.yaml).\n"
     "Writes runs/<name>/config.yaml (the resolved config), metrics.csv (step, loss, lr, grad_norm,\n"
     "tokens_per_s, elapsed_s) and checkpoints/step_<N>.pt. A terminal shows a progress bar.\n"
     "CEC_THREADS sets the thread count (fix it for bitwise-reproducible runs).";
@@ -33,6 +38,14 @@ int run_train(const std::vector<std::string>& argv) {
   if (args.positionals().size() > 1)
     cec::fail_input("command line", "arguments", "one CONFIG file and key.sub=value overrides",
                     "'" + args.positionals()[1] + "'");
+  if (cec::baselines::is_baseline_method(cec::config::train_method(file, args.overrides()))) {
+    const auto config = cec::config::load_baseline_config(file, args.overrides());
+    const std::string resolved = cec::config::dump(cec::config::to_yaml(config));
+    const auto result = cec::baselines::run_baseline_training(config, args.has("--resume"), resolved, file);
+    std::printf("trained %s (%s): steps %lld -> %lld\n", result.run_dir.c_str(), config.method.c_str(),
+                static_cast<long long>(result.start_step), static_cast<long long>(result.steps_done));
+    return 0;
+  }
   const cec::train::TrainConfig config = cec::config::load_train_config(file, args.overrides());
   const std::string resolved = cec::config::dump(cec::config::to_yaml(config));
   const auto result = cec::train::run_training(config, args.has("--resume"), resolved, file);
@@ -43,4 +56,4 @@ int run_train(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-CEC_COMMAND("train", "train a CEC policy (imitation on curricular sequences)", kHelp, run_train);
+CEC_COMMAND("train", "train a CEC policy or a baseline (DT, AT, BC-RNN, BCQ, CQL)", kHelp, run_train);

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "cec/config/train_config_file.h"
 #include "cec/config/yaml_bind.h"
 #include "cec/core/error.h"
 #include "cec/eval/cec_eval_policy.h"
@@ -14,23 +15,73 @@ namespace fs = std::filesystem;
 
 namespace cec::cli {
 
-models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::string* checkpoint_used) {
-  std::string checkpoint = run_or_checkpoint;
-  fs::path run_dir;
+namespace {
+
+// The run folder and checkpoint file of a run folder or checkpoint path.
+std::pair<fs::path, std::string> run_and_checkpoint(const std::string& run_or_checkpoint, const std::string& what) {
   if (fs::is_directory(run_or_checkpoint)) {
-    run_dir = run_or_checkpoint;
-    const auto latest = train::latest_checkpoint((run_dir / "checkpoints").string());
+    const auto latest = train::latest_checkpoint((fs::path(run_or_checkpoint) / "checkpoints").string());
     if (!latest) fail_input(run_or_checkpoint, "checkpoints/", "at least one checkpoint", "none");
-    checkpoint = *latest;
-  } else if (fs::is_regular_file(run_or_checkpoint)) {
-    run_dir = fs::path(run_or_checkpoint).parent_path().parent_path();
-  } else {
-    fail_input(run_or_checkpoint, "", "a CEC run folder or checkpoint file", "no such file or folder");
+    return {run_or_checkpoint, *latest};
   }
+  if (fs::is_regular_file(run_or_checkpoint))
+    return {fs::path(run_or_checkpoint).parent_path().parent_path(), run_or_checkpoint};
+  fail_input(run_or_checkpoint, "", what, "no such file or folder");
+}
+
+std::string run_config_path(const std::string& run_or_checkpoint, const fs::path& run_dir) {
   const std::string config_path = (run_dir / "config.yaml").string();
   if (!fs::exists(config_path))
     fail_input(run_or_checkpoint, "config.yaml", "the run's resolved config beside checkpoints/",
                "no " + config_path);
+  return config_path;
+}
+
+// The method a training run was trained with (its config.yaml's `method`, "cec" when absent).
+std::string run_method(const std::string& config_path) { return config::train_method(config_path, {}); }
+
+// A baseline's policy, scored as the paper scores baselines (plain success).
+class BaselinePolicy : public eval::EvalPolicy {
+ public:
+  BaselinePolicy(std::unique_ptr<baselines::Algorithm> algorithm, std::unique_ptr<eval::EvalPolicy> policy)
+      : algorithm_(std::move(algorithm)), policy_(std::move(policy)) {}
+  void begin(int64_t runs, int64_t first_run) override { policy_->begin(runs, first_run); }
+  torch::Tensor act(const std::map<std::string, torch::Tensor>& obs_r, const torch::Tensor& episode_start_r) override {
+    return policy_->act(obs_r, episode_start_r);
+  }
+  void observe(const torch::Tensor& reward_r, const torch::Tensor& done_r) override { policy_->observe(reward_r, done_r); }
+  std::string name() const override { return policy_->name(); }
+  bool scored_by_window() const override { return false; }
+
+ private:
+  std::unique_ptr<baselines::Algorithm> algorithm_;  // owns the networks the policy may refer to
+  std::unique_ptr<eval::EvalPolicy> policy_;
+};
+
+}  // namespace
+
+std::unique_ptr<eval::EvalPolicy> load_baseline_policy(const std::string& run_or_checkpoint,
+                                                       const baselines::EvalSettings& settings,
+                                                       std::string* checkpoint_used) {
+  const auto [run_dir, checkpoint] = run_and_checkpoint(run_or_checkpoint, "a baseline run folder or checkpoint file");
+  const std::string config_path = run_config_path(run_or_checkpoint, run_dir);
+  const auto config = config::load_baseline_config(config_path, {});
+  baselines::validate(config, config_path);
+  auto algorithm = baselines::make_algorithm(config);
+  baselines::load_baseline_checkpoint(checkpoint, *algorithm);
+  if (checkpoint_used) *checkpoint_used = checkpoint;
+  baselines::EvalSettings s = settings;
+  if (s.label.empty()) s.label = checkpoint;
+  auto policy = algorithm->make_eval_policy(s);
+  return std::make_unique<BaselinePolicy>(std::move(algorithm), std::move(policy));
+}
+
+models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::string* checkpoint_used) {
+  const auto [run_dir, checkpoint] = run_and_checkpoint(run_or_checkpoint, "a CEC run folder or checkpoint file");
+  const std::string config_path = run_config_path(run_or_checkpoint, run_dir);
+  const std::string method = run_method(config_path);
+  if (method != "cec")
+    fail_input(run_or_checkpoint, "config.yaml method", "a CEC run", "a run of " + method);
   const auto config = config::load_options<train::TrainConfig>(config_path, {});
   models::CecPolicy policy(config.policy);
   train::load_model_weights(checkpoint, *policy);
@@ -43,6 +94,13 @@ std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, cons
                                                    std::string* resolved_path, bool greedy, uint64_t seed,
                                                    bool gmm_mode) {
   if (kind == "cec") {
+    if (fs::exists(path)) {
+      const auto [run_dir, checkpoint] = run_and_checkpoint(path, "a run folder or checkpoint file");
+      (void)checkpoint;
+      const fs::path config_path = run_dir / "config.yaml";
+      if (fs::exists(config_path) && baselines::is_baseline_method(run_method(config_path.string())))
+        return load_baseline_policy(path, baselines::EvalSettings{greedy, seed, label}, resolved_path);
+    }
     std::string used;
     auto policy = load_cec_policy(path, &used);
     if (resolved_path) *resolved_path = used;

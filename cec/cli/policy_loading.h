@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "cec/baselines/algorithm.h"
 #include "cec/eval/eval_policy.h"
 #include "models/cec_policy.h"
 
@@ -13,7 +14,13 @@ namespace cec::cli {
 // from <run>/config.yaml. Errors name the path.
 models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::string* checkpoint_used = nullptr);
 
-// kind "cec" (run folder or checkpoint) or "ppo" (policy file, or a PPO run folder -> its final
+// A baseline's training run (config.yaml with method dt, at, bc_rnn, bcq or cql) -> its policy with
+// the method's own evaluation rules (docs/baselines.md), scored by plain success.
+std::unique_ptr<eval::EvalPolicy> load_baseline_policy(const std::string& run_or_checkpoint,
+                                                       const baselines::EvalSettings& settings,
+                                                       std::string* checkpoint_used = nullptr);
+
+// kind "cec" (run folder or checkpoint of CEC or of a baseline: config.yaml's method decides) or "ppo" (policy file, or a PPO run folder -> its final
 // policy). Errors name the path and the kind.
 std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, const std::string& path,
                                                    bool reset_each_episode, const std::string& label,

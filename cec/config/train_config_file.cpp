@@ -5,19 +5,39 @@
 
 namespace cec::config {
 
+namespace {
+// data_file first, so that the config's own data keys (and overrides) refine the preset.
+template <class Config>
+void read_data_file(const YAML::Node& root, Config& config, const std::string& file) {
+  if (!root["data_file"]) return;
+  from_yaml(root["data_file"], config.data_file, "data_file", file);
+  if (config.data_file.empty()) return;
+  const YAML::Node data = load_with_overrides(config.data_file, {});
+  from_yaml(data, config.data, "", config.data_file);
+}
+}  // namespace
+
 train::TrainConfig load_train_config(const std::string& file, const std::vector<std::string>& overrides) {
   YAML::Node root = load_with_overrides(file, overrides);
   std::string preset;
   if (root["preset"]) from_yaml(root["preset"], preset, "preset", file);
   train::TrainConfig config = train::TrainConfig::from_preset(preset, file);
-  // data_file first, so that the config's own data keys (and overrides) refine the preset.
-  if (root["data_file"]) {
-    from_yaml(root["data_file"], config.data_file, "data_file", file);
-    if (!config.data_file.empty()) {
-      const YAML::Node data = load_with_overrides(config.data_file, {});
-      from_yaml(data, config.data, "", config.data_file);
-    }
-  }
+  read_data_file(root, config, file);
+  from_yaml(root, config, "", file);
+  return config;
+}
+
+std::string train_method(const std::string& file, const std::vector<std::string>& overrides) {
+  const YAML::Node root = load_with_overrides(file, overrides);
+  std::string method = "cec";
+  if (root["method"]) from_yaml(root["method"], method, "method", file);
+  return method;
+}
+
+baselines::BaselineConfig load_baseline_config(const std::string& file, const std::vector<std::string>& overrides) {
+  YAML::Node root = load_with_overrides(file, overrides);
+  baselines::BaselineConfig config;
+  read_data_file(root, config, file);
   from_yaml(root, config, "", file);
   return config;
 }

@@ -4,11 +4,20 @@
 #include <string>
 #include <vector>
 
+#include "cec/baselines/baseline_config.h"
 #include "cec/train/train_config.h"
 
 namespace cec::config {
 
 // Errors name the file and the key. Does not validate the cross-section rules (train::validate).
 train::TrainConfig load_train_config(const std::string& file, const std::vector<std::string>& overrides);
+
+// The config's `method` after the overrides: "cec" when absent, else as written (validated by the
+// loader of that method).
+std::string train_method(const std::string& file, const std::vector<std::string>& overrides);
+
+// The same reading for the baselines (method dt, at, bc_rnn, bcq, cql): data_file first, then the
+// file's keys and the overrides. Does not validate (baselines::validate).
+baselines::BaselineConfig load_baseline_config(const std::string& file, const std::vector<std::string>& overrides);
 
 }  // namespace cec::config

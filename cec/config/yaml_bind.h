@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <limits>
 #include <set>
 #include <string>
 #include <type_traits>
@@ -65,6 +66,15 @@ void scalar_from_yaml(const YAML::Node& node, T& out, const std::string& path, c
       out = static_cast<T>(v);
     } else if constexpr (std::is_floating_point_v<T>) {
       const std::string s = node.Scalar();
+      // YAML 1.2's special floats, as yaml-cpp writes them (e.g. an unset target return, NaN).
+      if (s == ".nan" || s == ".NaN" || s == ".NAN") {
+        out = std::numeric_limits<T>::quiet_NaN();
+        return;
+      }
+      if (s == ".inf" || s == "+.inf" || s == "-.inf" || s == ".Inf" || s == "+.Inf" || s == "-.Inf") {
+        out = (s[0] == '-' ? -1 : 1) * std::numeric_limits<T>::infinity();
+        return;
+      }
       size_t pos = 0;
       const double v = std::stod(s, &pos);
       if (pos != s.size()) bad();

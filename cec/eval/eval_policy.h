@@ -22,7 +22,19 @@ class EvalPolicy {
   // what makes batched and one-at-a-time evaluation agree.
   virtual torch::Tensor act(const std::map<std::string, torch::Tensor>& obs_r,
                             const torch::Tensor& episode_start_r) = 0;
+  // After every env step: reward_r [R] float32, the task reward (before any shaping, as the episode
+  // stores record it) each run received for the action act() returned, 0 for runs no longer
+  // playing; done_r [R] bool, true where that action ended the episode (the next act() then has
+  // episode_start true for that run). For policies conditioned on rewards (AT); ignored by default.
+  virtual void observe(const torch::Tensor& reward_r, const torch::Tensor& done_r) {
+    (void)reward_r;
+    (void)done_r;
+  }
   virtual std::string name() const = 0;
+  // Which score the paper reports for this kind of policy: the in-context methods (CEC and its
+  // ablations) by the maximum success over sliding windows of test episodes; RL oracles and the
+  // baselines (DT, AT, BC-RNN, BCQ, CQL) by the plain success rate over the test episodes.
+  virtual bool scored_by_window() const { return true; }
 };
 
 }  // namespace cec::eval

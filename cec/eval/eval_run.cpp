@@ -76,7 +76,8 @@ MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const 
   if (video) video->close();
 
   write_episode_csv(result, out_dir + "/episodes.csv");
-  MethodResult row{config.label.empty() ? source : config.label, result.score, config.eval.runs, source, result.plain};
+  MethodResult row{config.label.empty() ? source : config.label, result.score, config.eval.runs, source, result.plain,
+                   policy.scored_by_window()};
   std::string scores = "[", plain = "[";
   for (size_t i = 0; i < result.run_scores.size(); ++i) {
     scores += (i ? ", " : "") + std::to_string(result.run_scores[i]);
@@ -98,6 +99,9 @@ MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const 
       .add("plain_success_mean", result.plain.mean)
       .add("plain_success_std", result.plain.std)
       .add_raw("run_plain", plain)
+      .add("paper_rule", row.scored_by_window ? "window" : "plain")
+      .add("paper_score_mean", row.paper_score().mean)
+      .add("paper_score_std", row.paper_score().std)
       .add("policy_steps", result.steps)
       .add("seconds", result.seconds)
       .add("steps_per_s", result.seconds > 0 ? result.steps / result.seconds : 0.0);

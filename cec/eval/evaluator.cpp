@@ -88,6 +88,7 @@ EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int)>& make_e
       const torch::Tensor actions_r = policy.act(batch.obs, batch.first);
       check_policy_actions(actions_r, spec.action, g, policy.name());
       venv.step(actions_r);
+      policy.observe(batch.raw_reward, batch.done);
       result.steps += active;
       const int now = venv.active_count();
       for (int k = 0; k < active - now; ++k) progress.update(++runs_done);

@@ -16,6 +16,7 @@ class PpoEvalPolicy : public EvalPolicy {
   void begin(int64_t runs, int64_t first_run) override;
   torch::Tensor act(const std::map<std::string, torch::Tensor>& obs_r, const torch::Tensor& episode_start_r) override;
   std::string name() const override { return name_; }
+  bool scored_by_window() const override { return false; }  // the paper scores oracles by plain success
 
  private:
   rl::PpoPolicy policy_;

@@ -14,13 +14,17 @@ namespace cec::eval {
 
 std::string markdown_table(const std::vector<MethodResult>& results) {
   std::string out =
-      "| Method | Success % (sliding window, mean ± std) | Plain success % (mean ± std) | Runs | Source |\n"
-      "|---|---|---|---|---|\n";
-  char row[512], plain[64];
+      "| Method | Score % (paper's rule, mean ± std) | Rule | Success % (sliding window, mean ± std) | "
+      "Plain success % (mean ± std) | Runs | Source |\n"
+      "|---|---|---|---|---|---|---|\n";
+  char row[1024], plain[64];
   for (const auto& r : results) {
     if (r.plain.mean < 0) std::snprintf(plain, sizeof plain, "-");
     else std::snprintf(plain, sizeof plain, "%.1f ± %.1f", 100 * r.plain.mean, 100 * r.plain.std);
-    std::snprintf(row, sizeof row, "| %s | %.1f ± %.1f | %s | %d | %s |\n", r.method.c_str(), 100 * r.score.mean,
+    const MeanStd& paper = r.paper_score();
+    const bool window = &paper == &r.score;
+    std::snprintf(row, sizeof row, "| %s | %.1f ± %.1f | %s | %.1f ± %.1f | %s | %d | %s |\n", r.method.c_str(),
+                  100 * paper.mean, 100 * paper.std, window ? "window" : "plain", 100 * r.score.mean,
                   100 * r.score.std, plain, r.runs, r.source.c_str());
     out += row;
   }

@@ -1,6 +1,7 @@
 // The run's metrics.csv.
 #include "cec/train/metrics_log.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -11,18 +12,20 @@
 
 namespace cec::train {
 
-MetricsLog::MetricsLog(std::string path, int64_t keep_up_to) : path_(std::move(path)) {
-  std::string kept = std::string(kHeader) + "\n";
+MetricsLog::MetricsLog(std::string path, int64_t keep_up_to, std::string header)
+    : path_(std::move(path)), header_(std::move(header)) {
+  const auto commas = std::count(header_.begin(), header_.end(), ',');
+  std::string kept = header_ + "\n";
   if (keep_up_to >= 0 && core::file_exists(path_)) {
     std::istringstream in(core::read_text(path_));
     std::string line;
     std::getline(in, line);
-    if (line != kHeader) fail_input(path_, "header", kHeader, "'" + line + "'");
+    if (line != header_) fail_input(path_, "header", header_, "'" + line + "'");
     while (std::getline(in, line)) {
       if (line.empty()) continue;
       long long step = -1;
       // A row cut short by a kill has no newline-terminated successor; it is kept only if whole.
-      if (std::sscanf(line.c_str(), "%lld,", &step) != 1 || std::count(line.begin(), line.end(), ',') != 6) continue;
+      if (std::sscanf(line.c_str(), "%lld,", &step) != 1 || std::count(line.begin(), line.end(), ',') != commas) continue;
       if (step <= keep_up_to) kept += line + "\n";
     }
   }
@@ -35,12 +38,32 @@ MetricsLog::~MetricsLog() {
   if (file_) std::fclose(file_);
 }
 
+void MetricsLog::write_line(const std::string& line) {
+  if (std::fputs(line.c_str(), file_) < 0 || std::fflush(file_) != 0)
+    throw Error(path_ + ": write failed: " + std::strerror(errno));
+}
+
 void MetricsLog::append(const MetricsRow& r) {
   char val[32] = "";
   if (!std::isnan(r.val_loss)) std::snprintf(val, sizeof val, "%.9g", r.val_loss);
-  std::fprintf(file_, "%lld,%.9g,%.9g,%.9g,%.6g,%.3f,%s\n", static_cast<long long>(r.step), r.loss, r.lr, r.grad_norm,
-               r.tokens_per_s, r.elapsed_s, val);
-  if (std::fflush(file_) != 0) throw Error(path_ + ": write failed: " + std::strerror(errno));
+  char line[256];
+  std::snprintf(line, sizeof line, "%lld,%.9g,%.9g,%.9g,%.6g,%.3f,%s\n", static_cast<long long>(r.step), r.loss, r.lr,
+                r.grad_norm, r.tokens_per_s, r.elapsed_s, val);
+  write_line(line);
+}
+
+void MetricsLog::append_values(int64_t step, const std::vector<double>& values) {
+  const auto columns = std::count(header_.begin(), header_.end(), ',');
+  check(static_cast<int64_t>(values.size()) == columns,
+        path_ + ": " + std::to_string(values.size()) + " values for the " + std::to_string(columns) + " columns after step");
+  std::string line = std::to_string(step);
+  char buf[32];
+  for (const double v : values) {
+    buf[0] = '\0';
+    if (!std::isnan(v)) std::snprintf(buf, sizeof buf, "%.9g", v);
+    line += std::string(",") + buf;
+  }
+  write_line(line + "\n");
 }
 
 }  // namespace cec::train

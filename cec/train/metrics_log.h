@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace cec::train {
 
@@ -21,15 +22,24 @@ class MetricsLog {
   static constexpr const char* kHeader = "step,loss,lr,grad_norm,tokens_per_s,elapsed_s,val_loss";
   // Opens PATH for appending; rows with step > keep_up_to are removed first (keep_up_to < 0
   // starts a fresh file).
-  MetricsLog(std::string path, int64_t keep_up_to);
+  MetricsLog(std::string path, int64_t keep_up_to) : MetricsLog(std::move(path), keep_up_to, kHeader) {}
+  // The same file discipline for other columns (the baselines' per-method terms): `header` is the
+  // comma-separated column names, the first of them "step"; a resumed file must have this header.
+  MetricsLog(std::string path, int64_t keep_up_to, std::string header);
   ~MetricsLog();
   MetricsLog(const MetricsLog&) = delete;
   MetricsLog& operator=(const MetricsLog&) = delete;
   void append(const MetricsRow& row);
+  // One row of a log with a custom header: step, then one value per further column (%.9g; NaN
+  // leaves the field empty).
+  void append_values(int64_t step, const std::vector<double>& values);
   const std::string& path() const { return path_; }
 
  private:
+  void write_line(const std::string& line);
+
   std::string path_;
+  std::string header_;
   std::FILE* file_ = nullptr;
 };
 

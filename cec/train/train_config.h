@@ -13,6 +13,8 @@ namespace cec::train {
 struct TrainConfig {
   std::string name = "train";    // run folder: <runs_dir>/<name>/
   std::string runs_dir = "runs";
+  // "cec" (this config); dt, at, bc_rnn, bcq and cql are read as baselines::BaselineConfig.
+  std::string method = "cec";
   // "maze" or "manip": starting values of policy, data.loader and train before the file's keys
   // apply (REFERENCE §2); empty = the structs' own defaults (maze).
   std::string preset;
@@ -33,6 +35,7 @@ struct TrainConfig {
   void fields(V& v) {
     v("name", name);
     v("runs_dir", runs_dir);
+    v("method", method);
     v("preset", preset);
     v("source", source);
     v("data_file", data_file);

@@ -1,6 +1,9 @@
 // Config binding: nested options, overrides, unknown keys and wrong types named in the error.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <limits>
+
 #include "cec/config/yaml_bind.h"
 
 namespace {
@@ -73,4 +76,15 @@ TEST_CASE("to_yaml writes back what from_yaml reads") {
   REQUIRE(b.name == "b");
   REQUIRE(b.model.layers == 3);
   REQUIRE(b.model.sizes == a.model.sizes);
+}
+
+TEST_CASE("non-finite floats survive a dump and a read (an unset target return is NaN)") {
+  Outer o;
+  o.model.lr = std::numeric_limits<double>::quiet_NaN();
+  const std::string text = cec::config::dump(cec::config::to_yaml(o));
+  REQUIRE(std::isnan(parse(text).model.lr));
+  o.model.lr = -std::numeric_limits<double>::infinity();
+  REQUIRE(parse(cec::config::dump(cec::config::to_yaml(o))).model.lr == -std::numeric_limits<double>::infinity());
+  REQUIRE(parse("model: {lr: .inf}").model.lr == std::numeric_limits<double>::infinity());
+  REQUIRE_THROWS_WITH(parse("model: {lr: .nano}"), Catch::Contains("model.lr"));
 }

@@ -7,12 +7,17 @@
 
 #include "cec/eval/report.h"
 
-TEST_CASE("markdown table has one row per method with percentages and sources") {
+TEST_CASE("markdown table has one row per method with percentages, the paper's rule and sources") {
   std::vector<cec::eval::MethodResult> rows{{"Ours (LP)", {0.652, 0.05}, 20, "runs/qs/cec_lp", {0.31, 0.025}},
-                                            {"RL oracle", {0.4, 0.1}, 20, "runs/qs/ppo"}};
+                                            {"Old row", {0.4, 0.1}, 20, "runs/qs/x"},
+                                            {"RL oracle", {0.9, 0.1}, 20, "runs/qs/ppo", {0.55, 0.05}, false}};
   const std::string t = cec::eval::markdown_table(rows);
-  REQUIRE_THAT(t, Catch::Contains("| Ours (LP) | 65.2 ± 5.0 | 31.0 ± 2.5 | 20 | runs/qs/cec_lp |"));
-  REQUIRE_THAT(t, Catch::Contains("| RL oracle | 40.0 ± 10.0 | - | 20 | runs/qs/ppo |"));
+  // In-context methods: the paper's score is the sliding-window maximum.
+  REQUIRE_THAT(t, Catch::Contains("| Ours (LP) | 65.2 ± 5.0 | window | 65.2 ± 5.0 | 31.0 ± 2.5 | 20 | runs/qs/cec_lp |"));
+  // Without a plain rate the window score is all there is.
+  REQUIRE_THAT(t, Catch::Contains("| Old row | 40.0 ± 10.0 | window | 40.0 ± 10.0 | - | 20 | runs/qs/x |"));
+  // Oracles and baselines: the plain success rate.
+  REQUIRE_THAT(t, Catch::Contains("| RL oracle | 55.0 ± 5.0 | plain | 90.0 ± 10.0 | 55.0 ± 5.0 | 20 | runs/qs/ppo |"));
 }
 
 TEST_CASE("bar chart is a readable PNG whose bar height follows the score") {

@@ -1,0 +1,76 @@
+// The training loop every baseline shares: steps of Algorithm::update on in-memory trajectories,
+// metrics.csv with the method's own columns, atomic checkpoints and exact resume. Step s draws its
+// batch from core::Rng(mix_seed(mix_seed(seed, 0xba5e), s)), so the batches are a pure function of
+// (seed, s): a resumed run sees exactly the batches of an uninterrupted one.
+#pragma once
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cec/baselines/algorithm.h"
+
+namespace cec::baselines {
+
+struct BaselineTrainOptions {
+  int64_t steps = 1000;            // updates of the run (one batch each)
+  int64_t seed = 0;                // parameter initialisation and the batch draws
+  int64_t log_every = 50;          // metrics.csv row every this many steps (and at the end)
+  int64_t checkpoint_every = 1000;  // checkpoint every this many steps (and at the end)
+  int64_t keep_checkpoints = 0;    // keep only the newest N checkpoints; 0 keeps all
+
+  template <class V>
+  void fields(V& v) {
+    v("steps", steps);
+    v("seed", seed);
+    v("log_every", log_every);
+    v("checkpoint_every", checkpoint_every);
+    v("keep_checkpoints", keep_checkpoints);
+  }
+};
+void validate(const BaselineTrainOptions& o, const std::string& where);
+
+// A baseline checkpoint: format tag, method, step, wall time and the algorithm's archive.
+struct BaselineCheckpoint {
+  int64_t step = 0;
+  double elapsed_s = 0;
+  std::string method;
+};
+void save_baseline_checkpoint(const std::string& path, const Algorithm& algorithm, const BaselineCheckpoint& meta);
+// Restores `algorithm` in place; fails naming the file when it is not a baseline checkpoint of
+// algorithm.method() or its contents do not match the configured networks.
+BaselineCheckpoint load_baseline_checkpoint(const std::string& path, Algorithm& algorithm);
+
+class BaselineTrainer {
+ public:
+  // run_dir receives metrics.csv and checkpoints/ (step_<N>.pt, the CEC trainer's naming).
+  BaselineTrainer(Algorithm& algorithm, BaselineTrainOptions options, std::string run_dir);
+
+  // Restores the newest checkpoint of run_dir/checkpoints; false (nothing changed) when none.
+  bool resume();
+  // Trains until options.steps updates are done. after_step (optional) sees each step's scalars.
+  void run(const std::vector<Trajectory>& data,
+           const std::function<void(int64_t step, const std::map<std::string, double>&)>& after_step = {});
+
+  int64_t steps_done() const { return step_; }
+  std::string checkpoint_dir() const;
+  std::string metrics_path() const;
+  // The generator of step s (0-based) for `seed`.
+  static core::Rng step_rng(int64_t seed, int64_t step);
+
+ private:
+  void save(const std::string& method);
+  double elapsed_s() const;
+
+  Algorithm& algorithm_;
+  BaselineTrainOptions options_;
+  std::string run_dir_;
+  int64_t step_ = 0;
+  bool resumed_ = false;
+  double elapsed_before_s_ = 0;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace cec::baselines

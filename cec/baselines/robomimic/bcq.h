@@ -1,0 +1,135 @@
+// BCQ, robomimic's variant for the MH datasets (BASELINES.md §5): a conditional VAE that samples
+// dataset-like actions (prior N(0, I), as in the image setting and the CPU scale-down), an ensemble
+// of 2 critics with targets regressed on y = r + (1 - done) gamma max_j [lambda min_i Q'_i +
+// (1 - lambda) max_i Q'_i](s', a'_j) over 10 VAE proposals, and evaluation by the best of 100
+// proposals under Q_1. No perturbation actor: robomimic disables it for the MH datasets, so it is
+// left out. The obs-conditioned GMM prior of MH low-dim is not implemented.
+#pragma once
+#include <torch/torch.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cec/baselines/algorithm.h"
+#include "cec/baselines/robomimic/obs_encoder.h"
+
+namespace cec::baselines::robomimic {
+
+struct BcqOptions {
+  std::vector<models::ObsKeySpec> observations = lift_low_dim_observations();
+  models::ResNetSpatialSoftmaxOptions camera;  // for 3-D keys (image setting)
+  int64_t action_dim = 7;
+  // Critic MLP widths: MH low-dim and image (robomimic's default is (300, 400)); CPU configs use
+  // (256, 256).
+  std::vector<int64_t> critic_layers = {1024, 1024};
+  int64_t num_critics = 2;
+  double ensemble_lambda = 0.75;  // weight of the min over critics in the target (the rest: max)
+  // VAE encoder and decoder MLP widths: MH low-dim and image; CPU configs use (256, 256).
+  std::vector<int64_t> vae_layers = {1024, 1024};
+  int64_t latent_dim = 14;  // 2 |A|
+  double kl_weight = 0.5;   // MH low-dim (with its GMM prior); image: 0.05
+  double lr_critic = 1e-4;
+  double lr_vae = 1e-4;
+  double gamma = 0.99;
+  double tau = 5e-4;              // soft target update after the critic step
+  int64_t target_samples = 10;    // VAE proposals per next state in the critic target
+  int64_t eval_samples = 100;     // VAE proposals per state at evaluation (num_action_samples_rollout)
+  int64_t batch = 100;            // transitions per update, low-dim (image: 16)
+
+  template <class V>
+  void fields(V& v) {
+    v("observations", observations);
+    v("camera", camera);
+    v("action_dim", action_dim);
+    v("critic_layers", critic_layers);
+    v("num_critics", num_critics);
+    v("ensemble_lambda", ensemble_lambda);
+    v("vae_layers", vae_layers);
+    v("latent_dim", latent_dim);
+    v("kl_weight", kl_weight);
+    v("lr_critic", lr_critic);
+    v("lr_vae", lr_vae);
+    v("gamma", gamma);
+    v("tau", tau);
+    v("target_samples", target_samples);
+    v("eval_samples", eval_samples);
+    v("batch", batch);
+  }
+  RoboObsEncoderOptions encoder() const { return {observations, camera}; }
+};
+
+// cec::InputError naming `where` and the key for any value out of range.
+void validate(const BcqOptions& options, const std::string& where);
+
+// The conditional VAE: encoder MLP([feat(s), a]) -> (mu_z, log sigma_z^2), decoder
+// MLP([feat(s), z]) -> tanh -> a_hat, each with its own observation encoder.
+class BcqVaeImpl : public torch::nn::Module {
+ public:
+  explicit BcqVaeImpl(const BcqOptions& options);
+  // obs [N, ...], actions [N, A] -> (mu [N, L], logvar [N, L]).
+  std::pair<torch::Tensor, torch::Tensor> encode(const ObsMap& obs, const torch::Tensor& actions, core::Rng* rng);
+  // obs [N, ...], z [N, L] -> actions [N, A] in (-1, 1).
+  torch::Tensor decode(const ObsMap& obs, const torch::Tensor& z, core::Rng* rng);
+  int64_t latent_dim() const { return latent_dim_; }
+
+ private:
+  ObsMlp encoder_{nullptr}, decoder_{nullptr};
+  int64_t latent_dim_;
+};
+TORCH_MODULE(BcqVae);
+
+// Proposals decoded from prior latents: obs_n [N, ...], z_nsl [N, S, L] -> [N, S, A].
+torch::Tensor decode_proposals(BcqVae& vae, const ObsMap& obs_n, const torch::Tensor& z_nsl, core::Rng* rng);
+
+// The critic target: next_actions_bsa [B, S, A] scored by every target critic at s';
+// v_bs = lambda min_i Q'_i + (1 - lambda) max_i Q'_i; y_b = r_b + (1 - done_b) gamma max_s v_bs. [B].
+torch::Tensor bcq_critic_target(std::vector<ObsMlp>& target_critics, const ObsMap& next_obs,
+                                const torch::Tensor& next_actions_bsa, const torch::Tensor& rewards,
+                                const torch::Tensor& dones, double lambda, double gamma, core::Rng* rng);
+
+// The proposal with the highest Q_1(s, a): obs_n [N, ...], proposals_nsa [N, S, A] -> [N, A].
+torch::Tensor best_proposal(ObsMlp& q1, const ObsMap& obs_n, const torch::Tensor& proposals_nsa, core::Rng* rng);
+
+class Bcq : public Algorithm {
+ public:
+  // Builds the networks inside models::seeded_init(init_seed, ...), targets as hard copies;
+  // options must be valid.
+  Bcq(const BcqOptions& options, uint64_t init_seed);
+
+  std::string method() const override { return "bcq"; }
+  void prepare(const std::vector<Trajectory>& data) override;
+  // Per batch: the VAE step, then every critic on the target computed with the VAE in eval mode,
+  // then the soft target update. Metrics: loss (VAE loss + the critics' losses), vae_loss,
+  // recon_loss, kl, critic<i>_loss, q_target (mean y). A non-finite loss throws before the step
+  // of the network it drives (the VAE step of the same update may already be done).
+  std::map<std::string, double> update(const std::vector<Trajectory>& data, core::Rng& rng) override;
+  // Entries: vae, critic<i>, critic_target<i>, optimizer_vae, optimizer_critic<i>.
+  void save(torch::serialize::OutputArchive& archive) const override;
+  void load(torch::serialize::InputArchive& archive) override;
+  // A snapshot of the VAE and Q_1. The action of run r: the best of eval_samples proposals, the
+  // prior latents drawn from run r's generator (not clipped: robomimic's latent_clip = None).
+  // greedy has no effect: BCQ has no other evaluation action.
+  std::unique_ptr<eval::EvalPolicy> make_eval_policy(const EvalSettings& settings) const override;
+  int64_t samples_per_update(const std::vector<Trajectory>&) const override { return options_.batch; }
+
+  // The update on a given batch; latents (and camera crops) drawn from rng.
+  std::map<std::string, double> update_on(const TransitionBatch& batch, core::Rng& rng);
+  BcqVae vae() const { return vae_; }
+  std::vector<ObsMlp>& critics() { return critics_; }
+  std::vector<ObsMlp>& target_critics() { return targets_; }
+  const BcqOptions& options() const { return options_; }
+
+ private:
+  BcqOptions options_;
+  uint64_t init_seed_;
+  BcqVae vae_{nullptr};
+  std::vector<ObsMlp> critics_, targets_;
+  std::unique_ptr<torch::optim::Adam> vae_optimizer_;
+  std::vector<std::unique_ptr<torch::optim::Adam>> critic_optimizers_;
+};
+
+// validate(options, "bcq"), then the algorithm.
+std::unique_ptr<Algorithm> make_bcq(const BcqOptions& options, uint64_t init_seed);
+
+}  // namespace cec::baselines::robomimic

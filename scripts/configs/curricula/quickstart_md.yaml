@@ -1,0 +1,24 @@
+# Mixed-difficulty data (DT-MD, AT-MD; the paper's "MD" = CEC's task-difficulty data) from the
+# quickstart's curriculum PPO agent: its last 300 episodes at 2 and at 3 rooms, the episodes the
+# quickstart's "Ours (TD)" row trains on. Data: `cec quickstart` (or scripts/run.sh) output;
+# override curriculum.data_dir=... for another quickstart folder.
+curriculum:
+  name: quickstart_md
+  data_dir: runs/quickstart
+  levels:
+    - name: goal_maze difficulty 2
+      sources: [ppo_td/episodes]
+      task: goal_maze
+      difficulties: [2]
+      order: stage
+      pick: last
+      count: 300
+    - name: goal_maze difficulty 3
+      sources: [ppo_td/episodes]
+      task: goal_maze
+      difficulties: [3]
+      order: stage
+      pick: last
+      count: 300
+loader:
+  obs_keys: [symbolic]

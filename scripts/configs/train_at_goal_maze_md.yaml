@@ -1,0 +1,32 @@
+# Agentic Transformer (BASELINES.md; docs/baselines.md) on the quickstart's goal maze, mixed-difficulty data (2 and 3 rooms, as Ours (TD)),
+# at CPU scale: the quickstart's width (64, 2 layers, 4 heads, symbolic encoder 16/32), the
+# paper's optimiser (AdamW 5e-4, warm-up, cosine, clip 0.5) on a 2,000-step horizon.
+#   cec quickstart                                   # writes runs/quickstart/ppo_{lp,td}
+#   cec train scripts/configs/train_at_goal_maze_md.yaml
+#   cec eval scripts/configs/eval_goal_maze_cpu.yaml eval.sequencing.mode=none --checkpoint runs/at_goal_maze_md
+name: at_goal_maze_md
+method: at
+data_file: scripts/configs/curricula/quickstart_md.yaml
+train:
+  steps: 2000
+  seed: 0
+  log_every: 50
+  checkpoint_every: 500
+at:
+  batch_size: 2
+  model:
+    observations: [{key: symbolic, shape: [4, 9, 9], dtype: uint8}]
+    encoder: symbolic
+    symbolic: {channels: [16, 32]}
+    n_actions: 7
+    width: 64
+    layers: 2
+    heads: 4
+    max_ep_len: 256
+    n_positions: 1280
+  optim: {lr: 5.0e-4, warmup_steps: 100, total_steps: 2000}
+  episodes_min: 1
+  episodes_max: 4
+  timesteps: chain      # the release: timesteps run over the whole chain
+  eval_context_episodes: 3
+  mode: original        # the release's evaluation (docs/baselines.md; fixed: train/test mismatches removed)
