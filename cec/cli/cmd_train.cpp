@@ -7,6 +7,7 @@
 #include "cec/config/train_config_file.h"
 #include "cec/config/yaml_bind.h"
 #include "cec/core/args.h"
+#include "cec/core/error.h"
 #include "cec/train/train_run.h"
 
 namespace {
@@ -38,7 +39,13 @@ int run_train(const std::vector<std::string>& argv) {
   if (args.positionals().size() > 1)
     cec::fail_input("command line", "arguments", "one CONFIG file and key.sub=value overrides",
                     "'" + args.positionals()[1] + "'");
-  if (cec::baselines::is_baseline_method(cec::config::train_method(file, args.overrides()))) {
+  const std::string method = cec::config::train_method(file, args.overrides());
+  if (method != "cec" && !cec::baselines::is_baseline_method(method)) {
+    std::string allowed = "cec";
+    for (const auto& m : cec::baselines::method_names()) allowed += ", " + m;
+    cec::fail_input(file, "method", "one of: " + allowed, "'" + method + "'");
+  }
+  if (method != "cec") {
     const auto config = cec::config::load_baseline_config(file, args.overrides());
     const std::string resolved = cec::config::dump(cec::config::to_yaml(config));
     const auto result = cec::baselines::run_baseline_training(config, args.has("--resume"), resolved, file);

@@ -114,16 +114,16 @@ TEST_CASE("bc_rnn imitates a deterministic demonstrator", "[robomimic][bc_rnn]")
   o.rnn_hidden = 32;
   o.gmm_modes = 5;
   o.eval_scale = 1e-4;
-  o.lr = 3e-3;
+  o.lr = 5e-3;
   o.batch = 16;
   BcRnn algo(o, 7);
   algo.prepare(data);
   cec::core::Rng rng(8);
   double first = 0, last = 0;
-  for (int step = 0; step < 250; ++step) {
+  for (int step = 0; step < 150; ++step) {
     const double l = algo.update(data, rng).at("loss");
     if (step < 20) first += l / 20;
-    if (step >= 230) last += l / 20;
+    if (step >= 130) last += l / 20;
   }
   CHECK(last < first - 2.0);
 

@@ -1,12 +1,14 @@
 // RoboMimic samplers on hand-made demos whose observations encode (demo, step): windows start at
 // every step of every demo with length-weighted frequencies and are end-padded with the last step;
 // transitions carry the next_obs, reward and done of their own step; bad inputs are input errors.
+// Also the observation encoder the methods' networks share (cameras first, then raw low-dim).
 #include <catch2/catch.hpp>
 
 #include <map>
 #include <set>
 #include <utility>
 
+#include "cec/baselines/algorithm.h"
 #include "cec/baselines/robomimic/obs_encoder.h"
 #include "cec/baselines/robomimic/sampling.h"
 #include "cec/core/error.h"
@@ -138,4 +140,27 @@ TEST_CASE("the encoder concatenates low-dim keys raw in sorted order over any le
   CHECK(enc->forward(seq, nullptr).sizes() == torch::IntArrayRef({2, 3, 3}));
   ObsMap bad{{"a", torch::ones({2, 1})}, {"b", torch::zeros({2, 5})}};
   CHECK_THROWS_AS(enc->forward(bad, nullptr), cec::InputError);
+}
+
+TEST_CASE("the encoder puts camera features first, crops at random from rng in training and at the centre in eval",
+          "[robomimic][robomimic_sampling]") {
+  RoboObsEncoderOptions o;
+  o.observations = {{"q", {2}, "float32"}, {"cam", {3, 16, 16}, "uint8"}};
+  o.camera.crop_height(12).crop_width(12).feature_dim(8);
+  RoboObsEncoder enc(o);
+  REQUIRE(enc->out_dim() == 10);
+  cec::core::Rng data_rng(1);
+  const ObsMap obs{{"cam", torch::randint(0, 256, {2, 3, 16, 16}, torch_generator(data_rng)).to(torch::kUInt8)},
+                   {"q", torch::tensor({{0.5f, -1.0f}, {2.0f, 3.0f}})}};
+  cec::core::Rng a(4), b(4);
+  const auto ya = enc->forward(obs, &a), yb = enc->forward(obs, &b);
+  CHECK(ya.sizes() == torch::IntArrayRef({2, 10}));
+  CHECK(torch::equal(ya, yb));
+  CHECK(torch::equal(ya.narrow(1, 8, 2), obs.at("q")));
+  CHECK_THROWS_AS(enc->forward(obs, nullptr), cec::Error);  // random crops need a generator
+  enc->eval();
+  CHECK(torch::equal(enc->forward(obs, nullptr), enc->forward(obs, nullptr)));
+  ObsMap floats = obs;
+  floats["cam"] = obs.at("cam").to(torch::kFloat32);
+  CHECK_THROWS_AS(enc->forward(floats, nullptr), cec::InputError);
 }

@@ -48,7 +48,8 @@ class GptImpl : public torch::nn::Module {
 
   // x_blw [B, L, width] new tokens (already embedded); key_mask_bl [B, L] bool (true = real);
   // past: the cache of the earlier tokens (empty for a full forward). Token i of x attends to
-  // every real cached token and to the real new tokens j <= i. A token sequence longer than
+  // every real cached token and to the real new tokens j <= i (a padded token that sees no real
+  // key averages the keys up to itself, as HF's finite mask does). A token sequence longer than
   // n_positions (past + L) is a cec::InputError naming `n_positions`. In training mode with
   // dropout > 0 the dropout masks are drawn from `gen` (required then; torch's global generator
   // is never used).

@@ -1,6 +1,8 @@
 // BC-RNN: network, maximum-likelihood update on sampled windows, and its evaluation policy.
 #include "cec/baselines/robomimic/bc_rnn.h"
 
+#include <tuple>
+
 #include "cec/baselines/robomimic/sampling.h"
 #include "cec/core/error.h"
 #include "models/seeded_init.h"

@@ -7,7 +7,6 @@
 
 #include <memory>
 #include <string>
-#include <tuple>
 #include <vector>
 
 #include "cec/baselines/algorithm.h"

@@ -1,0 +1,297 @@
+// The baselines as a user runs them: `cec train` with `method: dt` on a hand-made maze episode
+// store and `method: bcq` on a hand-made RoboMimic file (with next_obs, rewards and dones), an
+// interrupted run resumed with --resume ends with the parameters and metrics of an uninterrupted
+// one, `cec eval` scores the trained run by plain success, and bad configs fail naming the key.
+#include <torch/torch.h>
+// After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <tuple>
+
+#include "cec/baselines/baseline_config.h"
+#include "cec/config/train_config_file.h"
+#include "cec/core/fs.h"
+#include "cec/io/episode_store.h"
+#include "cec/io/robomimic.h"
+#include "cec/train/checkpoint.h"
+#include "cli_run.h"
+
+using namespace cec;
+namespace fs = std::filesystem;
+
+namespace {
+
+// 12 goal-maze episodes at 2 rooms, symbolic planes [4, 9, 9]; the action is a function of the
+// observation, the last step of every other episode is rewarded.
+void write_maze_store(const std::string& path) {
+  io::EpisodeWriterOptions o;
+  o.fsync = false;
+  io::EpisodeWriter w(path, o);
+  torch::manual_seed(5);
+  for (int e = 0; e < 12; ++e) {
+    const int64_t T = 5 + e % 4;
+    io::Episode ep;
+    ep.info.task = "goal_maze";
+    ep.info.difficulty = 2;
+    ep.info.stage_update = e;
+    ep.obs["symbolic"] = torch::randint(0, 2, {T, 4, 9, 9}, torch::kUInt8);
+    ep.actions = ep.obs["symbolic"].select(1, 0).sum({1, 2}).remainder(7).to(torch::kInt64);
+    ep.rewards = torch::zeros({T}, torch::kFloat32);
+    if (e % 2 == 0) ep.rewards[T - 1] = 10.0f;
+    ep.info.episode_return = ep.rewards.sum().item<double>();
+    ep.info.success = e % 2 == 0;
+    ep.dones = torch::zeros({T}, torch::kBool);
+    ep.dones[T - 1] = true;
+    w.append(ep);
+  }
+  w.close();
+}
+
+// 6 Lift-like demos of low-dim observations with next_obs, sparse rewards and done_mode-2 dones.
+void write_robomimic(const std::string& path) {
+  io::RoboMimicWriter w(path, R"({"env_name": "Lift", "env_version": "1.4.1", "type": 1, "env_kwargs": {}})");
+  torch::manual_seed(6);
+  std::vector<std::string> names;
+  for (int d = 0; d < 6; ++d) {
+    const int64_t N = 8 + d;
+    io::RoboMimicDemo demo;
+    const std::map<std::string, int64_t> dims{
+        {"robot0_eef_pos", 3}, {"robot0_eef_quat", 4}, {"robot0_gripper_qpos", 2}, {"object", 10}};
+    for (const auto& [k, dim] : dims) {
+      const torch::Tensor x = torch::randn({N + 1, dim}, torch::kFloat64);
+      demo.obs[k] = x.narrow(0, 0, N).clone();
+      demo.next_obs[k] = x.narrow(0, 1, N).clone();
+    }
+    demo.actions = torch::rand({N, 7}, torch::kFloat64) * 2 - 1;
+    demo.rewards = torch::zeros({N}, torch::kFloat64);
+    demo.rewards[N - 1] = 1.0;
+    demo.dones = torch::zeros({N}, torch::kInt64);
+    demo.dones[N - 1] = 1;
+    names.push_back(w.add_demo(demo));
+  }
+  w.add_filter_key("train", names);
+  w.close();
+}
+
+const char* kDtConfig = R"(name: dt_full
+method: dt
+data:
+  curriculum:
+    name: hand
+    levels:
+      - {name: two rooms, sources: [store], task: goal_maze, difficulties: [2], order: stage}
+train: {steps: 6, seed: 3, log_every: 1, checkpoint_every: 3}
+dt:
+  batch_size: 3
+  model:
+    observations: [{key: symbolic, shape: [4, 9, 9], dtype: uint8}]
+    encoder: symbolic
+    symbolic: {channels: [4]}
+    n_actions: 7
+    width: 16
+    layers: 1
+    heads: 2
+    max_ep_len: 16
+    n_positions: 64
+  optim: {lr: 1.0e-3, warmup_steps: 2, total_steps: 6}
+)";
+
+const char* kBcqConfig = R"(name: bcq_full
+method: bcq
+data:
+  curriculum:
+    name: hand
+    levels:
+      - {name: all, sources: [demos.hdf5], filter_keys: [train], order: file}
+train: {steps: 4, seed: 4, log_every: 1, checkpoint_every: 2}
+bcq:
+  critic_layers: [16, 16]
+  vae_layers: [16, 16]
+  batch: 8
+  target_samples: 3
+  eval_samples: 5
+)";
+
+// The metrics rows without the wall-time columns (samples_per_s, elapsed_s: the last two).
+std::vector<std::string> metric_rows(const std::string& run_dir) {
+  std::istringstream in(core::read_text(run_dir + "/metrics.csv"));
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(in, line);) {
+    for (int k = 0; k < 2; ++k) line = line.substr(0, line.rfind(','));
+    rows.push_back(line);
+  }
+  return rows;
+}
+
+// Every entry of two archives, recursively: tensors equal exactly, other values equal as printed
+// (the optimisers' per-parameter entries, keyed by address, as a multiset).
+// Returns the number of tensors compared.
+// Every tensor below an archive, as (numel, sum, sum of squares), sorted.
+void tensor_digests(torch::serialize::InputArchive& ar, std::vector<std::tuple<int64_t, double, double>>& out) {
+  for (const auto& key : ar.keys()) {
+    torch::Tensor t;
+    torch::serialize::InputArchive sub;
+    if (ar.try_read(key, t)) {
+      const auto d = t.to(torch::kDouble);
+      out.emplace_back(t.numel(), d.sum().item<double>(), d.square().sum().item<double>());
+    } else if (ar.try_read(key, sub)) {
+      tensor_digests(sub, out);
+    }
+  }
+}
+
+int compare_archives(torch::serialize::InputArchive& a, torch::serialize::InputArchive& b, const std::string& path) {
+  auto ka = a.keys(), kb = b.keys();
+  std::sort(ka.begin(), ka.end());
+  std::sort(kb.begin(), kb.end());
+  INFO(path);
+  REQUIRE(ka.size() == kb.size());
+  // Optimiser state is keyed by parameter address, which differs by process: compare its tensors
+  // as a sorted multiset instead.
+  if (!ka.empty() && ka[0].rfind("0x", 0) == 0) {
+    std::vector<std::tuple<int64_t, double, double>> da, db;
+    tensor_digests(a, da);
+    tensor_digests(b, db);
+    std::sort(da.begin(), da.end());
+    std::sort(db.begin(), db.end());
+    const bool same = da == db;
+    CHECK(same);
+    return static_cast<int>(da.size());
+  }
+  REQUIRE(ka == kb);
+  int tensors = 0;
+  for (const auto& key : ka) {
+    INFO(path + "/" + key);
+    torch::Tensor ta, tb;
+    if (a.try_read(key, ta)) {
+      REQUIRE(b.try_read(key, tb));
+      CHECK(torch::equal(ta, tb));
+      ++tensors;
+      continue;
+    }
+    torch::serialize::InputArchive sa, sb;
+    if (a.try_read(key, sa)) {
+      REQUIRE(b.try_read(key, sb));
+      tensors += compare_archives(sa, sb, path + "/" + key);
+      continue;
+    }
+    c10::IValue va, vb;
+    REQUIRE(a.try_read(key, va));
+    REQUIRE(b.try_read(key, vb));
+    // The optimisers' param_groups name their parameters by address: those differ by process.
+    if (path.find("param_groups") != std::string::npos) continue;
+    std::ostringstream sa_text, sb_text;
+    sa_text << va;
+    sb_text << vb;
+    CHECK(sa_text.str() == sb_text.str());
+  }
+  return tensors;
+}
+
+int same_contents(const baselines::Algorithm& x, const baselines::Algorithm& y) {
+  auto reload = [](const baselines::Algorithm& alg) {
+    torch::serialize::OutputArchive out;
+    alg.save(out);
+    std::ostringstream bytes;
+    out.save_to(bytes);
+    std::istringstream in(bytes.str());
+    torch::serialize::InputArchive ar;
+    ar.load_from(in);
+    return ar;
+  };
+  auto a = reload(x), b = reload(y);
+  return compare_archives(a, b, "checkpoint");
+}
+
+// Trains `config` whole (name a) and in two parts (name b: steps/2, then --resume), and checks
+// that both runs end with identical checkpoints contents and metrics.
+void check_resume(const std::string& root, const std::string& file, int64_t steps) {
+  auto a = test::cec_cli("train " + file + " runs_dir=" + root + " name=a");
+  INFO(a.output);
+  REQUIRE(a.code == 0);
+  auto b1 = test::cec_cli("train " + file + " runs_dir=" + root + " name=b train.steps=" + std::to_string(steps / 2));
+  INFO(b1.output);
+  REQUIRE(b1.code == 0);
+  // A second start without --resume refuses to overwrite.
+  auto again = test::cec_cli("train " + file + " runs_dir=" + root + " name=b");
+  CHECK(again.code != 0);
+  CHECK_THAT(again.output, Catch::Contains("--resume"));
+  auto b2 = test::cec_cli("train " + file + " runs_dir=" + root + " name=b --resume");
+  INFO(b2.output);
+  REQUIRE(b2.code == 0);
+  CHECK_THAT(b2.output, Catch::Contains("steps " + std::to_string(steps / 2) + " -> " + std::to_string(steps)));
+  // The same parameters, optimiser moments and kept statistics, exactly.
+  const auto config = config::load_baseline_config(root + "/a/config.yaml", {});
+  auto alg_a = baselines::make_algorithm(config), alg_b = baselines::make_algorithm(config);
+  baselines::load_baseline_checkpoint(*train::latest_checkpoint(root + "/a/checkpoints"), *alg_a);
+  const auto meta_b = baselines::load_baseline_checkpoint(*train::latest_checkpoint(root + "/b/checkpoints"), *alg_b);
+  CHECK(meta_b.step == steps);
+  CHECK(same_contents(*alg_a, *alg_b) > 0);
+  const auto rows_a = metric_rows(root + "/a"), rows_b = metric_rows(root + "/b");
+  CHECK(rows_a.size() == static_cast<size_t>(steps + 1));
+  CHECK(rows_a == rows_b);
+}
+
+}  // namespace
+
+TEST_CASE("cec train method dt: trains, resumes exactly, and cec eval scores it by plain success", "[cli]") {
+  const std::string root = std::string(CEC_BINARY_DIR) + "/test_cmd_train_dt";
+  fs::remove_all(root);
+  fs::create_directories(root);
+  write_maze_store(root + "/store");
+  // The curriculum's sources are relative to its data_dir.
+  std::ofstream(root + "/dt.yaml") << kDtConfig;
+  const std::string file = root + "/dt.yaml data.curriculum.data_dir=" + root;
+  check_resume(root, file, 6);
+
+  std::ofstream(root + "/eval.yaml") << "name: ev\nruns_dir: " << root
+                                     << "\npolicy: cec\nlabel: DT\n"
+                                        "env: {task: goal_maze, observation: symbolic, symbolic_size: 9, "
+                                        "difficulty: 2, horizon: 12}\n"
+                                        "eval: {runs: 2, batch: 2, threads: 1, seed: 3, "
+                                        "sequencing: {mode: none, test_episodes: 2}}\n";
+  const auto ev = test::cec_cli("eval " + root + "/eval.yaml --checkpoint " + root + "/a");
+  INFO(ev.output);
+  REQUIRE(ev.code == 0);
+  CHECK_THAT(ev.output, Catch::Contains("| DT | "));
+  CHECK_THAT(ev.output, Catch::Contains(" | plain | "));
+  CHECK_THAT(core::read_text(root + "/ev/summary.json"), Catch::Contains("\"paper_rule\": \"plain\""));
+
+  // Bad configs: an unknown method, actions outside the model's range, a CEC checkpoint loader
+  // pointed at a baseline run.
+  const auto bad_method = test::cec_cli("train " + file + " runs_dir=" + root + " name=c method=dtt");
+  CHECK(bad_method.code != 0);
+  CHECK_THAT(bad_method.output, Catch::Contains("method: expected one of: cec, dt, at, bc_rnn, bcq, cql"));
+  const auto bad_actions = test::cec_cli("train " + file + " runs_dir=" + root + " name=d dt.model.n_actions=3");
+  CHECK(bad_actions.code != 0);
+  CHECK_THAT(bad_actions.output, Catch::Contains("actions: expected indices in [0, 3)"));
+  const auto bcq_on_store = test::cec_cli("train " + file + " runs_dir=" + root + " name=e method=bcq");
+  CHECK(bcq_on_store.code != 0);
+  CHECK_THAT(bcq_on_store.output, Catch::Contains("next_obs"));
+  fs::remove_all(root);
+}
+
+TEST_CASE("cec train method bcq on a RoboMimic file: resumes exactly and evaluates on Lift", "[cli]") {
+  const std::string root = std::string(CEC_BINARY_DIR) + "/test_cmd_train_bcq";
+  fs::remove_all(root);
+  fs::create_directories(root);
+  write_robomimic(root + "/demos.hdf5");
+  std::ofstream(root + "/bcq.yaml") << kBcqConfig;
+  const std::string file = root + "/bcq.yaml data.curriculum.data_dir=" + root;
+  check_resume(root, file, 4);
+  std::ofstream(root + "/eval.yaml") << "name: ev\nruns_dir: " << root
+                                     << "\npolicy: cec\nlabel: BCQ\nsuite: manip\n"
+                                        "manip: {task: lift, horizon: 10}\n"
+                                        "eval: {runs: 1, batch: 1, threads: 1, seed: 3, "
+                                        "sequencing: {mode: none, test_episodes: 1}}\n";
+  const auto ev = test::cec_cli("eval " + root + "/eval.yaml --checkpoint " + root + "/a --all-checkpoints");
+  INFO(ev.output);
+  REQUIRE(ev.code == 0);
+  CHECK_THAT(ev.output, Catch::Contains("BCQ (max over 2 checkpoints"));
+  CHECK_THAT(ev.output, Catch::Contains(" | plain | "));
+  fs::remove_all(root);
+}
