@@ -1,5 +1,5 @@
-// The Lift/Can configs as shipped: each train config loads as `cec train` reads it and passes the
-// cross-section checks, its loader reads exactly the policy's keys, and every key the policy reads
+// The Lift/Can and baseline configs as shipped: each train config loads as `cec train` reads it
+// and passes the cross-section checks, its loader reads exactly the policy's keys, and every key the policy reads
 // is a field of the env its eval config builds, with the same shape and dtype.
 #include <catch2/catch.hpp>
 
@@ -63,4 +63,47 @@ TEST_CASE("Lift/Can train and eval configs agree with each other and with the en
   CHECK(lift.eval.sequencing.test_episodes == 10);
   CHECK(can.eval.runs == 10);
   CHECK(can.eval.sequencing.test_episodes == 5);
+}
+
+TEST_CASE("baseline train configs load, validate, and read what their eval env gives", "[baselines]") {
+  InSourceDir here;
+  struct Case {
+    std::string train, eval;
+    bool cameras = false;
+  };
+  std::vector<Case> cases;
+  for (const std::string m : {"dt", "at"})
+    for (const std::string d : {"md", "sd"})
+      cases.push_back({"train_" + m + "_goal_maze_" + d + ".yaml", "eval_goal_maze_cpu.yaml"});
+  for (const std::string m : {"bc_rnn", "bcq", "cql"})
+    for (const std::string task : {"lift", "can"}) {
+      cases.push_back({"train_" + m + "_" + task + ".yaml", "eval_" + task + ".yaml"});
+      cases.push_back({"train_" + m + "_" + task + "_image.yaml", "eval_" + task + ".yaml", true});
+    }
+  for (const auto& c : cases) {
+    const std::string file = "scripts/configs/" + c.train;
+    INFO(file);
+    const auto config = config::load_baseline_config(file, {});
+    REQUIRE_NOTHROW(baselines::validate(config, file));
+    CHECK(file.find("train_" + config.method + "_") != std::string::npos);
+    CHECK(config.name + ".yaml" == c.train.substr(6));
+    auto ec = config::load_options<eval::EvalConfig>("scripts/configs/" + c.eval, {});
+    ec.manip.cameras = c.cameras;
+    const auto env = eval::make_eval_env(ec, c.eval);
+    for (const auto& k : baselines::observation_spec(config)) {
+      INFO(k.key);
+      const int f = env->spec().field(k.key);
+      REQUIRE(f >= 0);
+      CHECK(env->spec().observations[f].shape == k.shape);
+      CHECK(envs::dtype_name(env->spec().observations[f].dtype) == k.dtype);
+    }
+    if (config.method == "dt") CHECK(env->spec().action.num_actions == config.dt.model.n_actions);
+    if (config.method == "at") CHECK(env->spec().action.num_actions == config.at.model.n_actions);
+    if (config.method == "bc_rnn") CHECK(env->spec().action.dim == config.bc_rnn.action_dim);
+    if (config.method == "bcq") CHECK(env->spec().action.dim == config.bcq.action_dim);
+    if (config.method == "cql") CHECK(env->spec().action.dim == config.cql.action_dim);
+    // The models fit the data the config names: the curriculum's sources are the quickstart's
+    // stores or the MH files, which tests do not ship; the networks must still build.
+    REQUIRE_NOTHROW(baselines::make_algorithm(config));
+  }
 }

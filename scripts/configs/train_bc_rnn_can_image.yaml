@@ -1,0 +1,29 @@
+# bc_rnn on Can with both 84x84 cameras (robomimic's image setting: per network and camera a
+# ResNet-18 + spatial softmax (32 keypoints) + Linear 64 on 76x76 random crops, with
+# robot0_eef_pos, robot0_eef_quat, robot0_gripper_qpos; 600 epochs x 500 steps at batch 16 in
+# robomimic). The paper's scale, far beyond this 2-core CPU; results here are of the low-dim
+# configs (docs/baselines.md). Same demonstrations as CEC's expertise curriculum.
+#   cec collect demos can --images --out data/robomimic/can/mh/image.hdf5
+#   cec train scripts/configs/train_bc_rnn_can_image.yaml
+#   cec eval scripts/configs/eval_can.yaml manip.cameras=true --all-checkpoints --checkpoint runs/bc_rnn_can_image
+name: bc_rnn_can_image
+method: bc_rnn
+data_file: scripts/configs/curricula/expertise_can.yaml
+train:
+  steps: 300000
+  seed: 0
+  log_every: 100
+  checkpoint_every: 10000
+bc_rnn:
+  observations:
+    - {key: agentview_image, shape: [3, 84, 84], dtype: uint8}
+    - {key: robot0_eye_in_hand_image, shape: [3, 84, 84], dtype: uint8}
+    - {key: robot0_eef_pos, shape: [3], dtype: float32}
+    - {key: robot0_eef_quat, shape: [4], dtype: float32}
+    - {key: robot0_gripper_qpos, shape: [2], dtype: float32}
+  rnn_hidden: 1000     # robomimic image setting
+  rnn_layers: 2
+  seq_len: 10
+  gmm_modes: 5
+  lr: 1.0e-4
+  batch: 16

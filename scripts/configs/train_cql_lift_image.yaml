@@ -1,0 +1,28 @@
+# cql on Lift with both 84x84 cameras (robomimic's image setting: per network and camera a
+# ResNet-18 + spatial softmax (32 keypoints) + Linear 64 on 76x76 random crops, with
+# robot0_eef_pos, robot0_eef_quat, robot0_gripper_qpos; 600 epochs x 500 steps at batch 16 in
+# robomimic). The paper's scale, far beyond this 2-core CPU; results here are of the low-dim
+# configs (docs/baselines.md). Same demonstrations as CEC's expertise curriculum.
+#   cec collect demos lift --images --out data/robomimic/lift/mh/image.hdf5
+#   cec train scripts/configs/train_cql_lift_image.yaml
+#   cec eval scripts/configs/eval_lift.yaml manip.cameras=true --all-checkpoints --checkpoint runs/cql_lift_image
+name: cql_lift_image
+method: cql
+data_file: scripts/configs/curricula/expertise_lift.yaml
+train:
+  steps: 300000
+  seed: 0
+  log_every: 100
+  checkpoint_every: 10000
+cql:
+  observations:
+    - {key: agentview_image, shape: [3, 84, 84], dtype: uint8}
+    - {key: robot0_eye_in_hand_image, shape: [3, 84, 84], dtype: uint8}
+    - {key: robot0_eef_pos, shape: [3], dtype: float32}
+    - {key: robot0_eef_quat, shape: [4], dtype: float32}
+    - {key: robot0_gripper_qpos, shape: [2], dtype: float32}
+  actor_layers: [300, 400]
+  critic_layers: [300, 400]
+  lr_actor: 1.0e-4           # image setting
+  lr_critic: 1.0e-3
+  batch: 8                   # image setting
