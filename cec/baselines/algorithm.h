@@ -24,6 +24,9 @@ struct EvalSettings {
   bool greedy = true;
   uint64_t seed = 0;
   std::string label;  // EvalPolicy::name()
+  // GMM policies (BC-RNN) with greedy: the mean of the most likely mode instead of robomimic's
+  // low-noise sample (the eval config's gmm_eval: mode, a diagnostic; the tables use low_noise).
+  bool gmm_mode = false;
 };
 
 class Algorithm {

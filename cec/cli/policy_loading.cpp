@@ -99,7 +99,7 @@ std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, cons
       (void)checkpoint;
       const fs::path config_path = run_dir / "config.yaml";
       if (fs::exists(config_path) && baselines::is_baseline_method(run_method(config_path.string())))
-        return load_baseline_policy(path, baselines::EvalSettings{greedy, seed, label}, resolved_path);
+        return load_baseline_policy(path, baselines::EvalSettings{greedy, seed, label, gmm_mode}, resolved_path);
     }
     std::string used;
     auto policy = load_cec_policy(path, &used);

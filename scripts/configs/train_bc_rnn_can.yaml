@@ -13,10 +13,10 @@ data:
   curriculum: {sources: [can/mh/low_dim.hdf5]}
   loader: {obs_keys: [robot0_eef_pos, robot0_eef_quat, robot0_gripper_qpos, object]}
 train:
-  steps: 5000
+  steps: 15000
   seed: 0
   log_every: 100
-  checkpoint_every: 1000
+  checkpoint_every: 2500
 bc_rnn:
   observations:
     - {key: robot0_eef_pos, shape: [3], dtype: float32}

@@ -98,7 +98,9 @@ class BcRnnEvalPolicy : public eval::EvalPolicy {
     state_ = state;
     const auto p = first_step(params);
     std::vector<torch::Tensor> actions;
-    for (int64_t r = 0; r < runs; ++r) actions.push_back(net_->head()->act(p.rows(r), settings_.greedy, rngs_[r]));
+    for (int64_t r = 0; r < runs; ++r)
+      actions.push_back(settings_.greedy && settings_.gmm_mode ? net_->head()->mode_mean(p.rows(r))
+                                                               : net_->head()->act(p.rows(r), settings_.greedy, rngs_[r]));
     return torch::cat(actions, 0).to(torch::kFloat32);
   }
 
