@@ -1,7 +1,7 @@
 // BC-RNN: the evaluation resets the LSTM state at every episode start and every seq_len steps of
 // an episode (compared with a fresh policy fed the same observations), a training window from a
 // zero state is the evaluation's first seq_len steps, the method imitates a deterministic
-// demonstrator, and checkpoints restore it exactly.
+// demonstrator, gmm_mode takes the most likely mode's mean, and checkpoints restore it exactly.
 #include <catch2/catch.hpp>
 
 #include <sstream>
@@ -176,4 +176,23 @@ TEST_CASE("bc_rnn checkpoints restore the network and fail naming a missing or m
   auto bad = tiny();
   bad.rnn_hidden = 0;
   CHECK_THROWS_WITH(make_bc_rnn(bad, 0), Catch::Contains("rnn_hidden"));
+}
+
+TEST_CASE("bc_rnn gmm_mode acts with the most likely mode's mean, without noise", "[robomimic][bc_rnn]") {
+  BcRnnOptions o = tiny();
+  o.gmm_modes = 3;
+  o.eval_scale = 0.5;  // low-noise sampling would be visibly noisy; the mode's mean is not
+  BcRnn algo(o, 7);
+  const auto obs = random_obs(4, 3, 8);
+  algo.net()->eval();
+  torch::NoGradGuard no_grad;
+  const auto [params, state] = algo.net()->forward({{"x", obs.unsqueeze(0)}}, LstmState{}, nullptr);
+  EvalSettings settings;
+  settings.gmm_mode = true;
+  auto policy = algo.make_eval_policy(settings);
+  policy->begin(1, 0);
+  for (int64_t t = 0; t < 4; ++t) {
+    const int64_t k = params.mix_logits_nk[0][t].argmax().item<int64_t>();
+    CHECK(torch::allclose(act1(*policy, obs[t], t == 0)[0], params.means_nka[0][t][k], 1e-6, 1e-6));
+  }
 }
