@@ -8,12 +8,16 @@
 
 #include "cec/baselines/rc/dt.h"
 #include "cec/core/error.h"
+#include "rc_fixtures.h"
 
 using namespace cec::baselines;
 using namespace cec::baselines::rc;
 
 namespace {
-const char* kKey = "sym";
+using cec::test::kToyKey;
+using cec::test::make_traj;
+using cec::test::toy_obs;
+const char* const kKey = kToyKey;
 
 // A tiny DT over a [3, 3, 3] symbolic view (raw planes), 3 actions.
 DtOptions tiny_dt() {
@@ -32,32 +36,6 @@ DtOptions tiny_dt() {
   o.optim.warmup_steps = 0;
   o.optim.lr = 3e-3;
   return o;
-}
-
-// Observation planes: plane a is all ones when the demonstrated action is a (the toy task), plus
-// one random cell elsewhere so that states differ.
-torch::Tensor toy_obs(const torch::Tensor& actions_t, cec::core::Rng& rng) {
-  const int64_t T = actions_t.size(0);
-  auto obs = torch::zeros({T, 3, 3, 3}, torch::kByte);
-  for (int64_t t = 0; t < T; ++t) {
-    obs[t][actions_t[t].item<int64_t>()].fill_(1);
-    obs[t][rng.uniform_int(0, 2)][rng.uniform_int(0, 2)][rng.uniform_int(0, 2)] = 2;
-  }
-  return obs;
-}
-
-Trajectory make_traj(const std::vector<float>& rewards, cec::core::Rng& rng, int64_t level = 0) {
-  const int64_t T = static_cast<int64_t>(rewards.size());
-  Trajectory tr;
-  tr.actions = torch::empty({T}, torch::kLong);
-  for (int64_t t = 0; t < T; ++t) tr.actions[t] = rng.uniform_int(0, 2);
-  tr.obs[kKey] = toy_obs(tr.actions, rng);
-  tr.rewards = torch::tensor(rewards, torch::kFloat);
-  tr.dones = torch::zeros({T});
-  tr.dones[T - 1] = 1;
-  tr.level = level;
-  tr.source = "toy";
-  return tr;
 }
 
 Dt& as_dt(std::unique_ptr<Algorithm>& a) { return dynamic_cast<Dt&>(*a); }
