@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "cec/core/error.h"
+#include "cec/io/episode_store.h"
+#include "cec/io/robomimic.h"
 #include "curricula/level_selection.h"
 
 namespace cec::curricula {
@@ -31,6 +33,14 @@ std::vector<std::string> expand(const std::string& data_dir, const std::string& 
   if (out.empty()) fail_input(where, at + ".sources", "files matching '" + full + "'", "no match");
   std::sort(out.begin(), out.end());
   return out;
+}
+
+// A `cec collect ppo` run folder stands for the episode store it records (<run>/episodes), so a
+// preset can name what `--out` was given; anything else is taken as written.
+std::string source_path(const std::string& path) {
+  if (io::is_episode_store(path) || io::is_robomimic_file(path)) return path;
+  const std::string store = path + "/episodes";
+  return io::is_episode_store(store) ? store : path;
 }
 
 }  // namespace
@@ -110,7 +120,8 @@ ResolvedCurriculum resolve_curriculum(const CurriculumSpec& spec, const std::str
     std::vector<int> used;
     std::string desc;
     for (const auto& p : patterns)
-      for (const auto& path : expand(spec.data_dir, p, where, at)) {
+      for (const auto& matched : expand(spec.data_dir, p, where, at)) {
+        const std::string path = source_path(matched);
         auto it = index_of.find(path);
         if (it == index_of.end()) {
           const int idx = static_cast<int>(out.files.size());

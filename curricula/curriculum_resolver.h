@@ -34,7 +34,9 @@ struct ResolvedCurriculum {
 std::pair<ResolvedCurriculum, ResolvedCurriculum> split_holdout(const ResolvedCurriculum& curriculum, double fraction);
 
 // `where` names the spec (its YAML file) in errors. Relative source paths are taken from
-// spec.data_dir; a pattern with * ? or [ is a glob (sorted matches, at least one required).
+// spec.data_dir; a pattern with * ? or [ is a glob (sorted matches, at least one required). A
+// source is an episode store folder, a RoboMimic HDF5 file, or a `cec collect ppo` run folder
+// (what its --out names), which stands for the store it records, <run>/episodes.
 ResolvedCurriculum resolve_curriculum(const CurriculumSpec& spec, const std::string& where);
 
 }  // namespace cec::curricula

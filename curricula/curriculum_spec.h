@@ -45,7 +45,10 @@ struct LevelSpec {
 
 struct CurriculumSpec {
   std::string name;
-  std::string data_dir = ".";        // base folder of relative source paths
+  // Base folder of relative source paths. Written in a config file, a relative data_dir is
+  // relative to that file's folder (config::load_with_overrides with path keys); given as a
+  // command-line override, relative to the working directory.
+  std::string data_dir = ".";
   std::vector<std::string> sources;  // default sources of levels that list none
   std::vector<LevelSpec> levels;
 

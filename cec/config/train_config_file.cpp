@@ -6,19 +6,23 @@
 namespace cec::config {
 
 namespace {
+// Input paths a train config names, resolved against the config file's folder (yaml_bind.h).
+const std::vector<std::string> kTrainPathKeys{"data_file", "data.curriculum.data_dir"};
+
 // data_file first, so that the config's own data keys (and overrides) refine the preset.
 template <class Config>
 void read_data_file(const YAML::Node& root, Config& config, const std::string& file) {
   if (!root["data_file"]) return;
   from_yaml(root["data_file"], config.data_file, "data_file", file);
   if (config.data_file.empty()) return;
-  const YAML::Node data = load_with_overrides(config.data_file, {});
+  // The curriculum file's data_dir is relative to that file.
+  const YAML::Node data = load_with_overrides(config.data_file, {}, {"curriculum.data_dir"});
   from_yaml(data, config.data, "", config.data_file);
 }
 }  // namespace
 
 train::TrainConfig load_train_config(const std::string& file, const std::vector<std::string>& overrides) {
-  YAML::Node root = load_with_overrides(file, overrides);
+  YAML::Node root = load_with_overrides(file, overrides, kTrainPathKeys);
   std::string preset;
   if (root["preset"]) from_yaml(root["preset"], preset, "preset", file);
   train::TrainConfig config = train::TrainConfig::from_preset(preset, file);
@@ -35,7 +39,7 @@ std::string train_method(const std::string& file, const std::vector<std::string>
 }
 
 baselines::BaselineConfig load_baseline_config(const std::string& file, const std::vector<std::string>& overrides) {
-  YAML::Node root = load_with_overrides(file, overrides);
+  YAML::Node root = load_with_overrides(file, overrides, kTrainPathKeys);
   baselines::BaselineConfig config;
   read_data_file(root, config, file);
   from_yaml(root, config, "", file);

@@ -1,6 +1,7 @@
 // YAML <-> typed options structs: the non-template parts.
 #include "cec/config/yaml_bind.h"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -61,6 +62,37 @@ YAML::Node load_with_overrides(const std::string& file, const std::vector<std::s
     }
     if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   }
+  for (const auto& o : overrides) apply_override(root, o);
+  return root;
+}
+
+std::string resolve_against(const std::string& file, const std::string& value) {
+  namespace fs = std::filesystem;
+  if (value.empty() || fs::path(value).is_absolute()) return value;
+  const fs::path dir = fs::absolute(fs::path(file)).parent_path();
+  return (dir / value).lexically_normal().string();
+}
+
+YAML::Node load_with_overrides(const std::string& file, const std::vector<std::string>& overrides,
+                               const std::vector<std::string>& path_keys) {
+  YAML::Node root = load_with_overrides(file, {});
+  if (!file.empty())
+    for (const auto& key : path_keys) {
+      // Walks with fresh handles (reset) and never indexes a missing key (that would create it).
+      YAML::Node at;
+      at.reset(root);
+      std::stringstream ss(key);
+      bool found = true;
+      for (std::string part; found && std::getline(ss, part, '.');) {
+        if (!at.IsMap() || !at[part]) {
+          found = false;
+          break;
+        }
+        YAML::Node next = at[part];
+        at.reset(next);
+      }
+      if (found && at.IsScalar() && !at.Scalar().empty()) at = resolve_against(file, at.Scalar());
+    }
   for (const auto& o : overrides) apply_override(root, o);
   return root;
 }

@@ -164,6 +164,15 @@ void Writer::operator()(const char* key, U& field) {
 void apply_override(YAML::Node& root, const std::string& assignment);
 // Loads a YAML file, applies overrides; errors name the file.
 YAML::Node load_with_overrides(const std::string& file, const std::vector<std::string>& overrides);
+// The same, with the input paths a config file names resolved against that file's folder: every
+// relative string at one of `path_keys` (dotted, e.g. "data.curriculum.data_dir") *in the file*
+// becomes an absolute, normalised path before the overrides apply, so a config works from any
+// working directory. Overrides are command-line values: relative to the working directory, as
+// given. Absolute paths and absent keys are left alone.
+YAML::Node load_with_overrides(const std::string& file, const std::vector<std::string>& overrides,
+                               const std::vector<std::string>& path_keys);
+// `value` (a path written in `file`) resolved against the folder of `file`: absolute, normalised.
+std::string resolve_against(const std::string& file, const std::string& value);
 std::string dump(const YAML::Node& n);
 
 // Loads FILE (may be empty for "defaults only") with overrides into T.

@@ -1,5 +1,6 @@
 # PPO RL oracle on Goal Maze at CPU scale: symbolic ego view, trained at the test level (20 rooms).
-# `cec collect ppo scripts/configs/ppo_goal_maze_cpu.yaml` -> runs/ppo_goal_maze_cpu (docs/ppo.md).
+# `cec collect ppo scripts/configs/ppo_goal_maze_cpu.yaml --out data/goal_maze_lp` records the data the
+# learning-progress preset curricula/lp_goal_maze.yaml reads (without --out: runs/ppo_goal_maze_cpu; docs/ppo.md).
 env: {task: goal_maze, difficulty: 20, observation: symbolic, symbolic_size: 9, horizon: 900}
 total_frames: 20000000
 num_envs: 32

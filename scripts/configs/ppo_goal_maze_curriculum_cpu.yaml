@@ -1,6 +1,8 @@
 # Curriculum RL oracle on goal_maze (cpu scale): PPO trained at the easiest level, then adapted level by
 # level up to the test level, each level from the previous level's agent; records the
 # task-difficulty dataset (every episode tagged with its level).
+# `cec collect ppo scripts/configs/ppo_goal_maze_curriculum_cpu.yaml --out data/goal_maze_td` records the data
+# the task-difficulty presets curricula/td_goal_maze*.yaml read.
 env: {task: goal_maze, difficulty: 20, observation: symbolic, symbolic_size: 9, horizon: 900}
 num_envs: 32
 env_threads: 2

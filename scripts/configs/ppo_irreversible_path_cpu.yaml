@@ -1,5 +1,6 @@
 # PPO RL oracle on irreversible_path at CPU scale: symbolic ego view, trained at the test level (0.9).
-# `cec collect ppo scripts/configs/ppo_irreversible_path_cpu.yaml` -> runs/ppo_irreversible_path_cpu (docs/ppo.md).
+# `cec collect ppo scripts/configs/ppo_irreversible_path_cpu.yaml --out data/irreversible_path_lp` records the data the
+# learning-progress preset curricula/lp_irreversible_path.yaml reads (without --out: runs/ppo_irreversible_path_cpu; docs/ppo.md).
 env: {task: irreversible_path, difficulty: 0.9, observation: symbolic, symbolic_size: 9}
 total_frames: 20000000
 num_envs: 32

@@ -1,6 +1,8 @@
 # Curriculum RL oracle on irreversible_path (cpu scale): PPO trained at the easiest level, then adapted level by
 # level up to the test level, each level from the previous level's agent; records the
 # task-difficulty dataset (every episode tagged with its level).
+# `cec collect ppo scripts/configs/ppo_irreversible_path_curriculum_cpu.yaml --out data/irreversible_path_td` records the data
+# the task-difficulty presets curricula/td_irreversible_path*.yaml read.
 env: {task: irreversible_path, difficulty: 0.9, observation: symbolic, symbolic_size: 9}
 num_envs: 32
 env_threads: 2

@@ -1,5 +1,6 @@
 # PPO RL oracle on watermaze at CPU scale: symbolic ego view, trained at the test level (580).
-# `cec collect ppo scripts/configs/ppo_watermaze_cpu.yaml` -> runs/ppo_watermaze_cpu (docs/ppo.md).
+# `cec collect ppo scripts/configs/ppo_watermaze_cpu.yaml --out data/watermaze_lp` records the data the
+# learning-progress preset curricula/lp_watermaze.yaml reads (without --out: runs/ppo_watermaze_cpu; docs/ppo.md).
 env: {task: watermaze, difficulty: 580, observation: symbolic, symbolic_size: 9, horizon: 300}
 total_frames: 20000000
 num_envs: 32

@@ -1,6 +1,8 @@
 # Curriculum RL oracle on watermaze (cpu scale): PPO trained at the easiest level, then adapted level by
 # level up to the test level, each level from the previous level's agent; records the
 # task-difficulty dataset (every episode tagged with its level).
+# `cec collect ppo scripts/configs/ppo_watermaze_curriculum_cpu.yaml --out data/watermaze_td` records the data
+# the task-difficulty presets curricula/td_watermaze*.yaml read.
 env: {task: watermaze, difficulty: 580, observation: symbolic, symbolic_size: 9, horizon: 300}
 num_envs: 32
 env_threads: 2

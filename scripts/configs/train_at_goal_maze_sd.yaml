@@ -6,7 +6,7 @@
 #   cec eval scripts/configs/eval_goal_maze_cpu.yaml eval.sequencing.mode=none --checkpoint runs/at_goal_maze_sd
 name: at_goal_maze_sd
 method: at
-data_file: scripts/configs/curricula/quickstart_sd.yaml
+data_file: curricula/quickstart_sd.yaml
 train:
   steps: 2000
   seed: 0

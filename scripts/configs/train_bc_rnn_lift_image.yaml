@@ -8,7 +8,7 @@
 #   cec eval scripts/configs/eval_lift.yaml manip.cameras=true --all-checkpoints --checkpoint runs/bc_rnn_lift_image
 name: bc_rnn_lift_image
 method: bc_rnn
-data_file: scripts/configs/curricula/expertise_lift.yaml
+data_file: curricula/expertise_lift.yaml
 train:
   steps: 300000
   seed: 0

@@ -8,7 +8,7 @@
 # CPU scale (docs/baselines.md): the paper's algorithm settings, smaller networks, fewer steps.
 name: bcq_can
 method: bcq
-data_file: scripts/configs/curricula/expertise_can.yaml
+data_file: curricula/expertise_can.yaml
 data:
   curriculum: {sources: [can/mh/low_dim.hdf5]}
   loader: {obs_keys: [robot0_eef_pos, robot0_eef_quat, robot0_gripper_qpos, object]}

@@ -8,7 +8,7 @@
 #   cec eval scripts/configs/eval_can.yaml manip.cameras=true --all-checkpoints --checkpoint runs/bcq_can_image
 name: bcq_can_image
 method: bcq
-data_file: scripts/configs/curricula/expertise_can.yaml
+data_file: curricula/expertise_can.yaml
 train:
   steps: 300000
   seed: 0

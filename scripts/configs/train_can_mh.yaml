@@ -9,7 +9,7 @@
 # CPU scale (docs/manipulation.md): 2000 steps (demos twice as long as Lift's), about 22 min with 2 threads on this 2-core machine.
 name: can_mh
 preset: manip
-data_file: scripts/configs/curricula/expertise_can.yaml
+data_file: curricula/expertise_can.yaml
 policy:
   observations:
     - {key: robot0_eef_pos, shape: [3], dtype: float32}

@@ -10,7 +10,7 @@
 #   cec eval scripts/configs/eval_can.yaml manip.cameras=true --checkpoint runs/can_mh_image
 name: can_mh_image
 preset: manip
-data_file: scripts/configs/curricula/expertise_can.yaml
+data_file: curricula/expertise_can.yaml
 train:
   steps: 20000
   log_every: 20

@@ -8,7 +8,7 @@
 #   cec eval scripts/configs/eval_lift.yaml manip.cameras=true --all-checkpoints --checkpoint runs/cql_lift_image
 name: cql_lift_image
 method: cql
-data_file: scripts/configs/curricula/expertise_lift.yaml
+data_file: curricula/expertise_lift.yaml
 train:
   steps: 300000
   seed: 0

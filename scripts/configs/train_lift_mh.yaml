@@ -9,7 +9,7 @@
 # CPU scale (docs/manipulation.md): 3000 steps, about 16 min with 2 threads on this 2-core machine.
 name: lift_mh
 preset: manip
-data_file: scripts/configs/curricula/expertise_lift.yaml
+data_file: curricula/expertise_lift.yaml
 policy:
   observations:
     - {key: robot0_eef_pos, shape: [3], dtype: float32}

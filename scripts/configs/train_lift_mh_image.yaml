@@ -10,7 +10,7 @@
 #   cec eval scripts/configs/eval_lift.yaml manip.cameras=true --checkpoint runs/lift_mh_image
 name: lift_mh_image
 preset: manip
-data_file: scripts/configs/curricula/expertise_lift.yaml
+data_file: curricula/expertise_lift.yaml
 train:
   steps: 20000
   log_every: 20

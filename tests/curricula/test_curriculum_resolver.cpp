@@ -152,3 +152,27 @@ TEST_CASE("split_holdout keeps every k-th episode of each level apart, in order,
   CHECK(none.num_episodes() == 0);
   CHECK_THROWS(split_holdout(r, 0.7));
 }
+
+TEST_CASE("a `cec collect ppo` run folder stands for its episodes/ store, globs included") {
+  TempDir dir;
+  std::vector<cec::io::Episode> a;
+  for (int i = 0; i < 4; ++i) a.push_back(cec::testing::tagged_episode(i, 3, "goal_maze", 5, i));
+  std::filesystem::create_directories(dir / "goal_maze_td");
+  cec::testing::write_store(dir / "goal_maze_td/episodes", a);
+  CurriculumSpec spec;
+  spec.name = "td";
+  spec.data_dir = dir.path;
+  spec.levels = {level("easy", "goal_maze", {5})};
+  for (const std::string source : {"goal_maze_td", "goal_maze_td*", "goal_maze_td/episodes"}) {
+    INFO(source);
+    spec.sources = {source};
+    const auto r = resolve_curriculum(spec, "td.yaml");
+    REQUIRE(r.files.size() == 1);
+    CHECK(r.files[0]->path() == dir / "goal_maze_td/episodes");
+    CHECK(r.level_sizes() == std::vector<int64_t>{4});
+  }
+  // A folder that is neither a store nor a run folder is still an error naming it.
+  std::filesystem::create_directories(dir / "empty_run");
+  spec.sources = {"empty_run"};
+  CHECK_THROWS_WITH(resolve_curriculum(spec, "td.yaml"), Catch::Contains("empty_run") && Catch::Contains("neither layout"));
+}

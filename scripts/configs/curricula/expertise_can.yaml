@@ -2,11 +2,11 @@
 # can ordered worse -> okay -> better operators, the training split of each (90 demos per level in
 # the real MH data), C in [1, 5] per level, context 200, batch 1.
 # Data: robomimic's download layout (<data_dir>/can/mh/image.hdf5) or a file written by
-# `cec collect demos`; for a low-dim file set curriculum.sources=[can/mh/low_dim.hdf5] and
-# loader.obs_keys=[robot0_eef_pos,robot0_eef_quat,robot0_gripper_qpos,object].
+# `cec collect demos`; for a low-dim file set data.curriculum.sources=[can/mh/low_dim.hdf5] and
+# data.loader.obs_keys=[robot0_eef_pos,robot0_eef_quat,robot0_gripper_qpos,object].
 curriculum:
   name: expertise_can
-  data_dir: data/robomimic
+  data_dir: ../../../data/robomimic
   sources: [can/mh/image.hdf5]
   levels:
     - name: worse

@@ -1,10 +1,12 @@
 # Learning-progress curriculum (paper §2.3, appendix Table "Experiment details on DMLab tasks"):
 # 300 episodes of one PPO run at the test difficulty, evenly spaced over its learning stages, split
 # by stage into 9 consecutive levels; one episode per level gives 9 episodes per sequence.
-# Data: the episode store written by `cec collect ppo` at 580 (override curriculum.data_dir=...).
+# Data: `cec collect ppo scripts/configs/ppo_watermaze_cpu.yaml --out data/watermaze_lp` (PPO at the test
+# level 580; the source watermaze_lp is that run folder, data_dir the checkout's data/; the
+# relative data_dir is relative to this file). Elsewhere: `cec train ... data.curriculum.data_dir=DIR`.
 curriculum:
   name: lp_watermaze
-  data_dir: data
+  data_dir: ../../../data
   sources: [watermaze_lp]
   levels:
     - name: watermaze learning progress

@@ -1,10 +1,10 @@
 # Mixed-difficulty data (DT-MD, AT-MD; the paper's "MD" = CEC's task-difficulty data) from the
 # quickstart's curriculum PPO agent: its last 300 episodes at 2 and at 3 rooms, the episodes the
 # quickstart's "Ours (TD)" row trains on. Data: `cec quickstart` (or scripts/run.sh) output;
-# override curriculum.data_dir=... for another quickstart folder.
+# override data.curriculum.data_dir=DIR (`cec train`) for another quickstart folder.
 curriculum:
   name: quickstart_md
-  data_dir: runs/quickstart
+  data_dir: ../../../runs/quickstart
   levels:
     - name: goal_maze difficulty 2
       sources: [ppo_td/episodes]

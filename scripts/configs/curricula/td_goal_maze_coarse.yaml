@@ -2,10 +2,13 @@
 # granularity "coarse": rooms 5 -> 15, the same 300 episodes as fine over fewer levels.
 # Data: the episode store(s) written by `cec collect ppo` for curriculum PPO on goal_maze (every
 # difficulty in one store, or one store per difficulty matching the glob); each level keeps the
-# last episodes (the adapted agent) at its difficulty. Override curriculum.data_dir=... .
+# last episodes (the adapted agent) at its difficulty. `cec collect ppo
+# scripts/configs/ppo_goal_maze_curriculum_cpu.yaml --out data/goal_maze_td` writes the run folder the
+# glob matches (data_dir is relative to this file: the checkout's data/). Elsewhere:
+# `cec train ... data.curriculum.data_dir=DIR`.
 curriculum:
   name: td_goal_maze_coarse
-  data_dir: data
+  data_dir: ../../../data
   sources: [goal_maze_td*]
   levels:
     - name: goal_maze difficulty 5

@@ -2,10 +2,13 @@
 # granularity "fine": difficulty .1 -> .3 -> .5 -> .7, 100 episodes per level, C in [1, 3].
 # Data: the episode store(s) written by `cec collect ppo` for curriculum PPO on irreversible_path (every
 # difficulty in one store, or one store per difficulty matching the glob); each level keeps the
-# last episodes (the adapted agent) at its difficulty. Override curriculum.data_dir=... .
+# last episodes (the adapted agent) at its difficulty. `cec collect ppo
+# scripts/configs/ppo_irreversible_path_curriculum_cpu.yaml --out data/irreversible_path_td` writes the run folder the
+# glob matches (data_dir is relative to this file: the checkout's data/). Elsewhere:
+# `cec train ... data.curriculum.data_dir=DIR`.
 curriculum:
   name: td_irreversible_path
-  data_dir: data
+  data_dir: ../../../data
   sources: [irreversible_path_td*]
   levels:
     - name: irreversible_path difficulty 0.1

@@ -2,10 +2,13 @@
 # granularity "medium": spawn radius 150 -> 300, the same 300 episodes as fine.
 # Data: the episode store(s) written by `cec collect ppo` for curriculum PPO on watermaze (every
 # difficulty in one store, or one store per difficulty matching the glob); each level keeps the
-# last episodes (the adapted agent) at its difficulty. Override curriculum.data_dir=... .
+# last episodes (the adapted agent) at its difficulty. `cec collect ppo
+# scripts/configs/ppo_watermaze_curriculum_cpu.yaml --out data/watermaze_td` writes the run folder the
+# glob matches (data_dir is relative to this file: the checkout's data/). Elsewhere:
+# `cec train ... data.curriculum.data_dir=DIR`.
 curriculum:
   name: td_watermaze_medium
-  data_dir: data
+  data_dir: ../../../data
   sources: [watermaze_td*]
   levels:
     - name: watermaze difficulty 150

@@ -1,0 +1,153 @@
+// Every YAML file the project ships (scripts/configs/**, scripts/reproduce/maze/*) parses and
+// validates as the command that reads it does, from a working directory outside the checkout: the
+// input paths a config names are relative to the config file, and they resolve to the checkout's
+// folders. Overrides on the command line stay relative to the working directory.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "cec/config/train_config_file.h"
+#include "cec/config/yaml_bind.h"
+#include "cec/eval/eval_run.h"
+#include "cec/rl/ppo_options.h"
+#include "cli_run.h"
+#include "test_paths.h"
+
+using namespace cec;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Runs the body from a fresh folder outside the checkout, so that nothing resolves by accident.
+struct Elsewhere {
+  fs::path old = fs::current_path();
+  fs::path dir = fs::temp_directory_path() / ("cec_configs_" + std::to_string(::getpid()));
+  Elsewhere() {
+    fs::create_directories(dir);
+    fs::current_path(dir);
+  }
+  ~Elsewhere() {
+    fs::current_path(old);
+    fs::remove_all(dir);
+  }
+};
+
+std::vector<fs::path> yaml_files(const fs::path& root) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::recursive_directory_iterator(root))
+    if (e.is_regular_file() && e.path().extension() == ".yaml") out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+const fs::path kSource = fs::path(CEC_SOURCE_DIR);
+
+// The checkout folders a shipped config may point its data at.
+bool inside_checkout(const std::string& path) {
+  const fs::path p = fs::path(path).lexically_normal();
+  for (const char* allowed : {"data", "runs"}) {
+    const fs::path base = (kSource / allowed).lexically_normal();
+    const auto rel = p.lexically_relative(base);
+    if (!rel.empty() && *rel.begin() != "..") return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("every shipped config parses and validates from outside the checkout", "[configs]") {
+  Elsewhere away;
+  int counted = 0;
+  for (const auto& path : yaml_files(kSource / "scripts/configs")) {
+    const std::string file = path.string();
+    const std::string name = path.filename().string();
+    INFO(file);
+    ++counted;
+    if (path.parent_path().filename() == "curricula") {
+      data::DataOptions data;
+      config::from_yaml(config::load_with_overrides(file, {}, {"curriculum.data_dir"}), data, "", file);
+      REQUIRE_NOTHROW(curricula::validate(data.curriculum, file));
+      CHECK(fs::path(data.curriculum.data_dir).is_absolute());
+      CHECK(inside_checkout(data.curriculum.data_dir));
+    } else if (name.rfind("train_", 0) == 0) {
+      const std::string method = config::train_method(file, {});
+      if (method == "cec") {
+        const auto tc = config::load_train_config(file, {});
+        REQUIRE_NOTHROW(train::validate(tc, file));
+        if (!tc.data_file.empty()) {
+          CHECK(fs::exists(tc.data_file));
+          CHECK(inside_checkout(tc.data.curriculum.data_dir));
+        }
+      } else {
+        const auto bc = config::load_baseline_config(file, {});
+        REQUIRE_NOTHROW(baselines::validate(bc, file));
+        CHECK(fs::exists(bc.data_file));
+        CHECK(inside_checkout(bc.data.curriculum.data_dir));
+      }
+    } else if (name.rfind("ppo_", 0) == 0) {
+      const auto options = config::load_options<rl::PpoOptions>(file, {});
+      REQUIRE_NOTHROW(rl::validate(options, file));
+    } else if (name.rfind("eval_", 0) == 0) {
+      const auto options = config::load_options<eval::EvalConfig>(file, {});
+      REQUIRE_NOTHROW(eval::validate(options, file));
+    } else {
+      FAIL("a config of no known kind (curricula/, train_, ppo_, eval_): " << file);
+    }
+  }
+  CHECK(counted > 50);
+}
+
+TEST_CASE("the reproduction scripts' experiment configs pass the runner's --check", "[configs][cli]") {
+  int counted = 0;
+  for (const auto& path : yaml_files(kSource / "scripts/reproduce/maze")) {
+    INFO(path.string());
+    ++counted;
+    // From the checkout's parent folder: the dt/at configs they name are relative to the file.
+    const auto r = test::cec_cli("quickstart " + path.string() + " --check");
+    CHECK(r.code == 0);
+    CHECK_THAT(r.output, Catch::Contains("valid.") && Catch::Contains("dt_md") && Catch::Contains("at_sd"));
+  }
+  CHECK(counted == 6);  // three tasks x cpu, paper
+  // The embedded defaults are the main job's seven rows.
+  const auto r = test::cec_cli("quickstart --check");
+  CHECK(r.code == 0);
+  CHECK_THAT(r.output, Catch::Contains("7 main rows"));
+  // A method the runner does not know fails naming the key and the allowed ones.
+  const auto bad = test::cec_cli("quickstart --check methods=[td_fixed,ours]");
+  CHECK(bad.code != 0);
+  CHECK_THAT(bad.output, Catch::Contains("methods") && Catch::Contains("'ours'") && Catch::Contains("td_auto"));
+  const auto no_dt = test::cec_cli("quickstart --check methods=[dt_md]");
+  CHECK(no_dt.code != 0);
+  CHECK_THAT(no_dt.output, Catch::Contains("dt_config"));
+}
+
+TEST_CASE("paths in a config file are relative to it; overrides are relative to the working directory", "[configs]") {
+  Elsewhere away;
+  const fs::path cfg_dir = away.dir / "exp" / "configs";
+  fs::create_directories(cfg_dir / "curricula");
+  {
+    std::ofstream(cfg_dir / "curricula" / "c.yaml") << "curriculum:\n  data_dir: ../../data\n  sources: [s]\n"
+                                                        "  levels: [{name: a}]\n";
+    std::ofstream(cfg_dir / "t.yaml") << "name: t\npreset: maze\ndata_file: curricula/c.yaml\n";
+    std::ofstream(cfg_dir / "u.yaml") << "name: u\npreset: maze\ndata_file: curricula/c.yaml\n"
+                                         "data: {curriculum: {data_dir: here}}\n";
+  }
+  const std::string t = (cfg_dir / "t.yaml").string();
+  // Loaded from a relative path in another folder: data_file and the preset's data_dir follow the files.
+  fs::current_path(away.dir / "exp");
+  const auto a = config::load_train_config("configs/t.yaml", {});
+  CHECK(a.data_file == (cfg_dir / "curricula" / "c.yaml").string());
+  CHECK(a.data.curriculum.data_dir == (away.dir / "exp" / "data").string());
+  // The train config's own data_dir is relative to the train config.
+  const auto b = config::load_train_config("configs/u.yaml", {});
+  CHECK(b.data.curriculum.data_dir == (cfg_dir / "here").string());
+  // A command-line override is taken as given (relative to the working directory).
+  const auto c = config::load_train_config(t, {"data.curriculum.data_dir=mine"});
+  CHECK(c.data.curriculum.data_dir == "mine");
+  // Absolute paths are left alone.
+  const auto d = config::load_train_config(t, {"data_file=" + (cfg_dir / "curricula" / "c.yaml").string()});
+  CHECK(d.data.curriculum.data_dir == (away.dir / "exp" / "data").string());
+  CHECK(config::resolve_against("/x/y/f.yaml", "/abs") == "/abs");
+  CHECK(config::resolve_against("/x/y/f.yaml", "../z/./w") == "/x/z/w");
+}
