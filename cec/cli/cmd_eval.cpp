@@ -73,12 +73,15 @@ int run_eval(const std::vector<std::string>& argv) {
   std::vector<cec::eval::MethodResult> rows;
   std::string csv = "step,checkpoint,success_mean,success_std,plain_success_mean,plain_success_std\n";
   for (const auto& [step, path] : all) {
+    // Every step's summary.json names the method by its label (the selected one is copied up as
+    // <name>/summary.json, which `cec report` reads); the printed rows say the step.
     auto c = config;
-    c.label = label + " @ step " + std::to_string(step);
+    c.label = label;
     c.video = with_suffix(config.video, "_step" + std::to_string(step));
     auto policy = cec::cli::load_eval_policy(c.policy, path, c.reset_each_episode, c.label, nullptr, c.greedy,
                                              c.eval.seed, c.gmm_eval == "mode");
     rows.push_back(cec::eval::run_evaluation(c, *policy, path, out_dir + "/step_" + std::to_string(step)));
+    rows.back().method = label + " @ step " + std::to_string(step);
     char line[512];
     std::snprintf(line, sizeof line, "%lld,%s,%.6f,%.6f,%.6f,%.6f\n", static_cast<long long>(step), path.c_str(),
                   rows.back().score.mean, rows.back().score.std, rows.back().plain.mean, rows.back().plain.std);

@@ -1,19 +1,31 @@
-// `cec quickstart`: the README's main job. A small end-to-end CEC experiment on the goal maze at
-// CPU scale (symbolic view): PPO source agents record learning-progress and task-difficulty data,
-// CEC and two same-architecture baselines train on it, and everything (with the RL oracles) is
-// evaluated with memory across episodes. Prints the table; writes report.md and a bar chart.
+// `cec quickstart`: the README's main job, and the maze experiment runner the reproduction scripts
+// share (scripts/reproduce/, docs/reproducing.md). With its embedded defaults: a small end-to-end CEC
+// experiment on the goal maze at CPU scale (symbolic view): PPO source agents record
+// learning-progress and task-difficulty data, CEC and same-architecture baselines train on it, and
+// everything (with the RL oracles) is evaluated with memory across episodes. A config chooses the
+// task, the methods (the paper's ten and the two ablations), generalisation probes and extra
+// task-difficulty models (curriculum granularity, context length). Prints the table; writes
+// report.md and a bar chart. Every stage resumes.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <functional>
+#include <map>
+#include <mutex>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <atomic>
 #include <future>
 
+#include "cec/baselines/baseline_config.h"
 #include "cec/cli/command.h"
 #include "cec/cli/policy_loading.h"
+#include "cec/config/train_config_file.h"
 #include "cec/config/yaml_bind.h"
+#include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/core/progress.h"
 #include "cec/core/runtime.h"
@@ -27,10 +39,71 @@ namespace {
 
 using namespace cec;
 
+// A generalisation probe (paper Fig. 4): the trained agents evaluated on a changed env, one table
+// column named `setting`. Unset fields keep the experiment's env and test level.
+struct Probe {
+  std::string setting;           // the column, e.g. "Goal Maze (obstructed)" (cec report's labels)
+  std::string task;              // e.g. obstructed_goal_maze; empty: the experiment's task
+  double test_difficulty = -1;   // < 0: the experiment's test level
+  int action_repeat = 0;         // 0: the experiment's
+
+  template <class V>
+  void fields(V& v) {
+    v("setting", setting);
+    v("task", task);
+    v("test_difficulty", test_difficulty);
+    v("action_repeat", action_repeat);
+  }
+};
+
+// One more task-difficulty CEC model (paper Fig. 5 granularity, Fig. 6 context length), trained on
+// the same data as "Ours (TD)" except for what it sets, evaluated like it (fixed sequencing over
+// its own levels) as the table row `row`. A variant that changes nothing is "Ours (TD)" itself.
+struct TdVariant {
+  std::string row;                  // e.g. "Medium", "Context 100"
+  std::vector<double> levels;       // a subset of train_levels; empty: all of them
+  int64_t episodes_per_level = 0;   // 0: td_episodes_per_level (keep the total: scale it up)
+  int64_t context_len = 0;          // 0: the policy's; memory_size follows at twice the context
+  std::string sequencing = "fixed";
+
+  template <class V>
+  void fields(V& v) {
+    v("row", row);
+    v("levels", levels);
+    v("episodes_per_level", episodes_per_level);
+    v("context_len", context_len);
+    v("sequencing", sequencing);
+  }
+};
+
+// The methods the runner knows, as the paper's tables name them (cec report's row labels).
+struct MethodInfo {
+  const char* key;
+  const char* label;
+};
+const std::vector<MethodInfo>& method_infos() {
+  static const std::vector<MethodInfo> infos{
+      {"td_auto", "Ours (TD, auto)"},
+      {"td_fixed", "Ours (TD, fixed)"},
+      {"lp", "Ours (LP)"},
+      {"dt_md", "DT (MD)"},
+      {"dt_sd", "DT (SD)"},
+      {"at_md", "AT (MD)"},
+      {"at_sd", "AT (SD)"},
+      {"bc_expert", "BC w/ expert data"},
+      {"rl_oracle", "RL oracle"},
+      {"curriculum_rl_oracle", "Curriculum RL oracle"},
+      {"td_no_cross", "Ours (TD) w/o cross-episodic attention"},
+      {"lp_no_cross", "Ours (LP) w/o cross-episodic attention"},
+  };
+  return infos;
+}
+
 // Every number of the experiment, with the CPU-scale defaults that finish in about 20 minutes on
 // 2 cores (docs/quickstart.md explains each choice and how it scales down the paper's protocol).
 struct QuickstartConfig {
   std::string out = "runs/quickstart";
+  std::string title = "Quickstart: CEC";  // the report's heading
   envs::maze::MazeEnvOptions env;
   // The paper's ladder 5/10/15 -> 20 rooms scaled down to 2/3 -> 4 (distinct maze sizes 9, 11,
   // 13), on which PPO with normalised symbolic planes improves within the budget (docs/ppo.md).
@@ -51,6 +124,23 @@ struct QuickstartConfig {
   data::LoaderOptions loader;
   train::TrainerOptions train;
   eval::EvaluatorOptions eval;
+  // What is trained and evaluated (method_infos() keys, in table order). The default is the main
+  // job's seven rows; "all" stands for every method.
+  std::vector<std::string> methods{"td_fixed", "lp", "td_no_cross", "lp_no_cross", "bc_expert", "rl_oracle",
+                                   "curriculum_rl_oracle"};
+  // The main evaluations' table column (cec report); empty: the task's display name.
+  std::string setting;
+  // false: the main rows are trained (what the probes and variants need) but not evaluated again
+  // (a script that adds probes to an experiment whose main table exists).
+  bool main_evaluation = true;
+  std::vector<Probe> generalisation;
+  std::vector<TdVariant> td_variants;
+  // DT and AT: `cec train` baseline configs (method dt / at) whose model and optimiser options are
+  // used; data, observations and action count come from this experiment. A relative path in a
+  // config file is relative to that file. baseline_steps > 0 replaces their train.steps.
+  std::string dt_config;
+  std::string at_config;
+  int64_t baseline_steps = 0;
 
   QuickstartConfig() {
     env.task = "goal_maze";
@@ -93,6 +183,7 @@ struct QuickstartConfig {
   template <class V>
   void fields(V& v) {
     v("out", out);
+    v("title", title);
     v("env", env);
     v("test_difficulty", test_difficulty);
     v("train_levels", train_levels);
@@ -109,6 +200,14 @@ struct QuickstartConfig {
     v("loader", loader);
     v("train", train);
     v("eval", eval);
+    v("methods", methods);
+    v("setting", setting);
+    v("main_evaluation", main_evaluation);
+    v("generalisation", generalisation);
+    v("td_variants", td_variants);
+    v("dt_config", dt_config);
+    v("at_config", at_config);
+    v("baseline_steps", baseline_steps);
   }
 };
 
@@ -124,6 +223,17 @@ const char* kHelp =
     "  3. evaluation of all seven with memory across episodes (20 runs);\n"
     "  4. the markdown table on stdout, <out>/report.md and <out>/success.png.\n"
     "Every stage resumes: a second run reuses the collected data and trained checkpoints.\n"
+    "\n"
+    "It is also the maze experiment runner of scripts/reproduce/ (docs/reproducing.md): a CONFIG\n"
+    "sets the task (env.task, test_difficulty, train_levels) and chooses\n"
+    "  methods: [td_auto, td_fixed, lp, dt_md, dt_sd, at_md, at_sd, bc_expert, rl_oracle,\n"
+    "            curriculum_rl_oracle, td_no_cross, lp_no_cross] or [all] (default: the seven above);\n"
+    "            DT/AT read their model from dt_config / at_config (a `cec train` baseline config)\n"
+    "  generalisation: [{setting: COLUMN, task:, test_difficulty:, action_repeat:}]  probes\n"
+    "  td_variants: [{row: ROW, levels:, episodes_per_level:, context_len:, sequencing:}]\n"
+    "            more task-difficulty models (curriculum granularity, context length)\n"
+    "  setting: COLUMN   the main evaluations' column for `cec report` (default: the task's name).\n"
+    "Every evaluation folder <out>/eval_*/summary.json is what `cec report` reads.\n"
     "Results are on the project's re-created maze, not DeepMind Lab.";
 
 void run_ppo(const rl::PpoOptions& options, const std::string& dir) {
@@ -156,8 +266,17 @@ curricula::LevelSpec level(const std::string& name, const std::string& source, d
   return l;
 }
 
-std::string run_cec(const QuickstartConfig& qs, const std::string& name, const curricula::CurriculumSpec& curriculum,
-                    int64_t c_max, bool cross_episodic) {
+std::vector<std::string> obs_keys_of(const models::CecPolicyOptions& policy) {
+  std::vector<std::string> keys;
+  for (const auto& o : policy.observations()) keys.push_back(o.key);
+  return keys;
+}
+
+// The CEC run `name` of the experiment. context_len > 0 replaces the policy's context (memory twice
+// as long, training chunks as long).
+train::TrainConfig cec_config(const QuickstartConfig& qs, const std::string& name,
+                              const curricula::CurriculumSpec& curriculum, int64_t c_max, bool cross_episodic,
+                              int64_t context_len) {
   train::TrainConfig tc;
   tc.name = name;
   tc.runs_dir = qs.out;
@@ -165,9 +284,18 @@ std::string run_cec(const QuickstartConfig& qs, const std::string& name, const c
   tc.data.curriculum = curriculum;
   tc.data.loader = qs.loader;
   tc.data.loader.c_max = c_max;
-  tc.data.loader.obs_keys = {"symbolic"};
+  tc.data.loader.obs_keys = obs_keys_of(qs.policy);
+  if (context_len > 0) {
+    tc.policy.txl().context_len(context_len).memory_size(2 * context_len);
+    tc.data.loader.chunk_len = context_len;
+  }
   tc.train = qs.train;
   tc.train.cross_episodic = cross_episodic;
+  train::validate(tc, "quickstart " + name);
+  return tc;
+}
+
+std::string run_cec(const train::TrainConfig& tc) {
   const std::string dir = tc.run_dir();
   const auto done = train::list_checkpoints(dir + "/checkpoints");
   if (!done.empty() && done.back().first >= tc.train.steps_to_train()) {
@@ -175,8 +303,106 @@ std::string run_cec(const QuickstartConfig& qs, const std::string& name, const c
     return dir;
   }
   spdlog::info("quickstart: training {}", dir);
-  train::run_training(tc, /*resume=*/true, config::dump(config::to_yaml(tc)), "quickstart " + name);
+  train::run_training(tc, /*resume=*/true, config::dump(config::to_yaml(tc)), "quickstart " + tc.name);
   return dir;
+}
+
+// "BC w/ expert data": the last bc_episodes episodes at the test level of whichever RL oracle
+// succeeds more often there (the paper's "best performing RL oracle"). Reads the recorded stores.
+curricula::CurriculumSpec expert_curriculum(const QuickstartConfig& qs) {
+  curricula::CurriculumSpec bc;
+  bc.name = "quickstart expert data";
+  bc.data_dir = qs.out;
+  std::string expert_store;
+  double expert_success = -1;
+  for (const char* store : {"ppo_lp/episodes", "ppo_td/episodes"}) {
+    auto l = level("expert", store, qs.test_difficulty);
+    l.pick = "last";
+    l.count = qs.bc_episodes;
+    curricula::CurriculumSpec probe = bc;
+    probe.levels = {l};
+    const auto resolved = curricula::resolve_curriculum(probe, "quickstart");
+    double wins = 0;
+    for (const auto& e : resolved.levels[0].episodes) wins += e.success;
+    const double rate = wins / std::max<size_t>(1, resolved.levels[0].episodes.size());
+    spdlog::info("quickstart: {} last {} episodes at the test level: success {:.3f}", store, qs.bc_episodes, rate);
+    if (rate > expert_success) {
+      expert_success = rate;
+      expert_store = store;
+      bc.levels = {l};
+    }
+  }
+  spdlog::info("quickstart: BC w/ expert data trains on {}", expert_store);
+  return bc;
+}
+
+// DT or AT (key dt_md, dt_sd, at_md, at_sd) from the experiment's baseline config, on `curriculum`.
+baselines::BaselineConfig baseline_config(const QuickstartConfig& qs, const std::string& key,
+                                          const curricula::CurriculumSpec& curriculum,
+                                          const std::vector<std::string>& obs_keys, int64_t n_actions) {
+  const bool dt = key.rfind("dt", 0) == 0;
+  const std::string& file = dt ? qs.dt_config : qs.at_config;
+  const std::string field = dt ? "dt_config" : "at_config";
+  if (file.empty())
+    fail_input("quickstart", field, "a `cec train` baseline config (method " + key.substr(0, 2) + ") for method " + key,
+               "nothing");
+  baselines::BaselineConfig bc = config::load_baseline_config(file, {});
+  if (bc.method != key.substr(0, 2))
+    fail_input(file, "method", key.substr(0, 2) + " (it is the quickstart's " + field + ")", "'" + bc.method + "'");
+  bc.name = key;
+  bc.runs_dir = qs.out;
+  bc.data_file.clear();
+  bc.data.curriculum = curriculum;
+  bc.data.loader.obs_keys = obs_keys;
+  auto& model = dt ? bc.dt.model : bc.at.model;
+  auto& optim = dt ? bc.dt.optim : bc.at.optim;
+  model.observations = qs.policy.observations();
+  model.encoder = qs.policy.encoder();  // the baseline config's own encoder widths stay
+  model.n_actions = n_actions;
+  if (qs.baseline_steps > 0) {
+    bc.train.steps = qs.baseline_steps;
+    optim.total_steps = qs.baseline_steps;
+    optim.warmup_steps = std::min(optim.warmup_steps, std::max<int64_t>(1, qs.baseline_steps / 10));
+    bc.train.checkpoint_every = std::min(bc.train.checkpoint_every, qs.baseline_steps);
+    bc.train.log_every = std::min(bc.train.log_every, qs.baseline_steps);
+  }
+  baselines::validate(bc, "quickstart " + key + " (from " + file + ")");
+  return bc;
+}
+
+std::string run_baseline(const baselines::BaselineConfig& bc) {
+  const std::string dir = bc.run_dir();
+  const auto done = train::list_checkpoints(dir + "/checkpoints");
+  if (!done.empty() && done.back().first >= bc.train.steps) {
+    spdlog::info("quickstart: reusing {}", dir);
+    return dir;
+  }
+  spdlog::info("quickstart: training {}", dir);
+  baselines::run_baseline_training(bc, /*resume=*/true, config::dump(config::to_yaml(bc)), "quickstart " + bc.name);
+  return dir;
+}
+
+// "Context 100" -> "context_100": a run-folder name.
+std::string slug(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (std::isalnum(static_cast<unsigned char>(c))) out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    else if (!out.empty() && out.back() != '_') out += '_';
+  }
+  while (!out.empty() && out.back() == '_') out.pop_back();
+  return out.empty() ? "variant" : out;
+}
+
+std::string format_level(double d) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", d);
+  return buf;
+}
+
+std::string label_of(const std::string& key) {
+  for (const auto& m : method_infos())
+    if (key == m.key) return m.label;
+  return key;
 }
 
 int run_quickstart(const std::vector<std::string>& argv) {
@@ -188,13 +414,68 @@ int run_quickstart(const std::vector<std::string>& argv) {
                  std::chrono::duration<double>(now - t0).count() / 60.0);
     last = now;
   };
-  const core::Args args(argv);
-  args.allow_only({});
+  const core::Args args(argv, {"--check"});
+  args.allow_only({"--check"});
+  const bool check_only = args.has("--check");
   const std::string file = args.positionals().empty() ? "" : args.positionals()[0];
   QuickstartConfig qs;
-  config::from_yaml(config::load_with_overrides(file, args.overrides()), qs, "", file.empty() ? "quickstart" : file);
-  core::ensure_dir(qs.out);
-  core::atomic_write_text(qs.out + "/config.yaml", config::dump(config::to_yaml(qs)));
+  const std::string where = file.empty() ? "quickstart" : file;
+  config::from_yaml(config::load_with_overrides(file, args.overrides(), {"dt_config", "at_config"}), qs, "", where);
+
+  // The methods, checked and expanded ("all": every one, in table order).
+  std::vector<std::string> methods;
+  {
+    std::string allowed = "all";
+    for (const auto& m : method_infos()) allowed += std::string(", ") + m.key;
+    for (const auto& key : qs.methods) {
+      if (key == "all") {
+        for (const auto& m : method_infos()) methods.push_back(m.key);
+        continue;
+      }
+      if (label_of(key) == key) fail_input(where, "methods", "a list of: " + allowed, "'" + key + "'");
+      methods.push_back(key);
+    }
+    std::vector<std::string> unique;
+    for (const auto& k : methods)
+      if (std::find(unique.begin(), unique.end(), k) == unique.end()) unique.push_back(k);
+    methods = unique;
+    if (methods.empty() && qs.td_variants.empty() && qs.generalisation.empty())
+      fail_input(where, "methods", "at least one method (or a td_variant / generalisation probe)", "none");
+  }
+  auto wants = [&](const std::string& key) { return std::find(methods.begin(), methods.end(), key) != methods.end(); };
+  for (size_t i = 0; i < qs.td_variants.size(); ++i) {
+    const auto& v = qs.td_variants[i];
+    const std::string at = "td_variants[" + std::to_string(i) + "]";
+    if (v.row.empty()) fail_input(where, at + ".row", "the variant's table row, e.g. Medium", "nothing");
+    for (double d : v.levels)
+      if (std::find(qs.train_levels.begin(), qs.train_levels.end(), d) == qs.train_levels.end())
+        fail_input(where, at + ".levels", "a subset of train_levels", format_level(d));
+    if (v.sequencing != "fixed" && v.sequencing != "auto")
+      fail_input(where, at + ".sequencing", "fixed or auto", "'" + v.sequencing + "'");
+  }
+  for (size_t i = 0; i < qs.generalisation.size(); ++i)
+    if (qs.generalisation[i].setting.empty())
+      fail_input(where, "generalisation[" + std::to_string(i) + "].setting", "the probe's table column", "nothing");
+
+  // The policy's observation shapes and action count follow the env (e.g. Watermaze: 15 actions).
+  int64_t n_actions = 0;
+  {
+    envs::maze::MazeEnvOptions env = qs.env;
+    env.difficulty = qs.test_difficulty;
+    const auto probe = envs::maze::make_env(env, where + " env");
+    const auto& spec = probe->spec();
+    check(!spec.action.continuous(), "quickstart: maze actions are discrete");
+    n_actions = spec.action.num_actions;
+    auto observations = qs.policy.observations();
+    for (auto& o : observations) {
+      const int f = spec.field(o.key);
+      if (f < 0) fail_input(where, "policy.observations", "keys the env gives (" + qs.env.observation + " view)", "'" + o.key + "'");
+      o.shape = spec.observations[f].shape;
+    }
+    qs.policy.observations(observations);
+    qs.policy.categorical().n_actions(n_actions);
+  }
+  const std::vector<std::string> obs_keys = obs_keys_of(qs.policy);
 
   // 1. Source agents.
   rl::PpoOptions lp = qs.ppo;
@@ -208,6 +489,96 @@ int run_quickstart(const std::vector<std::string>& argv) {
   td.levels.push_back(qs.test_difficulty);
   td.frames_per_level.assign(td.levels.size(), qs.td_frames_per_level);
   td.seed = lp.seed + 1;
+  rl::validate(lp, where + " (ppo_lp)");
+  rl::validate(td, where + " (ppo_td)");
+  qs.eval.validate(where);
+
+  // 2. CEC and the baselines (their configs are built and checked before anything runs).
+  curricula::CurriculumSpec lp_curriculum;
+  lp_curriculum.name = "quickstart learning progress";
+  lp_curriculum.data_dir = qs.out;
+  auto lp_level = level("learning progress", "ppo_lp/episodes", qs.test_difficulty);
+  lp_level.pick = "even";
+  lp_level.count = qs.lp_episodes;
+  lp_level.split = qs.lp_levels;
+  lp_curriculum.levels = {lp_level};
+  // Single-difficulty data (DT/AT SD): the same episodes as one level (AT's chains stay in a level).
+  curricula::CurriculumSpec sd_curriculum = lp_curriculum;
+  sd_curriculum.name = "quickstart single difficulty";
+  sd_curriculum.levels[0].split = 1;
+
+  auto td_curriculum_of = [&](const std::vector<double>& levels, int64_t per_level) {
+    curricula::CurriculumSpec c;
+    c.name = "quickstart task difficulty";
+    c.data_dir = qs.out;
+    for (double d : levels) {
+      auto l = level("difficulty " + std::to_string(d), "ppo_td/episodes", d);
+      l.pick = "last";
+      l.count = per_level;
+      c.levels.push_back(l);
+    }
+    return c;
+  };
+  const curricula::CurriculumSpec td_curriculum = td_curriculum_of(qs.train_levels, qs.td_episodes_per_level);
+
+  // The training jobs, run side by side (one LibTorch thread each: small models are faster so).
+  struct Job {
+    std::string name;
+    std::function<std::string()> run;
+  };
+  std::vector<Job> jobs;
+  auto cec_job = [&](const std::string& name, const curricula::CurriculumSpec& curriculum, int64_t c_max,
+                     bool cross_episodic, int64_t context_len) {
+    const train::TrainConfig tc = cec_config(qs, name, curriculum, c_max, cross_episodic, context_len);
+    jobs.push_back({name, [tc] { return run_cec(tc); }});
+  };
+  const bool td_needed = wants("td_auto") || wants("td_fixed");
+  if (td_needed) cec_job("cec_td", td_curriculum, qs.td_c_max, true, 0);
+  if (wants("lp")) cec_job("cec_lp", lp_curriculum, 1, true, 0);
+  if (wants("td_no_cross")) cec_job("cec_td_no_cross_episodic", td_curriculum, qs.td_c_max, false, 0);
+  if (wants("lp_no_cross")) cec_job("cec_lp_no_cross_episodic", lp_curriculum, 1, false, 0);
+  if (wants("bc_expert")) {
+    cec_config(qs, "bc_expert", lp_curriculum, qs.td_c_max, false, 0);  // checks the options now
+    jobs.push_back({"bc_expert", [&qs] { return run_cec(cec_config(qs, "bc_expert", expert_curriculum(qs), qs.td_c_max, false, 0)); }});
+  }
+  std::vector<std::string> variant_runs;  // run name of each td_variant
+  for (const auto& v : qs.td_variants) {
+    const bool same = (v.levels.empty() || v.levels == qs.train_levels) &&
+                      (v.episodes_per_level == 0 || v.episodes_per_level == qs.td_episodes_per_level) &&
+                      (v.context_len == 0 || v.context_len == qs.policy.txl().context_len());
+    if (same) {
+      if (!td_needed && std::none_of(jobs.begin(), jobs.end(), [](const Job& j) { return j.name == "cec_td"; }))
+        cec_job("cec_td", td_curriculum, qs.td_c_max, true, 0);
+      variant_runs.push_back("cec_td");
+      continue;
+    }
+    const std::string name = "cec_td_" + slug(v.row);
+    cec_job(name,
+            td_curriculum_of(v.levels.empty() ? qs.train_levels : v.levels,
+                             v.episodes_per_level > 0 ? v.episodes_per_level : qs.td_episodes_per_level),
+            qs.td_c_max, true, v.context_len);
+    variant_runs.push_back(name);
+  }
+  for (const char* key : {"dt_md", "dt_sd", "at_md", "at_sd"}) {
+    if (!wants(key)) continue;
+    const std::string k = key;
+    const auto& curriculum = k.substr(3) == "md" ? td_curriculum : sd_curriculum;
+    const baselines::BaselineConfig bc = baseline_config(qs, k, curriculum, obs_keys, n_actions);
+    jobs.push_back({k, [bc] { return run_baseline(bc); }});
+  }
+  if (check_only) {
+    std::printf("%s: valid. Source agents: ppo_lp (%lld frames at %g), ppo_td (levels", where.c_str(),
+                static_cast<long long>(lp.total_frames), qs.test_difficulty);
+    for (double d : td.levels) std::printf(" %g", d);
+    std::printf("). Training runs:");
+    for (const auto& j : jobs) std::printf(" %s", j.name.c_str());
+    std::printf(". Evaluations: %zu main rows, %zu probes, %zu variants.\n", qs.main_evaluation ? methods.size() : 0,
+                qs.generalisation.size(), qs.td_variants.size());
+    return 0;
+  }
+  core::ensure_dir(qs.out);
+  core::atomic_write_text(qs.out + "/config.yaml", config::dump(config::to_yaml(qs)));
+
   // The two source agents are small networks: one LibTorch thread each, side by side on the two
   // cores, is faster than both threads for one agent after the other.
   {
@@ -227,72 +598,19 @@ int run_quickstart(const std::vector<std::string>& argv) {
   }
   stage_done("1. source agents");
 
-  // 2. CEC and the baselines.
-  curricula::CurriculumSpec lp_curriculum;
-  lp_curriculum.name = "quickstart learning progress";
-  lp_curriculum.data_dir = qs.out;
-  auto lp_level = level("learning progress", "ppo_lp/episodes", qs.test_difficulty);
-  lp_level.pick = "even";
-  lp_level.count = qs.lp_episodes;
-  lp_level.split = qs.lp_levels;
-  lp_curriculum.levels = {lp_level};
 
-  curricula::CurriculumSpec td_curriculum;
-  td_curriculum.name = "quickstart task difficulty";
-  td_curriculum.data_dir = qs.out;
-  for (double d : qs.train_levels) {
-    auto l = level("difficulty " + std::to_string(d), "ppo_td/episodes", d);
-    l.pick = "last";
-    l.count = qs.td_episodes_per_level;
-    td_curriculum.levels.push_back(l);
-  }
-
-  // BC's expert: whichever oracle's last episodes at the test level succeed more often.
-  curricula::CurriculumSpec bc_curriculum;
-  bc_curriculum.name = "quickstart expert data";
-  bc_curriculum.data_dir = qs.out;
-  std::string expert_store;
-  double expert_success = -1;
-  for (const char* store : {"ppo_lp/episodes", "ppo_td/episodes"}) {
-    auto l = level("expert", store, qs.test_difficulty);
-    l.pick = "last";
-    l.count = qs.bc_episodes;
-    curricula::CurriculumSpec probe = bc_curriculum;
-    probe.levels = {l};
-    const auto resolved = curricula::resolve_curriculum(probe, "quickstart");
-    double wins = 0;
-    for (const auto& e : resolved.levels[0].episodes) wins += e.success;
-    const double rate = wins / std::max<size_t>(1, resolved.levels[0].episodes.size());
-    spdlog::info("quickstart: {} last {} episodes at the test level: success {:.3f}", store, qs.bc_episodes, rate);
-    if (rate > expert_success) {
-      expert_success = rate;
-      expert_store = store;
-      bc_curriculum.levels = {l};
-    }
-  }
-  spdlog::info("quickstart: BC w/ expert data trains on {}", expert_store);
-
-  // Side by side, one LibTorch thread each (small models: faster than one after the other).
-  struct Job {
-    std::string name;
-    const curricula::CurriculumSpec* curriculum;
-    int64_t c_max;
-    bool cross_episodic;
-  };
-  const std::vector<Job> jobs{{"cec_lp", &lp_curriculum, 1, true},
-                              {"cec_td", &td_curriculum, qs.td_c_max, true},
-                              {"cec_lp_no_cross_episodic", &lp_curriculum, 1, false},
-                              {"cec_td_no_cross_episodic", &td_curriculum, qs.td_c_max, false},
-                              {"bc_expert", &bc_curriculum, qs.td_c_max, false}};
-  std::vector<std::string> dirs(jobs.size());
+  std::map<std::string, std::string> dirs;  // job name -> run folder
   {
     const int threads = core::compute_threads();
     core::set_compute_threads(std::max(1, threads / std::max(1, qs.imitation_parallel)));
     std::atomic<size_t> next{0};
+    std::mutex mutex;
     auto worker = [&] {
       for (size_t i; (i = next++) < jobs.size();) {
         try {
-          dirs[i] = run_cec(qs, jobs[i].name, *jobs[i].curriculum, jobs[i].c_max, jobs[i].cross_episodic);
+          const std::string dir = jobs[i].run();
+          std::lock_guard<std::mutex> lock(mutex);
+          dirs[jobs[i].name] = dir;
         } catch (...) {
           next = jobs.size();  // the other worker starts no new run
           throw;
@@ -312,68 +630,107 @@ int run_quickstart(const std::vector<std::string>& argv) {
     core::set_compute_threads(threads);
     if (error) std::rethrow_exception(error);
   }
-  const std::string &cec_lp = dirs[0], &cec_td = dirs[1], &no_xattn = dirs[2], &td_no_xattn = dirs[3], &bc = dirs[4];
   stage_done("2. imitation training");
 
-  // 3. Evaluation.
+  // 3. Evaluation. The main rows, then each generalisation probe, then the task-difficulty variants.
   struct Method {
-    std::string label, kind, path;
+    std::string key, label, kind, path;
     bool reset_each_episode;
     std::string sequencing;
+    std::vector<double> levels;
   };
-  const std::vector<Method> methods{
-      {"Ours (TD, fixed)", "cec", cec_td, false, "fixed"},
-      {"Ours (LP)", "cec", cec_lp, false, "none"},
-      {"Ours (TD) w/o cross-episodic attention", "cec", td_no_xattn, true, "fixed"},
-      {"Ours (LP) w/o cross-episodic attention", "cec", no_xattn, true, "none"},
-      {"BC w/ expert data", "cec", bc, true, "none"},
-      {"RL oracle", "ppo", qs.out + "/ppo_lp", false, "none"},
-      {"Curriculum RL oracle", "ppo", qs.out + "/ppo_td", false, "none"},
+  auto method_of = [&](const std::string& key) -> Method {
+    const std::string label = label_of(key);
+    if (key == "td_auto") return {key, label, "cec", dirs.at("cec_td"), false, "auto", qs.train_levels};
+    if (key == "td_fixed") return {key, label, "cec", dirs.at("cec_td"), false, "fixed", qs.train_levels};
+    if (key == "lp") return {key, label, "cec", dirs.at("cec_lp"), false, "none", {}};
+    if (key == "td_no_cross")
+      return {key, label, "cec", dirs.at("cec_td_no_cross_episodic"), true, "fixed", qs.train_levels};
+    if (key == "lp_no_cross") return {key, label, "cec", dirs.at("cec_lp_no_cross_episodic"), true, "none", {}};
+    if (key == "bc_expert") return {key, label, "cec", dirs.at("bc_expert"), true, "none", {}};
+    if (key == "rl_oracle") return {key, label, "ppo", qs.out + "/ppo_lp", false, "none", {}};
+    if (key == "curriculum_rl_oracle") return {key, label, "ppo", qs.out + "/ppo_td", false, "none", {}};
+    return {key, label, "cec", dirs.at(key), false, "none", {}};  // DT, AT
   };
-  std::vector<eval::MethodResult> rows;
-  for (const auto& m : methods) {
+  auto evaluate = [&](const Method& m, const std::string& eval_name, const envs::maze::MazeEnvOptions& env,
+                      double test_difficulty, const std::string& setting) {
     eval::EvalConfig ec;
-    ec.name = "eval_" + std::filesystem::path(m.path).filename().string();
+    ec.name = eval_name;
     ec.runs_dir = qs.out;
     ec.policy = m.kind;
     ec.reset_each_episode = m.reset_each_episode;
     ec.label = m.label;
-    ec.env = qs.env;
-    ec.env.difficulty = qs.test_difficulty;
+    ec.setting = setting;
+    ec.env = env;
+    ec.env.difficulty = test_difficulty;
     ec.eval = qs.eval;
     ec.eval.sequencing.mode = m.sequencing;
-    ec.eval.sequencing.levels = m.sequencing == "none" ? std::vector<double>{} : qs.train_levels;
-    ec.eval.sequencing.test_difficulty = qs.test_difficulty;
+    ec.eval.sequencing.levels = m.sequencing == "none" ? std::vector<double>{} : m.levels;
+    ec.eval.sequencing.test_difficulty = test_difficulty;
     std::string resolved;
     auto policy = cli::load_eval_policy(m.kind, m.path, m.reset_each_episode, m.label, &resolved, ec.greedy, ec.eval.seed);
-    const std::string out_dir = qs.out + "/" + ec.name;
-    auto row = eval::run_evaluation(ec, *policy, m.path, out_dir);
-    spdlog::info("quickstart: {}: {:.1f} +- {:.1f}", m.label, 100 * row.score.mean, 100 * row.score.std);
-    rows.push_back(row);
+    auto row = eval::run_evaluation(ec, *policy, m.path, qs.out + "/" + ec.name);
+    spdlog::info("quickstart: {}{}: {:.1f} +- {:.1f}", m.label, setting.empty() ? "" : " on " + setting,
+                 100 * row.paper_score().mean, 100 * row.paper_score().std);
+    return row;
+  };
+  std::vector<eval::MethodResult> rows;
+  if (qs.main_evaluation)
+    for (const auto& key : methods)
+      rows.push_back(evaluate(method_of(key), "eval_" + key, qs.env, qs.test_difficulty, qs.setting));
+  std::vector<std::pair<std::string, std::vector<eval::MethodResult>>> extra_tables;
+  for (size_t p = 0; p < qs.generalisation.size(); ++p) {
+    const Probe& probe = qs.generalisation[p];
+    envs::maze::MazeEnvOptions env = qs.env;
+    if (!probe.task.empty()) env.task = probe.task;
+    if (probe.action_repeat > 0) env.action_repeat = probe.action_repeat;
+    const double d = probe.test_difficulty >= 0 ? probe.test_difficulty : qs.test_difficulty;
+    std::vector<eval::MethodResult> probe_rows;
+    // The paper's generalisation rows: one task-difficulty agent (fixed sequencing), no ablations.
+    for (const auto& key : methods) {
+      if (key == "td_auto" || key == "td_no_cross" || key == "lp_no_cross") continue;
+      Method m = method_of(key);
+      if (key == "td_fixed") m.label = "Ours (TD)";
+      probe_rows.push_back(evaluate(m, "eval_" + slug(probe.setting) + "_" + key, env, d, probe.setting));
+    }
+    extra_tables.emplace_back(probe.setting, probe_rows);
   }
-
+  if (!qs.td_variants.empty()) {
+    std::vector<eval::MethodResult> variant_rows;
+    for (size_t i = 0; i < qs.td_variants.size(); ++i) {
+      const TdVariant& v = qs.td_variants[i];
+      const Method m{"variant", v.row, "cec", dirs.at(variant_runs[i]), false, v.sequencing,
+                     v.levels.empty() ? qs.train_levels : v.levels};
+      variant_rows.push_back(evaluate(m, "eval_" + variant_runs[i] + "_" + v.sequencing, qs.env, qs.test_difficulty,
+                                      qs.setting));
+    }
+    extra_tables.emplace_back("Task-difficulty variants", variant_rows);
+  }
   stage_done("3. evaluation");
 
   // 4. Report.
   const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60.0;
-  const std::string table = eval::markdown_table(rows);
+  std::string table = rows.empty() ? "" : eval::markdown_table(rows);
+  for (const auto& [title, t] : extra_tables) table += "\n### " + title + "\n\n" + eval::markdown_table(t);
   char header[512];
   std::snprintf(header, sizeof header,
-                "# Quickstart: CEC on the re-created goal maze (CPU scale)\n\n"
-                "Task: %s, %s view, test level %g rooms, train levels",
-                qs.env.task.c_str(), qs.env.observation.c_str(), qs.test_difficulty);
+                "# %s on the re-created %s (CPU scale)\n\n"
+                "Task: %s, %s view, test level %g, train levels",
+                qs.title.c_str(), qs.env.task.c_str(), qs.env.task.c_str(), qs.env.observation.c_str(),
+                qs.test_difficulty);
   std::string report = header;
-  for (double d : qs.train_levels) report += " " + std::to_string(static_cast<int>(d));
-  char tail[512];
+  for (double d : qs.train_levels) report += " " + format_level(d);
+  char tail[640];
   std::snprintf(tail, sizeof tail,
-                ". Success rate %% over %d runs of %d test episodes (max over sliding windows of a quarter of "
-                "the episodes; mean ± std over runs). This is the project's own re-creation of the DeepMind Lab "
-                "task at CPU scale, not DeepMind Lab: compare the ordering of methods with the paper's Goal Maze "
-                "results (Table 1), not the numbers. Took %.1f minutes (this run, including reused stages).\n\n",
+                ". Success rate %% over %d runs of %d test episodes, mean ± std over runs: the paper's rule per "
+                "row (max over sliding windows of a quarter of the episodes for the in-context methods, plain "
+                "success for oracles and baselines; both are shown). This is the project's own re-creation of "
+                "the DeepMind Lab task at CPU scale, not DeepMind Lab: compare the ordering of methods with the "
+                "paper's results, not the numbers. Took %.1f minutes (this run, including reused stages).\n\n",
                 qs.eval.runs, qs.eval.sequencing.test_episodes, minutes);
   report += tail + table + "\n![success](success.png)\n";
   core::atomic_write_text(qs.out + "/report.md", report);
-  eval::write_bar_chart(rows, "Goal maze (re-created, CPU scale): success %", qs.out + "/success.png");
+  if (!rows.empty()) eval::write_bar_chart(rows, qs.title + " (" + qs.env.task + ", re-created, CPU scale): success %", qs.out + "/success.png");
   std::printf("\n%s\nreport: %s/report.md, chart: %s/success.png (%.1f min)\n", table.c_str(), qs.out.c_str(),
               qs.out.c_str(), minutes);
   return 0;

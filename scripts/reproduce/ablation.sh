@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Paper Table 3: the same agents trained on the same curricular data without cross-episodic
+# attention (the memory masked at every episode start in training, wiped at every episode start
+# in evaluation). Maze: "Ours" is Ours (TD) with fixed sequencing, the main figure's best row, and
+# its ablation; both come from the maze experiment (reused from main_results.sh in the same --out).
+# Lift / Can: the expertise-curriculum agent of robomimic_mh.sh and its ablation.
+DESCRIPTION="Cross-episodic attention ablation (paper Table 3) on the re-created maze tasks and MuJoCo Lift/Can."
+source "$(dirname "$0")/lib.sh"
+parse_args "$@"
+for task in "${MAZE_TASKS[@]}"; do maze_experiment "$task" methods=[td_fixed,td_no_cross]; done
+IMG=""
+EVAL_EXTRA=()
+if [ "$SCALE" = paper ]; then IMG=_image; EVAL_EXTRA=(manip.cameras=true); fi
+for task in lift can; do
+  [ "$SCALE" = paper ] && DEMOS_EXTRA=(--images) || DEMOS_EXTRA=()
+  demos "$task" "${DEMOS_EXTRA[@]}"
+  if [ -n "$IMG" ]; then SRC="data.curriculum.sources=[$task/mh/image.hdf5]"; else SRC="data.curriculum.sources=[$task/mh/low_dim.hdf5]"; fi
+  train_run "${task}_cec" "train_${task}_mh$IMG.yaml" "$SRC"
+  train_run "${task}_cec_no_cross" "train_${task}_mh$IMG.yaml" "$SRC" train.cross_episodic=false
+  eval_run "eval_${task}_cec" "${task}_cec" "eval_$task.yaml" "Ours" "${EVAL_EXTRA[@]}"
+  eval_run "eval_${task}_cec_no_cross" "${task}_cec_no_cross" "eval_$task.yaml" "Ours w/o cross-episodic attention" \
+    reset_each_episode=true "${EVAL_EXTRA[@]}"
+done
+report ablation $(maze_evals td_fixed td_no_cross) "$OUT"/robomimic/eval_{lift,can}_{cec,cec_no_cross} -- \
+  --rename "Ours (TD, fixed)=Ours" --rename "Ours (TD) w/o cross-episodic attention=Ours w/o cross-episodic attention"
