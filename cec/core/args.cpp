@@ -10,13 +10,15 @@ Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& sw
     const std::string& a = argv[i];
     if (a.rfind("--", 0) == 0) {
       const auto eq = a.find('=');
+      std::string flag = a, value;
       if (eq != std::string::npos) {
-        flags_[a.substr(0, eq)] = a.substr(eq + 1);
-      } else if (switches.count(a) || i + 1 >= argv.size() || argv[i + 1].rfind("--", 0) == 0) {
-        flags_[a] = "";
-      } else {
-        flags_[a] = argv[++i];
+        flag = a.substr(0, eq);
+        value = a.substr(eq + 1);
+      } else if (!switches.count(a) && i + 1 < argv.size() && argv[i + 1].rfind("--", 0) != 0) {
+        value = argv[++i];
       }
+      flags_[flag] = value;
+      ordered_.emplace_back(flag, value);
     } else if (a.find('=') != std::string::npos) {
       overrides_.push_back(a);
     } else {
@@ -28,6 +30,13 @@ Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& sw
 std::string Args::get(const std::string& flag, const std::string& fallback) const {
   auto it = flags_.find(flag);
   return it == flags_.end() ? fallback : it->second;
+}
+
+std::vector<std::string> Args::get_all(const std::string& flag) const {
+  std::vector<std::string> out;
+  for (const auto& [f, v] : ordered_)
+    if (f == flag) out.push_back(v);
+  return out;
 }
 
 double Args::get_double(const std::string& flag, double fallback) const {

@@ -16,6 +16,8 @@ class Args {
   const std::vector<std::string>& overrides() const { return overrides_; }
   bool has(const std::string& flag) const { return flags_.count(flag) > 0; }
   std::string get(const std::string& flag, const std::string& fallback = "") const;
+  // Every value of a flag given several times, in command-line order (get() returns the last).
+  std::vector<std::string> get_all(const std::string& flag) const;
   // Names the flag in the error when the value is not a number.
   double get_double(const std::string& flag, double fallback) const;
   long long get_int(const std::string& flag, long long fallback) const;
@@ -27,6 +29,7 @@ class Args {
  private:
   std::vector<std::string> positionals_, overrides_;
   std::map<std::string, std::string> flags_;
+  std::vector<std::pair<std::string, std::string>> ordered_;  // every (flag, value) as given
 };
 
 }  // namespace cec::core

@@ -7,6 +7,7 @@
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/core/json.h"
+#include "cec/eval/summary.h"
 #include "envs/video.h"
 
 namespace cec::eval {
@@ -76,8 +77,11 @@ MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const 
   if (video) video->close();
 
   write_episode_csv(result, out_dir + "/episodes.csv");
+  // robomimic's protocol scores every policy on Lift and Can by plain success.
+  const bool window = config.suite != "manip" && policy.scored_by_window();
   MethodResult row{config.label.empty() ? source : config.label, result.score, config.eval.runs, source, result.plain,
-                   policy.scored_by_window()};
+                   window};
+  const std::string task = config.suite == "manip" ? config.manip.task : config.env.task;
   std::string scores = "[", plain = "[";
   for (size_t i = 0; i < result.run_scores.size(); ++i) {
     scores += (i ? ", " : "") + std::to_string(result.run_scores[i]);
@@ -88,7 +92,8 @@ MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const 
   summary.add("method", row.method)
       .add("source", source)
       .add("suite", config.suite)
-      .add("task", config.suite == "manip" ? config.manip.task : config.env.task)
+      .add("task", task)
+      .add("setting", config.setting.empty() ? task_display_name(task) : config.setting)
       .add("test_difficulty", test_difficulty)
       .add("sequencing", config.eval.sequencing.mode)
       .add("runs", config.eval.runs)

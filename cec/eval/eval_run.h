@@ -21,6 +21,9 @@ struct EvalConfig {
   // attention); CEC keeps the memory for the whole run.
   bool reset_each_episode = false;
   std::string label;  // method name in tables; empty = the checkpoint path
+  // The table column this evaluation belongs to (`cec report`, docs/evaluation.md), for example
+  // "Goal Maze (obstructed)"; empty = the task's display name (task_display_name).
+  std::string setting;
   // true: argmax actions for CEC, baselines and RL oracles alike (the release's evaluation, used by
   // every table); false: actions sampled from each policy, as the PPO agents acted while recording.
   bool greedy = true;
@@ -52,6 +55,7 @@ struct EvalConfig {
     v("policy", policy);
     v("reset_each_episode", reset_each_episode);
     v("label", label);
+    v("setting", setting);
     v("greedy", greedy);
     v("gmm_eval", gmm_eval);
     v("suite", suite);
@@ -75,7 +79,10 @@ std::unique_ptr<envs::Env> make_eval_env(const EvalConfig& config, const std::st
 
 // Evaluates `policy` on the config's env and writes <out_dir>/episodes.csv and summary.json (and
 // config.video when set). The test difficulty is eval.sequencing.test_difficulty, or the env's
-// when that is < 0 (manip: none, 0).
+// when that is < 0 (manip: none, 0). The paper's rule (summary "paper_rule",
+// MethodResult::scored_by_window) is the policy's on the maze suite and plain success on manip
+// (robomimic's protocol, for every policy). summary.json's "setting" is config.setting or the
+// task's display name.
 MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const std::string& source,
                             const std::string& out_dir);
 

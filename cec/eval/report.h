@@ -1,5 +1,5 @@
 // Reports of evaluation results: the markdown table (method x success mean +- std over runs, with
-// the run folders it came from) and a bar chart PNG.
+// the run folders it came from), a bar chart PNG, and the grouped bar chart of `cec report`.
 #pragma once
 #include <string>
 #include <vector>
@@ -26,5 +26,31 @@ struct MethodResult {
 std::string markdown_table(const std::vector<MethodResult>& results);
 // Bars of mean success with std whiskers; written atomically.
 void write_bar_chart(const std::vector<MethodResult>& results, const std::string& title, const std::string& path);
+
+// A grouped bar chart (`cec report`): one group of bars per table column, one bar per series (table
+// row) in each group, std whiskers, an optional marker per bar (the paper's number) and a legend.
+struct BarSeries {
+  std::string label;
+  std::vector<double> value;      // per group; NaN = no bar
+  std::vector<double> std;        // per group (may be empty); NaN or <= 0 = no whisker
+  std::vector<double> reference;  // per group (may be empty); NaN = no marker
+};
+struct GroupedBarChart {
+  std::string title;
+  std::vector<std::string> groups;
+  std::vector<BarSeries> series;
+  // true: values are fractions drawn on a 0-100 % axis; false: ratios on a 0..max axis (at least 1).
+  bool percent = true;
+  std::string reference_label = "paper";  // legend entry of the markers (shown when any is set)
+};
+struct ChartSize {
+  int width = 0, height = 0;
+};
+// The picture's size: width max(480, 60 + 40 + G * (max(S * 16, 48) + 40)), height 50 + 300 +
+// 60 + 18 * legend entries + 10 (legend entries: S, plus one when any marker is set). Ratio charts
+// draw a grey line at 1.
+ChartSize grouped_bar_chart_size(size_t groups, size_t series, bool markers);
+// Written atomically as a PNG.
+void write_grouped_bar_chart(const GroupedBarChart& chart, const std::string& path);
 
 }  // namespace cec::eval

@@ -1,5 +1,6 @@
 // The evaluator on Lift: a scripted better operator as an EvalPolicy scores 100% with early stops,
-// an idle policy 0%, and the video of run 0 holds one frame per state of its recorded episodes.
+// an idle policy 0%, the video of run 0 holds one frame per state of its recorded episodes, and
+// summary.json names the setting and the plain rule (robomimic's protocol for every policy).
 #include <torch/torch.h>
 // After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
 #include <catch2/catch.hpp>
@@ -8,7 +9,9 @@
 #include <opencv2/videoio.hpp>
 
 #include "cec/core/error.h"
+#include "cec/core/fs.h"
 #include "cec/eval/eval_run.h"
+#include "cec/eval/summary.h"
 #include "cec/eval/evaluator.h"
 #include "envs/manip/demonstrator.h"
 #include "envs/manip/manip_task_env.h"
@@ -160,4 +163,30 @@ TEST_CASE("video writer: frames are letterboxed into the fixed size, mp4 and avi
     CHECK(side[2] < 60);
   }
   CHECK_THROWS_AS(envs::VideoWriter(dir + "/v.gif", 32, 16, 10), cec::InputError);
+}
+
+TEST_CASE("manip evaluation: summary.json has the setting and the paper's rule is plain for every policy", "[manip]") {
+  const std::string dir = std::string(CEC_BINARY_DIR) + "/test_manip_eval_rule";
+  std::filesystem::remove_all(dir);
+  eval::EvalConfig c;
+  c.name = "rule";
+  c.suite = "manip";
+  c.manip.horizon = 3;
+  c.eval = protocol(1, 1, 1);
+  c.label = "Ours";
+  // A policy scored by the window on the mazes (the CEC policy's default) is plain on Lift.
+  ConstantPolicy idle(torch::zeros({1, 7}));
+  REQUIRE(idle.scored_by_window());
+  const auto row = eval::run_evaluation(c, idle, "constant", dir);
+  CHECK_FALSE(row.scored_by_window);
+  const std::string summary = core::read_text(dir + "/summary.json");
+  CHECK_THAT(summary, Catch::Contains("\"setting\": \"Lift\"") && Catch::Contains("\"paper_rule\": \"plain\""));
+  const auto read = eval::read_summary(dir + "/summary.json");
+  CHECK(read.method == "Ours");
+  CHECK(read.setting == "Lift");
+  CHECK(read.rule == "plain");
+  CHECK(read.runs == 1);
+  c.setting = "Lift (custom)";
+  eval::run_evaluation(c, idle, "constant", dir);
+  CHECK(eval::read_summary(dir + "/summary.json").setting == "Lift (custom)");
 }
