@@ -45,7 +45,7 @@ cec_library(cec_train    cec/train   cec_models cec_data)
 cec_library(cec_rl       cec/rl      cec_models cec_envs cec_io cec_train ${OpenCV_LIBS})
 cec_library(cec_eval     cec/eval    cec_models cec_envs cec_train cec_data cec_rl ${OpenCV_LIBS})
 cec_library(cec_export   cec/export  cec_models cec_envs)
-cec_library(cec_baselines cec/baselines cec_models cec_data cec_train cec_eval)
+cec_library(cec_baselines cec/baselines cec_models cec_data cec_train cec_eval cec_export)
 cec_library(cec_config   cec/config  yaml-cpp cec_train cec_rl cec_eval cec_export cec_envs cec_curricula
             cec_baselines)
 

@@ -1,12 +1,14 @@
-// `cec export RUN_OR_CHECKPOINT --out policy.pt`: writes a trained CEC policy as a TorchScript
-// module (cec/export, docs/export.md), then loads the file back and checks one step against the
-// native model.
+// `cec export RUN_OR_CHECKPOINT --out policy.pt`: writes a trained CEC policy or baseline (DT, AT,
+// BC-RNN, BCQ, CQL: the run's config.yaml names its method) as a TorchScript module (cec/export,
+// cec/baselines/baseline_export.h, docs/export.md), then loads the file back and checks one step
+// against the native model.
 #include <torch/script.h>
 #include <torch/torch.h>
 
 #include <algorithm>
 #include <cstdio>
 
+#include "cec/baselines/baseline_export.h"
 #include "cec/cli/command.h"
 #include "cec/cli/policy_loading.h"
 #include "cec/core/args.h"
@@ -49,12 +51,44 @@ double self_check(const std::string& path, cec::models::CecPolicyImpl& policy) {
                    diff(params.at("mix_logits").toTensor(), native.params.mix_logits_nk)});
 }
 
+// A baseline run: the method's export, checked against its native evaluation policy's first step
+// (logits for DT / AT, actions for the continuous methods; BCQ with the native latents).
+int export_baseline_run(const std::string& source, const std::string& out, const std::string& preset) {
+  std::string checkpoint;
+  auto algorithm = cec::cli::load_baseline_algorithm(source, &checkpoint);
+  auto module = cec::baselines::export_baseline(*algorithm, {preset, checkpoint});
+  cec::exporting::save_exported(module, out);
+  auto loaded = cec::exporting::load_exported(out);
+  const double check_diff = cec::baselines::first_step_check(*algorithm, loaded);
+  if (!(check_diff < 1e-4))
+    throw cec::Error("cec export: " + out + " does not reproduce the " + algorithm->method() +
+                     " policy: its first step differs by " + std::to_string(check_diff) +
+                     " (tolerance 1e-4) from the native evaluation policy");
+  int64_t params = 0;
+  for (const auto& p : module.parameters()) params += p.numel();
+  std::printf("%s\n", cec::core::JsonLine()
+                          .add("exported", out)
+                          .add("checkpoint", checkpoint)
+                          .add("method", algorithm->method())
+                          .add("preset", module.attr("preset").toStringRef())
+                          .add("parameters", params)
+                          .add("check_max_abs_diff", check_diff)
+                          .add("check_compares", module.attr("action_discrete").toBool() ? "logits" : "actions")
+                          .add_raw("observation_spec", module.attr("observation_spec_json").toStringRef())
+                          .add_raw("action_spec", module.attr("action_spec_json").toStringRef())
+                          .add_raw("evaluation", module.attr("evaluation_json").toStringRef())
+                          .str()
+                          .c_str());
+  return 0;
+}
+
 int run_export(const std::vector<std::string>& argv) {
   cec::core::Args args(argv);
   args.allow_only({"--out", "--preset"});
-  const std::string source = args.positional(0, "RUN_OR_CHECKPOINT (a CEC run folder or checkpoint file)");
+  const std::string source = args.positional(0, "RUN_OR_CHECKPOINT (a CEC or baseline run folder or checkpoint file)");
   if (!args.has("--out")) cec::fail_input("cec export", "--out", "the path of the file to write (policy.pt)", "none");
   const std::string out = args.get("--out");
+  if (cec::cli::is_baseline_run(source)) return export_baseline_run(source, out, args.get("--preset", ""));
   std::string checkpoint;
   auto policy = cec::cli::load_cec_policy(source, &checkpoint);
   policy->eval();
@@ -82,12 +116,13 @@ int run_export(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-CEC_COMMAND("export", "write a trained CEC policy as a TorchScript module (docs/export.md)",
+CEC_COMMAND("export", "write a trained CEC policy or baseline as a TorchScript module (docs/export.md)",
             "cec export RUN_OR_CHECKPOINT --out policy.pt [--preset NAME]\n"
-            "  RUN_OR_CHECKPOINT  a CEC training run folder (its newest checkpoint) or a checkpoint file;\n"
-            "                     the policy options come from the run's config.yaml\n"
+            "  RUN_OR_CHECKPOINT  a CEC or baseline (dt, at, bc_rnn, bcq, cql) training run folder (its newest\n"
+            "                     checkpoint) or a checkpoint file; the options come from the run's config.yaml\n"
             "  --out              the file to write (TorchScript archive with the metadata)\n"
-            "  --preset           name recorded in the metadata (default: maze for categorical, manip for GMM)\n"
-            "The file is loaded back and its first step compared with the native model's (within 1e-4).\n"
+            "  --preset           name recorded in the metadata (default: maze for discrete actions, manip otherwise)\n"
+            "The file is loaded back and its first step compared with the native model's (within 1e-4;\n"
+            "for a baseline, its native evaluation policy's, as `cec eval` runs it with greedy settings).\n"
             "Run it with `cec-run-policy policy.pt --env TASK` or torch.jit.load in Python.",
             run_export);

@@ -60,15 +60,31 @@ class BaselinePolicy : public eval::EvalPolicy {
 
 }  // namespace
 
-std::unique_ptr<eval::EvalPolicy> load_baseline_policy(const std::string& run_or_checkpoint,
-                                                       const baselines::EvalSettings& settings,
-                                                       std::string* checkpoint_used) {
+std::unique_ptr<baselines::Algorithm> load_baseline_algorithm(const std::string& run_or_checkpoint,
+                                                              std::string* checkpoint_used) {
   const auto [run_dir, checkpoint] = run_and_checkpoint(run_or_checkpoint, "a baseline run folder or checkpoint file");
   const std::string config_path = run_config_path(run_or_checkpoint, run_dir);
   const auto config = config::load_baseline_config(config_path, {});
   baselines::validate(config, config_path);
   auto algorithm = baselines::make_algorithm(config);
   baselines::load_baseline_checkpoint(checkpoint, *algorithm);
+  if (checkpoint_used) *checkpoint_used = checkpoint;
+  return algorithm;
+}
+
+bool is_baseline_run(const std::string& path) {
+  if (!fs::exists(path)) return false;
+  const auto [run_dir, checkpoint] = run_and_checkpoint(path, "a run folder or checkpoint file");
+  (void)checkpoint;
+  const fs::path config_path = run_dir / "config.yaml";
+  return fs::exists(config_path) && baselines::is_baseline_method(run_method(config_path.string()));
+}
+
+std::unique_ptr<eval::EvalPolicy> load_baseline_policy(const std::string& run_or_checkpoint,
+                                                       const baselines::EvalSettings& settings,
+                                                       std::string* checkpoint_used) {
+  std::string checkpoint;
+  auto algorithm = load_baseline_algorithm(run_or_checkpoint, &checkpoint);
   if (checkpoint_used) *checkpoint_used = checkpoint;
   baselines::EvalSettings s = settings;
   if (s.label.empty()) s.label = checkpoint;

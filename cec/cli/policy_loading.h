@@ -14,6 +14,14 @@ namespace cec::cli {
 // from <run>/config.yaml. Errors name the path.
 models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::string* checkpoint_used = nullptr);
 
+// A baseline's training run (config.yaml with method dt, at, bc_rnn, bcq or cql) or one of its
+// checkpoints -> the trained method (its networks and kept statistics). Errors name the path.
+std::unique_ptr<baselines::Algorithm> load_baseline_algorithm(const std::string& run_or_checkpoint,
+                                                              std::string* checkpoint_used = nullptr);
+
+// True when `path` is a run folder or checkpoint whose run's config.yaml names a baseline method.
+bool is_baseline_run(const std::string& path);
+
 // A baseline's training run (config.yaml with method dt, at, bc_rnn, bcq or cql) -> its policy with
 // the method's own evaluation rules (docs/baselines.md), scored by plain success.
 std::unique_ptr<eval::EvalPolicy> load_baseline_policy(const std::string& run_or_checkpoint,

@@ -1,13 +1,84 @@
-// JSON text of the policy options and specs stored in an exported policy: the options struct is
+// JSON text of the policy options and specs stored in an exported policy: an options struct is
 // walked through its fields() visitor, so every hyperparameter is recorded without a YAML library
-// (JSON is also valid YAML flow syntax, so the text pastes into a `policy:` block).
+// (JSON is also valid YAML flow syntax, so the text pastes into a `policy:` block or a method's
+// section of a baseline config).
 #pragma once
+#include <cstdio>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
+#include "cec/core/json.h"
 #include "models/cec_policy.h"
 
 namespace cec::exporting {
+
+namespace detail {
+
+struct JsonObject;
+
+template <class T>
+std::string to_json(const T& value);
+
+// Collects "key": value pairs while a fields() visitor walks a struct.
+struct JsonObject {
+  std::string body;
+  template <class T>
+  void operator()(const char* key, T& value) {
+    if (!body.empty()) body += ", ";
+    body += core::json_escape(key) + ": " + to_json(value);
+  }
+};
+
+template <class T, class = void>
+struct has_fields : std::false_type {};
+template <class T>
+struct has_fields<T, std::void_t<decltype(std::declval<T&>().fields(std::declval<JsonObject&>()))>> : std::true_type {};
+
+template <class T>
+struct is_vector : std::false_type {};
+template <class T, class A>
+struct is_vector<std::vector<T, A>> : std::true_type {};
+
+inline std::string number(double v) {
+  if (v != v || v - v != 0) return "null";  // NaN / infinite: JSON has no such numbers
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  return buf;
+}
+
+template <class T>
+std::string to_json(const T& value) {
+  if constexpr (std::is_same_v<T, bool>) {
+    return value ? "true" : "false";
+  } else if constexpr (std::is_integral_v<T>) {
+    return std::to_string(value);
+  } else if constexpr (std::is_floating_point_v<T>) {
+    return number(static_cast<double>(value));
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    return core::json_escape(value);
+  } else if constexpr (is_vector<T>::value) {
+    std::string out = "[";
+    for (size_t i = 0; i < value.size(); ++i) out += (i ? ", " : "") + to_json(value[i]);
+    return out + "]";
+  } else {
+    static_assert(has_fields<T>::value, "options_json: a field type without fields()");
+    T copy = value;  // fields() is non-const
+    JsonObject obj;
+    copy.fields(obj);
+    return "{" + obj.body + "}";
+  }
+}
+
+}  // namespace detail
+
+// Any options struct with a fields() visitor (CecPolicyOptions, a baseline's DtOptions, ...),
+// nested structs and lists included. A NaN or infinite number is written as null.
+template <class T>
+std::string fields_json(const T& options) {
+  return detail::to_json(options);
+}
 
 // {"observations": [...], "encoder": "impala", ...}: every field of CecPolicyOptions, nested.
 std::string options_json(const models::CecPolicyOptions& options);

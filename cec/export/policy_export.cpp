@@ -14,6 +14,7 @@
 #include "cec/core/error.h"
 #include "cec/core/json.h"
 #include "cec/export/options_json.h"
+#include "cec/export/script_writer.h"
 #include "models/resnet18.h"
 
 namespace fs = std::filesystem;
@@ -25,214 +26,16 @@ using models::CecPolicyImpl;
 using models::CecPolicyOptions;
 using models::ObsKeySpec;
 
-const char* kWhere = "cec exported policy";
-const char* kFrameworkVersion = "cec 0.1.0";
-// TorchScript's integer codes of the dtypes (c10::ScalarType), used instead of torch.<dtype> names.
-constexpr int kUInt8 = static_cast<int>(torch::kUInt8);
-constexpr int kInt64 = static_cast<int>(torch::kInt64);
-constexpr int kFloat32 = static_cast<int>(torch::kFloat32);
-constexpr int kBool = static_cast<int>(torch::kBool);
+using namespace script;
 
-std::string py_str(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  std::string s = buf;
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
-}
-
-// "[B, 3, 72, 96]": the spec text of the error messages, and the TorchScript list the shape is
-// compared with (B is the batch variable there).
-std::string lead_shape(const std::vector<int64_t>& shape) {
-  std::string s = "[B";
-  for (auto d : shape) s += ", " + std::to_string(d);
-  return s + "]";
-}
-
-// Attribute name of a native parameter/buffer path ("encoder_rgb.stack0_conv.weight" ->
-// "encoder_rgb__stack0_conv__weight"): TorchScript attributes cannot hold dots.
-std::string attr_name(const std::string& path) {
-  std::string out;
-  for (char c : path) {
-    if (c == '.') out += "__";
-    else if (std::isalnum(static_cast<unsigned char>(c)) || c == '_') out += c;
-    else out += '_';
-  }
-  return out;
-}
-
-// The source text under construction plus the set of weights it may refer to.
-class Writer {
- public:
-  explicit Writer(CecPolicyImpl& policy) {
-    for (const auto& p : policy.named_parameters()) names_.insert(p.key());
-    for (const auto& b : policy.named_buffers()) names_.insert(b.key());
-  }
-  // "self.<attr>" for a native weight path; a path the policy does not have is a bug here.
-  std::string w(const std::string& path) const {
-    check(names_.count(path) > 0, "export_policy: the policy has no weight '" + path + "'");
-    return "self." + attr_name(path);
-  }
-  bool has(const std::string& path) const { return names_.count(path) > 0; }
-  void line(int indent, const std::string& text) { out_ << std::string(4 * indent, ' ') << text << "\n"; }
-  void blank() { out_ << "\n"; }
-  std::string str() const { return out_.str(); }
-
- private:
-  std::set<std::string> names_;
-  std::ostringstream out_;
-};
-
-std::string linear(const Writer& W, const std::string& x, const std::string& path) {
-  const std::string bias = W.has(path + ".bias") ? W.w(path + ".bias") : "None";
-  return "torch.linear(" + x + ", " + W.w(path + ".weight") + ", " + bias + ")";
-}
-
-std::string layer_norm(const Writer& W, const std::string& x, const std::string& path, int64_t d) {
-  return "torch.layer_norm(" + x + ", [" + std::to_string(d) + "], " + W.w(path + ".weight") + ", " +
-         W.w(path + ".bias") + ", 1e-05, False)";
-}
-
-std::string conv(const Writer& W, const std::string& x, const std::string& path, int64_t stride, int64_t pad) {
-  const std::string bias = W.has(path + ".bias") ? W.w(path + ".bias") : "None";
-  const std::string s = std::to_string(stride), p = std::to_string(pad);
-  return "torch.conv2d(" + x + ", " + W.w(path + ".weight") + ", " + bias + ", [" + s + ", " + s + "], [" + p + ", " +
-         p + "], [1, 1], 1)";
-}
-
-// An Mlp (models/mlp.h) at `path` with `layers` Linear layers, ReLU between.
-void mlp(Writer& W, int ind, const std::string& out, const std::string& in, const std::string& path, int64_t layers) {
-  std::string x = in;
-  for (int64_t i = 0; i < layers; ++i) {
-    const std::string lin = linear(W, x, path + ".linear" + std::to_string(i));
-    W.line(ind, out + " = " + (i + 1 < layers ? "torch.relu(" + lin + ")" : lin));
-    x = out;
-  }
-}
-
-// models/resnet18: norm layer in eval mode (BatchNorm running statistics or GroupNorm).
-std::string norm(const Writer& W, const std::string& x, const std::string& path, const std::string& kind,
-                 int64_t channels) {
-  if (kind == "batch")
-    return "torch.batch_norm(" + x + ", " + W.w(path + ".weight") + ", " + W.w(path + ".bias") + ", " +
-           W.w(path + ".running_mean") + ", " + W.w(path + ".running_var") + ", False, 0.1, 1e-05, False)";
-  return "torch.group_norm(" + x + ", " + std::to_string(channels / 16) + ", " + W.w(path + ".weight") + ", " +
-         W.w(path + ".bias") + ", 1e-05, False)";
-}
-
+// The policy's image encoder of key k as `_encode_<index>` (script_writer's emitters).
 void image_encoder(Writer& W, const CecPolicyOptions& o, const ObsKeySpec& k, size_t index) {
-  const std::string p = "encoder_" + k.key;
-  W.line(0, "def _encode_" + std::to_string(index) + "(self, x: Tensor) -> Tensor:");
-  W.line(1, "# obs[" + py_str(k.key) + "] [B, " + std::to_string(k.shape[0]) + ", " + std::to_string(k.shape[1]) +
-                ", " + std::to_string(k.shape[2]) + "] -> features [B, F] (models/" +
-                (o.encoder() == "impala" ? "impala_cnn" : o.encoder() == "symbolic" ? "symbolic_encoder"
-                                                                                    : "resnet_spatial_softmax") +
-                ")");
-  const bool u8 = k.dtype == "uint8";
-  const std::string to_unit = u8 ? "h = x.to(" + std::to_string(kFloat32) + ") / 255.0" : "h = x.to(" + std::to_string(kFloat32) + ")";
-  if (o.encoder() == "impala") {
-    W.line(1, to_unit);
-    for (size_t s = 0; s < o.impala().channels().size(); ++s) {
-      const std::string sp = p + ".stack" + std::to_string(s);
-      W.line(1, "h = torch.relu(" + conv(W, "h", sp + "_conv", 1, 1) + ")");
-      W.line(1, "h = torch.max_pool2d(h, [3, 3], [2, 2], [1, 1], [1, 1], False)");
-      for (int64_t b = 0; b < o.impala().blocks(); ++b) {
-        const std::string bp = sp + "_block" + std::to_string(b);
-        W.line(1, "h = h + torch.relu(" + conv(W, "torch.relu(" + conv(W, "h", bp + "_conv0", 1, 1) + ")", bp + "_conv1", 1, 1) + ")");
-      }
-    }
-    W.line(1, "return torch.relu(" + linear(W, "torch.flatten(h, 1)", p + ".dense") + ")");
-  } else if (o.encoder() == "symbolic") {
-    W.line(1, "h = x.to(" + std::to_string(kFloat32) + ")");
-    // models/symbolic_encoder normalise(): (x - offset) * scale per plane.
-    const auto pn = models::symbolic_plane_norm(o.symbolic().view(), k.shape[0]);
-    std::string off = "[", sc = "[";
-    for (size_t c = 0; c < pn.offset.size(); ++c) {
-      off += (c ? ", " : "") + num(pn.offset[c]);
-      sc += (c ? ", " : "") + num(pn.scale[c]);
-    }
-    W.line(1, "h = (h - torch.tensor(" + off + "], dtype=" + std::to_string(kFloat32) +
-                  ", device=h.device).view([-1, 1, 1])) * torch.tensor(" + sc + "], dtype=" + std::to_string(kFloat32) +
-                  ", device=h.device).view([-1, 1, 1])");
-    for (size_t i = 0; i < o.symbolic().channels().size(); ++i)
-      W.line(1, "h = torch.relu(" + conv(W, "h", p + ".conv" + std::to_string(i), 1, 1) + ")");
-    W.line(1, "return torch.relu(" + linear(W, "torch.flatten(h, 1)", p + ".dense") + ")");
-  } else {
-    const auto& c = o.camera();
-    if (c.crop_height() > 0 || c.crop_width() > 0) {
-      // Evaluation crop of models/image_ops center_crop.
-      const int64_t oy = (k.shape[1] - c.crop_height()) / 2, ox = (k.shape[2] - c.crop_width()) / 2;
-      W.line(1, "x = x.narrow(2, " + std::to_string(oy) + ", " + std::to_string(c.crop_height()) + ").narrow(3, " +
-                    std::to_string(ox) + ", " + std::to_string(c.crop_width()) + ")");
-    }
-    W.line(1, to_unit);
-    const std::string rp = p + ".resnet";
-    const std::string nk = c.resnet().norm();
-    W.line(1, "h = torch.relu(" + norm(W, conv(W, "h", rp + ".conv1", 2, 3), rp + ".bn1", nk, 64) + ")");
-    W.line(1, "h = torch.max_pool2d(h, [3, 3], [2, 2], [1, 1], [1, 1], False)");
-    const int64_t widths[4] = {64, 128, 256, 512};
-    for (int stage = 0; stage < 4; ++stage) {
-      for (int j = 0; j < 2; ++j) {
-        const int64_t out = widths[stage];
-        const int64_t stride = (stage > 0 && j == 0) ? 2 : 1;
-        const std::string bp = rp + ".layer" + std::to_string(stage + 1) + "_" + std::to_string(j) + "_";
-        W.line(1, "g = torch.relu(" + norm(W, conv(W, "h", bp + "conv1", stride, 1), bp + "bn1", nk, out) + ")");
-        W.line(1, "g = " + norm(W, conv(W, "g", bp + "conv2", 1, 1), bp + "bn2", nk, out));
-        if (W.has(bp + "downsample.weight"))
-          W.line(1, "h = torch.relu(g + " + norm(W, conv(W, "h", bp + "downsample", stride, 0), bp + "downsample_bn", nk, out) + ")");
-        else
-          W.line(1, "h = torch.relu(g + h)");
-      }
-    }
-    // models/spatial_softmax: expected (x, y) per keypoint map in [-1, 1].
-    const std::string sp = p + ".spatial_softmax";
-    if (W.has(sp + ".conv.weight")) W.line(1, "h = " + conv(W, "h", sp + ".conv", 1, 0));
-    W.line(1, "n = h.size(0)");
-    W.line(1, "kp = h.size(1)");
-    W.line(1, "hh = h.size(2)");
-    W.line(1, "ww = h.size(3)");
-    W.line(1, "attn = torch.softmax((h / " + W.w(sp + ".temperature") + ").reshape([n, kp, hh * ww]), -1).reshape([n, kp, hh, ww])");
-    W.line(1, "pos_x = torch.linspace(-1.0, 1.0, ww, dtype=" + std::to_string(kFloat32) + ", device=h.device)");
-    W.line(1, "pos_y = torch.linspace(-1.0, 1.0, hh, dtype=" + std::to_string(kFloat32) + ", device=h.device)");
-    W.line(1, "kx = (attn.sum(2) * pos_x).sum(-1)");
-    W.line(1, "ky = (attn.sum(3) * pos_y).sum(-1)");
-    W.line(1, "f = torch.stack([kx, ky], -1).flatten(1)");
-    if (W.has(p + ".proj.weight")) W.line(1, "f = " + linear(W, "f", p + ".proj"));
-    W.line(1, "return f");
-  }
-  W.blank();
-}
-
-void dtype_name(Writer& W) {
-  W.line(0, "def _dtype_name(self, x: Tensor) -> str:");
-  const std::pair<torch::ScalarType, const char*> names[] = {
-      {torch::kUInt8, "uint8"},     {torch::kInt8, "int8"},       {torch::kInt16, "int16"},
-      {torch::kInt32, "int32"},     {torch::kInt64, "int64"},     {torch::kFloat16, "float16"},
-      {torch::kFloat32, "float32"}, {torch::kFloat64, "float64"}, {torch::kBool, "bool"},
-      {torch::kBFloat16, "bfloat16"}};
-  for (const auto& [t, n] : names)
-    W.line(1, "if x.dtype == " + std::to_string(static_cast<int>(t)) + ":\n" + std::string(8, ' ') + "return \"" + n + "\"");
-  W.line(1, "return \"dtype code \" + str(x.dtype)");
-  W.blank();
-}
-
-// A failing assert (TorchScript's C++ compiler has no exception classes; an assert raises
-// "AssertionError: <message>") with the message layout of cec::fail_input:
-// "<where>: <key>: expected <expected>[ with B = <B>], found <found_expr>".
-std::string fail(const std::string& key, const std::string& expected, const std::string& found_expr,
-                 bool with_batch = false) {
-  std::string msg = py_str(std::string(kWhere) + ": " + key + ": expected " + expected);
-  if (with_batch) msg += " + \" with B = \" + str(B)";
-  return "assert False, " + msg + " + \", found \" + " + found_expr;
+  ImageEncoderSpec e;
+  e.kind = o.encoder();
+  e.impala = o.impala();
+  e.symbolic = o.symbolic();
+  e.camera = o.camera();
+  image_encoder_method(W, "_encode_" + std::to_string(index), "encoder_" + k.key, k, e);
 }
 
 void check_method(Writer& W, const CecPolicyOptions& o) {
@@ -241,21 +44,8 @@ void check_method(Writer& W, const CecPolicyOptions& o) {
   const std::string sig = "obs: Dict[str, Tensor], prev_action: Optional[Tensor], first: Tensor, state: Dict[str, Tensor]";
   W.line(0, "def _check(self, " + sig + ") -> int:");
   W.line(1, "# Every input is checked before any work, so an error names the key, the spec and the value.");
-  W.line(1, "if first.dim() != 1 or first.dtype != " + std::to_string(kBool) + ":");
-  W.line(2, fail("first", "a [B] bool tensor (true at the start of a run)",
-                 "\"shape \" + str(first.shape) + \" dtype \" + self._dtype_name(first)"));
-  W.line(1, "B = first.size(0)");
-  for (const auto& k : o.observations()) {
-    const std::string key = "obs['" + k.key + "']";
-    const std::string spec = "a " + lead_shape(k.shape) + " " + k.dtype + " tensor";
-    W.line(1, "if " + py_str(k.key) + " not in obs:");
-    W.line(2, fail(key, spec, "\"no such key (keys: \" + str(obs.keys()) + \")\""));
-    const std::string want = lead_shape(k.shape);
-    const int code = k.dtype == "uint8" ? kUInt8 : kFloat32;
-    W.line(1, "x = obs[" + py_str(k.key) + "]");
-    W.line(1, "if x.shape != " + want + " or x.dtype != " + std::to_string(code) + ":");
-    W.line(2, fail(key, spec, "\"shape \" + str(x.shape) + \" dtype \" + self._dtype_name(x)", true));
-  }
+  check_vector(W, 1, "first", kBool, "a [B] bool tensor (true at the start of a run)", /*define_batch=*/true);
+  check_obs(W, 1, o.observations());
   if (o.use_prev_action()) {
     const int64_t n = o.categorical().n_actions();
     const std::string spec = "a [B] int64 tensor in [-1, " + std::to_string(n) + ") (-1 = no previous action)";
@@ -271,14 +61,8 @@ void check_method(Writer& W, const CecPolicyOptions& o) {
     W.line(3, "if lo < -1 or hi >= " + std::to_string(n) + ":");
     W.line(4, fail("prev_action", spec, "\"values in [\" + str(lo) + \", \" + str(hi) + \"]\""));
   }
-  auto state_key = [&](const std::string& key, const std::string& want, int code, const std::string& spec) {
-    W.line(1, "if " + py_str(key) + " not in state:");
-    W.line(2, fail("state['" + key + "']", spec, "\"no such key (initial_state(B) makes a state)\""));
-    W.line(1, "s = state[" + py_str(key) + "]");
-    const std::string shape_test = want.empty() ? "s.dim() != 0" : "s.shape != " + want;
-    W.line(1, "if " + shape_test + " or s.dtype != " + std::to_string(code) + ":");
-    W.line(2, fail("state['" + key + "']", spec, "\"shape \" + str(s.shape) + \" dtype \" + self._dtype_name(s)",
-                   !want.empty()));
+  auto state_key = [&](const std::string& key, const std::string& want, int dtype, const std::string& spec) {
+    check_state_key(W, 1, key, want, dtype, spec);
   };
   const std::string mem = "[B, " + std::to_string(M) + ", " + std::to_string(D) + "]";
   for (int64_t l = 0; l < t.layers(); ++l) {
@@ -458,7 +242,7 @@ std::string default_preset(const CecPolicyOptions& o) { return o.head() == "cate
 std::string policy_source(CecPolicyImpl& policy) {
   const auto& o = policy.options();
   Writer W(policy);
-  dtype_name(W);
+  dtype_name_method(W);
   check_method(W, o);
   encode_method(W, o);
   txl_method(W, o);
@@ -471,42 +255,14 @@ torch::jit::Module export_policy(CecPolicyImpl& policy, const ExportOptions& opt
   const auto& o = policy.options();
   torch::jit::Module m("CecExportedPolicy");
   std::set<std::string> used;
-  auto add = [&](const std::string& path, const torch::Tensor& t, bool buffer) {
-    const std::string name = attr_name(path);
-    check(used.insert(name).second, "export_policy: two weights map to the attribute '" + name + "'");
-    const torch::Tensor copy = t.detach().clone().contiguous();
-    if (buffer) m.register_buffer(name, copy);
-    else m.register_parameter(name, copy, false);
-  };
-  for (const auto& p : policy.named_parameters()) add(p.key(), p.value(), false);
-  for (const auto& b : policy.named_buffers()) add(b.key(), b.value(), true);
-
-  const auto spec = policy.observation_spec();
-  const auto action = policy.action_spec();
-  c10::List<std::string> keys, dtypes;
-  c10::List<c10::List<int64_t>> shapes;
-  for (const auto& k : spec) {
-    keys.push_back(k.key);
-    dtypes.push_back(k.dtype);
-    shapes.push_back(c10::List<int64_t>(k.shape));
-  }
+  copy_weights(m, policy, "", used);
   const std::string preset = options.preset.empty() ? default_preset(o) : options.preset;
-  m.register_attribute("cec_format_version", c10::IntType::get(), kFormatVersion);
-  m.register_attribute("framework_version", c10::StringType::get(), std::string(kFrameworkVersion));
-  m.register_attribute("preset", c10::StringType::get(), preset);
-  m.register_attribute("source", c10::StringType::get(), options.source);
-  m.register_attribute("obs_keys", c10::ListType::ofStrings(), keys);
-  m.register_attribute("obs_shapes", c10::ListType::create(c10::ListType::ofInts()), shapes);
-  m.register_attribute("obs_dtypes", c10::ListType::ofStrings(), dtypes);
-  m.register_attribute("action_discrete", c10::BoolType::get(), action.discrete);
-  m.register_attribute("n_actions", c10::IntType::get(), action.n_actions);
-  m.register_attribute("action_dim", c10::IntType::get(), action.action_dim);
+  register_common_attributes(m, kFormatVersion, preset, options.source, policy.observation_spec(), policy.action_spec());
+  m.register_attribute("method", c10::StringType::get(), std::string("cec"));
   m.register_attribute("uses_prev_action", c10::BoolType::get(), o.use_prev_action());
   m.register_attribute("memory_slots", c10::IntType::get(), o.txl().max_len());
   m.register_attribute("layers", c10::IntType::get(), o.txl().layers());
   m.register_attribute("hidden", c10::IntType::get(), o.txl().hidden());
-  m.register_attribute("observation_spec_json", c10::StringType::get(), observation_spec_json(spec));
-  m.register_attribute("action_spec_json", c10::StringType::get(), action_spec_json(action));
   m.register_attribute("options_json", c10::StringType::get(), options_json(o));
   m.define(policy_source(policy));
   m.eval();
@@ -515,13 +271,21 @@ torch::jit::Module export_policy(CecPolicyImpl& policy, const ExportOptions& opt
 
 std::string metadata_json(const torch::jit::Module& module) {
   auto str = [&](const char* name) { return module.attr(name).toStringRef(); };
+  const std::string method = module.hasattr("method") ? str("method") : std::string("cec");
   core::JsonLine j;
   j.add("format", "cec exported policy").add("cec_format_version", module.attr("cec_format_version").toInt());
-  j.add("framework_version", str("framework_version")).add("preset", str("preset")).add("source", str("source"));
+  j.add("framework_version", str("framework_version")).add("method", method);
+  j.add("preset", str("preset")).add("source", str("source"));
   j.add_raw("observation_spec", str("observation_spec_json"));
   j.add_raw("action_spec", str("action_spec_json"));
-  j.add("uses_prev_action", module.attr("uses_prev_action").toBool());
-  j.add("memory_slots", module.attr("memory_slots").toInt());
+  if (method == "cec") {
+    j.add("uses_prev_action", module.attr("uses_prev_action").toBool());
+    j.add("memory_slots", module.attr("memory_slots").toInt());
+  } else {
+    // A baseline (cec/baselines/baseline_export.h): its step interface and evaluation settings.
+    j.add("interface", str("interface"));
+    j.add_raw("evaluation", str("evaluation_json"));
+  }
   j.add_raw("options", str("options_json"));
   return j.str();
 }

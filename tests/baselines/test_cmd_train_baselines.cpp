@@ -1,7 +1,8 @@
 // The baselines as a user runs them: `cec train` with `method: dt` on a hand-made maze episode
 // store and `method: bcq` on a hand-made RoboMimic file (with next_obs, rewards and dones), an
 // interrupted run resumed with --resume ends with the parameters and metrics of an uninterrupted
-// one, `cec eval` scores the trained run by plain success, and bad configs fail naming the key.
+// one, `cec eval` scores the trained run by plain success, bad configs fail naming the key, and
+// `cec export` writes a trained run of every method as a checked TorchScript file.
 #include <torch/torch.h>
 // After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
 #include <catch2/catch.hpp>
@@ -14,6 +15,7 @@
 
 #include "cec/baselines/baseline_config.h"
 #include "cec/config/train_config_file.h"
+#include "cec/export/policy_export.h"
 #include "cec/core/fs.h"
 #include "cec/io/episode_store.h"
 #include "cec/io/robomimic.h"
@@ -293,5 +295,56 @@ TEST_CASE("cec train method bcq on a RoboMimic file: resumes exactly and evaluat
   REQUIRE(ev.code == 0);
   CHECK_THAT(ev.output, Catch::Contains("BCQ (max over 2 checkpoints"));
   CHECK_THAT(ev.output, Catch::Contains(" | plain | "));
+  fs::remove_all(root);
+}
+
+TEST_CASE("cec export on trained baseline runs (every method) writes a checked TorchScript file", "[cli][export]") {
+  const std::string root = std::string(CEC_BINARY_DIR) + "/test_cmd_export_baselines";
+  fs::remove_all(root);
+  fs::create_directories(root);
+  write_maze_store(root + "/store");
+  write_robomimic(root + "/demos.hdf5");
+  std::ofstream(root + "/dt.yaml") << kDtConfig;
+  std::ofstream(root + "/bcq.yaml") << kBcqConfig;
+  // AT, BC-RNN and CQL as DT and BCQ, each with its own small section.
+  std::string at = kDtConfig;
+  at.replace(at.find("method: dt"), 10, "method: at");
+  at.replace(at.find("\ndt:"), 4, "\nat:");
+  at.replace(at.find("batch_size: 3"), 13, "batch_size: 2");
+  at.replace(at.find("n_positions: 64"), 15, "n_positions: 400");
+  at.replace(at.find("max_ep_len: 16"), 14, "max_ep_len: 64");  // chain timesteps
+  std::ofstream(root + "/at.yaml") << at;
+  const std::string robo_head = std::string(kBcqConfig).substr(0, std::string(kBcqConfig).find("bcq:\n"));
+  auto with_method = [&](const std::string& method, const std::string& section) {
+    std::string c = robo_head;
+    c.replace(c.find("method: bcq"), 11, "method: " + method);
+    return c + section;
+  };
+  std::ofstream(root + "/bc_rnn.yaml") << with_method("bc_rnn", "bc_rnn: {rnn_hidden: 16, batch: 4}\n");
+  std::ofstream(root + "/cql.yaml") << with_method("cql", "cql: {actor_layers: [16], critic_layers: [16], batch: 8, cql_samples: 2}\n");
+  for (const std::string method : {"dt", "at", "bc_rnn", "bcq", "cql"}) {
+    INFO(method);
+    const auto tr = test::cec_cli("train " + root + "/" + method + ".yaml data.curriculum.data_dir=" + root +
+                                  " runs_dir=" + root + " name=" + method);
+    INFO(tr.output);
+    REQUIRE(tr.code == 0);
+    const std::string out = root + "/" + method + ".pt";
+    const auto ex = test::cec_cli("export " + root + "/" + method + " --out " + out);
+    INFO(ex.output);
+    REQUIRE(ex.code == 0);
+    CHECK_THAT(ex.output, Catch::Contains("\"method\": \"" + method + "\"") && Catch::Contains("check_max_abs_diff") &&
+                              Catch::Contains(method == "dt" || method == "at" ? "step_00000006.pt" : "step_00000004.pt"));
+    CHECK(fs::exists(out));
+    CHECK_FALSE(fs::exists(out + ".tmp"));
+    std::string meta;
+    auto m = exporting::load_exported(out, &meta);
+    CHECK(m.attr("method").toStringRef() == method);
+    const bool maze = method == "dt" || method == "at";
+    CHECK_THAT(meta, Catch::Contains(maze ? "\"preset\": \"maze\"" : "\"preset\": \"manip\""));
+  }
+  // A CEC loader error stays the CEC one for a path that is not a run.
+  const auto missing = test::cec_cli("export " + root + "/missing --out " + root + "/x.pt");
+  CHECK(missing.code != 0);
+  CHECK_THAT(missing.output, Catch::Contains("missing: expected a CEC run folder or checkpoint file"));
   fs::remove_all(root);
 }

@@ -1,6 +1,11 @@
 """Runs a cec exported policy with Python's torch.jit.load on the deterministic inputs of
 tests/export/policy_export_test.cpp (formula_obs) and writes one action per line
-(an integer, or the continuous action's values separated by spaces)."""
+(an integer, or the continuous action's values separated by spaces).
+
+An exported baseline (its `interface` attribute; tests/baselines/test_baseline_export.cpp) runs
+through its own step interface on the same observations: an episode starts every 7 steps, the
+reward of the previous action is 1 every third step, and BCQ's forward_noise takes the latents
+sin(0.37 * k + t) (k the element index)."""
 import sys
 
 import torch
@@ -22,8 +27,45 @@ def formula_obs(m, t):
     return obs
 
 
+def baseline_inputs(m, t):
+    reward = torch.tensor([1.0 if t % 3 == 1 else 0.0], dtype=torch.float32)
+    episode_start = torch.tensor([t % 7 == 0])
+    first = torch.tensor([t == 0])
+    return reward, episode_start, first
+
+
+def formula_noise(shape, t):
+    n = 1
+    for s in shape:
+        n *= s
+    return torch.sin(torch.arange(n, dtype=torch.float64) * 0.37 + t).to(torch.float32).reshape(shape)
+
+
+def run_baseline(m, steps):
+    state = m.initial_state(1)
+    lines = []
+    with torch.no_grad():
+        for t in range(steps):
+            reward, episode_start, first = baseline_inputs(m, t)
+            obs = formula_obs(m, t)
+            if m.stochastic:
+                noise = formula_noise([1] + list(m.noise_shape), t)
+                action, state = m.forward_noise(obs, reward, episode_start, first, state, noise)
+            else:
+                action, state = m(obs, reward, episode_start, first, state)
+            if m.action_discrete:
+                lines.append(str(int(action.item())))
+            else:
+                lines.append(" ".join("%.9g" % v for v in action.reshape(-1).tolist()))
+    return lines
+
+
 def run(path, steps, out):
     m = torch.jit.load(path)
+    if hasattr(m, "interface"):
+        with open(out, "w") as f:
+            f.write("\n".join(run_baseline(m, steps)) + "\n")
+        return
     state = m.initial_state(1)
     prev = torch.full([1], -1, dtype=torch.int64) if m.uses_prev_action else None
     lines = []

@@ -2,6 +2,8 @@
 // torch::jit::load, reads the observation/action specs stored in the module, builds the matching
 // environment (envs::Env of either suite) and drives it, keeping the memory across episodes; one
 // line per episode, a summary. Episode e is the evaluator's episode e of run 0 for the same seed.
+// Exported baselines (cec/baselines/baseline_export.h: their `interface` attribute) get their
+// step interface: the previous action's reward, the episode starts and the run's first step.
 // Depends on the environments and LibTorch only, not on the model code.
 #include <torch/script.h>
 #include <torch/torch.h>
@@ -42,18 +44,23 @@ struct PolicySpec {
   bool discrete = true, uses_prev_action = false;
   int64_t n_actions = 0, action_dim = 0;
   std::string preset;
+  std::string method = "cec";  // or the baseline's: dt, at, bc_rnn, bcq, cql
+  bool baseline = false;       // forward(obs, reward, episode_start, first, state)
 };
 
 PolicySpec read_spec(const torch::jit::Module& m, const std::string& path) {
-  for (const char* a : {"obs_keys", "obs_shapes", "obs_dtypes", "action_discrete", "n_actions", "action_dim",
-                        "uses_prev_action", "preset"})
-    if (!m.hasattr(a)) cec::fail_input(path, a, "the metadata of a cec exported policy", "a module without it");
   PolicySpec s;
+  s.baseline = m.hasattr("interface") && m.hasattr("method") && m.attr("method").toStringRef() != "cec";
+  for (const char* a : {"obs_keys", "obs_shapes", "obs_dtypes", "action_discrete", "n_actions", "action_dim", "preset"})
+    if (!m.hasattr(a)) cec::fail_input(path, a, "the metadata of a cec exported policy", "a module without it");
+  if (!s.baseline && !m.hasattr("uses_prev_action"))
+    cec::fail_input(path, "uses_prev_action", "the metadata of a cec exported policy", "a module without it");
+  if (m.hasattr("method")) s.method = m.attr("method").toStringRef();
   for (const auto& k : m.attr("obs_keys").toListRef()) s.keys.push_back(k.toStringRef());
   for (const auto& d : m.attr("obs_dtypes").toListRef()) s.dtypes.push_back(d.toStringRef());
   for (const auto& sh : m.attr("obs_shapes").toListRef()) s.shapes.push_back(sh.toIntVector());
   s.discrete = m.attr("action_discrete").toBool();
-  s.uses_prev_action = m.attr("uses_prev_action").toBool();
+  s.uses_prev_action = !s.baseline && m.attr("uses_prev_action").toBool();
   s.n_actions = m.attr("n_actions").toInt();
   s.action_dim = m.attr("action_dim").toInt();
   s.preset = m.attr("preset").toStringRef();
@@ -83,12 +90,20 @@ struct Stepper {
   torch::Tensor prev = torch::full({1}, -1, torch::kInt64);
   bool first = true;
   bool uses_prev;
+  bool baseline = false;
+  // Baselines: the reward of the previous action and whether this step starts an episode.
+  float reward = 0.0f;
+  bool episode_start = true;
 
   torch::Tensor step(const c10::Dict<std::string, torch::Tensor>& obs) {
     const torch::Tensor first_b = torch::full({1}, first, torch::kBool);
-    auto out = module.forward({obs, uses_prev ? c10::IValue(prev) : c10::IValue(), first_b, state}).toTuple();
+    auto out = baseline ? module.forward({obs, torch::full({1}, reward), torch::full({1}, episode_start, torch::kBool),
+                                          first_b, state})
+                              .toTuple()
+                        : module.forward({obs, uses_prev ? c10::IValue(prev) : c10::IValue(), first_b, state}).toTuple();
     state = out->elements()[1];
     first = false;
+    episode_start = false;
     return out->elements()[0].toTensor();
   }
 };
@@ -152,12 +167,13 @@ std::vector<EpisodeResult> run_episodes(torch::jit::Module& m, const PolicySpec&
     fields.push_back(f);
   }
   Stepper stepper{m, m.run_method("initial_state", int64_t{1}), torch::full({1}, -1, torch::kInt64), true,
-                  spec.uses_prev_action};
+                  spec.uses_prev_action, spec.baseline};
   std::vector<EpisodeResult> results;
   for (int64_t e = 0; e < episodes; ++e) {
     cec::envs::EpisodeConfig cfg;
     cfg.seed = cec::core::mix_seed(cec::core::mix_seed(seed, 0), static_cast<uint64_t>(e));
     const cec::envs::Observation* obs = &env->reset(cfg);
+    stepper.episode_start = true;
     EpisodeResult r;
     for (bool done = false; !done;) {
       c10::Dict<std::string, torch::Tensor> d;
@@ -179,6 +195,7 @@ std::vector<EpisodeResult> run_episodes(torch::jit::Module& m, const PolicySpec&
         res = env->step(std::vector<float>(a.data_ptr<float>(), a.data_ptr<float>() + a.numel()));
       }
       obs = res.obs;
+      stepper.reward = res.reward;
       r.ret += res.reward;
       r.success = r.success || res.success;
       r.steps = res.info.episode_step;
@@ -210,8 +227,10 @@ int run(const std::vector<std::string>& argv) {
   m.eval();
   const PolicySpec spec = read_spec(m, path);
   torch::NoGradGuard no_grad;
-  std::printf("policy %s (preset %s), env %s, %lld episodes, seed %llu\n", path.c_str(), spec.preset.c_str(),
-              args.get("--env").c_str(), static_cast<long long>(episodes), static_cast<unsigned long long>(seed));
+  const std::string method = spec.baseline ? "method " + spec.method + ", " : "";
+  std::printf("policy %s (%spreset %s), env %s, %lld episodes, seed %llu\n", path.c_str(), method.c_str(),
+              spec.preset.c_str(), args.get("--env").c_str(), static_cast<long long>(episodes),
+              static_cast<unsigned long long>(seed));
   const auto results = run_episodes(m, spec, path, args, episodes, seed);
   double successes = 0, ret = 0, steps = 0;
   for (const auto& r : results) {
