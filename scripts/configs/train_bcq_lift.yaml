@@ -30,3 +30,9 @@ bcq:
   lr_critic: 1.0e-4
   lr_vae: 1.0e-4
   batch: 100
+  # The VAE's prior, robomimic's for MH low-dim (BASELINES.md §5): obs-conditioned GMM, 10 modes,
+  # learned weights; its MLP is scaled down for CPU like the others (paper (MH) 1024, 1024).
+  prior: gmm
+  prior_modes: 10
+  prior_layers: [256, 256]
+  prior_learn_weights: true

@@ -1,6 +1,8 @@
 // BCQ: VAE action sampler, critic ensemble with its min/max target, and its evaluation policy.
 #include "cec/baselines/robomimic/bcq.h"
 
+#include <cmath>
+
 #include "cec/baselines/robomimic/sampling.h"
 #include "cec/core/error.h"
 #include "models/seeded_init.h"
@@ -23,17 +25,80 @@ void validate(const BcqOptions& o, const std::string& where) {
   require_int(where, "target_samples", o.target_samples, 1);
   require_int(where, "eval_samples", o.eval_samples, 1);
   require_int(where, "batch", o.batch, 1);
+  if (o.prior != "gaussian" && o.prior != "gmm")
+    fail_input(where, "prior", "one of: gaussian, gmm", "\"" + o.prior + "\"");
+  require_int(where, "prior_modes", o.prior_modes, 1);
+  require_widths(where, "prior_layers", o.prior_layers);
+}
+
+// BASELINES.md:132 (robomimic models/vae_nets.py:426-474): the GMM-prior KL is the single-sample
+// estimate log N(z; mu_z, sigma_z^2) - log sum_k w_k N(z; mu_k, sigma_k^2).
+torch::Tensor diag_gaussian_log_prob(const torch::Tensor& mu, const torch::Tensor& logvar, const torch::Tensor& z) {
+  const double log_2pi = std::log(2.0 * M_PI);
+  return (-0.5 * (log_2pi + logvar + (z - mu).pow(2) * torch::exp(-logvar))).sum(-1);
+}
+
+torch::Tensor gmm_log_prob(const GmmPriorParams& p, const torch::Tensor& z) {
+  const auto per_mode = diag_gaussian_log_prob(p.means, p.logvars, z.unsqueeze(1));  // [N, K]
+  return torch::logsumexp(p.log_weights + per_mode, 1);
+}
+
+torch::Tensor gmm_kl_estimate(const torch::Tensor& mu, const torch::Tensor& logvar, const torch::Tensor& z,
+                              const GmmPriorParams& prior) {
+  return diag_gaussian_log_prob(mu, logvar, z) - gmm_log_prob(prior, z);
+}
+
+torch::Tensor sample_gmm_prior(const GmmPriorParams& p, const torch::Tensor& noise_nsw) {
+  const int64_t l = p.means.size(2), k = p.means.size(1);
+  check(noise_nsw.dim() == 3 && noise_nsw.size(2) == l + 1 && noise_nsw.size(0) == p.means.size(0),
+        "sample_gmm_prior: noise must be [N, S, latent_dim + 1]");
+  const int64_t n = noise_nsw.size(0), s = noise_nsw.size(1);
+  // k ~ Categorical(w) by the inverse CDF at u = Phi(x) ~ U(0, 1); the last mode also takes the
+  // u the rounding of the cumulative weights leaves above their sum.
+  const auto u = 0.5 * (1.0 + torch::erf(noise_nsw.select(2, l) * M_SQRT1_2));  // [N, S]
+  const auto cdf = torch::cumsum(torch::exp(p.log_weights), 1);                  // [N, K]
+  const auto mode = (u.unsqueeze(2) >= cdf.unsqueeze(1)).sum(2).clamp_max(k - 1);  // [N, S]
+  const auto idx = mode.unsqueeze(2).expand({n, s, l});
+  const auto mu = p.means.gather(1, idx), logvar = p.logvars.gather(1, idx);  // [N, S, L]
+  return mu + torch::exp(0.5 * logvar) * noise_nsw.narrow(2, 0, l);
 }
 
 BcqVaeImpl::BcqVaeImpl(const BcqOptions& o) : latent_dim_(o.latent_dim) {
   encoder_ = register_module("encoder", ObsMlp(o.encoder(), o.action_dim, o.vae_layers, 2 * o.latent_dim));
   decoder_ = register_module("decoder", ObsMlp(o.encoder(), o.latent_dim, o.vae_layers, o.action_dim));
+  if (o.gmm_prior()) {
+    // BASELINES.md:126: MH low-dim's prior is obs-conditioned, a GMM of 10 modes with learned
+    // weights and an MLP (1024, 1024). Output layout: K x L means, K x L log-variances, K logits.
+    modes_ = o.prior_modes;
+    learn_weights_ = o.prior_learn_weights;
+    const int64_t out = 2 * modes_ * latent_dim_ + (learn_weights_ ? modes_ : 0);
+    prior_ = register_module("prior", ObsMlp(o.encoder(), 0, o.prior_layers, out));
+  }
 }
 
 std::pair<torch::Tensor, torch::Tensor> BcqVaeImpl::encode(const ObsMap& obs, const torch::Tensor& actions,
                                                            core::Rng* rng) {
   const auto out = encoder_->forward(obs, actions, rng);
-  return {out.narrow(-1, 0, latent_dim_), out.narrow(-1, latent_dim_, latent_dim_)};
+  auto logvar = out.narrow(-1, latent_dim_, latent_dim_);
+  if (prior_) logvar = logvar.clamp(kBcqLogvarMin, kBcqLogvarMax);  // BASELINES.md:132
+  return {out.narrow(-1, 0, latent_dim_), logvar};
+}
+
+GmmPriorParams BcqVaeImpl::prior(const ObsMap& obs, core::Rng* rng) {
+  check(static_cast<bool>(prior_), "BcqVae::prior: the VAE has no GMM prior (prior: gaussian)");
+  const auto out = prior_->forward(obs, torch::Tensor(), rng);
+  const int64_t n = out.size(0), kl = modes_ * latent_dim_;
+  GmmPriorParams p;
+  p.means = out.narrow(1, 0, kl).reshape({n, modes_, latent_dim_});
+  p.logvars = out.narrow(1, kl, kl).reshape({n, modes_, latent_dim_}).clamp(kBcqLogvarMin, kBcqLogvarMax);
+  p.log_weights = learn_weights_ ? torch::log_softmax(out.narrow(1, 2 * kl, modes_), 1)
+                                 : torch::full({n, modes_}, -std::log(static_cast<double>(modes_)), out.options());
+  return p;
+}
+
+torch::Tensor BcqVaeImpl::prior_latents(const ObsMap& obs_n, const torch::Tensor& noise_nsw, core::Rng* rng) {
+  if (!prior_) return noise_nsw;
+  return sample_gmm_prior(prior(obs_n, rng), noise_nsw);
 }
 
 torch::Tensor BcqVaeImpl::decode(const ObsMap& obs, const torch::Tensor& z, core::Rng* rng) {
@@ -61,6 +126,12 @@ torch::Tensor bcq_critic_target(std::vector<ObsMlp>& target_critics, const ObsMa
   }
   const auto v_bs = lambda * lo + (1.0 - lambda) * hi;
   return rewards + (1.0 - dones) * gamma * std::get<0>(v_bs.max(1));
+}
+
+torch::Tensor bcq_eval_latents(std::vector<core::Rng>& rngs, int64_t samples, int64_t noise_dim) {
+  std::vector<torch::Tensor> z;
+  for (auto& rng : rngs) z.push_back(torch::randn({1, samples, noise_dim}, torch_generator(rng)));
+  return torch::cat(z, 0);
 }
 
 torch::Tensor best_proposal(ObsMlp& q1, const ObsMap& obs_n, const torch::Tensor& proposals_nsa, core::Rng* rng) {
@@ -97,10 +168,9 @@ class BcqEvalPolicy : public eval::EvalPolicy {
 
   torch::Tensor act(const std::map<std::string, torch::Tensor>& obs_r, const torch::Tensor&) override {
     torch::NoGradGuard no_grad;
-    std::vector<torch::Tensor> z;
-    for (auto& rng : rngs_) z.push_back(torch::randn({1, options_.eval_samples, options_.latent_dim}, torch_generator(rng)));
+    const auto noise = bcq_eval_latents(rngs_, options_.eval_samples, options_.noise_dim());
     const auto obs = select_keys(obs_r, options_.observations);
-    const auto proposals = decode_proposals(vae_, obs, torch::cat(z, 0), nullptr);
+    const auto proposals = decode_proposals(vae_, obs, vae_->prior_latents(obs, noise, nullptr), nullptr);
     return best_proposal(q1_, obs, proposals, nullptr);
   }
 
@@ -148,11 +218,14 @@ std::map<std::string, double> Bcq::update_on(const TransitionBatch& batch, core:
   for (auto& t : targets_) t->train();
   std::map<std::string, double> metrics;
 
-  // 1. VAE: reconstruction + beta * KL(q(z | s, a) || N(0, I)).
+  // 1. VAE: reconstruction + beta * KL(q(z | s, a) || p(z | s)): analytic against N(0, I), the
+  // single-sample estimate at the reparameterised z against the GMM prior (BASELINES.md:132; the
+  // prior's parameters are in vae_ and step with its optimiser).
   const auto [mu, logvar] = vae_->encode(batch.obs, batch.actions, &rng);
   const auto z = mu + torch::exp(0.5 * logvar) * torch::randn(mu.sizes(), gen);
   const auto recon_loss = torch::mse_loss(vae_->decode(batch.obs, z, &rng), batch.actions);
-  const auto kl = (-0.5 * (1.0 + logvar - mu.pow(2) - logvar.exp()).sum(1)).mean();
+  const auto kl = vae_->gmm() ? gmm_kl_estimate(mu, logvar, z, vae_->prior(batch.obs, &rng)).mean()
+                              : (-0.5 * (1.0 + logvar - mu.pow(2) - logvar.exp()).sum(1)).mean();
   const auto vae_loss = recon_loss + o.kl_weight * kl;
   check_finite(vae_loss, "VAE loss", "bcq");
   vae_optimizer_->zero_grad();
@@ -168,7 +241,9 @@ std::map<std::string, double> Bcq::update_on(const TransitionBatch& batch, core:
     torch::NoGradGuard no_grad;
     vae_->eval();
     const int64_t b = batch.actions.size(0);
-    const auto next_actions = decode_proposals(vae_, batch.next_obs, torch::randn({b, o.target_samples, o.latent_dim}, gen), &rng);
+    // BASELINES.md:133: the decoder takes z from the prior (gmm: drawn at s').
+    const auto noise = torch::randn({b, o.target_samples, o.noise_dim()}, gen);
+    const auto next_actions = decode_proposals(vae_, batch.next_obs, vae_->prior_latents(batch.next_obs, noise, &rng), &rng);
     vae_->train();
     y = bcq_critic_target(targets_, batch.next_obs, next_actions, batch.rewards, batch.dones, o.ensemble_lambda,
                           o.gamma, &rng);
