@@ -17,3 +17,9 @@ cec_test(rl        cec_rl)
 cec_test(eval      cec_eval)
 cec_test(export    cec_export cec_eval)
 cec_test(baselines cec_baselines cec_config)
+
+# The reproduction scripts end to end at --scale smoke (tests/reproduce/smoke_test.sh).
+add_test(NAME reproduce:smoke COMMAND bash ${CMAKE_SOURCE_DIR}/tests/reproduce/smoke_test.sh ${CMAKE_BINARY_DIR}/cec
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+# COST: started first under `ctest -j`, beside the short tests, instead of alone at the end.
+set_tests_properties(reproduce:smoke PROPERTIES TIMEOUT 900 COST 100000)

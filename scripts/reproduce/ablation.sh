@@ -8,13 +8,8 @@ DESCRIPTION="Cross-episodic attention ablation (paper Table 3) on the re-created
 source "$(dirname "$0")/lib.sh"
 parse_args "$@"
 for task in "${MAZE_TASKS[@]}"; do maze_experiment "$task" methods=[td_fixed,td_no_cross]; done
-IMG=""
-EVAL_EXTRA=()
-if [ "$SCALE" = paper ]; then IMG=_image; EVAL_EXTRA=(manip.cameras=true); fi
 for task in lift can; do
-  [ "$SCALE" = paper ] && DEMOS_EXTRA=(--images) || DEMOS_EXTRA=()
-  demos "$task" "${DEMOS_EXTRA[@]}"
-  if [ -n "$IMG" ]; then SRC="data.curriculum.sources=[$task/mh/image.hdf5]"; else SRC="data.curriculum.sources=[$task/mh/low_dim.hdf5]"; fi
+  manip_task "$task"
   train_run "${task}_cec" "train_${task}_mh$IMG.yaml" "$SRC"
   train_run "${task}_cec_no_cross" "train_${task}_mh$IMG.yaml" "$SRC" train.cross_episodic=false
   eval_run "eval_${task}_cec" "${task}_cec" "eval_$task.yaml" "Ours" "${EVAL_EXTRA[@]}"

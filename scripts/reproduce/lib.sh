@@ -92,6 +92,20 @@ demos() {
   "$CEC" collect demos "$task" --out "$file" "${extra[@]}" "$@"
 }
 
+# manip_task TASK: the task's demos for this scale (low-dim, or with the cameras at the paper scale)
+# and the settings the train / eval stages then use: IMG (config suffix), SRC (the curriculum's
+# source file) and EVAL_EXTRA (eval overrides).
+manip_task() {
+  local task=$1
+  IMG="" EVAL_EXTRA=() SRC="data.curriculum.sources=[$task/mh/low_dim.hdf5]"
+  if [ "$SCALE" = paper ]; then
+    IMG=_image EVAL_EXTRA=(manip.cameras=true) SRC="data.curriculum.sources=[$task/mh/image.hdf5]"
+    demos "$task" --images
+  else
+    demos "$task"
+  fi
+}
+
 # train_run NAME CONFIG [key=value ...]: `cec train CONFIG` into OUT/robomimic/NAME on OUT's demos.
 train_run() {
   local name=$1 config=$2

@@ -8,13 +8,8 @@
 DESCRIPTION="RoboMimic MH (paper Table 2) on the project's MuJoCo Lift and Can."
 source "$(dirname "$0")/lib.sh"
 parse_args "$@"
-IMG=""
-EVAL_EXTRA=()
-if [ "$SCALE" = paper ]; then IMG=_image; EVAL_EXTRA=(manip.cameras=true); fi
 for task in lift can; do
-  [ "$SCALE" = paper ] && DEMOS_EXTRA=(--images) || DEMOS_EXTRA=()
-  demos "$task" "${DEMOS_EXTRA[@]}"
-  if [ -n "$IMG" ]; then SRC="data.curriculum.sources=[$task/mh/image.hdf5]"; else SRC="data.curriculum.sources=[$task/mh/low_dim.hdf5]"; fi
+  manip_task "$task"
   train_run "${task}_cec" "train_${task}_mh$IMG.yaml" "$SRC"
   for m in bc_rnn bcq cql; do train_run "${task}_$m" "train_${m}_${task}$IMG.yaml" "$SRC"; done
   eval_run "eval_${task}_cec" "${task}_cec" "eval_$task.yaml" "Ours" "${EVAL_EXTRA[@]}"

@@ -79,6 +79,14 @@ TEST_CASE("every shipped config parses and validates from outside the checkout",
           CHECK(fs::exists(tc.data_file));
           CHECK(inside_checkout(tc.data.curriculum.data_dir));
         }
+        // A maze policy acts in its task's action set (Watermaze 15, the others 7).
+        const auto& levels = tc.data.curriculum.levels;
+        if (tc.policy.head() == "categorical" && !levels.empty() && !levels[0].task.empty()) {
+          envs::maze::MazeEnvOptions env;
+          env.task = levels[0].task;
+          if (!levels[0].difficulties.empty()) env.difficulty = levels[0].difficulties[0];
+          CHECK(envs::maze::make_env(env, file)->spec().action.num_actions == tc.policy.categorical().n_actions());
+        }
       } else {
         const auto bc = config::load_baseline_config(file, {});
         REQUIRE_NOTHROW(baselines::validate(bc, file));

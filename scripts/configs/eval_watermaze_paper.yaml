@@ -1,0 +1,18 @@
+# The paper's Watermaze protocol (REFERENCE §3) on the re-created task at 72x96 RGB: 20 runs of
+# 100 test episodes at 580, memory kept across episodes; fixed sequencing climbs [150, 300, 450]
+# first (3 episodes each; auto: promote after 3 successes). mode: auto | none.
+#   cec eval scripts/configs/eval_watermaze_paper.yaml --checkpoint runs/<your run>
+# An RL oracle: policy=ppo; trained without cross-episodic attention: reset_each_episode=true.
+name: eval_watermaze_paper
+runs_dir: runs
+policy: cec
+reset_each_episode: false
+label: ""
+greedy: true
+env: {task: watermaze, observation: rgb, difficulty: 580}
+eval:
+  runs: 20
+  batch: 20
+  threads: 2
+  seed: 12345
+  sequencing: {mode: fixed, levels: [150, 300, 450], test_difficulty: 580, test_episodes: 100, fixed_episodes: 3, auto_successes: 3}

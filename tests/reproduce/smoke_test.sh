@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# The reproduction scripts at --scale smoke, in the order a user runs them, into one folder (the
+# later scripts reuse what the earlier ones trained, as they do at the cpu scale): every stage of
+# every script runs, each prints its paper table, and a second run of a script resumes instead of
+# redoing its work. Registered in ctest as reproduce:smoke. Usage: smoke_test.sh CEC_BINARY
+set -euo pipefail
+CEC=${1:?usage: smoke_test.sh CEC_BINARY}
+HERE=$(cd "$(dirname "$0")/../.." && pwd)
+OUT=$(mktemp -d /tmp/cec_reproduce_smoke.XXXXXX)
+trap 'rm -rf "$OUT"' EXIT
+export CEC_THREADS=${CEC_THREADS:-1}
+fail() { echo "reproduce smoke: FAILED: $*" >&2; exit 1; }
+
+# expect FILE TEXT...: every TEXT occurs in FILE.
+expect() {
+  local file=$1
+  shift
+  [ -s "$file" ] || fail "$file missing or empty"
+  for text in "$@"; do grep -qF -- "$text" "$file" || fail "$file lacks '$text'"; done
+}
+
+for script in main_results generalisation granularity context_length robomimic_mh ablation; do
+  start=$(date +%s)
+  "$HERE/scripts/reproduce/$script.sh" --scale smoke --out "$OUT" --cec "$CEC" > "$OUT/$script.log" 2>&1 ||
+    { tail -30 "$OUT/$script.log" >&2; fail "$script.sh exited non-zero"; }
+  echo "reproduce smoke: $script.sh ok ($(( $(date +%s) - start )) s)"
+done
+
+R=$OUT/report_main/report.md
+expect "$R" "| Goal Maze | Watermaze | Irreversible Path | Average |" "Ours (TD, auto)" "Ours (TD, fixed)" \
+  "Ours (LP)" "DT (MD)" "DT (SD)" "AT (MD)" "AT (SD)" "BC w/ expert data" "| RL oracle" "Curriculum RL oracle" \
+  "(paper: 54.4)"
+expect "$OUT/report_generalisation/report.md" "Goal Maze (obstructed)" "Irreversible Path (difficulty 1.0)" \
+  "Goal Maze (action repeat 2)" "Watermaze (action repeat 2)" "Irreversible Path (action repeat 2)" "| Ours (TD) |" \
+  "(paper: 39.6)"
+expect "$OUT/report_granularity/report.md" "| Fine |" "| Medium |" "| Coarse |"
+expect "$OUT/report_context/report.md" "| Context 16 |" "| Context 32 |" "| Context 64 |"
+expect "$OUT/report_robomimic/report.md" "| Lift | Can |" "| Ours |" "| BC-RNN |" "| BCQ |" "| CQL |" "(paper: 96.0 ± 1.6)"
+expect "$OUT/report_ablation/report.md" "| Ours |" "| Ours w/o cross-episodic attention |" "Goal Maze" "Lift" "Can" \
+  "(paper: 75.9 ± 12.3)"
+for t in main generalisation granularity context robomimic ablation; do
+  [ -s "$OUT/report_$t/report.png" ] || fail "report_$t/report.png missing"
+done
+# A second run resumes: data, checkpoints and the demos are reused, nothing is trained again.
+"$HERE/scripts/reproduce/robomimic_mh.sh" --scale smoke --out "$OUT" --cec "$CEC" > "$OUT/again.log" 2>&1 ||
+  { tail -30 "$OUT/again.log" >&2; fail "the second robomimic_mh.sh run exited non-zero"; }
+expect "$OUT/again.log" "reusing $OUT/robomimic/data/lift/mh/low_dim.hdf5" "steps 2 -> 2"
+"$HERE/scripts/reproduce/main_results.sh" --scale smoke --out "$OUT" --cec "$CEC" > "$OUT/again2.log" 2>&1 ||
+  { tail -30 "$OUT/again2.log" >&2; fail "the second main_results.sh run exited non-zero"; }
+expect "$OUT/again2.log" "quickstart: reusing $OUT/maze/goal_maze/ppo_lp" "quickstart: reusing $OUT/maze/irreversible_path/at_sd"
+# A bad scale is a clear error.
+if "$HERE/scripts/reproduce/main_results.sh" --scale huge --cec "$CEC" > "$OUT/bad.log" 2>&1; then fail "--scale huge accepted"; fi
+expect "$OUT/bad.log" "expected smoke, cpu or paper, found 'huge'"
+echo "reproduce smoke: all scripts ok"
