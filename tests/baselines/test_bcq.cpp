@@ -9,6 +9,7 @@
 
 #include "cec/baselines/robomimic/bcq.h"
 #include "cec/core/error.h"
+#include "robomimic_fixtures.h"
 
 using namespace cec::baselines;
 using namespace cec::baselines::robomimic;
@@ -31,20 +32,6 @@ void set_linear(ObsMlp& q, double w_x, double w_a, double b) {
   auto& l = q->linears().front();
   l->weight.copy_(torch::tensor({{static_cast<float>(w_x), static_cast<float>(w_a)}}));
   l->bias.fill_(b);
-}
-
-// One-step episodes: x ~ U[-1, 1], actions ~ U[-1, 1], reward 1 only for actions within 0.2 of
-// +0.5, done 1 everywhere.
-std::vector<Trajectory> toy_data(uint64_t seed) {
-  cec::core::Rng rng(seed);
-  const int64_t n = 300;
-  Trajectory t;
-  t.obs["x"] = torch::rand({n, 1}, torch_generator(rng)) * 2 - 1;
-  t.next_obs["x"] = t.obs["x"].clone();
-  t.actions = torch::rand({n, 1}, torch_generator(rng)) * 2 - 1;
-  t.rewards = ((t.actions.squeeze(1) - 0.5).abs() < 0.2).to(torch::kFloat32);
-  t.dones = torch::ones({n});
-  return {t};
 }
 
 }  // namespace
@@ -135,7 +122,7 @@ TEST_CASE("bcq acts with the proposal Q_1 scores highest, the latents drawn from
 }
 
 TEST_CASE("bcq learns the rewarded action of a one-step task", "[robomimic][bcq]") {
-  const auto data = toy_data(6);
+  const auto data = cec::test::one_step_bandit(6);
   auto o = tiny();
   o.critic_layers = {32, 32};
   o.vae_layers = {32, 32};
@@ -165,7 +152,7 @@ TEST_CASE("bcq learns the rewarded action of a one-step task", "[robomimic][bcq]
 }
 
 TEST_CASE("bcq checkpoints restore every network; bad options name their key", "[robomimic][bcq]") {
-  const auto data = toy_data(1);
+  const auto data = cec::test::one_step_bandit(1);
   Bcq a(tiny(), 1), b(tiny(), 2);
   cec::core::Rng rng(1);
   a.update(data, rng);

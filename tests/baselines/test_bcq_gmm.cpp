@@ -10,6 +10,7 @@
 
 #include "cec/baselines/robomimic/bcq.h"
 #include "cec/core/error.h"
+#include "robomimic_fixtures.h"
 
 using namespace cec::baselines;
 using namespace cec::baselines::robomimic;
@@ -30,18 +31,6 @@ BcqOptions tiny_gmm() {
   return o;
 }
 
-// One-step episodes: x ~ U[-1, 1], actions ~ U[-1, 1], reward 1 for actions within 0.2 of +0.5.
-std::vector<Trajectory> toy_data(uint64_t seed) {
-  cec::core::Rng rng(seed);
-  const int64_t n = 300;
-  Trajectory t;
-  t.obs["x"] = torch::rand({n, 1}, torch_generator(rng)) * 2 - 1;
-  t.next_obs["x"] = t.obs["x"].clone();
-  t.actions = torch::rand({n, 1}, torch_generator(rng)) * 2 - 1;
-  t.rewards = ((t.actions.squeeze(1) - 0.5).abs() < 0.2).to(torch::kFloat32);
-  t.dones = torch::ones({n});
-  return {t};
-}
 
 double log_normal(double x, double mu, double sigma) {
   return -0.5 * std::log(2 * M_PI) - std::log(sigma) - (x - mu) * (x - mu) / (2 * sigma * sigma);
@@ -134,7 +123,7 @@ TEST_CASE("bcq gmm prior: draws pick the modes in proportion to the weights, eac
 
 TEST_CASE("bcq gmm prior: training lowers the VAE loss, checkpoints restore the actions, options name their key",
           "[robomimic][bcq][gmm]") {
-  const auto data = toy_data(3);
+  const auto data = cec::test::one_step_bandit(3);
   auto o = tiny_gmm();
   o.latent_dim = 2;
   o.vae_layers = {32, 32};

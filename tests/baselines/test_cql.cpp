@@ -9,6 +9,7 @@
 
 #include "cec/baselines/robomimic/cql.h"
 #include "cec/core/error.h"
+#include "robomimic_fixtures.h"
 
 using namespace cec::baselines;
 using namespace cec::baselines::robomimic;
@@ -42,19 +43,6 @@ std::pair<torch::Tensor, double> tanh_gaussian(const torch::Tensor& mean, const 
     a.push_back(static_cast<float>(t));
   }
   return {torch::tensor(a), lp};
-}
-
-// Same one-step toy task as the BCQ test: rewarded only near a = +0.5, done everywhere.
-std::vector<Trajectory> toy_data(uint64_t seed) {
-  cec::core::Rng rng(seed);
-  const int64_t n = 300;
-  Trajectory t;
-  t.obs["x"] = torch::rand({n, 1}, torch_generator(rng)) * 2 - 1;
-  t.next_obs["x"] = t.obs["x"].clone();
-  t.actions = torch::rand({n, 1}, torch_generator(rng)) * 2 - 1;
-  t.rewards = ((t.actions.squeeze(1) - 0.5).abs() < 0.2).to(torch::kFloat32);
-  t.dones = torch::ones({n});
-  return {t};
 }
 
 }  // namespace
@@ -152,7 +140,7 @@ TEST_CASE("cql update matches the actor, entropy, TD and conservative formulas c
 }
 
 TEST_CASE("cql greedy action moves to the rewarded action of a one-step task", "[robomimic][cql]") {
-  const auto data = toy_data(6);
+  const auto data = cec::test::one_step_bandit(6);
   auto o = tiny();
   o.observations = {{"x", {1}, "float32"}};
   o.action_dim = 1;
@@ -190,7 +178,7 @@ TEST_CASE("cql checkpoints restore the networks and temperatures; bad options na
   auto o = tiny();
   o.observations = {{"x", {1}, "float32"}};
   o.action_dim = 1;
-  const auto data = toy_data(1);
+  const auto data = cec::test::one_step_bandit(1);
   Cql a(o, 1), b(o, 2);
   cec::core::Rng rng(1);
   a.update(data, rng);
