@@ -13,6 +13,7 @@
 #include "cec/export/policy_export.h"
 #include "export/fixtures.h"
 #include "test_paths.h"
+#include "python_torch.h"
 
 namespace fs = std::filesystem;
 using cec::exporting::export_policy;
@@ -371,13 +372,7 @@ std::vector<std::vector<double>> parse_rows(const std::string& text) {
 }
 
 TEST_CASE("Python's torch.jit.load gives the same actions", "[export][python]") {
-  // Debian's python3-torch lives in the system interpreter, which a pyenv python3 on PATH hides.
-  std::string python;
-  for (const char* candidate : {"/usr/bin/python3", "python3"})
-    if (std::system((std::string(candidate) + " -c 'import torch' > /dev/null 2>&1").c_str()) == 0) {
-      python = candidate;
-      break;
-    }
+  const std::string python = cec::test::python_with_torch();
   if (python.empty()) {
     WARN("skipped: neither /usr/bin/python3 nor python3 can import torch (install python3-torch to run this check)");
     return;
