@@ -26,6 +26,7 @@ find_package(Threads REQUIRED)
 find_library(MUJOCO_LIB NAMES mujoco REQUIRED)
 find_path(MUJOCO_INCLUDE mujoco/mujoco.h REQUIRED)
 find_library(OSMESA_LIB NAMES OSMesa REQUIRED)
+find_library(GLOO_LIB NAMES gloo REQUIRED)
 
 include(cmake/CecTargets.cmake)
 
@@ -35,13 +36,14 @@ target_link_libraries(cec_pch PUBLIC ${TORCH_LIBRARIES} spdlog::spdlog)
 target_precompile_headers(cec_pch PUBLIC cmake/pch.h)
 
 cec_library(cec_core     cec/core    ${TORCH_LIBRARIES} spdlog::spdlog Threads::Threads)
+cec_library(cec_dist     cec/dist    cec_core ${GLOO_LIB})
 cec_library(cec_io       cec/io      cec_core ${HDF5_C_LIBRARIES} INCLUDES ${HDF5_C_INCLUDE_DIRS})
 cec_library(cec_models   models      cec_core)
 cec_library(cec_envs     envs        cec_core ${OpenCV_LIBS} Eigen3::Eigen ${MUJOCO_LIB} ${OSMESA_LIB}
             INCLUDES ${MUJOCO_INCLUDE} ${OpenCV_INCLUDE_DIRS})
 cec_library(cec_curricula curricula  cec_io)
 cec_library(cec_data     cec/data    cec_curricula cec_io)
-cec_library(cec_train    cec/train   cec_models cec_data)
+cec_library(cec_train    cec/train   cec_models cec_data cec_dist)
 cec_library(cec_rl       cec/rl      cec_models cec_envs cec_io cec_train ${OpenCV_LIBS})
 cec_library(cec_eval     cec/eval    cec_models cec_envs cec_train cec_data cec_rl ${OpenCV_LIBS})
 cec_library(cec_export   cec/export  cec_models cec_envs)

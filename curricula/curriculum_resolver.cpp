@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <sstream>
@@ -36,11 +37,29 @@ std::vector<std::string> expand(const std::string& data_dir, const std::string& 
 }
 
 // A `cec collect ppo` run folder stands for the episode store it records (<run>/episodes), so a
-// preset can name what `--out` was given; anything else is taken as written.
-std::string source_path(const std::string& path) {
-  if (io::is_episode_store(path) || io::is_robomimic_file(path)) return path;
+// preset can name what `--out` was given; a collection run as N ranks (`cec launch`) stands for its
+// N shards <run>/rank_<r>/episodes, in rank order; anything else is taken as written.
+std::vector<std::string> source_paths(const std::string& path) {
+  if (io::is_episode_store(path) || io::is_robomimic_file(path)) return {path};
   const std::string store = path + "/episodes";
-  return io::is_episode_store(store) ? store : path;
+  if (io::is_episode_store(store)) return {store};
+  std::vector<std::pair<long, std::string>> shards;
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    for (const auto& entry : std::filesystem::directory_iterator(path, ec)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("rank_", 0) != 0 || name.size() == 5 ||
+          name.find_first_not_of("0123456789", 5) != std::string::npos)
+        continue;
+      const std::string shard = entry.path().string() + "/episodes";
+      if (io::is_episode_store(shard)) shards.emplace_back(std::stol(name.substr(5)), shard);
+    }
+  }
+  if (shards.empty()) return {path};
+  std::sort(shards.begin(), shards.end());
+  std::vector<std::string> out;
+  for (auto& [rank, shard] : shards) out.push_back(std::move(shard));
+  return out;
 }
 
 }  // namespace
@@ -120,19 +139,19 @@ ResolvedCurriculum resolve_curriculum(const CurriculumSpec& spec, const std::str
     std::vector<int> used;
     std::string desc;
     for (const auto& p : patterns)
-      for (const auto& matched : expand(spec.data_dir, p, where, at)) {
-        const std::string path = source_path(matched);
-        auto it = index_of.find(path);
-        if (it == index_of.end()) {
-          const int idx = static_cast<int>(out.files.size());
-          out.files.push_back(std::make_shared<const SourceFile>(path, idx));
-          it = index_of.emplace(path, idx).first;
+      for (const auto& matched : expand(spec.data_dir, p, where, at))
+        for (const std::string& path : source_paths(matched)) {
+          auto it = index_of.find(path);
+          if (it == index_of.end()) {
+            const int idx = static_cast<int>(out.files.size());
+            out.files.push_back(std::make_shared<const SourceFile>(path, idx));
+            it = index_of.emplace(path, idx).first;
+          }
+          if (std::find(used.begin(), used.end(), it->second) == used.end()) {
+            used.push_back(it->second);
+            desc += (desc.empty() ? "" : ", ") + path;
+          }
         }
-        if (std::find(used.begin(), used.end(), it->second) == used.end()) {
-          used.push_back(it->second);
-          desc += (desc.empty() ? "" : ", ") + path;
-        }
-      }
     std::vector<EpisodeRef> candidates;
     for (int src : used) {
       const SourceFile& f = *out.files[src];

@@ -16,17 +16,22 @@ struct Run {
   std::string output;
 };
 
-inline Run cec_cli(const std::string& args) {
-  const std::string exe = std::string(CEC_BINARY_DIR) + "/cec";
-  REQUIRE(cec::core::file_exists(exe));  // built by scripts/test.sh (the `cec` target)
+// A shell script run from the source folder: exit code and combined stdout + stderr.
+inline Run shell(const std::string& script) {
   Run r;
-  FILE* p = ::popen(("cd " + std::string(CEC_SOURCE_DIR) + " && CEC_THREADS=1 " + exe + " " + args + " 2>&1").c_str(), "r");
+  FILE* p = ::popen(("cd " + std::string(CEC_SOURCE_DIR) + " && (" + script + ") 2>&1").c_str(), "r");
   REQUIRE(p);
   char buf[4096];
   for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) r.output.append(buf, n);
   const int status = ::pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+inline Run cec_cli(const std::string& args) {
+  const std::string exe = std::string(CEC_BINARY_DIR) + "/cec";
+  REQUIRE(cec::core::file_exists(exe));  // built by scripts/test.sh (the `cec` target)
+  return shell("CEC_THREADS=1 " + exe + " " + args);
 }
 
 }  // namespace cec::test

@@ -2,7 +2,11 @@
 // tokens/s, one-step inference latency at batch 1 with a full memory, batched inference steps/s.
 #include <torch/torch.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -12,7 +16,11 @@
 #include "cec/cli/command.h"
 #include "cec/core/args.h"
 #include "cec/core/error.h"
+#include "cec/core/fs.h"
 #include "cec/core/json.h"
+#include "cec/dist/grad_sync.h"
+#include "cec/dist/group.h"
+#include "cec/dist/launch.h"
 #include "models/transformer_xl.h"
 
 namespace {
@@ -72,24 +80,36 @@ cec::core::JsonLine base_line(const Preset& p, const std::string& figure, int64_
 
 // One optimiser step over a batch of sequences: every chunk with the memory carried along, one
 // backward through all of them, AdamW.
-Timing train_time(const Preset& p, TransformerXL& model, int64_t iters) {
+struct DpTiming {
+  double median_wait_s = 0;  // gradient all-reduce not hidden behind backward, per step
+};
+
+Timing train_time(const Preset& p, TransformerXL& model, int64_t iters, cec::dist::GradientSync* sync = nullptr,
+                  int64_t batch = 0, DpTiming* dp = nullptr) {
   const auto& o = p.options;
+  const int64_t B = batch > 0 ? batch : p.batch;
   torch::optim::AdamW opt(model->parameters(), torch::optim::AdamWOptions(p.lr).weight_decay(0.0));
   const int64_t T = o.context_len();
-  const torch::Tensor x = torch::randn({p.batch, p.chunks * T, o.hidden()});
-  const torch::Tensor target = torch::randn({p.batch, p.chunks * T, o.hidden()});
-  torch::Tensor first = torch::zeros({p.batch, p.chunks * T}, torch::kBool);
+  const torch::Tensor x = torch::randn({B, p.chunks * T, o.hidden()});
+  const torch::Tensor target = torch::randn({B, p.chunks * T, o.hidden()});
+  torch::Tensor first = torch::zeros({B, p.chunks * T}, torch::kBool);
   first.select(1, 0).fill_(true);
+  std::vector<double> waits;
   auto iteration = [&] {
     opt.zero_grad();
-    TxlState state = model->initial_state(p.batch);
+    TxlState state = model->initial_state(B);
     torch::Tensor loss = torch::zeros({});
     for (int64_t c = 0; c < p.chunks; ++c) {
       auto [y, next] = model->forward(x.narrow(1, c * T, T), first.narrow(1, c * T, T), state);
       loss = loss + (y - target.narrow(1, c * T, T)).pow(2).mean();
       state = next;
     }
+    if (sync) sync->prepare();
     loss.backward();
+    if (sync) {
+      sync->finish();
+      waits.push_back(sync->last_wait_s());
+    }
     opt.step();
   };
   iteration();  // warm-up: allocator and weight layout
@@ -100,6 +120,7 @@ Timing train_time(const Preset& p, TransformerXL& model, int64_t iters) {
     iteration();
     walls.push_back(one.wall());
   }
+  if (dp && waits.size() > 1) dp->median_wait_s = median(std::vector<double>(waits.begin() + 1, waits.end()));
   return {timer.wall(), timer.cpu(), median(walls)};
 }
 
@@ -122,9 +143,56 @@ Timing step_time(const Preset& p, TransformerXL& model, int64_t batch, int64_t s
   return {timer.wall(), timer.cpu()};
 }
 
+// One rank of the data-parallel training figure (`--ranks N` starts N of these through
+// dist::launch_local): the preset's batch split over the ranks, gradients all-reduced by
+// GradientSync as `cec train` does. Rank 0 writes the JSON line to `out`.
+int dp_rank(const Preset& p, int64_t iters, cec::dist::Group& group, const std::string& out,
+            const std::shared_ptr<cec::dist::Group>& shared) {
+  if (p.batch % group.world_size() != 0)
+    cec::fail_input("cec bench txl", "--ranks", "a divisor of the preset's batch " + std::to_string(p.batch),
+                    std::to_string(group.world_size()));
+  const int64_t local = p.batch / group.world_size();
+  torch::manual_seed(0);
+  TransformerXL model(p.options);
+  cec::dist::GradientSync sync(shared, model->parameters(), int64_t(4) << 20);
+  DpTiming dp;
+  const Timing t = train_time(p, model, iters, &sync, local, &dp);
+  // The all-reduce of every gradient alone (no backward to hide behind), per step.
+  int64_t numel = 0;
+  for (const auto& q : model->parameters()) numel += q.numel();
+  torch::Tensor flat = torch::zeros({numel});
+  std::vector<double> ar;
+  for (int64_t i = 0; i < iters + 1; ++i) {
+    const Timer one;
+    group.all_reduce_sum(flat, "bench all-reduce");
+    if (i > 0) ar.push_back(one.wall());
+  }
+  // The job's step time is its slowest rank's.
+  torch::Tensor walls = torch::zeros({group.world_size()}, torch::kFloat64);
+  walls[group.rank()] = t.median_wall_s;
+  group.all_reduce_sum(walls, "bench timing");
+  const double step_s = walls.max().item<double>();
+  if (group.is_lead()) {
+    const double tokens = static_cast<double>(p.batch * p.chunks * p.options.context_len());
+    const std::string line = base_line(p, "train_tokens_per_s", p.batch)
+                                 .add("ranks", static_cast<int64_t>(group.world_size()))
+                                 .add("batch_per_rank", local)
+                                 .add("chunks", p.chunks).add("iters", iters)
+                                 .add("value", tokens / step_s)
+                                 .add("allreduce_wait_ms_per_step", dp.median_wait_s * 1e3)
+                                 .add("allreduce_ms_per_step", median(ar) * 1e3)
+                                 .add("gradient_mb", static_cast<double>(numel) * 4.0 / (1 << 20))
+                                 .add("buckets", sync.buckets())
+                                 .str();
+    if (out.empty()) std::printf("%s\n", line.c_str());
+    else cec::core::atomic_write_text(out, line + "\n");
+  }
+  return 0;
+}
+
 int run_bench_txl(const std::vector<std::string>& argv) {
   cec::core::Args args(argv);
-  args.allow_only({"--preset", "--figure", "--iters", "--steps"});
+  args.allow_only({"--preset", "--figure", "--iters", "--steps", "--ranks", "--dp-out"});
   const Preset p = preset_named(args.get("--preset", "maze"));
   const std::string figure = args.get("--figure", "all");
   if (figure != "all" && figure != "train" && figure != "step" && figure != "batched")
@@ -132,6 +200,42 @@ int run_bench_txl(const std::vector<std::string>& argv) {
   const int64_t iters = args.get_int("--iters", 10), steps = args.get_int("--steps", 2000);
   if (iters < 1) cec::fail_input("cec bench txl", "--iters", "a positive integer", std::to_string(iters));
   if (steps < 10) cec::fail_input("cec bench txl", "--steps", "an integer >= 10", std::to_string(steps));
+  const int64_t ranks = args.get_int("--ranks", 1);
+  if (ranks < 1) cec::fail_input("cec bench txl", "--ranks", "a positive integer", std::to_string(ranks));
+  if (const auto group = cec::dist::world()) return dp_rank(p, iters, *group, args.get("--dp-out"), group);
+  if (ranks > 1) {
+    if (p.batch % ranks != 0)
+      cec::fail_input("cec bench txl", "--ranks", "a divisor of the preset's batch " + std::to_string(p.batch),
+                      std::to_string(ranks));
+    // The same global batch two ways: 1 process with `ranks` threads, then `ranks` processes with
+    // one thread each (a local data-parallel job).
+    torch::set_num_threads(static_cast<int>(ranks));
+    torch::manual_seed(0);
+    TransformerXL model(p.options);
+    const Timing t = train_time(p, model, iters);
+    const double tokens = static_cast<double>(p.batch * p.chunks * p.options.context_len());
+    const double single = tokens / t.median_wall_s;
+    std::printf("%s\n", base_line(p, "train_tokens_per_s", p.batch).add("ranks", int64_t(1)).add("chunks", p.chunks)
+                            .add("iters", iters).add("value", single).str().c_str());
+    std::fflush(stdout);
+    const std::string out = (std::filesystem::temp_directory_path() /
+                             ("cec-bench-dp-" + std::to_string(::getpid()) + ".json")).string();
+    ::setenv("CEC_THREADS", "1", 1);
+    cec::dist::LaunchOptions lo;
+    lo.nproc = static_cast<int>(ranks);
+    const int code = cec::dist::launch_local(
+        lo, {"cec", "bench", "txl", "--preset", p.name, "--figure", "train", "--iters", std::to_string(iters),
+             "--ranks", std::to_string(ranks), "--dp-out", out});
+    if (code != 0) return code;
+    std::string line = cec::core::read_text(out);
+    std::filesystem::remove(out);
+    std::printf("%s", line.c_str());
+    const size_t at = line.find("\"value\": ");
+    const double dp = at == std::string::npos ? 0.0 : std::atof(line.c_str() + at + 9);
+    std::printf("%s\n", cec::core::JsonLine().add("bench", "txl").add("figure", "dp_speedup").add("preset", p.name)
+                            .add("ranks", ranks).add("value", single > 0 ? dp / single : 0.0).str().c_str());
+    return 0;
+  }
   torch::manual_seed(0);
   TransformerXL model(p.options);
   if (figure == "all" || figure == "train") {
@@ -170,5 +274,8 @@ CEC_COMMAND("bench txl", "Transformer-XL training and inference speed (one JSON 
             "  --figure   which figure(s) to measure (default all)\n"
             "  --iters    timed training iterations (default 10; the figure is at the median iteration)\n"
             "  --steps    timed inference steps (default 2000 at batch 1, a tenth of it at batch 20)\n"
+            "  --ranks N  the training figure as 1 process x N threads and as N processes x 1 thread (a local\n"
+            "             data-parallel job, gradients all-reduced in buckets during backward), with the\n"
+            "             all-reduce time per step and the speed-up (docs/distributed.md)\n"
             "Threads: CEC_THREADS (default all cores).",
             run_bench_txl);

@@ -10,6 +10,7 @@
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/core/progress.h"
+#include "cec/dist/dist_env.h"
 #include "cec/rl/ppo_learner.h"
 
 namespace {
@@ -27,6 +28,9 @@ the task-difficulty dataset).
   --out DIR       run folder (default runs/<config name>)
   --resume        continue the run in DIR from its checkpoint (same config required)
 
+Under `cec launch --nproc N` each rank r trains its own agent (seed + 1000 r) into DIR/rank_<r>;
+a curriculum source naming DIR reads all N shards as one source (docs/distributed.md).
+
 Writes DIR/config.yaml, DIR/episodes/ (episode store), DIR/checkpoint.pt (training state),
 DIR/policy_level<i>.pt after each level, DIR/policy_final.pt (the RL oracle, or the curriculum RL
 oracle when levels are set), DIR/metrics.csv and DIR/learning_curve.png.)";
@@ -35,9 +39,14 @@ int run(const std::vector<std::string>& argv) {
   cec::core::Args args(argv, {"--resume", "--help"});
   args.allow_only({"--resume", "--out", "--help"});
   const std::string config = args.positional(0, "CONFIG (a scripts/configs/ppo_*.yaml file)");
-  const auto options = cec::config::load_options<cec::rl::PpoOptions>(config, args.overrides());
-  const std::string out =
-      args.get("--out", "runs/" + std::filesystem::path(config).stem().string());
+  auto options = cec::config::load_options<cec::rl::PpoOptions>(config, args.overrides());
+  std::string out = args.get("--out", "runs/" + std::filesystem::path(config).stem().string());
+  // As rank r of N (`cec launch --nproc N`): an independent agent with seed + 1000 r recording its
+  // own shard DIR/rank_<r>; a curriculum naming DIR reads the N shards as one source.
+  if (const auto job = cec::dist::env_from_process(); job && job->world_size > 1) {
+    out += "/rank_" + std::to_string(job->rank);
+    options.seed += 1000 * static_cast<int64_t>(job->rank);
+  }
   const bool resume = args.has("--resume");
   cec::core::ensure_dir(out);
   const std::string resolved = cec::config::dump(cec::config::to_yaml(options));

@@ -8,6 +8,7 @@
 #include "cec/cli/policy_loading.h"
 #include "cec/config/yaml_bind.h"
 #include "cec/core/error.h"
+#include "cec/dist/group.h"
 #include "cec/core/fs.h"
 #include "cec/core/json.h"
 #include "cec/eval/eval_run.h"
@@ -52,15 +53,19 @@ int run_eval(const std::vector<std::string>& argv) {
   auto config = cec::config::load_options<cec::eval::EvalConfig>(file, overrides);
   cec::eval::validate(config, file);
   const std::string out_dir = config.runs_dir + "/" + config.name;
+  // In a distributed job (`cec launch`) the runs are shared out over the ranks and every rank gets
+  // the merged result (run_evaluation); rank 0 alone writes files and prints.
+  const auto group = cec::dist::world();
+  const bool lead = !group || group->is_lead();
   cec::core::ensure_dir(out_dir);
-  cec::core::atomic_write_text(out_dir + "/config.yaml", cec::config::dump(cec::config::to_yaml(config)));
+  if (lead) cec::core::atomic_write_text(out_dir + "/config.yaml", cec::config::dump(cec::config::to_yaml(config)));
 
   if (config.checkpoints == "newest") {
     std::string resolved;
     auto policy = cec::cli::load_eval_policy(config.policy, checkpoint, config.reset_each_episode, config.label,
                                              &resolved, config.greedy, config.eval.seed, config.gmm_eval == "mode");
     const auto row = cec::eval::run_evaluation(config, *policy, resolved, out_dir);
-    std::printf("%s", cec::eval::markdown_table({row}).c_str());
+    if (lead) std::printf("%s", cec::eval::markdown_table({row}).c_str());
     return 0;
   }
 
@@ -87,6 +92,7 @@ int run_eval(const std::vector<std::string>& argv) {
                   rows.back().score.mean, rows.back().score.std, rows.back().plain.mean, rows.back().plain.std);
     csv += line;
   }
+  if (!lead) return 0;
   cec::core::atomic_write_text(out_dir + "/checkpoints.csv", csv);
   const size_t best = cec::eval::best_checkpoint(rows);
   auto result = rows[best];

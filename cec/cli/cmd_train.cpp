@@ -8,6 +8,7 @@
 #include "cec/config/yaml_bind.h"
 #include "cec/core/args.h"
 #include "cec/core/error.h"
+#include "cec/dist/group.h"
 #include "cec/train/train_run.h"
 
 namespace {
@@ -30,7 +31,9 @@ const char* kHelp =
     "checkpoint_every, keep_checkpoints) and the method's section (scripts/configs/train_<method>_*.yaml).\n"
     "Writes runs/<name>/config.yaml (the resolved config), metrics.csv (step, loss, lr, grad_norm,\n"
     "tokens_per_s, elapsed_s) and checkpoints/step_<N>.pt. A terminal shows a progress bar.\n"
-    "CEC_THREADS sets the thread count (fix it for bitwise-reproducible runs).";
+    "CEC_THREADS sets the thread count (fix it for bitwise-reproducible runs).\n"
+    "Under `cec launch --nproc N` (or with WORLD_SIZE, RANK, MASTER_ADDR, MASTER_PORT set) this is one\n"
+    "replica of a data-parallel job: the batch is split over the ranks (docs/distributed.md).";
 
 int run_train(const std::vector<std::string>& argv) {
   const cec::core::Args args(argv, {"--resume"});
@@ -46,6 +49,10 @@ int run_train(const std::vector<std::string>& argv) {
     cec::fail_input(file, "method", "one of: " + allowed, "'" + method + "'");
   }
   if (method != "cec") {
+    if (const auto job = cec::dist::env_from_process(); job && job->world_size > 1)
+      cec::fail_input("environment", "WORLD_SIZE",
+                      "1 for method " + method + " (data-parallel training covers method cec; docs/distributed.md)",
+                      std::to_string(job->world_size));
     const auto config = cec::config::load_baseline_config(file, args.overrides());
     const std::string resolved = cec::config::dump(cec::config::to_yaml(config));
     const auto result = cec::baselines::run_baseline_training(config, args.has("--resume"), resolved, file);
@@ -56,6 +63,7 @@ int run_train(const std::vector<std::string>& argv) {
   const cec::train::TrainConfig config = cec::config::load_train_config(file, args.overrides());
   const std::string resolved = cec::config::dump(cec::config::to_yaml(config));
   const auto result = cec::train::run_training(config, args.has("--resume"), resolved, file);
+  if (const auto group = cec::dist::world(); group && !group->is_lead()) return 0;
   std::printf("trained %s: steps %lld -> %lld\n", result.run_dir.c_str(), static_cast<long long>(result.start_step),
               static_cast<long long>(result.steps_done));
   return 0;

@@ -4,10 +4,18 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 
 namespace cec::core {
 
 namespace {
+// In a distributed job (RANK set) only rank 0 draws, so N ranks do not print N bars.
+bool quiet_rank() {
+  const char* rank = std::getenv("RANK");
+  return rank && std::string(rank) != "0";
+}
+
 std::string format_seconds(double s) {
   char buf[32];
   const long t = static_cast<long>(s + 0.5);
@@ -20,12 +28,13 @@ std::string format_seconds(double s) {
 }  // namespace
 
 Progress::Progress(std::string label, int64_t total, std::string unit)
-    : label_(std::move(label)), unit_(std::move(unit)), total_(total), tty_(::isatty(STDERR_FILENO)) {
+    : label_(std::move(label)), unit_(std::move(unit)), total_(total), tty_(::isatty(STDERR_FILENO)),
+      quiet_(quiet_rank()) {
   start_ = last_draw_ = std::chrono::steady_clock::now();
 }
 
 Progress::~Progress() {
-  if (!finished_ && tty_ && done_ > 0) std::fputc('\n', stderr);
+  if (!finished_ && tty_ && !quiet_ && done_ > 0) std::fputc('\n', stderr);
 }
 
 void Progress::update(int64_t done, const std::string& extra) {
@@ -47,6 +56,7 @@ void Progress::finish(const std::string& extra) {
 }
 
 void Progress::draw(bool final_line) {
+  if (quiet_) return;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = elapsed > 0 ? (done_ - std::max<int64_t>(start_done_, 0)) / elapsed : 0.0;
   std::string eta = "?";

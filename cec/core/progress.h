@@ -1,5 +1,5 @@
 // Progress reporting for long work: a bar with rate and ETA on a terminal, plain periodic log
-// lines otherwise (CI logs, files).
+// lines otherwise (CI logs, files). In a distributed job (RANK set) only rank 0 prints.
 #pragma once
 #include <chrono>
 #include <cstdint>
@@ -20,7 +20,7 @@ class Progress {
   void draw(bool final_line);
   std::string label_, unit_, extra_;
   int64_t total_, done_ = 0, start_done_ = -1;
-  bool tty_, finished_ = false;
+  bool tty_, quiet_, finished_ = false;
   std::chrono::steady_clock::time_point start_, last_draw_;
 };
 

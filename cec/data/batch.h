@@ -32,6 +32,10 @@ struct Batch {
   int64_t num_chunks() const { return chunk_len > 0 ? steps() / chunk_len : 0; }
 };
 
+// Sequences [begin, end) of `batch` (views of its tensors, the same chunk layout): one rank's share
+// of a batch in data-parallel training.
+Batch slice_rows(const Batch& batch, int64_t begin, int64_t end);
+
 // Where the trainer gets batches: the prefetching loader, or synthetic sources in tests. The
 // state is an opaque string saved in checkpoints so that a resumed run sees the same batches.
 class BatchSource {

@@ -20,6 +20,9 @@ const LoaderOptions& checked(const LoaderOptions& o, const std::string& where) {
   require_at_least(where, "loader.chunk_len", o.chunk_len, 1);
   require_at_least(where, "loader.max_chunks", o.max_chunks, 0);
   require_at_least(where, "loader.batch_size", o.batch_size, 1);
+  if (o.row_begin < 0 || o.row_end < 0 || o.row_end > o.batch_size || (o.row_end > 0 && o.row_begin >= o.row_end))
+    fail_input(where, "loader rows", "0 <= row_begin < row_end <= batch_size (" + std::to_string(o.batch_size) + ")",
+               "[" + std::to_string(o.row_begin) + ", " + std::to_string(o.row_end) + ")");
   require_at_least(where, "loader.threads", o.threads, 0);
   require_at_least(where, "loader.cache_bytes", o.cache_bytes, 0);
   require_at_least(where, "loader.prefetch", o.prefetch, 1);
@@ -124,20 +127,21 @@ std::vector<curricula::PlannedEpisode> SequenceLoader::plan(int64_t index, int64
 }
 
 Batch SequenceLoader::make_batch(int64_t index) {
-  std::vector<SequenceSteps> seqs(static_cast<size_t>(options_.batch_size));
-  for (int64_t b = 0; b < options_.batch_size; ++b) {
+  const int64_t b0 = options_.row_begin, b1 = options_.row_end > 0 ? options_.row_end : options_.batch_size;
+  std::vector<SequenceSteps> seqs(static_cast<size_t>(b1 - b0));
+  for (int64_t b = b0; b < b1; ++b) {
     std::ostringstream src;
     src << "curriculum '" << curriculum_.name << "' batch " << index << " sequence " << b << ":";
     int last_level = -1;
     for (const auto& p : plan(index, b)) {
       const auto& e = curriculum_.levels[p.level].episodes[p.position];
       const auto& file = *curriculum_.files[e.source];
-      seqs[b].episodes.push_back(
+      seqs[b - b0].episodes.push_back(
           cache_.get({e.source, e.index}, [&] { return load_episode_steps(file, e, prep_); }));
       src << (p.level != last_level ? " [" + curriculum_.levels[p.level].name + "] " : ", ") << curriculum_.describe(e);
       last_level = p.level;
     }
-    seqs[b].source = src.str();
+    seqs[b - b0].source = src.str();
   }
   return collate_sequences(seqs, options_.chunk_len, options_.max_chunks);
 }
@@ -227,6 +231,7 @@ Loaders make_loaders(const DataOptions& options, const std::string& where) {
   out.train = std::make_unique<SequenceLoader>(std::move(train), options.loader, where);
   LoaderOptions vo = options.loader;
   vo.threads = 0;
+  vo.row_begin = vo.row_end = 0;  // rank 0 validates on whole batches
   vo.seed = options.loader.seed + 1000003;  // other sequences than the training stream's
   out.validation = std::make_unique<SequenceLoader>(std::move(held), vo, where + " (validation episodes)");
   return out;

@@ -36,6 +36,10 @@ struct LoaderOptions {
   // Share of each level's episodes held out for the trainer's validation loss (curricula::
   // split_holdout: every k-th episode of a level); 0 = train on all, no validation.
   double holdout = 0.0;
+  // Data-parallel training (set by the trainer, not a config key): this process builds only
+  // sequences [row_begin, row_end) of each batch of batch_size; row_end 0 = all of them. Sequence b
+  // of batch i is the same whichever process builds it.
+  int64_t row_begin = 0, row_end = 0;
 
   template <class V>
   void fields(V& v) {

@@ -1,12 +1,14 @@
 // One evaluation with its outputs.
 #include "cec/eval/eval_run.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/core/json.h"
+#include "cec/dist/group.h"
 #include "cec/eval/summary.h"
 #include "envs/video.h"
 
@@ -73,10 +75,44 @@ MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const 
       video->write(f);
     };
   }
-  const EvalResult result = evaluate(make, policy, config.eval, test_difficulty, observer);
+  // A distributed job (`cec launch`): each rank plays its block of the runs and every rank gets the
+  // merged records, so the result is the one a single process computes; rank 0 writes the files.
+  const std::shared_ptr<dist::Group> group = dist::world();
+  EvaluatorOptions options = config.eval;
+  if (group) {
+    const auto [begin, end] = dist::shard_range(options.runs, group->rank(), group->world_size());
+    options.run_begin = static_cast<int>(begin);
+    options.run_end = static_cast<int>(end);
+  }
+  EvalResult result = evaluate(make, policy, options, test_difficulty, observer);
   if (video) video->close();
+  if (group) {
+    const auto parts = group->all_gather_bytes(serialise_episodes(result) + "#" + std::to_string(result.steps) + " " +
+                                                   std::to_string(result.seconds),
+                                               "gathering the runs of evaluation " + out_dir);
+    std::vector<EpisodeRecord> all;
+    int64_t steps = 0;
+    double seconds = 0;
+    for (size_t r = 0; r < parts.size(); ++r) {
+      const std::string where = group->name() + ": the runs of rank " + std::to_string(r);
+      const size_t hash = parts[r].rfind('#');
+      if (hash == std::string::npos) fail_input(where, "trailer", "'#steps seconds'", "nothing");
+      const auto records = parse_episodes(parts[r].substr(0, hash), where);
+      all.insert(all.end(), records.begin(), records.end());
+      long long s = 0;
+      double t = 0;
+      if (std::sscanf(parts[r].c_str() + hash + 1, "%lld %lg", &s, &t) != 2)
+        fail_input(where, "trailer", "'#steps seconds'", "'" + parts[r].substr(hash) + "'");
+      steps += s;
+      seconds = std::max(seconds, t);
+    }
+    result = score_runs(std::move(all), options.runs);
+    result.steps = steps;
+    result.seconds = seconds;
+  }
+  const bool lead = !group || group->is_lead();
 
-  write_episode_csv(result, out_dir + "/episodes.csv");
+  if (lead) write_episode_csv(result, out_dir + "/episodes.csv");
   // robomimic's protocol scores every policy on Lift and Can by plain success.
   const bool window = config.suite != "manip" && policy.scored_by_window();
   MethodResult row{config.label.empty() ? source : config.label, result.score, config.eval.runs, source, result.plain,
@@ -111,7 +147,8 @@ MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const 
       .add("seconds", result.seconds)
       .add("steps_per_s", result.seconds > 0 ? result.steps / result.seconds : 0.0);
   if (!config.video.empty()) summary.add("video", config.video);
-  core::atomic_write_text(out_dir + "/summary.json", summary.str() + "\n");
+  if (group) summary.add("ranks", group->world_size());
+  if (lead) core::atomic_write_text(out_dir + "/summary.json", summary.str() + "\n");
   return row;
 }
 

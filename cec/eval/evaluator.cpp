@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <sstream>
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
@@ -17,6 +18,9 @@ void EvaluatorOptions::validate(const std::string& where) const {
   if (runs <= 0) fail_input(where, "eval.runs", "a positive count", std::to_string(runs));
   if (batch <= 0) fail_input(where, "eval.batch", "a positive count", std::to_string(batch));
   if (threads <= 0) fail_input(where, "eval.threads", "a positive count", std::to_string(threads));
+  if (run_begin < 0 || run_end < 0 || run_end > runs || (run_end > 0 && run_begin > run_end))
+    fail_input(where, "eval runs shard", "0 <= run_begin <= run_end <= runs (" + std::to_string(runs) + ")",
+               "[" + std::to_string(run_begin) + ", " + std::to_string(run_end) + ")");
   sequencing.validate(where);
 }
 
@@ -43,11 +47,12 @@ EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int)>& make_e
   const auto t0 = std::chrono::steady_clock::now();
   EvalResult result;
   std::vector<std::vector<EpisodeRecord>> per_run(options.runs);
-  core::Progress progress("eval " + policy.name(), options.runs, "runs");
+  const int first_run = options.run_begin, end_run = options.run_end > 0 ? options.run_end : options.runs;
+  core::Progress progress("eval " + policy.name(), end_run - first_run, "runs");
   int runs_done = 0;
 
-  for (int group_start = 0; group_start < options.runs; group_start += options.batch) {
-    const int g = std::min(options.batch, options.runs - group_start);
+  for (int group_start = first_run; group_start < end_run; group_start += options.batch) {
+    const int g = std::min(options.batch, end_run - group_start);
     std::vector<Sequencer> sequencers(g, Sequencer(options.sequencing, test_difficulty));
     envs::VectorEnv venv([&](int i) { return make_env(group_start + i); },
                          envs::VectorEnvOptions{g, options.threads, options.seed, group_start});
@@ -98,22 +103,72 @@ EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int)>& make_e
   }
   progress.finish();
 
+  std::vector<EpisodeRecord> records;
+  for (int r = first_run; r < end_run; ++r) records.insert(records.end(), per_run[r].begin(), per_run[r].end());
+  const int64_t steps = result.steps;
+  result = score_runs(std::move(records), end_run - first_run);
+  result.steps = steps;
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+EvalResult score_runs(std::vector<EpisodeRecord> episodes, int runs) {
+  std::stable_sort(episodes.begin(), episodes.end(), [](const EpisodeRecord& a, const EpisodeRecord& b) {
+    return a.run != b.run ? a.run < b.run : a.episode < b.episode;
+  });
+  EvalResult result;
+  result.episodes = std::move(episodes);
   std::vector<double> scores;
-  for (const auto& episodes : per_run) {
+  for (size_t i = 0; i < result.episodes.size();) {
     std::vector<bool> test_successes;
-    for (const auto& e : episodes) {
-      result.episodes.push_back(e);
-      if (e.test) test_successes.push_back(e.success);
-    }
+    size_t j = i;
+    for (; j < result.episodes.size() && result.episodes[j].run == result.episodes[i].run; ++j)
+      if (result.episodes[j].test) test_successes.push_back(result.episodes[j].success);
+    i = j;
     scores.push_back(max_window_success(test_successes, window_width(static_cast<int>(test_successes.size()))));
     const auto wins = std::count(test_successes.begin(), test_successes.end(), true);
     result.run_plain.push_back(test_successes.empty() ? 0.0 : static_cast<double>(wins) / test_successes.size());
   }
+  check(static_cast<int>(scores.size()) == runs,
+        "score_runs: episodes of " + std::to_string(scores.size()) + " runs, expected " + std::to_string(runs));
   result.run_scores = scores;
-  result.score = mean_std(scores);
-  result.plain = mean_std(result.run_plain);
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (runs > 0) {
+    result.score = mean_std(scores);
+    result.plain = mean_std(result.run_plain);
+  }
   return result;
+}
+
+std::string serialise_episodes(const EvalResult& result) {
+  std::string text;
+  char line[256];
+  for (const auto& e : result.episodes) {
+    std::snprintf(line, sizeof line, "%d %d %.17g %d %d %.17g %d %lld\n", e.run, e.level, e.difficulty, e.episode,
+                  e.test ? 1 : 0, e.ret, e.success ? 1 : 0, static_cast<long long>(e.length));
+    text += line;
+  }
+  return text;
+}
+
+std::vector<EpisodeRecord> parse_episodes(const std::string& text, const std::string& where) {
+  std::vector<EpisodeRecord> out;
+  std::istringstream in(text);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    EpisodeRecord e;
+    int test = 0, success = 0;
+    long long length = 0;
+    char extra = 0;
+    if (std::sscanf(line.c_str(), "%d %d %lg %d %d %lg %d %lld %c", &e.run, &e.level, &e.difficulty, &e.episode, &test,
+                    &e.ret, &success, &length, &extra) != 8)
+      fail_input(where, "line " + std::to_string(n), "run level difficulty episode test return success length",
+                 "'" + line + "'");
+    e.test = test != 0;
+    e.success = success != 0;
+    e.length = length;
+    out.push_back(e);
+  }
+  return out;
 }
 
 void write_episode_csv(const EvalResult& result, const std::string& path) {

@@ -20,6 +20,9 @@ struct EvaluatorOptions {
   int threads = 1;      // env-stepping threads
   uint64_t seed = 12345;
   SequencingOptions sequencing;
+  // Sharded evaluation (set by run_evaluation in a distributed job, not a config key): only runs
+  // [run_begin, run_end) are played; run_end 0 = all. Run r is the same whichever process plays it.
+  int run_begin = 0, run_end = 0;
 
   template <class V>
   void fields(V& v) {
@@ -64,6 +67,15 @@ using EnvObserver = std::function<void(int run, int64_t episode, envs::Env& env)
 // thread count. The policy's actions are checked against the env's action spec.
 EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int run)>& make_env, EvalPolicy& policy,
                     const EvaluatorOptions& options, double test_difficulty, const EnvObserver& observer = {});
+
+// The result of `runs` runs from their episode records (any order; sorted into (run, episode)
+// order): scores, plain success and their mean and std over runs. steps and seconds are left 0.
+EvalResult score_runs(std::vector<EpisodeRecord> episodes, int runs);
+
+// The records of a result as text (one line per episode, exact doubles) and back, for gathering
+// the shards of an evaluation; parse fails naming `where` on a malformed line.
+std::string serialise_episodes(const EvalResult& result);
+std::vector<EpisodeRecord> parse_episodes(const std::string& text, const std::string& where);
 
 // Throws cec::InputError (where "policy <name>", key "actions") unless actions_r is [runs] integer
 // for a discrete spec or [runs, dim] floating for a continuous one.

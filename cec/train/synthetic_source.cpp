@@ -123,6 +123,7 @@ data::Batch SyntheticSource::next() {
   batch.mask = torch::from_blob(mask.data(), {B, S}, u8).to(torch::kBool);
   batch.episode = torch::from_blob(episode.data(), {B, S}, torch::kInt64).clone();
   batch.chunk_len = o_.chunk_len;
+  if (o_.row_end > 0) return data::slice_rows(batch, o_.row_begin, o_.row_end);
   return batch;
 }
 

@@ -27,6 +27,9 @@ struct SyntheticSourceOptions {
   int64_t num_actions = 4;  // discrete actions when action_dim == 0
   int64_t action_dim = 0;   // > 0: continuous actions in [-1, 1]^action_dim
   int64_t seed = 0;
+  // Data-parallel training (set by the trainer, not a config key): next() returns sequences
+  // [row_begin, row_end) of the batch of batch_size it draws; row_end 0 = all.
+  int64_t row_begin = 0, row_end = 0;
 
   template <class V>
   void fields(V& v) {

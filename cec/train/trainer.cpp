@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <unistd.h>
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
@@ -55,12 +56,66 @@ double Trainer::elapsed_s() const {
   return elapsed_before_s_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
+void Trainer::set_group(std::shared_ptr<dist::Group> group) {
+  group_ = std::move(group);
+  sync_.reset();
+  if (!group_) return;
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : policy_->parameters()) group_->broadcast(p, 0, "broadcasting the initial parameters");
+    for (auto& b : policy_->buffers()) group_->broadcast(b, 0, "broadcasting the initial buffers");
+  }
+  sync_ = std::make_unique<dist::GradientSync>(group_, policy_->parameters(),
+                                               static_cast<int64_t>(options_.dist.bucket_mb * 1024 * 1024));
+  check_in_sync("at the start");
+}
+
+void Trainer::check_in_sync(const std::string& when) {
+  if (!group_) return;
+  dist::check_same_on_all_ranks(*group_, dist::checksum(policy_->parameters()), "parameters", when);
+}
+
 bool Trainer::resume(data::BatchSource& source) {
-  const auto latest = latest_checkpoint(checkpoint_dir());
-  if (!latest) return false;
-  const CheckpointMeta meta = load_checkpoint(*latest, *policy_, optimizer_.get());
+  if (!group_) {
+    const auto latest = latest_checkpoint(checkpoint_dir());
+    if (!latest) return false;
+    restore(*latest, source);
+    return true;
+  }
+  // Rank 0's newest checkpoint, as bytes, to every rank.
+  std::string bytes, name;
+  if (group_->is_lead()) {
+    if (const auto latest = latest_checkpoint(checkpoint_dir())) {
+      name = *latest;
+      bytes = core::read_text(*latest);
+    }
+  }
+  name = group_->broadcast_bytes(name, 0, "sharing the checkpoint's name");
+  bytes = group_->broadcast_bytes(bytes, 0, "sharing the checkpoint " + name);
+  if (name.empty()) return false;
+  if (group_->is_lead()) {
+    restore(name, source);
+  } else {
+    const std::string tmp = (std::filesystem::temp_directory_path() /
+                             ("cec-resume-rank" + std::to_string(group_->rank()) + "-" + std::to_string(::getpid()) + ".pt"))
+                                .string();
+    core::atomic_write_text(tmp, bytes);
+    try {
+      restore(tmp, source);
+    } catch (...) {
+      std::filesystem::remove(tmp);
+      throw;
+    }
+    std::filesystem::remove(tmp);
+  }
+  check_in_sync("after resuming from " + name);
+  return true;
+}
+
+void Trainer::restore(const std::string& path, data::BatchSource& source) {
+  const CheckpointMeta meta = load_checkpoint(path, *policy_, optimizer_.get());
   if (meta.schedule_step != meta.step)
-    fail_input(*latest, "schedule_step", "the checkpoint's step " + std::to_string(meta.step),
+    fail_input(path, "schedule_step", "the checkpoint's step " + std::to_string(meta.step),
                std::to_string(meta.schedule_step));
   source.set_state(meta.source_state);
   rng_.set_state(meta.rng_state);
@@ -69,22 +124,47 @@ bool Trainer::resume(data::BatchSource& source) {
   elapsed_before_s_ = meta.elapsed_s;
   start_ = std::chrono::steady_clock::now();
   resumed_ = true;
-  return true;
 }
 
 StepStats Trainer::step(const data::Batch& batch) {
   policy_->train();
   optimizer_->zero_grad();
+  if (group_) {
+    // This step's random draws from (seed, step, rank): the same on resume, different per rank.
+    const uint64_t s = core::mix_seed(core::mix_seed(static_cast<uint64_t>(options_.seed), 0x5eed0000ull + step_),
+                                      static_cast<uint64_t>(group_->rank()));
+    rng_ = core::Rng(s);
+    torch::manual_seed(s);
+  }
   const BatchLoss bl = batch_loss(*policy_, batch, options_.cross_episodic, device_, &rng_);
   StepStats st;
   st.step = step_ + 1;
   st.tokens = bl.valid_steps;
-  st.loss = bl.loss.item<double>();
+  const double local_loss = bl.loss.item<double>();
+  st.loss = local_loss;
+  torch::Tensor loss = bl.loss;
+  if (group_) {
+    // The job's loss: NLL summed over every rank's valid steps, divided by their total count.
+    torch::Tensor sums = torch::tensor({local_loss * static_cast<double>(bl.valid_steps),
+                                        static_cast<double>(bl.valid_steps)}, torch::kFloat64);
+    group_->all_reduce_sum(sums, "the loss of step " + std::to_string(step_ + 1));
+    const double total_valid = sums[1].item<double>();
+    st.loss = sums[0].item<double>() / total_valid;
+    st.tokens = static_cast<int64_t>(total_valid);
+    loss = bl.loss * (static_cast<double>(bl.valid_steps) / total_valid);
+  }
   if (!std::isfinite(st.loss)) {
     throw Error("training stopped at step " + std::to_string(step_ + 1) + ": non-finite loss (" +
-                std::to_string(st.loss) + ") on the batch of sequences " + sources_text(batch));
+                std::to_string(st.loss) + ")" +
+                (std::isfinite(local_loss) ? " from another rank's batch (see its log)" : "") +
+                " on the batch of sequences " + sources_text(batch));
   }
-  bl.loss.backward();
+  if (sync_) sync_->prepare();
+  loss.backward();
+  if (sync_) {
+    sync_->finish();
+    st.comm_wait_s = sync_->last_wait_s();
+  }
   const auto params = policy_->parameters();
   st.grad_norm = options_.grad_clip > 0
                      ? torch::nn::utils::clip_grad_norm_(params, options_.grad_clip)
@@ -98,6 +178,8 @@ StepStats Trainer::step(const data::Batch& batch) {
   set_lr(*optimizer_, st.lr);
   optimizer_->step();
   step_ += 1;
+  if (group_ && options_.dist.check_every > 0 && step_ % options_.dist.check_every == 0)
+    check_in_sync("after step " + std::to_string(step_));
   return st;
 }
 
@@ -136,10 +218,16 @@ double Trainer::validation_loss() {
 }
 
 void Trainer::run(data::BatchSource& source, const std::function<void(const StepStats&)>& after_step) {
-  core::ensure_dir(run_dir_);
-  MetricsLog metrics(metrics_path(), resumed_ ? step_ : -1);
+  // Distributed: rank 0 alone writes metrics and checkpoints, validates and shows progress.
+  const bool lead = is_lead();
+  std::unique_ptr<MetricsLog> metrics;
+  std::unique_ptr<core::Progress> progress;
   const int64_t total = options_.steps_to_train();
-  core::Progress progress("train", total, "steps");
+  if (lead) {
+    core::ensure_dir(run_dir_);
+    metrics = std::make_unique<MetricsLog>(metrics_path(), resumed_ ? step_ : -1);
+    progress = std::make_unique<core::Progress>("train", total, "steps");
+  }
   double window_start = elapsed_s();
   int64_t window_tokens = 0;
   StepStats last;
@@ -149,25 +237,27 @@ void Trainer::run(data::BatchSource& source, const std::function<void(const Step
     last = step(batch);
     window_tokens += last.tokens;
     const bool final_step = step_ == total;
-    const bool validate = validation_ && options_.validate_every > 0 &&
-                          (step_ % options_.validate_every == 0 || final_step);
-    if (validate) val_loss = validation_loss();
-    if (step_ % options_.log_every == 0 || final_step || validate) {
-      const double now = elapsed_s();
-      metrics.append(MetricsRow{step_, last.loss, last.lr, last.grad_norm,
-                                window_tokens / std::max(now - window_start, 1e-9), now,
-                                validate ? val_loss : std::numeric_limits<double>::quiet_NaN()});
-      window_start = now;
-      window_tokens = 0;
+    if (lead) {
+      const bool validate = validation_ && options_.validate_every > 0 &&
+                            (step_ % options_.validate_every == 0 || final_step);
+      if (validate) val_loss = validation_loss();
+      if (step_ % options_.log_every == 0 || final_step || validate) {
+        const double now = elapsed_s();
+        metrics->append(MetricsRow{step_, last.loss, last.lr, last.grad_norm,
+                                   window_tokens / std::max(now - window_start, 1e-9), now,
+                                   validate ? val_loss : std::numeric_limits<double>::quiet_NaN()});
+        window_start = now;
+        window_tokens = 0;
+      }
+      if (step_ % options_.checkpoint_every == 0 || final_step) save_checkpoint(source);
+      char extra[96];
+      if (std::isnan(val_loss)) std::snprintf(extra, sizeof extra, "loss %.4f, lr %.2e", last.loss, last.lr);
+      else std::snprintf(extra, sizeof extra, "loss %.4f, val %.4f, lr %.2e", last.loss, val_loss, last.lr);
+      progress->update(step_, extra);
     }
-    if (step_ % options_.checkpoint_every == 0 || final_step) save_checkpoint(source);
-    char extra[96];
-    if (std::isnan(val_loss)) std::snprintf(extra, sizeof extra, "loss %.4f, lr %.2e", last.loss, last.lr);
-    else std::snprintf(extra, sizeof extra, "loss %.4f, val %.4f, lr %.2e", last.loss, val_loss, last.lr);
-    progress.update(step_, extra);
     if (after_step) after_step(last);
   }
-  progress.finish();
+  if (progress) progress->finish();
 }
 
 }  // namespace cec::train

@@ -10,6 +10,8 @@
 
 #include "cec/core/rng.h"
 #include "cec/data/batch.h"
+#include "cec/dist/grad_sync.h"
+#include "cec/dist/group.h"
 #include "cec/train/metrics_log.h"
 #include "cec/train/trainer_options.h"
 #include "models/cec_policy.h"
@@ -20,7 +22,8 @@ struct StepStats {
   int64_t step = 0;  // optimiser steps done after this one
   double loss = 0, lr = 0;
   double grad_norm = 0;  // global L2 norm before clipping
-  int64_t tokens = 0;    // valid steps of the batch
+  int64_t tokens = 0;    // valid steps of the batch (of all ranks' shares in a distributed job)
+  double comm_wait_s = 0;  // distributed: time spent waiting for the gradient all-reduce
 };
 
 class Trainer {
@@ -31,8 +34,18 @@ class Trainer {
   // options.seed.
   Trainer(models::CecPolicy policy, TrainerOptions options, std::string run_dir);
 
+  // Makes this trainer one replica of a data-parallel job (call before resume and run): the
+  // parameters are broadcast from rank 0 and compared; each step's loss is the mean over the valid
+  // steps of all ranks' batches (each rank passes its own share), gradients are summed over ranks
+  // by a dist::GradientSync, and every rank takes the same AdamW step. Only rank 0 writes
+  // metrics.csv and checkpoints, validates and shows progress. Random draws of step s (dropout,
+  // augmentations) come from (seed, s, rank), so a resumed job continues exactly.
+  void set_group(std::shared_ptr<dist::Group> group);
+  bool is_lead() const { return !group_ || group_->is_lead(); }
+
   // Restores the newest checkpoint of run_dir/checkpoints (model, AdamW, step, RNGs, the
-  // source's position). Returns false, changing nothing, when there is none.
+  // source's position). Returns false, changing nothing, when there is none. Distributed: rank 0
+  // reads the file and broadcasts its bytes, so the other ranks need no shared file system.
   bool resume(data::BatchSource& source);
 
   // One optimiser step on `batch`: loss over all chunks, backward, clip, AdamW at the scheduled
@@ -65,6 +78,8 @@ class Trainer {
 
  private:
   double elapsed_s() const;
+  void check_in_sync(const std::string& when);
+  void restore(const std::string& path, data::BatchSource& source);
 
   models::CecPolicy policy_;
   TrainerOptions options_;
@@ -77,6 +92,8 @@ class Trainer {
   bool resumed_ = false;
   double elapsed_before_s_ = 0.0;  // wall time of earlier runs (from the checkpoint)
   std::chrono::steady_clock::time_point start_;
+  std::shared_ptr<dist::Group> group_;
+  std::unique_ptr<dist::GradientSync> sync_;
 };
 
 }  // namespace cec::train

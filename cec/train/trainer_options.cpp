@@ -45,6 +45,10 @@ void validate(const TrainerOptions& o, const std::string& where) {
     fail_input(where, "train.validate_batches", "an integer > 0", std::to_string(o.validate_batches));
   if (o.keep_checkpoints < 0)
     fail_input(where, "train.keep_checkpoints", "an integer >= 0 (0 = keep all)", std::to_string(o.keep_checkpoints));
+  if (o.dist.check_every < 0)
+    fail_input(where, "train.dist.check_every", "an integer >= 0 (0 = at start and resume only)",
+               std::to_string(o.dist.check_every));
+  if (!(o.dist.bucket_mb > 0)) fail_input(where, "train.dist.bucket_mb", "a number > 0", num(o.dist.bucket_mb));
   try {
     (void)torch::Device(o.device);
   } catch (const std::exception&) {

@@ -6,6 +6,20 @@
 
 namespace cec::train {
 
+// Data-parallel replicas (docs/distributed.md): used only when the job has WORLD_SIZE > 1.
+struct DistTrainOptions {
+  // Parameter checksums compared over ranks every this many steps (0 = only at start and resume).
+  int64_t check_every = 100;
+  // Gradient all-reduce bucket size in MiB (each bucket is reduced as soon as backward fills it).
+  double bucket_mb = 4;
+
+  template <class V>
+  void fields(V& v) {
+    v("check_every", check_every);
+    v("bucket_mb", bucket_mb);
+  }
+};
+
 struct TrainerOptions {
   // AdamW (betas 0.9/0.999, eps 1e-8 as torch's defaults).
   double lr = 5e-4;
@@ -36,6 +50,7 @@ struct TrainerOptions {
   int64_t validate_batches = 4;
   // torch device string ("cpu", "cuda:0"); batches are moved there chunk by chunk.
   std::string device = "cpu";
+  DistTrainOptions dist;
 
   int64_t steps_to_train() const { return steps > 0 ? steps : total_steps; }
 
@@ -62,6 +77,7 @@ struct TrainerOptions {
     v("validate_every", validate_every);
     v("validate_batches", validate_batches);
     v("device", device);
+    v("dist", dist);
   }
 };
 

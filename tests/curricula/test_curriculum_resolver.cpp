@@ -171,6 +171,24 @@ TEST_CASE("a `cec collect ppo` run folder stands for its episodes/ store, globs 
     CHECK(r.files[0]->path() == dir / "goal_maze_td/episodes");
     CHECK(r.level_sizes() == std::vector<int64_t>{4});
   }
+  // A collection run as ranks (`cec launch -- cec collect ppo --out X`) is X/rank_<r>/episodes:
+  // X stands for every shard, in rank order (rank_10 after rank_2), as one source.
+  std::vector<std::string> expected;
+  for (int r : {0, 2, 10}) {
+    std::vector<cec::io::Episode> shard;
+    for (int i = 0; i < r + 1; ++i) shard.push_back(cec::testing::tagged_episode(i, 3, "goal_maze", 5, i));
+    const std::string store = dir / ("sharded/rank_" + std::to_string(r) + "/episodes");
+    std::filesystem::create_directories(std::filesystem::path(store).parent_path());
+    cec::testing::write_store(store, shard);
+    expected.push_back(store);
+  }
+  std::filesystem::create_directories(dir / "sharded/rank_x/episodes");  // not a shard name: ignored
+  spec.sources = {"sharded"};
+  const auto sharded = resolve_curriculum(spec, "td.yaml");
+  REQUIRE(sharded.files.size() == 3);
+  for (size_t i = 0; i < 3; ++i) CHECK(sharded.files[i]->path() == expected[i]);
+  CHECK(sharded.level_sizes() == std::vector<int64_t>{1 + 3 + 11});
+
   // A folder that is neither a store nor a run folder is still an error naming it.
   std::filesystem::create_directories(dir / "empty_run");
   spec.sources = {"empty_run"};
