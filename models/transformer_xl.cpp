@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <string>
 
 #include "cec/core/error.h"
@@ -67,7 +68,9 @@ TxlState TxlState::index_rows(const torch::Tensor& rows_b) const {
 }
 
 // fp16 copies of the weights for step(), rebuilt whenever a parameter was changed (detected via the
-// tensors' version counters, which every in-place update such as an optimiser step bumps).
+// tensors' version counters, which every in-place update such as an optimiser step bumps). A
+// built set of copies is immutable and shared: threads stepping one module each take the current
+// set under the mutex, so a rebuild never changes weights another thread is reading.
 struct TransformerXLImpl::InferenceCache {
   struct Mat {
     torch::Tensor w32_oi, w16_oi, bias_o;  // bias_o may be undefined
@@ -75,9 +78,12 @@ struct TransformerXLImpl::InferenceCache {
   struct LayerMats {
     Mat qkvr, proj, w1, w2;
   };
-  std::vector<std::pair<const void*, int64_t>> signature;
-  std::vector<LayerMats> layers;
-  std::vector<float> buf;  // scratch of one step, grown on demand
+  struct Weights {
+    std::vector<std::pair<const void*, int64_t>> signature;
+    std::vector<LayerMats> layers;
+  };
+  std::mutex mu;
+  std::shared_ptr<const Weights> weights;
 };
 
 namespace {
@@ -249,19 +255,25 @@ torch::Tensor TransformerXLImpl::step(const torch::Tensor& x_bd, const torch::Te
   InferenceCache& C = *inference_;
   std::vector<std::pair<const void*, int64_t>> sig;
   for (const auto& p : parameters()) sig.emplace_back(p.data_ptr(), p._version());
-  if (sig != C.signature) {
-    C.layers.clear();
-    for (auto& L : layers_) {
-      InferenceCache::LayerMats m;
-      const torch::Tensor zeros = torch::zeros({2 * D});
-      m.qkvr = make_mat(torch::cat({L.q->weight, L.k->weight, L.v->weight, L.rel->weight}, 0),
-                        torch::cat({L.q->bias, zeros, L.rel->bias}, 0));
-      m.proj = make_mat(L.proj->weight, L.proj->bias);
-      m.w1 = make_mat(L.w1->weight, torch::Tensor());
-      m.w2 = make_mat(L.w2->weight, L.w2->bias);
-      C.layers.push_back(std::move(m));
+  std::shared_ptr<const InferenceCache::Weights> weights;
+  {
+    std::lock_guard<std::mutex> lock(C.mu);
+    if (!C.weights || sig != C.weights->signature) {
+      auto fresh = std::make_shared<InferenceCache::Weights>();
+      for (auto& L : layers_) {
+        InferenceCache::LayerMats m;
+        const torch::Tensor zeros = torch::zeros({2 * D});
+        m.qkvr = make_mat(torch::cat({L.q->weight, L.k->weight, L.v->weight, L.rel->weight}, 0),
+                          torch::cat({L.q->bias, zeros, L.rel->bias}, 0));
+        m.proj = make_mat(L.proj->weight, L.proj->bias);
+        m.w1 = make_mat(L.w1->weight, torch::Tensor());
+        m.w2 = make_mat(L.w2->weight, L.w2->bias);
+        fresh->layers.push_back(std::move(m));
+      }
+      fresh->signature = std::move(sig);
+      C.weights = std::move(fresh);
     }
-    C.signature = std::move(sig);
+    weights = C.weights;
   }
 
   for (int64_t l = 0; l < options_.layers(); ++l) {
@@ -282,8 +294,10 @@ torch::Tensor TransformerXLImpl::step(const torch::Tensor& x_bd, const torch::Te
   }
 
   const int64_t QW = 3 * D + NR;
-  C.buf.resize(static_cast<size_t>(B * (D + QW + D + F + D) + H * M * 2));
-  float* hbuf = C.buf.data();
+  // Scratch of one step, per thread (grown on demand, reused by the thread's later steps).
+  thread_local std::vector<float> buf;
+  buf.resize(static_cast<size_t>(B * (D + QW + D + F + D) + H * M * 2));
+  float* hbuf = buf.data();
   float* qkvr = hbuf + B * D;
   float* att = qkvr + B * QW;
   float* mid = att + B * D;
@@ -297,7 +311,7 @@ torch::Tensor TransformerXLImpl::step(const torch::Tensor& x_bd, const torch::Te
   const float scale = 1.0f / static_cast<float>(D / H);
   for (int64_t l = 0; l < options_.layers(); ++l) {
     Layer& L = layers_[l];
-    const InferenceCache::LayerMats& m = C.layers[l];
+    const InferenceCache::LayerMats& m = weights->layers[l];
     const float* gp = L.ln_pre->weight.data_ptr<float>();
     const float* bp = L.ln_pre->bias.data_ptr<float>();
     // In place: the kernel reads the whole row (mean, variance) before writing it.

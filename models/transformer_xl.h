@@ -6,9 +6,11 @@
 // Output is the residual stream after the last block (no final norm): the post-block
 // ReLU, LN, Linear, ReLU, LN of the release belong to the policy (models/cec_policy).
 //
-// Thread safety: forward() and forward_reference() are safe to call from several threads on one
-// module (no module state is written). step() writes the module's inference cache: one thread at
-// a time per module.
+// Thread safety: forward(), forward_reference() and step() are safe to call from several threads
+// on one module, each thread with its own TxlState (no module state is written; step()'s fp16
+// weight copies are built under a mutex and shared read-only, its scratch is per thread). Not
+// safe: two threads on one TxlState, or any call while the parameters are being updated (an
+// optimiser step on another thread).
 #pragma once
 #include <torch/torch.h>
 

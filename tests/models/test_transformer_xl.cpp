@@ -4,6 +4,7 @@
 // After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
 #include <catch2/catch.hpp>
 
+#include <thread>
 #include <vector>
 
 #include "cec/core/error.h"
@@ -176,6 +177,36 @@ TEST_CASE("one-step inference equals the chunk forward, with resets and the ring
     const double tol = B < 8 ? 5e-3 : 1e-4;  // fp16 weights vs fp32 matrix products
     CHECK(max_abs_diff(y, y_ref) < tol * y_ref.abs().max().item<double>());
   }
+}
+
+TEST_CASE("threads stepping one module with their own states get the single-thread outputs", "[txl]") {
+  // Before step() was made thread safe, its scratch buffer and fp16 weight cache were the
+  // module's: two threads overwrote each other's intermediate rows. Batch 2 and batch 1 states
+  // (different scratch sizes) step concurrently; each must equal the same steps done alone.
+  const auto o = TransformerXLOptions().hidden(32).layers(2).heads(2).pointwise_ratio(2).context_len(8).memory_size(14).n_rel_basis(4);
+  auto m = make_model(o, torch::kFloat, 21);
+  torch::NoGradGuard no_grad;
+  const int64_t T = 200;
+  std::vector<torch::Tensor> xs;
+  for (int64_t B : {2, 1, 2, 1}) {
+    torch::manual_seed(30 + B + static_cast<int64_t>(xs.size()));
+    xs.push_back(torch::randn({B, T, o.hidden()}));
+  }
+  auto run = [&](size_t i) {
+    const int64_t B = xs[i].size(0);
+    TxlState s = m->initial_state(B);
+    const torch::Tensor first = torch::zeros({B}, torch::kBool);
+    std::vector<torch::Tensor> ys;
+    for (int64_t t = 0; t < T; ++t) ys.push_back(m->step(xs[i].select(1, t), first, s));
+    return torch::stack(ys, 1);
+  };
+  std::vector<torch::Tensor> alone;
+  for (size_t i = 0; i < xs.size(); ++i) alone.push_back(run(i));
+  std::vector<torch::Tensor> together(xs.size());
+  std::vector<std::thread> threads;
+  for (size_t i = 0; i < xs.size(); ++i) threads.emplace_back([&, i] { together[i] = run(i); });
+  for (auto& t : threads) t.join();
+  for (size_t i = 0; i < xs.size(); ++i) CHECK(torch::equal(together[i], alone[i]));
 }
 
 TEST_CASE("bad options name the key", "[txl]") {
