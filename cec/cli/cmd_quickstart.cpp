@@ -339,7 +339,8 @@ curricula::CurriculumSpec expert_curriculum(const QuickstartConfig& qs) {
 // DT or AT (key dt_md, dt_sd, at_md, at_sd) from the experiment's baseline config, on `curriculum`.
 baselines::BaselineConfig baseline_config(const QuickstartConfig& qs, const std::string& key,
                                           const curricula::CurriculumSpec& curriculum,
-                                          const std::vector<std::string>& obs_keys, int64_t n_actions) {
+                                          const std::vector<std::string>& obs_keys, int64_t n_actions,
+                                          int64_t horizon) {
   const bool dt = key.rfind("dt", 0) == 0;
   const std::string& file = dt ? qs.dt_config : qs.at_config;
   const std::string field = dt ? "dt_config" : "at_config";
@@ -359,6 +360,20 @@ baselines::BaselineConfig baseline_config(const QuickstartConfig& qs, const std:
   model.observations = qs.policy.observations();
   model.encoder = qs.policy.encoder();  // the baseline config's own encoder widths stay
   model.n_actions = n_actions;
+  // The sequence capacity follows the task, as the observation shapes do: DT reads one episode of
+  // up to `horizon` steps (3 tokens each), AT a chain of up to episodes_max of them (5 tokens each;
+  // timesteps counted over the chain in the release's scheme). A smaller config value is raised.
+  if (horizon > 0) {
+    const int64_t episodes = dt ? 1 : bc.at.chain.episodes_max;
+    const int64_t tokens = (dt ? 3 : 5) * horizon * episodes;
+    const int64_t steps = (!dt && bc.at.chain.timesteps == "chain") ? horizon * episodes : horizon;
+    if (model.n_positions < tokens || model.max_ep_len < steps)
+      spdlog::info("quickstart: {}: n_positions {} -> {}, max_ep_len {} -> {} (horizon {} of the task)", key,
+                   model.n_positions, std::max(model.n_positions, tokens), model.max_ep_len,
+                   std::max(model.max_ep_len, steps), horizon);
+    model.n_positions = std::max(model.n_positions, tokens);
+    model.max_ep_len = std::max(model.max_ep_len, steps);
+  }
   if (qs.baseline_steps > 0) {
     bc.train.steps = qs.baseline_steps;
     optim.total_steps = qs.baseline_steps;
@@ -458,7 +473,7 @@ int run_quickstart(const std::vector<std::string>& argv) {
       fail_input(where, "generalisation[" + std::to_string(i) + "].setting", "the probe's table column", "nothing");
 
   // The policy's observation shapes and action count follow the env (e.g. Watermaze: 15 actions).
-  int64_t n_actions = 0;
+  int64_t n_actions = 0, horizon = 0;
   {
     envs::maze::MazeEnvOptions env = qs.env;
     env.difficulty = qs.test_difficulty;
@@ -466,6 +481,7 @@ int run_quickstart(const std::vector<std::string>& argv) {
     const auto& spec = probe->spec();
     check(!spec.action.continuous(), "quickstart: maze actions are discrete");
     n_actions = spec.action.num_actions;
+    horizon = spec.horizon;
     auto observations = qs.policy.observations();
     for (auto& o : observations) {
       const int f = spec.field(o.key);
@@ -563,7 +579,7 @@ int run_quickstart(const std::vector<std::string>& argv) {
     if (!wants(key)) continue;
     const std::string k = key;
     const auto& curriculum = k.substr(3) == "md" ? td_curriculum : sd_curriculum;
-    const baselines::BaselineConfig bc = baseline_config(qs, k, curriculum, obs_keys, n_actions);
+    const baselines::BaselineConfig bc = baseline_config(qs, k, curriculum, obs_keys, n_actions, horizon);
     jobs.push_back({k, [bc] { return run_baseline(bc); }});
   }
   if (check_only) {

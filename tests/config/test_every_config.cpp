@@ -117,6 +117,13 @@ TEST_CASE("the reproduction scripts' experiment configs pass the runner's --chec
     CHECK_THAT(r.output, Catch::Contains("valid.") && Catch::Contains("dt_md") && Catch::Contains("at_sd"));
   }
   CHECK(counted == 6);  // three tasks x cpu, paper
+  // DT's and AT's sequence capacity follows the task's horizon (Watermaze 100 steps: DT 3 x 100
+  // tokens; Irreversible Path 200: AT 5 x 200 x 4 episodes), not the Goal Maze config they share;
+  // before, Watermaze's DT stopped after an hour of source agents and CEC training.
+  const auto water = test::cec_cli("quickstart scripts/reproduce/maze/watermaze_cpu.yaml --check");
+  CHECK_THAT(water.output, Catch::Contains("dt_md: n_positions 256 -> 300, max_ep_len 64 -> 100"));
+  const auto ip = test::cec_cli("quickstart scripts/reproduce/maze/irreversible_path_cpu.yaml --check");
+  CHECK_THAT(ip.output, Catch::Contains("at_md: n_positions 1280 -> 4000, max_ep_len 256 -> 800"));
   // The embedded defaults are the main job's seven rows.
   const auto r = test::cec_cli("quickstart --check");
   CHECK(r.code == 0);
