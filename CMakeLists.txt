@@ -23,6 +23,10 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Catch2 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Protobuf REQUIRED)
+if(NOT Protobuf_PROTOC_EXECUTABLE)
+  message(FATAL_ERROR "protoc not found: install protobuf-compiler (scripts/setup.sh)")
+endif()
 find_library(MUJOCO_LIB NAMES mujoco REQUIRED)
 find_path(MUJOCO_INCLUDE mujoco/mujoco.h REQUIRED)
 find_library(OSMESA_LIB NAMES OSMesa REQUIRED)
@@ -35,7 +39,15 @@ add_library(cec_pch OBJECT cmake/pch.cpp)
 target_link_libraries(cec_pch PUBLIC ${TORCH_LIBRARIES} spdlog::spdlog)
 target_precompile_headers(cec_pch PUBLIC cmake/pch.h)
 
-cec_library(cec_core     cec/core    ${TORCH_LIBRARIES} spdlog::spdlog Threads::Threads)
+cec_library(cec_core     cec/core    ${TORCH_LIBRARIES} spdlog::spdlog Threads::Threads protobuf::libprotobuf)
+# TensorBoard's Event messages (cec/core/tensorboard_event.proto) as C++, generated at build time
+# into build/proto/cec/core/; only cec/core/tensorboard.cpp includes them. The full libprotobuf:
+# LibTorch loads it already, and lite code runs on it.
+protobuf_generate(TARGET cec_core LANGUAGE cpp PROTOS ${CMAKE_SOURCE_DIR}/cec/core/tensorboard_event.proto
+                  IMPORT_DIRS ${CMAKE_SOURCE_DIR} PROTOC_OUT_DIR ${CMAKE_BINARY_DIR}/proto)
+target_include_directories(cec_core PRIVATE ${CMAKE_BINARY_DIR}/proto)
+set_source_files_properties(${CMAKE_BINARY_DIR}/proto/cec/core/tensorboard_event.pb.cc PROPERTIES
+                            SKIP_PRECOMPILE_HEADERS ON)
 cec_library(cec_dist     cec/dist    cec_core ${GLOO_LIB})
 cec_library(cec_io       cec/io      cec_core ${HDF5_C_LIBRARIES} INCLUDES ${HDF5_C_INCLUDE_DIRS})
 cec_library(cec_models   models      cec_core)

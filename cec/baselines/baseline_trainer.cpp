@@ -36,7 +36,7 @@ void save_baseline_checkpoint(const std::string& path, const Algorithm& algorith
   torch::serialize::OutputArchive sub;
   algorithm.save(sub);
   ar.write("algorithm", sub);
-  core::atomic_write(path, [&](const std::string& tmp) { ar.save_to(tmp); });
+  core::atomic_write_archive(path, ar);
 }
 
 BaselineCheckpoint load_baseline_checkpoint(const std::string& path, Algorithm& algorithm) {

@@ -51,9 +51,15 @@ int run(const std::vector<std::string>& argv) {
   cec::core::ensure_dir(out);
   const std::string resolved = cec::config::dump(cec::config::to_yaml(options));
   const std::string config_path = out + "/config.yaml";
-  if (resume && cec::core::file_exists(config_path) && cec::core::read_text(config_path) != resolved)
-    cec::fail_input(config_path, "config", "the same resolved config as the run being resumed",
-                    "a different one (compare with the config and overrides given now)");
+  if (resume && cec::core::file_exists(config_path)) {
+    // Compared as options, not text: a key the run's file predates reads as its default, and
+    // `tensorboard` (what is logged, not what is learned) may differ.
+    auto saved = cec::config::load_options<cec::rl::PpoOptions>(config_path, {});
+    saved.tensorboard = options.tensorboard;
+    if (cec::config::dump(cec::config::to_yaml(saved)) != resolved)
+      cec::fail_input(config_path, "config", "the same resolved config as the run being resumed",
+                      "a different one (compare with the config and overrides given now)");
+  }
   cec::rl::PpoLearner learner(options, out, config);
   cec::rl::LevelPlan plan = cec::rl::plan_levels(options, config);
   int64_t total = 0;

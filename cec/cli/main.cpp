@@ -2,6 +2,7 @@
 // into one clear error line and a non-zero exit code.
 #include <spdlog/spdlog.h>
 
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -35,6 +36,9 @@ void print_usage() {
 int main(int argc, char** argv) {
   using namespace cec::cli;
   cec::core::use_passive_openmp(argv);
+  // Past a file-size limit (`ulimit -f`) a write then fails with EFBIG, reported with the file's
+  // name, instead of the signal killing the process mid-file.
+  std::signal(SIGXFSZ, SIG_IGN);
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     print_usage();

@@ -17,14 +17,26 @@ namespace cec::core {
 void fsync_path(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY);
   if (fd < 0) throw Error(path + ": cannot open for fsync: " + std::strerror(errno));
-  ::fsync(fd);
+  const int rc = ::fsync(fd);
+  const int err = errno;
   ::close(fd);
+  // Folders of some file systems do not support fsync (EINVAL); a file's failure (EIO, ENOSPC on
+  // delayed allocation) means its bytes may not be on disk.
+  if (rc != 0 && err != EINVAL) throw Error(path + ": fsync failed: " + std::strerror(err));
 }
 
 void atomic_write(const std::string& path, const std::function<void(const std::string&)>& write) {
   const std::string tmp = path + ".tmp";
-  write(tmp);
-  fsync_path(tmp);
+  try {
+    write(tmp);
+    fsync_path(tmp);
+  } catch (...) {
+    // A failed write (disk full, file-size limit) leaves no partial file; `path` keeps its old
+    // content, or stays absent.
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) throw Error(path + ": cannot rename " + tmp + ": " + ec.message());
@@ -35,10 +47,19 @@ void atomic_write(const std::string& path, const std::function<void(const std::s
 void atomic_write_text(const std::string& path, const std::string& text) {
   atomic_write(path, [&](const std::string& tmp) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
+    if (!out) throw Error(tmp + ": cannot create: " + std::strerror(errno));
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
     out.flush();
-    if (!out) throw Error(tmp + ": write failed");
+    if (!out) throw Error(tmp + ": write of " + std::to_string(text.size()) + " bytes failed: " + std::strerror(errno));
+    out.close();
+    if (!out) throw Error(tmp + ": write failed on close: " + std::strerror(errno));
   });
+}
+
+void atomic_write_archive(const std::string& path, torch::serialize::OutputArchive& archive) {
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  atomic_write_text(path, bytes.str());
 }
 
 void ensure_dir(const std::string& path) {

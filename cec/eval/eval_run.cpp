@@ -4,15 +4,47 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <map>
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/core/json.h"
+#include "cec/core/tensorboard.h"
 #include "cec/dist/group.h"
 #include "cec/eval/summary.h"
 #include "envs/video.h"
 
 namespace cec::eval {
+
+namespace {
+// The training step of a checkpoint file step_<N>.pt (the trainers' naming); 0 for other sources.
+int64_t checkpoint_step(const std::string& source) {
+  const std::string name = std::filesystem::path(source).filename().string();
+  if (name.size() <= 8 || name.rfind("step_", 0) != 0 || name.substr(name.size() - 3) != ".pt") return 0;
+  const std::string digits = name.substr(5, name.size() - 8);
+  if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 18) return 0;
+  return std::stoll(digits);
+}
+
+void write_tensorboard(const EvalResult& result, const std::string& source, const std::string& out_dir) {
+  const int64_t step = checkpoint_step(source);
+  std::vector<std::pair<std::string, double>> v = {{"eval/success", result.score.mean},
+                                                   {"eval/plain_success", result.plain.mean}};
+  std::map<int, std::pair<double, double>> levels;  // level -> (successes, episodes)
+  for (const auto& e : result.episodes) {
+    levels[e.level].first += e.success ? 1 : 0;
+    levels[e.level].second += 1;
+  }
+  for (const auto& [level, n] : levels)
+    v.emplace_back("eval/success_level_" + std::to_string(level), n.first / n.second);
+  core::TensorboardWriter tb(out_dir);
+  // A new evaluation into the folder replaces summary.json; TensorBoard drops the earlier files'
+  // scalars at this step (and later ones) the same way.
+  tb.restart(step);
+  tb.scalars(step, v);
+}
+}  // namespace
 
 void validate(const EvalConfig& c, const std::string& where) {
   if (c.suite != "maze" && c.suite != "manip") fail_input(where, "suite", "one of: maze, manip", "'" + c.suite + "'");
@@ -149,6 +181,7 @@ MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const 
   if (!config.video.empty()) summary.add("video", config.video);
   if (group) summary.add("ranks", group->world_size());
   if (lead) core::atomic_write_text(out_dir + "/summary.json", summary.str() + "\n");
+  if (lead && config.tensorboard) write_tensorboard(result, source, out_dir);
   return row;
 }
 

@@ -47,6 +47,9 @@ struct EvalConfig {
   int video_size = 256;
   int video_episodes = 3;
   double video_fps = 20;
+  // TensorBoard scalars of the result (eval/success, eval/plain_success, eval/success_level_<k>)
+  // beside summary.json, at the checkpoint's step (0 when the policy is not a step_<N>.pt file).
+  bool tensorboard = true;
 
   template <class V>
   void fields(V& v) {
@@ -67,6 +70,7 @@ struct EvalConfig {
     v("video_size", video_size);
     v("video_episodes", video_episodes);
     v("video_fps", video_fps);
+    v("tensorboard", tensorboard);
   }
 };
 
@@ -78,11 +82,11 @@ void validate(const EvalConfig& config, const std::string& where);
 std::unique_ptr<envs::Env> make_eval_env(const EvalConfig& config, const std::string& where);
 
 // Evaluates `policy` on the config's env and writes <out_dir>/episodes.csv and summary.json (and
-// config.video when set). The test difficulty is eval.sequencing.test_difficulty, or the env's
-// when that is < 0 (manip: none, 0). The paper's rule (summary "paper_rule",
-// MethodResult::scored_by_window) is the policy's on the maze suite and plain success on manip
-// (robomimic's protocol, for every policy). summary.json's "setting" is config.setting or the
-// task's display name.
+// config.video when set; an events file when config.tensorboard). The test difficulty is
+// eval.sequencing.test_difficulty, or the env's when that is < 0 (manip: none, 0). The paper's
+// rule (summary "paper_rule", MethodResult::scored_by_window) is the policy's on the maze suite
+// and plain success on manip (robomimic's protocol, for every policy). summary.json's "setting"
+// is config.setting or the task's display name.
 MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const std::string& source,
                             const std::string& out_dir);
 

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "cec/core/error.h"
+#include "cec/core/fs.h"
 #include "cec/core/json.h"
 #include "cec/export/options_json.h"
 #include "cec/export/script_writer.h"
@@ -294,10 +295,11 @@ void save_exported(const torch::jit::Module& module, const std::string& path) {
   const fs::path target(path);
   if (target.has_parent_path() && !fs::exists(target.parent_path()))
     fail_input(path, "", "a file in an existing folder", "no folder " + target.parent_path().string());
-  const std::string tmp = path + ".tmp";
   torch::jit::ExtraFilesMap extra{{kMetadataFile, metadata_json(module)}};
-  module.save(tmp, extra);
-  fs::rename(tmp, target);
+  // To memory first, then through atomic_write_text (fsync, rename, a clear error on a full disk).
+  std::ostringstream bytes;
+  module.save(bytes, extra);
+  core::atomic_write_text(path, bytes.str());
 }
 
 torch::jit::Module load_exported(const std::string& path, std::string* metadata) {

@@ -10,6 +10,7 @@
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
+#include "cec/core/tensorboard.h"
 #include "cec/io/episode_store.h"
 #include "cec/rl/learning_curve.h"
 #include "cec/rl/ppo_loss.h"
@@ -106,10 +107,17 @@ void PpoLearner::run(bool resume, const std::function<void(const UpdateStats&)>&
     save_checkpoint();
   }
   stop_ = false;
+  if (options_.tensorboard) {
+    // A new events file; the updates a killed run logged after its checkpoint are played again,
+    // so TensorBoard is told to drop the earlier files' scalars beyond the checkpoint's frames.
+    tensorboard_ = std::make_unique<core::TensorboardWriter>(paths_.dir);
+    tensorboard_->restart(frames_ + 1);
+  }
   const int L = static_cast<int>(plan_.difficulty.size());
   while (level_ < L) {
     while (level_frames_ < plan_.frames[level_] && !stop_) {
       history_.push_back(update_once());
+      write_tensorboard(history_.back());
       if (on_update) on_update(history_.back());
       if (update_ % options_.checkpoint_every == 0) save_checkpoint();
     }
@@ -301,7 +309,7 @@ void PpoLearner::save_checkpoint() {
     ar.write(k + ".actions", torch::tensor(running[i].actions, torch::kInt64));
   }
   // The store is made durable before the checkpoint that counts its episodes.
-  core::atomic_write(paths_.checkpoint(), [&](const std::string& tmp) { ar.save_to(tmp); });
+  core::atomic_write_archive(paths_.checkpoint(), ar);
   write_metrics();
 }
 
@@ -375,6 +383,21 @@ void PpoLearner::load_checkpoint() {
     spdlog::info("{}: resuming at update {}; {} episodes recorded after the checkpoint will not be recorded again",
                  paths_.dir, update_, have - store_size);
   }
+}
+
+void PpoLearner::write_tensorboard(const UpdateStats& s) {
+  if (!tensorboard_) return;
+  std::vector<std::pair<std::string, double>> v = {
+      {"ppo/frames_per_s", s.fps},      {"ppo/policy_loss", s.policy_loss}, {"ppo/value_loss", s.value_loss},
+      {"ppo/entropy", s.entropy},       {"ppo/approx_kl", s.approx_kl},     {"ppo/clip_fraction", s.clip_fraction},
+      {"ppo/difficulty", s.difficulty}};
+  // metrics.csv writes 0 for an update in which no episode ended; a curve skips it instead.
+  if (s.episodes > 0) {
+    v.emplace_back("ppo/success_rate", s.success_rate);
+    v.emplace_back("ppo/mean_return", s.mean_return);
+    v.emplace_back("ppo/mean_length", s.mean_length);
+  }
+  tensorboard_->scalars(s.frames, v);
 }
 
 void PpoLearner::write_metrics() const {

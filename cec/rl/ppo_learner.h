@@ -20,6 +20,9 @@
 namespace cec::io {
 class EpisodeWriter;
 }
+namespace cec::core {
+class TensorboardWriter;
+}
 
 namespace cec::rl {
 
@@ -71,6 +74,7 @@ class PpoLearner {
   void save_checkpoint();
   void load_checkpoint();
   void write_metrics() const;
+  void write_tensorboard(const UpdateStats& s);
   void begin_level(int level);
 
   PpoOptions options_;
@@ -81,6 +85,7 @@ class PpoLearner {
   std::unique_ptr<PpoPolicy> policy_;
   std::unique_ptr<torch::optim::Adam> optimizer_;
   std::unique_ptr<io::EpisodeWriter> writer_;
+  std::unique_ptr<core::TensorboardWriter> tensorboard_;
   core::Rng rng_;
   torch::Tensor h_nh_;
   int level_ = 0;

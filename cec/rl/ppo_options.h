@@ -50,6 +50,7 @@ struct PpoOptions {
   bool record_obs = true;         // store observations (CEC trains on them); false: metadata only
   int checkpoint_every = 10;      // updates between checkpoints (and at each level end)
   std::string device = "cpu";
+  bool tensorboard = true;        // TensorBoard scalars of every update (ppo/*, step = frames) in <run>
 
   // A small agent for CPU-scale runs on the goal maze's symbolic view: 16 envs on one thread,
   // rollout 32, BPTT 16, GRU 64, symbolic encoder [16, 32] -> 64, lr 5e-4, gamma 0.97. It learns
@@ -87,6 +88,7 @@ struct PpoOptions {
     v("record_obs", record_obs);
     v("checkpoint_every", checkpoint_every);
     v("device", device);
+    v("tensorboard", tensorboard);
   }
 };
 

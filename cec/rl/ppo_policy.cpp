@@ -119,7 +119,7 @@ void PpoPolicy::save(const std::string& path) const {
   torch::serialize::OutputArchive model;
   net_->save(model);
   ar.write("model", model);
-  core::atomic_write(path, [&](const std::string& tmp) { ar.save_to(tmp); });
+  core::atomic_write_archive(path, ar);
 }
 
 torch::Tensor sample_actions(const torch::Tensor& logits_na, core::Rng& rng) {

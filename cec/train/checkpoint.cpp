@@ -7,6 +7,7 @@
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
+#include "cec/dist/group.h"
 
 namespace cec::train {
 
@@ -88,6 +89,21 @@ void read_model(torch::serialize::InputArchive& ar, const std::string& path, tor
 }
 }  // namespace
 
+CheckpointDigest digest_checkpoint(const std::string& path) {
+  torch::serialize::InputArchive ar = open_archive(path);
+  c10::IValue tensors_v, step_v;
+  ar.read("parameters_tensors", tensors_v);
+  ar.read("step", step_v);
+  std::vector<torch::Tensor> tensors;
+  for (const auto& t : tensors_v.toTensorList()) tensors.push_back(t);
+  CheckpointDigest d;
+  d.step = step_v.toInt();
+  d.tensors = static_cast<int64_t>(tensors.size());
+  for (const auto& t : tensors) d.values += t.numel();
+  d.checksum = dist::checksum(tensors);
+  return d;
+}
+
 std::string checkpoint_path(const std::string& dir, int64_t step) {
   char name[64];
   std::snprintf(name, sizeof name, "step_%08lld.pt", static_cast<long long>(step));
@@ -130,7 +146,7 @@ void save_checkpoint(const std::string& path, const torch::nn::Module& model, co
   ar.write("rng_state", c10::IValue(meta.rng_state));
   ar.write("torch_rng_state", meta.torch_rng_state.defined() ? meta.torch_rng_state : torch::empty({0}, torch::kUInt8));
   ar.write("elapsed_s", c10::IValue(meta.elapsed_s));
-  core::atomic_write(path, [&](const std::string& tmp) { ar.save_to(tmp); });
+  core::atomic_write_archive(path, ar);
 }
 
 CheckpointMeta load_checkpoint(const std::string& path, torch::nn::Module& model, torch::optim::Optimizer* optimizer) {

@@ -33,6 +33,17 @@ void save_checkpoint(const std::string& path, const torch::nn::Module& model, co
 // Restores model (and optimiser when given) in place; fails naming the file when the file is not a
 // checkpoint or its parameters do not match the model (names, shapes, dtypes).
 CheckpointMeta load_checkpoint(const std::string& path, torch::nn::Module& model, torch::optim::Optimizer* optimizer);
+// What identifies a checkpoint's weights without the policy config: its step, its parameter
+// tensors and an FNV-1a 64 checksum of their bytes (dist::checksum), equal for bitwise-equal
+// parameters. `cec checkpoint info` prints it (kill-and-resume checks, replicas, machines).
+struct CheckpointDigest {
+  int64_t step = 0;
+  int64_t tensors = 0;
+  int64_t values = 0;
+  uint64_t checksum = 0;
+};
+CheckpointDigest digest_checkpoint(const std::string& path);
+
 // Only the model weights (evaluation, export).
 void load_model_weights(const std::string& path, torch::nn::Module& model);
 

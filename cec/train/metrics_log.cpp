@@ -9,11 +9,12 @@
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
+#include "cec/core/tensorboard.h"
 
 namespace cec::train {
 
 MetricsLog::MetricsLog(std::string path, int64_t keep_up_to, std::string header)
-    : path_(std::move(path)), header_(std::move(header)) {
+    : path_(std::move(path)), header_(std::move(header)), keep_up_to_(keep_up_to) {
   const auto commas = std::count(header_.begin(), header_.end(), ',');
   std::string kept = header_ + "\n";
   if (keep_up_to >= 0 && core::file_exists(path_)) {
@@ -38,6 +39,12 @@ MetricsLog::~MetricsLog() {
   if (file_) std::fclose(file_);
 }
 
+void MetricsLog::add_tensorboard(const std::string& dir) {
+  tensorboard_ = std::make_unique<core::TensorboardWriter>(dir);
+  // As the csv: only the rows up to keep_up_to stay (none for a fresh log).
+  tensorboard_->restart(keep_up_to_ < 0 ? 0 : keep_up_to_ + 1);
+}
+
 void MetricsLog::write_line(const std::string& line) {
   if (std::fputs(line.c_str(), file_) < 0 || std::fflush(file_) != 0)
     throw Error(path_ + ": write failed: " + std::strerror(errno));
@@ -50,6 +57,11 @@ void MetricsLog::append(const MetricsRow& r) {
   std::snprintf(line, sizeof line, "%lld,%.9g,%.9g,%.9g,%.6g,%.3f,%s\n", static_cast<long long>(r.step), r.loss, r.lr,
                 r.grad_norm, r.tokens_per_s, r.elapsed_s, val);
   write_line(line);
+  if (!tensorboard_) return;
+  std::vector<std::pair<std::string, double>> scalars = {
+      {"train/loss", r.loss}, {"train/lr", r.lr}, {"train/grad_norm", r.grad_norm}, {"train/tokens_per_s", r.tokens_per_s}};
+  if (!std::isnan(r.val_loss)) scalars.emplace_back("train/val_loss", r.val_loss);
+  tensorboard_->scalars(r.step, scalars);
 }
 
 void MetricsLog::append_values(int64_t step, const std::vector<double>& values) {

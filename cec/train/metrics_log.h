@@ -4,8 +4,13 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
+
+namespace cec::core {
+class TensorboardWriter;
+}
 
 namespace cec::train {
 
@@ -29,6 +34,11 @@ class MetricsLog {
   ~MetricsLog();
   MetricsLog(const MetricsLog&) = delete;
   MetricsLog& operator=(const MetricsLog&) = delete;
+  // Also writes each append()ed row as TensorBoard scalars (train/loss, train/lr, train/grad_norm,
+  // train/tokens_per_s and train/val_loss when present; step = the row's step) into a new events
+  // file of `dir`. The file starts with a restart mark after the kept rows, so that TensorBoard
+  // drops the scalars an earlier file holds beyond them (the rows this constructor removed).
+  void add_tensorboard(const std::string& dir);
   void append(const MetricsRow& row);
   // One row of a log with a custom header: step, then one value per further column (%.9g; NaN
   // leaves the field empty).
@@ -40,7 +50,9 @@ class MetricsLog {
 
   std::string path_;
   std::string header_;
+  int64_t keep_up_to_;
   std::FILE* file_ = nullptr;
+  std::unique_ptr<core::TensorboardWriter> tensorboard_;
 };
 
 }  // namespace cec::train

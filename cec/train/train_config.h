@@ -26,6 +26,8 @@ struct TrainConfig {
   data::DataOptions data;
   SyntheticSourceOptions synthetic;
   TrainerOptions train;
+  // TensorBoard scalars beside metrics.csv (events.out.tfevents.* in the run folder).
+  bool tensorboard = true;
 
   std::string run_dir() const;
   // The starting values of a preset; fails naming `where` for an unknown name.
@@ -43,6 +45,7 @@ struct TrainConfig {
     v("data", data);
     v("synthetic", synthetic);
     v("train", train);
+    v("tensorboard", tensorboard);
   }
 };
 

@@ -75,6 +75,7 @@ RunResult run_training(const TrainConfig& config_in, bool resume, const std::str
   models::CecPolicy policy =
       models::seeded_init(static_cast<uint64_t>(config.train.seed), [&] { return models::CecPolicy(config.policy); });
   Trainer trainer(policy, config.train, result.run_dir);
+  trainer.set_tensorboard(config.tensorboard);
   if (group) {
     trainer.set_group(group);
     if (lead) spdlog::info("data-parallel training: {} ranks, {} sequences per rank and step", group->world_size(),

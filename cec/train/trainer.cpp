@@ -130,11 +130,10 @@ StepStats Trainer::step(const data::Batch& batch) {
   policy_->train();
   optimizer_->zero_grad();
   if (group_) {
-    // This step's random draws from (seed, step, rank): the same on resume, different per rank.
-    const uint64_t s = core::mix_seed(core::mix_seed(static_cast<uint64_t>(options_.seed), 0x5eed0000ull + step_),
-                                      static_cast<uint64_t>(group_->rank()));
-    rng_ = core::Rng(s);
-    torch::manual_seed(s);
+    // This step's random draws (the trainer's Rng: camera crops) from (seed, step, rank): the
+    // same on resume, different per rank. LibTorch's global generator is not used after init.
+    rng_ = core::Rng(core::mix_seed(core::mix_seed(static_cast<uint64_t>(options_.seed), 0x5eed0000ull + step_),
+                                    static_cast<uint64_t>(group_->rank())));
   }
   const BatchLoss bl = batch_loss(*policy_, batch, options_.cross_episodic, device_, &rng_);
   StepStats st;
@@ -226,6 +225,7 @@ void Trainer::run(data::BatchSource& source, const std::function<void(const Step
   if (lead) {
     core::ensure_dir(run_dir_);
     metrics = std::make_unique<MetricsLog>(metrics_path(), resumed_ ? step_ : -1);
+    if (tensorboard_) metrics->add_tensorboard(run_dir_);
     progress = std::make_unique<core::Progress>("train", total, "steps");
   }
   double window_start = elapsed_s();

@@ -38,8 +38,8 @@ class Trainer {
   // parameters are broadcast from rank 0 and compared; each step's loss is the mean over the valid
   // steps of all ranks' batches (each rank passes its own share), gradients are summed over ranks
   // by a dist::GradientSync, and every rank takes the same AdamW step. Only rank 0 writes
-  // metrics.csv and checkpoints, validates and shows progress. Random draws of step s (dropout,
-  // augmentations) come from (seed, s, rank), so a resumed job continues exactly.
+  // metrics.csv and checkpoints, validates and shows progress. Random draws of step s (the
+  // trainer's Rng: augmentations) come from (seed, s, rank), so a resumed job continues exactly.
   void set_group(std::shared_ptr<dist::Group> group);
   bool is_lead() const { return !group_ || group_->is_lead(); }
 
@@ -56,6 +56,9 @@ class Trainer {
   // Held-out batches for the validation loss: batch(i) must return the same batch for the same i
   // (SequenceLoader::make_batch). Without it, metrics.csv's val_loss column stays empty.
   void set_validation(std::function<data::Batch(int64_t)> batch);
+  // TensorBoard scalars beside metrics.csv (MetricsLog::add_tensorboard: events files in run_dir);
+  // on by default.
+  void set_tensorboard(bool on) { tensorboard_ = on; }
   // Mean NLL per valid step over validation batches 0 .. validate_batches - 1, without autograd,
   // in eval mode, with the run's cross_episodic setting; NaN without validation batches.
   double validation_loss();
@@ -90,6 +93,7 @@ class Trainer {
   core::Rng rng_;
   int64_t step_ = 0;
   bool resumed_ = false;
+  bool tensorboard_ = true;
   double elapsed_before_s_ = 0.0;  // wall time of earlier runs (from the checkpoint)
   std::chrono::steady_clock::time_point start_;
   std::shared_ptr<dist::Group> group_;

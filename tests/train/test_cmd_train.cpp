@@ -64,3 +64,23 @@ TEST_CASE("cec train config errors name the key") {
   REQUIRE(preset.code == 2);
   REQUIRE_THAT(preset.output, Catch::Contains("preset") && Catch::Contains("maze, manip"));
 }
+
+TEST_CASE("a file-size limit (disk full) stops cec train with an error naming the file, no partial file") {
+  // `ulimit -f 200`: files up to 200 KiB; the synthetic policy's checkpoint is ~480 KB. Before,
+  // LibTorch's archive writer threw from a destructor and the process aborted (terminate) with a
+  // half-written step_*.pt.tmp; SIGXFSZ killed it outright under a file-size limit.
+  const std::string dir = std::string(CEC_BINARY_DIR) + "/test_cmd_train_full";
+  std::filesystem::remove_all(dir);
+  const auto r = cec::test::shell("ulimit -f 200; CEC_THREADS=1 " + std::string(CEC_BINARY_DIR) +
+                                  "/cec train scripts/configs/train_synthetic.yaml runs_dir=" + dir +
+                                  " name=full train.steps=20 train.checkpoint_every=10");
+  INFO(r.output);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Catch::Contains("cec train: error: " + dir + "/full/checkpoints/step_00000010.pt.tmp: write of") &&
+                           Catch::Contains("File too large"));
+  CHECK_THAT(r.output, !Catch::Contains("terminate called"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/full/checkpoints/step_00000010.pt.tmp"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/full/checkpoints/step_00000010.pt"));
+  // What was written before (the config, the metrics rows) is intact.
+  CHECK_THAT(cec::core::read_text(dir + "/full/config.yaml"), Catch::Contains("name: full"));
+}

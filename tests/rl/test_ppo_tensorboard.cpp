@@ -1,0 +1,95 @@
+// A PPO run writes TensorBoard scalars of every update beside metrics.csv (step = frames), read
+// back by the tests' independent reader; tensorboard: false writes none.
+#include <catch2/catch.hpp>
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <map>
+
+#include "cec/rl/ppo_learner.h"
+#include "test_paths.h"
+#include "tfevents_reader.h"
+
+using namespace cec::rl;
+namespace fs = std::filesystem;
+
+namespace {
+
+PpoOptions tiny_options() {
+  PpoOptions o;
+  o.env.task = "goal_maze";
+  o.env.difficulty = 2;
+  o.env.observation = "symbolic";
+  o.env.horizon = 25;
+  o.num_envs = 4;
+  o.rollout = 16;
+  o.bptt = 8;
+  o.epochs = 1;
+  o.minibatches = 2;
+  o.hidden = 16;
+  o.symbolic.channels({8}).out_dim(16);
+  o.total_frames = 4 * 16 * 6;
+  o.checkpoint_every = 3;
+  o.record = false;
+  o.seed = 5;
+  return o;
+}
+
+std::string fresh_dir(const std::string& name) {
+  const std::string d = std::string(CEC_BINARY_DIR) + "/tests/rl_scratch/" + name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::map<int64_t, float> by_step(const std::vector<std::pair<int64_t, float>>& v) {
+  std::map<int64_t, float> m;
+  for (const auto& [s, x] : v) m[s] = x;
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("PPO writes ppo/* TensorBoard scalars of every update at its frames", "[rl][ppo][tensorboard]") {
+  const std::string dir = fresh_dir("tensorboard");
+  PpoLearner learner(tiny_options(), dir, "test");
+  learner.run(false);
+  const auto files = cec::test::tfevents_files(dir);
+  REQUIRE(files.size() == 1);
+  const auto& h = learner.history();
+  REQUIRE(h.size() == 6);
+  const auto fps = cec::test::tfevents_scalars(files, "ppo/frames_per_s");
+  REQUIRE(fps.size() == h.size());
+  const auto policy_loss = by_step(cec::test::tfevents_scalars(files, "ppo/policy_loss"));
+  const auto value_loss = by_step(cec::test::tfevents_scalars(files, "ppo/value_loss"));
+  const auto entropy = by_step(cec::test::tfevents_scalars(files, "ppo/entropy"));
+  const auto success = by_step(cec::test::tfevents_scalars(files, "ppo/success_rate"));
+  const auto ret = by_step(cec::test::tfevents_scalars(files, "ppo/mean_return"));
+  size_t with_episodes = 0;
+  for (size_t i = 0; i < h.size(); ++i) {
+    INFO("update " << h[i].update);
+    CHECK(fps[i].first == h[i].frames);
+    CHECK(fps[i].second == static_cast<float>(h[i].fps));
+    CHECK(policy_loss.at(h[i].frames) == static_cast<float>(h[i].policy_loss));
+    CHECK(value_loss.at(h[i].frames) == static_cast<float>(h[i].value_loss));
+    CHECK(entropy.at(h[i].frames) == static_cast<float>(h[i].entropy));
+    // Updates in which no episode ended have no success or return point (metrics.csv writes 0).
+    CHECK(success.count(h[i].frames) == (h[i].episodes > 0 ? 1u : 0u));
+    if (h[i].episodes == 0) continue;
+    ++with_episodes;
+    CHECK(success.at(h[i].frames) == static_cast<float>(h[i].success_rate));
+    CHECK(ret.at(h[i].frames) == static_cast<float>(h[i].mean_return));
+  }
+  CHECK(with_episodes > 0);
+}
+
+TEST_CASE("PPO with tensorboard: false writes no events file", "[rl][ppo][tensorboard]") {
+  const std::string dir = fresh_dir("tensorboard_off");
+  auto o = tiny_options();
+  o.total_frames = 4 * 16 * 2;
+  o.tensorboard = false;
+  PpoLearner learner(o, dir, "test");
+  learner.run(false);
+  CHECK(fs::exists(dir + "/metrics.csv"));
+  CHECK(cec::test::tfevents_files(dir).empty());
+}
