@@ -58,14 +58,26 @@ else
   echo "  training: metrics.csv DIFFERS"; fail=1
 fi
 
-echo "== PPO collection: scripts/configs/ppo_goal_maze_cpu.yaml, 16384 frames, a checkpoint every 4 updates"
-PPO=(collect ppo scripts/configs/ppo_goal_maze_cpu.yaml total_frames=16384 num_envs=8 rollout=32 checkpoint_every=4)
+echo "== PPO collection: scripts/configs/ppo_goal_maze_cpu.yaml, 16384 frames, horizon 50, a checkpoint every 4 updates"
+PPO=(collect ppo scripts/configs/ppo_goal_maze_cpu.yaml total_frames=16384 num_envs=8 rollout=32 checkpoint_every=4
+     env.horizon=50)
 "$CEC" "${PPO[@]}" --out "$OUT/ppo_alone" > "$OUT/ppo_alone.log" 2>&1 || { echo "  uninterrupted PPO failed"; exit 1; }
 kill_loop "$OUT/ppo_killed.log" "$CEC" "${PPO[@]}" --out "$OUT/ppo_killed" --resume || fail=1
-if diff -r -q "$OUT/ppo_alone/episodes" "$OUT/ppo_killed/episodes" > /dev/null; then
-  echo "  PPO: byte-identical episode stores ($(du -sh "$OUT/ppo_alone/episodes" | cut -f1))"
+# The same files, and the same HDF5 content by HDF5's own h5diff (the bytes differ: HDF5 stamps
+# each object with its creation time); other files byte for byte.
+same=1
+if ! diff <(ls "$OUT/ppo_alone/episodes") <(ls "$OUT/ppo_killed/episodes") > /dev/null; then same=0; fi
+for f in "$OUT/ppo_alone/episodes"/*; do
+  g="$OUT/ppo_killed/episodes/$(basename "$f")"
+  case "$f" in
+    *.h5) h5diff -q "$f" "$g" > /dev/null 2>&1 || { echo "  differs: $(basename "$f")"; same=0; } ;;
+    *) cmp -s "$f" "$g" || { echo "  differs: $(basename "$f")"; same=0; } ;;
+  esac
+done
+if ((same)); then
+  echo "  PPO: same episode store ($(ls "$OUT/ppo_alone/episodes" | wc -l) files; .h5 content equal by h5diff)"
 else
-  echo "  PPO: episode stores DIFFER"; diff -r -q "$OUT/ppo_alone/episodes" "$OUT/ppo_killed/episodes" | head -5; fail=1
+  echo "  PPO: episode stores DIFFER"; fail=1
 fi
 "$CEC" dataset info "$OUT/ppo_alone/episodes" 2>&1 | head -2 | sed 's/^/  alone:  /'
 "$CEC" dataset info "$OUT/ppo_killed/episodes" 2>&1 | head -2 | sed 's/^/  killed: /'
