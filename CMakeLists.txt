@@ -33,6 +33,9 @@ find_library(OSMESA_LIB NAMES OSMesa REQUIRED)
 find_library(GLOO_LIB NAMES gloo REQUIRED)
 
 include(cmake/CecTargets.cmake)
+# The version string's one source is project() above: cec_version.h (read by cec/core/version.cpp
+# only) is generated from it.
+configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/cec_version.h @ONLY)
 
 # Precompiled headers are built once in this object library and reused by every target.
 add_library(cec_pch OBJECT cmake/pch.cpp)
@@ -45,7 +48,7 @@ cec_library(cec_core     cec/core    ${TORCH_LIBRARIES} spdlog::spdlog Threads::
 # LibTorch loads it already, and lite code runs on it.
 protobuf_generate(TARGET cec_core LANGUAGE cpp PROTOS ${CMAKE_SOURCE_DIR}/cec/core/tensorboard_event.proto
                   IMPORT_DIRS ${CMAKE_SOURCE_DIR} PROTOC_OUT_DIR ${CMAKE_BINARY_DIR}/proto)
-target_include_directories(cec_core PRIVATE ${CMAKE_BINARY_DIR}/proto)
+target_include_directories(cec_core PRIVATE ${CMAKE_BINARY_DIR}/proto ${CMAKE_BINARY_DIR}/generated)
 set_source_files_properties(${CMAKE_BINARY_DIR}/proto/cec/core/tensorboard_event.pb.cc PROPERTIES
                             SKIP_PRECOMPILE_HEADERS ON)
 cec_library(cec_dist     cec/dist    cec_core ${GLOO_LIB})

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "cec/core/error.h"
+#include "cec/core/version.h"
 #include "cec/export/options_json.h"
 
 namespace cec::exporting::script {
@@ -254,7 +255,7 @@ void register_common_attributes(torch::jit::Module& m, int64_t format_version, c
     shapes.push_back(c10::List<int64_t>(k.shape));
   }
   m.register_attribute("cec_format_version", c10::IntType::get(), format_version);
-  m.register_attribute("framework_version", c10::StringType::get(), std::string(kFrameworkVersion));
+  m.register_attribute("framework_version", c10::StringType::get(), std::string("cec ") + core::version());
   m.register_attribute("preset", c10::StringType::get(), preset);
   m.register_attribute("source", c10::StringType::get(), source);
   m.register_attribute("obs_keys", c10::ListType::ofStrings(), keys);

@@ -22,7 +22,6 @@ namespace cec::exporting::script {
 
 // Where every exported module's input errors come from (the first part of their message).
 inline constexpr const char* kWhere = "cec exported policy";
-inline constexpr const char* kFrameworkVersion = "cec 0.1.0";
 // TorchScript's integer codes of the dtypes (c10::ScalarType), used instead of torch.<dtype> names.
 inline constexpr int kUInt8 = static_cast<int>(torch::kUInt8);
 inline constexpr int kInt64 = static_cast<int>(torch::kInt64);
