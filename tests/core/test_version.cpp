@@ -8,7 +8,7 @@
 #include "cec/core/version.h"
 #include "cli_run.h"
 
-TEST_CASE("core::version() and `cec version` are CMakeLists.txt's project() VERSION") {
+TEST_CASE("core::version() and `cec version` are CMakeLists.txt's project() VERSION", "[cli]") {
   const std::string cmake = cec::core::read_text(std::string(CEC_SOURCE_DIR) + "/CMakeLists.txt");
   std::smatch m;
   REQUIRE(std::regex_search(cmake, m, std::regex(R"(project\(cec[^)]*VERSION ([0-9]+\.[0-9]+\.[0-9]+)\))")));
