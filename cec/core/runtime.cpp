@@ -24,10 +24,26 @@ void set_openblas_threads(int threads) {
 }  // namespace
 
 void use_passive_openmp(char** argv) {
-  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
-  ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+  bool changed = false;
+  if (std::getenv("OMP_WAIT_POLICY") == nullptr) {
+    ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+    changed = true;
+  }
+  if (std::getenv("OPENBLAS_CORETYPE") == nullptr && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    ::setenv("OPENBLAS_CORETYPE", "Haswell", 1);
+    changed = true;
+  }
+  if (!changed) return;
   ::execv("/proc/self/exe", argv);
   // exec failed (no /proc?): run on with the default policy.
+}
+
+bool fast_kernels_requested() {
+  static const bool on = [] {
+    const char* v = std::getenv("CEC_FAST_KERNELS");
+    return v != nullptr && std::string(v) == "1";
+  }();
+  return on;
 }
 
 void init_runtime(int threads) {

@@ -9,7 +9,15 @@ namespace cec::core {
 // PPO 13x slower (measured: 76 vs 977 frames/s, docs/benchmarks.md). libgomp reads its wait
 // policy only when it is loaded, so unless OMP_WAIT_POLICY is already set this sets it to PASSIVE
 // and re-executes the program with the same arguments (once; a failed exec just goes on).
+// The same re-exec fixes OpenBLAS's kernels (read at load time too): OPENBLAS_CORETYPE=Haswell
+// (AVX2 + FMA) unless set, so that machines of one kind whose CPUs differ in AVX-512 (AMD Zen 3 vs
+// Zen 4) run the same matrix kernels and round alike (docs/reliability.md, determinism).
 void use_passive_openmp(char** argv);
+
+// Whether the AVX-512 fp16 fast path of TransformerXL::step may be used: only with
+// CEC_FAST_KERNELS=1 (and a CPU that has it), since its fp16 weights round differently from the
+// portable fp32 path every CPU runs, which made results depend on the machine.
+bool fast_kernels_requested();
 
 // Call once at program start, before any tensor work. threads <= 0 means all cores.
 void init_runtime(int threads);

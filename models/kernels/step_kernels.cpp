@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "cec/core/error.h"
+#include "cec/core/runtime.h"
 
 namespace cec::models::kernels {
 namespace {
@@ -230,7 +231,8 @@ void attend_ring_portable(const float* q_d, const float* k_md, const float* v_md
 }  // namespace
 
 bool has_avx512() {
-  static const bool ok = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+  // Opt-in (CEC_FAST_KERNELS=1): the fp16 path's results differ from the fp32 path's.
+  static const bool ok = core::fast_kernels_requested() && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
                          __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq") &&
                          __builtin_cpu_supports("fma") && __builtin_cpu_supports("f16c");
   return ok;

@@ -5,7 +5,8 @@
 
 namespace cec::models::kernels {
 
-// True when this CPU runs the AVX-512 kernels (checked once at run time).
+// True when the AVX-512 fp16 kernels are used: the CPU has them (checked once at run time) and
+// CEC_FAST_KERNELS=1 asked for them (core::fast_kernels_requested).
 bool has_avx512();
 
 // y_bo (+)= x_bi . w_oi^T + bias_o, optionally followed by ReLU; w holds IEEE fp16 bit patterns.
