@@ -40,12 +40,13 @@ BUILD="build-${SANITIZE//,/-}"
 FLAGS="-fsanitize=$SANITIZE -fno-omit-frame-pointer -fno-sanitize-recover=all"
 [[ "$SANITIZE" == *undefined* ]] && FLAGS="$FLAGS -fno-sanitize=vptr"
 T0=$(date +%s)
+mkdir -p "$BUILD"
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$FLAGS" \
-  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=$SANITIZE" > "$BUILD.cmake.log" 2>&1 ||
-  { echo "check.sh: cmake failed (see $BUILD.cmake.log)"; exit 1; }
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=$SANITIZE" > "$BUILD/check.cmake.log" 2>&1 ||
+  { echo "check.sh: cmake failed (see $BUILD/check.cmake.log)"; exit 1; }
 # shellcheck disable=SC2086
-ninja -C "$BUILD" -j "$JOBS" $CLI $TARGETS > "$BUILD.build.log" 2>&1 ||
-  { echo "check.sh: build failed (see $BUILD.build.log)"; tail -20 "$BUILD.build.log"; exit 1; }
+ninja -C "$BUILD" -j "$JOBS" $CLI $TARGETS > "$BUILD/check.build.log" 2>&1 ||
+  { echo "check.sh: build failed (see $BUILD/check.build.log)"; tail -20 "$BUILD/check.build.log"; exit 1; }
 T1=$(date +%s)
 echo "check.sh: built $TARGETS with -fsanitize=$SANITIZE in $((T1 - T0)) s ($BUILD/)"
 

@@ -24,7 +24,8 @@ struct MethodResult {
 // Source |" (each mean ± std over runs) and one row per method; the first score is the one the
 // paper reports for that method, and Rule says which it is ("window" or "plain").
 std::string markdown_table(const std::vector<MethodResult>& results);
-// Bars of mean success with std whiskers; written atomically.
+// Bars of mean success % with std error bars and the value above each bar; a gnuplot chart
+// (cec/core/plot.h): PATH and its script PATH minus .png plus .gp, written atomically.
 void write_bar_chart(const std::vector<MethodResult>& results, const std::string& title, const std::string& path);
 
 // A grouped bar chart (`cec report`): one group of bars per table column, one bar per series (table
@@ -46,11 +47,11 @@ struct GroupedBarChart {
 struct ChartSize {
   int width = 0, height = 0;
 };
-// The picture's size: width max(480, 60 + 40 + G * (max(S * 16, 48) + 40)), height 50 + 300 +
-// 60 + 18 * legend entries + 10 (legend entries: S, plus one when any marker is set). Ratio charts
-// draw a grey line at 1.
+// The picture's size: width max(640, 120 + G * (max(S * 18, 60) + 40)), height 420 + 20 * legend
+// entries (legend entries: S, plus one when any marker is set; the legend is one column under the
+// plot). Ratio charts draw a dashed grey line at 1.
 ChartSize grouped_bar_chart_size(size_t groups, size_t series, bool markers);
-// Written atomically as a PNG.
+// Written atomically as a PNG through gnuplot (cec/core/plot.h), its script beside it (.gp).
 void write_grouped_bar_chart(const GroupedBarChart& chart, const std::string& path);
 
 }  // namespace cec::eval

@@ -267,7 +267,7 @@ GroupedBarChart table_chart(const ResultTable& t) {
   const double nan = std::nan("");
   for (size_t r = 0; r < t.rows.size(); ++r) {
     BarSeries s;
-    s.label = t.rows[r] + (t.extra_row[r] ? " (ours only)" : "");  // Hershey fonts have no dagger
+    s.label = t.rows[r] + (t.extra_row[r] ? " (ours only)" : "");  // words, not a dagger mark: plain in every chart font
     for (size_t c = 0; c < t.columns.size(); ++c) {
       const TableCell& cell = t.cells[r][c];
       const bool average = static_cast<int>(c) == t.average_column;

@@ -1,14 +1,15 @@
-// Learning-curve PNG drawn with OpenCV primitives.
+// Learning-curve PNG of a PPO run, drawn by gnuplot through cec/core/plot.h.
 #include "cec/rl/learning_curve.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
+#include <cstdlib>
+#include <sstream>
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
+#include "cec/core/plot.h"
 #include "cec/rl/ppo_learner.h"
 
 namespace cec::rl {
@@ -27,44 +28,48 @@ std::vector<double> smooth_by_episodes(const std::vector<UpdateStats>& h, int wi
   return out;
 }
 
-namespace {
-
-std::string fmt(double v) {
-  char b[32];
-  if (std::abs(v) >= 1e6) std::snprintf(b, sizeof b, "%.1fM", v / 1e6);
-  else if (std::abs(v) >= 1e3) std::snprintf(b, sizeof b, "%.0fk", v / 1e3);
-  else std::snprintf(b, sizeof b, "%.2g", v);
-  return b;
+std::vector<UpdateStats> read_metrics_csv(const std::string& path) {
+  std::istringstream in(core::read_text(path));
+  std::string line;
+  std::getline(in, line);
+  if (line != UpdateStats::csv_header()) fail_input(path, "line 1", "the header " + UpdateStats::csv_header(), line);
+  std::vector<UpdateStats> out;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    std::vector<double> v;
+    std::istringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) {
+      char* end = nullptr;
+      v.push_back(std::strtod(cell.c_str(), &end));
+      if (cell.empty() || *end != 0) v.clear(), row.setstate(std::ios::failbit);
+    }
+    if (v.size() != 14) fail_input(path, "line " + std::to_string(n), "14 numbers separated by commas", line);
+    UpdateStats s;
+    s.update = int64_t(v[0]), s.frames = int64_t(v[1]), s.level = int(v[2]), s.difficulty = v[3];
+    s.episodes = int64_t(v[4]), s.success_rate = v[5], s.mean_return = v[6], s.mean_length = v[7];
+    s.policy_loss = v[8], s.value_loss = v[9], s.entropy = v[10], s.approx_kl = v[11], s.clip_fraction = v[12];
+    s.fps = v[13];
+    out.push_back(s);
+  }
+  return out;
 }
 
-void panel(cv::Mat& img, cv::Rect box, const std::vector<UpdateStats>& h, const std::vector<double>& y,
-           double y_lo, double y_hi, const std::string& label) {
-  const cv::Scalar axis(60, 60, 60), grid(225, 225, 225), line(180, 90, 20), level_line(80, 160, 80);
-  const double x_hi = std::max<double>(1, double(h.back().frames));
-  auto px = [&](double x) { return box.x + int(std::lround(x / x_hi * box.width)); };
-  auto py = [&](double v) { return box.y + box.height - int(std::lround((v - y_lo) / (y_hi - y_lo) * box.height)); };
-  for (int k = 0; k <= 4; ++k) {
-    const double v = y_lo + (y_hi - y_lo) * k / 4;
-    cv::line(img, {box.x, py(v)}, {box.x + box.width, py(v)}, grid, 1);
-    cv::putText(img, fmt(v), {box.x - 48, py(v) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, axis, 1, cv::LINE_AA);
+namespace {
+
+// Episode-weighted success over the last `window` entries of `idx` (indices into h) at each of
+// them, with the binomial standard error of that rate over the window's episodes (NaN: none).
+void smooth_success(const std::vector<UpdateStats>& h, const std::vector<size_t>& idx, int window,
+                    std::vector<double>& rate, std::vector<double>& se) {
+  rate.assign(idx.size(), std::nan("")), se.assign(idx.size(), std::nan(""));
+  for (size_t i = 0; i < idx.size(); ++i) {
+    double sum = 0, n = 0;
+    for (size_t j = (i + 1 > size_t(window) ? i + 1 - window : 0); j <= i; ++j)
+      sum += h[idx[j]].success_rate * double(h[idx[j]].episodes), n += double(h[idx[j]].episodes);
+    // A window not yet full (the first updates of a level) would plot the noise of a few episodes.
+    if (n <= 0 || i + 1 < std::min<size_t>(size_t(window), idx.size())) continue;
+    rate[i] = sum / n;
+    se[i] = std::sqrt(std::max(0.0, rate[i] * (1 - rate[i])) / n);
   }
-  for (int k = 0; k <= 4; ++k) {
-    const double x = x_hi * k / 4;
-    cv::putText(img, fmt(x), {px(x) - 14, box.y + box.height + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, axis, 1, cv::LINE_AA);
-  }
-  for (size_t i = 1; i < h.size(); ++i)
-    if (h[i].level != h[i - 1].level)
-      cv::line(img, {px(double(h[i - 1].frames)), box.y}, {px(double(h[i - 1].frames)), box.y + box.height}, level_line, 1);
-  cv::rectangle(img, box, axis, 1);
-  bool have = false;
-  cv::Point prev;
-  for (size_t i = 0; i < h.size(); ++i) {
-    if (std::isnan(y[i])) continue;
-    const cv::Point p(px(double(h[i].frames)), py(std::clamp(y[i], y_lo, y_hi)));
-    if (have) cv::line(img, prev, p, line, 2, cv::LINE_AA);
-    prev = p, have = true;
-  }
-  cv::putText(img, label, {box.x + 6, box.y + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.5, axis, 1, cv::LINE_AA);
 }
 
 }  // namespace
@@ -72,20 +77,54 @@ void panel(cv::Mat& img, cv::Rect box, const std::vector<UpdateStats>& h, const 
 void plot_learning_curve(const std::vector<UpdateStats>& h, const std::string& png, const std::string& title) {
   check(!h.empty(), "plot_learning_curve: no updates to plot");
   const int window = std::max<int>(1, int(h.size()) / 40);
-  const auto success = smooth_by_episodes(h, window, true);
-  const auto ret = smooth_by_episodes(h, window, false);
-  double r_lo = 0, r_hi = 1e-9;
-  for (double v : ret)
-    if (!std::isnan(v)) r_lo = std::min(r_lo, v), r_hi = std::max(r_hi, v);
-  if (r_hi - r_lo < 1e-6) r_hi = r_lo + 1;
-  cv::Mat img(560, 760, CV_8UC3, cv::Scalar(255, 255, 255));
-  cv::putText(img, title + ": learning curve", {70, 26}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
-  panel(img, {70, 45, 660, 200}, h, success, 0, 1, "success rate");
-  panel(img, {70, 300, 660, 200}, h, ret, r_lo, r_hi * 1.05, "episode return");
-  cv::putText(img, "frames", {370, 545}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {60, 60, 60}, 1, cv::LINE_AA);
-  std::vector<uchar> bytes;
-  check(cv::imencode(".png", img, bytes), "plot_learning_curve: PNG encoding failed");
-  core::atomic_write_text(png, std::string(bytes.begin(), bytes.end()));
+  core::LineChart c;
+  c.title = title + ": learning curve";
+  c.x_label = "frames";
+  c.y_label = "success % (smoothed, ± binomial s.e.)";
+  c.y2_label = "mean episode return (smoothed)";
+  c.x_min = 0, c.y_min = 0, c.y_max = 100;
+  // One success series per curriculum level (its own colour and smoothing window), so a level
+  // change is not blurred into the next level's first updates; one series when there is one level.
+  std::vector<int> levels;
+  for (const auto& s : h)
+    if (std::find(levels.begin(), levels.end(), s.level) == levels.end()) levels.push_back(s.level);
+  for (int level : levels) {
+    std::vector<size_t> idx;
+    for (size_t i = 0; i < h.size(); ++i)
+      if (h[i].level == level) idx.push_back(i);
+    std::vector<double> rate, se;
+    smooth_success(h, idx, window, rate, se);
+    char label[96];
+    if (levels.size() == 1) std::snprintf(label, sizeof label, "success %%");
+    else std::snprintf(label, sizeof label, "success %%, level %d (difficulty %.3g)", level, h[idx[0]].difficulty);
+    core::LineChart::Series s{label, {}, {}, {}, false, false};
+    for (size_t i = 0; i < idx.size(); ++i) {
+      s.x.push_back(double(h[idx[i]].frames));
+      s.y.push_back(100 * rate[i]);
+      s.error.push_back(100 * se[i]);
+    }
+    c.series.push_back(std::move(s));
+  }
+  // The return, smoothed within each level too, its line broken between levels.
+  core::LineChart::Series r{"mean return", {}, {}, {}, true, true};
+  for (int level : levels) {
+    std::vector<UpdateStats> part;
+    for (const auto& s : h)
+      if (s.level == level) part.push_back(s);
+    const auto ret = smooth_by_episodes(part, window, false);
+    if (!r.x.empty()) r.x.push_back(std::nan("")), r.y.push_back(std::nan(""));
+    for (size_t i = 0; i < part.size(); ++i)
+      if (i + 1 >= std::min<size_t>(size_t(window), part.size()))
+        r.x.push_back(double(part[i].frames)), r.y.push_back(ret[i]);
+  }
+  // Return from 0 like success (lower only when shaping made it negative).
+  c.y2_min = 0;
+  for (double v : r.y)
+    if (std::isfinite(v)) c.y2_min = std::min(c.y2_min, v);
+  c.series.push_back(std::move(r));
+  for (size_t i = 1; i < h.size(); ++i)
+    if (h[i].level != h[i - 1].level) c.x_marks.push_back(double(h[i - 1].frames));
+  core::write_chart(c, png);
 }
 
 }  // namespace cec::rl

@@ -1,10 +1,11 @@
-// Reports: the markdown table's rows and a bar chart that decodes as an image.
+// Reports: the markdown table's rows and a bar chart (gnuplot) that decodes as an image.
 #include <catch2/catch.hpp>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include <filesystem>
 
+#include "cec/core/fs.h"
 #include "cec/eval/report.h"
 
 TEST_CASE("markdown table has one row per method with percentages, the paper's rule and sources") {
@@ -20,17 +21,21 @@ TEST_CASE("markdown table has one row per method with percentages, the paper's r
   REQUIRE_THAT(t, Catch::Contains("| RL oracle | 55.0 ± 5.0 | plain | 90.0 ± 10.0 | 55.0 ± 5.0 | 20 | runs/qs/ppo |"));
 }
 
-TEST_CASE("bar chart is a readable PNG whose bar height follows the score") {
+TEST_CASE("bar chart is a readable PNG; its gnuplot script holds the scores and std error bars") {
   const auto dir = std::filesystem::temp_directory_path() / "cec_test_report";
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "bars.png").string();
-  cec::eval::write_bar_chart({{"full", {1.0, 0.0}, 1, ""}, {"empty", {0.0, 0.0}, 1, ""}}, "t", path);
+  cec::eval::write_bar_chart({{"full", {1.0, 0.0}, 1, ""}, {"half_way", {0.5, 0.125}, 1, ""}}, "t", path);
   const cv::Mat img = cv::imread(path);
   REQUIRE(!img.empty());
-  // Bar 0 (score 1) is filled halfway up the plot; bar 1 (score 0) is not.
-  const int x0 = 60 + 30 + 35, x1 = 60 + 30 + 100 + 35, y_mid = 50 + 150;
-  const auto px0 = img.at<cv::Vec3b>(y_mid, x0), px1 = img.at<cv::Vec3b>(y_mid, x1);
-  REQUIRE(px0[0] == 180);
-  REQUIRE(px1[0] == 255);
+  CHECK(img.cols == 640);
+  CHECK(img.rows == 480);
+  const std::string gp = cec::core::read_text((dir / "bars.gp").string());
+  // Scores in percent: (x, mean, mean + std) per bar, the whisker (x, mean, std) where std > 0.
+  CHECK_THAT(gp, Catch::Contains(" 100 100\n"));
+  CHECK_THAT(gp, Catch::Contains(" 50 62.5\n"));
+  CHECK_THAT(gp, Catch::Contains(" 50 12.5\n"));
+  CHECK_THAT(gp, Catch::Contains("\"half_way\" 1"));
+  CHECK_THAT(gp, Catch::Contains("set yrange [0:100]"));
   std::filesystem::remove_all(dir);
 }

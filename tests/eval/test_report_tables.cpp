@@ -353,30 +353,40 @@ TEST_CASE("report: the recursive search takes evaluation folders and never enter
              Catch::Contains(root + "/interrupted: summary.json: expected at least one evaluation summary"));
 }
 
-TEST_CASE("grouped bar chart: size from the layout, bars in the series colours") {
+TEST_CASE("grouped bar chart: size from the layout, bars, std error bars and markers in its script") {
   const std::string root = temp_root("chart");
-  // 4 groups of 3 bars: 60 + 40 + 4 * (max(3 * 16, 48) + 40) = 452 -> at least 480 wide;
-  // 50 + 300 + 60 + 18 * (3 series + the marker) + 10 = 492 high.
+  // 4 groups of 3 bars: 120 + 4 * (max(3 * 18, 60) + 40) = 520 -> at least 640 wide;
+  // 420 + 20 * (3 series + the marker) = 500 high.
   const auto size = eval::grouped_bar_chart_size(4, 3, true);
-  CHECK(size.width == 480);
-  CHECK(size.height == 492);
-  CHECK(eval::grouped_bar_chart_size(10, 10, false).width == 60 + 40 + 10 * (160 + 40));
-  CHECK(eval::grouped_bar_chart_size(6, 1, false).width == 60 + 40 + 6 * (48 + 40));
+  CHECK(size.width == 640);
+  CHECK(size.height == 500);
+  CHECK(eval::grouped_bar_chart_size(10, 10, false).width == 120 + 10 * (180 + 40));
+  CHECK(eval::grouped_bar_chart_size(6, 1, false).width == 120 + 6 * (60 + 40));
   eval::GroupedBarChart c;
   c.title = "t";
   c.groups = {"a", "b"};
-  c.series = {{"full", {1.0, std::nan("")}, {0.0, 0.0}, {}}, {"half", {0.5, 0.5}, {}, {0.25, std::nan("")}}};
+  c.series = {{"full", {1.0, std::nan("")}, {0.0, 0.0}, {}}, {"half", {0.5, 0.5}, {0.1, 0.0}, {0.25, std::nan("")}}};
   eval::write_grouped_bar_chart(c, root + "/c.png");
   const cv::Mat img = cv::imread(root + "/c.png");
   REQUIRE(!img.empty());
   const auto expected = eval::grouped_bar_chart_size(2, 2, true);
   CHECK(img.cols == expected.width);
   CHECK(img.rows == expected.height);
-  // Series 0 in group 0 fills the plot up to the top; group 1 has no bar for it. Groups are 48
-  // pixels wide at least, the 2 bars of 16 centred in them.
-  const int x00 = 60 + 40 + 8 + 8, x01 = 60 + 40 + (48 + 40) + 8 + 8;
-  CHECK(img.at<cv::Vec3b>(50 + 10, x00)[0] == 180);
-  CHECK(img.at<cv::Vec3b>(50 + 200, x01)[0] == 255);
+  // Series 0 has a bar in group 0 only (at x = 0 - 0.2), series 1 in both, one std error bar, and
+  // the paper's marker at 25 % in group 0.
+  const std::string gp = core::read_text(root + "/c.gp");
+  CHECK_THAT(gp, Catch::Contains("$bars0 << EOD\n# full: x value value+error\n-0.2 100 100\nEOD"));
+  CHECK_THAT(gp, Catch::Contains("$bars1 << EOD\n# half: x value value+error\n0.2 50 60\n1.2 50 50\nEOD"));
+  CHECK_THAT(gp, Catch::Contains("$err1 << EOD\n# half: x value error (std)\n0.2 50 10\nEOD"));
+  CHECK_THAT(gp, Catch::Contains("0.2 25\n"));
+  CHECK_THAT(gp, !Catch::Contains("$err0"));
+  // Ratio tables: an axis up to the next 0.5 above the bars, a line at 1.
+  c.percent = false;
+  c.series[0].value = {1.7, 0.2};
+  eval::write_grouped_bar_chart(c, root + "/r.png");
+  const std::string ratio = core::read_text(root + "/r.gp");
+  CHECK_THAT(ratio, Catch::Contains("set yrange [0:2]"));
+  CHECK_THAT(ratio, Catch::Contains("set arrow from graph 0, first 1 to graph 1, first 1"));
 }
 
 TEST_CASE("cec report: the binary prints the paper's table and writes report.md and a PNG", "[cli]") {
