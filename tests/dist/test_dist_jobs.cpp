@@ -15,6 +15,7 @@
 #include "cec/core/fs.h"
 #include "cec/train/checkpoint.h"
 #include "cli_run.h"
+#include "eval/hand_run.h"
 #include "models/cec_policy.h"
 #include "models/seeded_init.h"
 
@@ -185,20 +186,7 @@ TEST_CASE("cec launch sets the job's variables and returns the first failure, st
 TEST_CASE("cec eval sharded over 2 ranks writes the episodes and prints the table of 1 rank") {
   fresh_root("eval");
   const std::string dir = root() + "/evalrun";
-  fs::create_directories(dir + "/checkpoints");
-  std::ofstream(dir + "/config.yaml") << "name: hand\npolicy:\n  observations:\n"
-                                         "    - {key: symbolic, shape: [4, 9, 9], dtype: uint8}\n"
-                                         "  encoder: symbolic\n  symbolic: {channels: [4], out_dim: 16}\n"
-                                         "  txl: {hidden: 16, layers: 1, heads: 2, context_len: 8, memory_size: 16}\n"
-                                         "  categorical: {hidden: 16, last_layer_gain: 1.0}\n";
-  const auto config = config::load_train_config(dir + "/config.yaml", {});
-  torch::manual_seed(5);
-  models::CecPolicy p(config.policy);
-  torch::optim::AdamW opt(p->parameters());
-  train::CheckpointMeta meta;
-  meta.step = meta.schedule_step = 1;
-  meta.torch_rng_state = torch::zeros({1}, torch::kUInt8);
-  train::save_checkpoint(train::checkpoint_path(dir + "/checkpoints", 1), *p, opt, meta);
+  test::write_hand_checkpoint(dir, 1, 5);
   std::ofstream(root() + "/eval.yaml") << "runs_dir: " << root() << "\npolicy: cec\nlabel: hand\n"
                                           "env: {task: goal_maze, observation: symbolic, symbolic_size: 9, "
                                           "difficulty: 1, horizon: 30}\n"

@@ -14,39 +14,13 @@
 #include "cec/eval/eval_run.h"
 #include "cec/train/checkpoint.h"
 #include "cli_run.h"
+#include "hand_run.h"
 #include "models/cec_policy.h"
 
 using namespace cec;
 namespace fs = std::filesystem;
 
-namespace {
-
-models::CecPolicyOptions tiny_maze() {
-  models::CecPolicyOptions o = models::CecPolicyOptions::maze();
-  o.observations({models::ObsKeySpec{"symbolic", {4, 9, 9}, "uint8"}}).encoder("symbolic");
-  o.symbolic().channels({4}).out_dim(16);
-  o.txl().hidden(16).layers(1).heads(2).context_len(8).memory_size(16);
-  o.categorical().hidden(16).last_layer_gain(1.0);
-  return o;
-}
-
-const char* kRunConfig = R"(name: hand
-policy:
-  observations:
-    - {key: symbolic, shape: [4, 9, 9], dtype: uint8}
-  encoder: symbolic
-  symbolic: {channels: [4], out_dim: 16}
-  txl: {hidden: 16, layers: 1, heads: 2, context_len: 8, memory_size: 16}
-  categorical: {hidden: 16, last_layer_gain: 1.0}
-)";
-
-double json_number(const std::string& json, const std::string& key) {
-  std::smatch m;
-  REQUIRE(std::regex_search(json, m, std::regex("\"" + key + "\": ?(-?[0-9.eE+-]+)")));
-  return std::stod(m[1]);
-}
-
-}  // namespace
+using test::json_number;
 
 TEST_CASE("best_checkpoint: the highest plain success, the earliest of equals") {
   auto r = [](double plain, double window) {
@@ -64,17 +38,7 @@ TEST_CASE("cec eval --all-checkpoints evaluates every checkpoint and reports the
   const std::string root = std::string(CEC_BINARY_DIR) + "/test_cmd_eval";
   fs::remove_all(root);
   const std::string run = root + "/hand";
-  fs::create_directories(run + "/checkpoints");
-  std::ofstream(run + "/config.yaml") << kRunConfig;
-  for (int64_t step : {10, 20, 30}) {
-    torch::manual_seed(step);
-    models::CecPolicy p(tiny_maze());
-    torch::optim::AdamW opt(p->parameters());
-    train::CheckpointMeta meta;
-    meta.step = meta.schedule_step = step;
-    meta.torch_rng_state = torch::zeros({1}, torch::kUInt8);
-    train::save_checkpoint(train::checkpoint_path(run + "/checkpoints", step), *p, opt, meta);
-  }
+  for (int64_t step : {10, 20, 30}) test::write_hand_checkpoint(run, step, static_cast<uint64_t>(step));
   std::ofstream(root + "/eval.yaml") << "name: sweep\nruns_dir: " << root
                                      << "\npolicy: cec\nlabel: hand\n"
                                         "env: {task: goal_maze, observation: symbolic, symbolic_size: 9, "

@@ -14,52 +14,20 @@
 #include "cec/core/fs.h"
 #include "cec/train/checkpoint.h"
 #include "cli_run.h"
+#include "hand_run.h"
 #include "models/cec_policy.h"
 #include "tfevents_reader.h"
 
 using namespace cec;
 namespace fs = std::filesystem;
 
-namespace {
-
-const char* kRunConfig = R"(name: hand
-policy:
-  observations:
-    - {key: symbolic, shape: [4, 9, 9], dtype: uint8}
-  encoder: symbolic
-  symbolic: {channels: [4], out_dim: 16}
-  txl: {hidden: 16, layers: 1, heads: 2, context_len: 8, memory_size: 16}
-  categorical: {hidden: 16, last_layer_gain: 1.0}
-)";
-
-double json_number(const std::string& json, const std::string& key) {
-  std::smatch m;
-  REQUIRE(std::regex_search(json, m, std::regex("\"" + key + "\": ?(-?[0-9.eE+-]+)")));
-  return std::stod(m[1]);
-}
-
-}  // namespace
+using test::json_number;
 
 TEST_CASE("cec eval writes eval/* TensorBoard scalars at the checkpoint's step", "[tensorboard]") {
   const std::string root = std::string(CEC_BINARY_DIR) + "/test_tmp/eval/tensorboard";
   fs::remove_all(root);
   const std::string run = root + "/hand";
-  fs::create_directories(run + "/checkpoints");
-  std::ofstream(run + "/config.yaml") << kRunConfig;
-  {
-    models::CecPolicyOptions o = models::CecPolicyOptions::maze();
-    o.observations({models::ObsKeySpec{"symbolic", {4, 9, 9}, "uint8"}}).encoder("symbolic");
-    o.symbolic().channels({4}).out_dim(16);
-    o.txl().hidden(16).layers(1).heads(2).context_len(8).memory_size(16);
-    o.categorical().hidden(16).last_layer_gain(1.0);
-    torch::manual_seed(3);
-    models::CecPolicy p(o);
-    torch::optim::AdamW opt(p->parameters());
-    train::CheckpointMeta meta;
-    meta.step = meta.schedule_step = 40;
-    meta.torch_rng_state = torch::zeros({1}, torch::kUInt8);
-    train::save_checkpoint(train::checkpoint_path(run + "/checkpoints", 40), *p, opt, meta);
-  }
+  test::write_hand_checkpoint(run, 40, 3);
   // Fixed sequencing: two episodes at difficulty 1, then the test level 2: levels 0 and 1.
   std::ofstream(root + "/eval.yaml") << "name: ev\nruns_dir: " << root
                                      << "\npolicy: cec\nlabel: hand\n"
