@@ -146,8 +146,8 @@ Timing step_time(const Preset& p, TransformerXL& model, int64_t batch, int64_t s
 // One rank of the data-parallel training figure (`--ranks N` starts N of these through
 // dist::launch_local): the preset's batch split over the ranks, gradients all-reduced by
 // GradientSync as `cec train` does. Rank 0 writes the JSON line to `out`.
-int dp_rank(const Preset& p, int64_t iters, cec::dist::Group& group, const std::string& out,
-            const std::shared_ptr<cec::dist::Group>& shared) {
+int dp_rank(const Preset& p, int64_t iters, const std::shared_ptr<cec::dist::Group>& shared, const std::string& out) {
+  cec::dist::Group& group = *shared;
   if (p.batch % group.world_size() != 0)
     cec::fail_input("cec bench txl", "--ranks", "a divisor of the preset's batch " + std::to_string(p.batch),
                     std::to_string(group.world_size()));
@@ -202,7 +202,7 @@ int run_bench_txl(const std::vector<std::string>& argv) {
   if (steps < 10) cec::fail_input("cec bench txl", "--steps", "an integer >= 10", std::to_string(steps));
   const int64_t ranks = args.get_int("--ranks", 1);
   if (ranks < 1) cec::fail_input("cec bench txl", "--ranks", "a positive integer", std::to_string(ranks));
-  if (const auto group = cec::dist::world()) return dp_rank(p, iters, *group, args.get("--dp-out"), group);
+  if (const auto group = cec::dist::world()) return dp_rank(p, iters, group, args.get("--dp-out"));
   if (ranks > 1) {
     if (p.batch % ranks != 0)
       cec::fail_input("cec bench txl", "--ranks", "a divisor of the preset's batch " + std::to_string(p.batch),
