@@ -78,6 +78,12 @@ if(CEC_RUNNER_SOURCES)
   target_precompile_headers(cec-run-policy REUSE_FROM cec_pch)
 endif()
 
+# libFuzzer targets of every reader of outside bytes (fuzz/, scripts/fuzz.sh): clang only.
+option(CEC_FUZZ "Build the libFuzzer targets under fuzz/ (needs clang; see scripts/fuzz.sh)" OFF)
+if(CEC_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)

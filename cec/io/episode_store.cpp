@@ -232,7 +232,10 @@ void write_episode(const h5::File& f, const Episode& ep, const EpisodeWriterOpti
   h5::write_attr(f, group, "success", static_cast<int64_t>(i.success ? 1 : 0));
   h5::write_attr(f, group, "length", i.length);
   h5::write_attr(f, group, "seed", i.seed);
-  for (const auto& [name, v] : i.extra) std::visit([&](const auto& x) { h5::write_attr(f, group, name, x); }, v);
+  for (const auto& kv : i.extra) {
+    const std::string& name = kv.first;  // (a structured binding cannot be captured before C++20)
+    std::visit([&](const auto& x) { h5::write_attr(f, group, name, x); }, kv.second);
+  }
   h5::WriteOptions w;
   w.deflate_level = o.deflate_level;
   w.chunked = true;

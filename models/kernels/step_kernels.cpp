@@ -234,7 +234,8 @@ bool has_avx512() {
   // Opt-in (CEC_FAST_KERNELS=1): the fp16 path's results differ from the fp32 path's.
   static const bool ok = core::fast_kernels_requested() && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
                          __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq") &&
-                         __builtin_cpu_supports("fma") && __builtin_cpu_supports("f16c");
+                         __builtin_cpu_supports("fma");  // F16C: on every CPU with AVX-512F (and clang 14
+                                                         // does not take "f16c" here)
   return ok;
 }
 

@@ -18,6 +18,7 @@
 #include "cec/core/args.h"
 #include "cec/core/error.h"
 #include "cec/core/rng.h"
+#include "cec/export/runner/policy_file.h"
 #include "cec/core/runtime.h"
 #include "envs/manip/manip_task_env.h"
 #include "envs/maze/maze_env.h"
@@ -37,35 +38,7 @@ const char* kUsage =
     "  --horizon     episode step limit (default: the task's)\n"
     "  --threads     LibTorch intra-op threads (default 1)\n";
 
-// What the module says about itself (attributes written by cec/export/policy_export).
-struct PolicySpec {
-  std::vector<std::string> keys, dtypes;
-  std::vector<std::vector<int64_t>> shapes;
-  bool discrete = true, uses_prev_action = false;
-  int64_t n_actions = 0, action_dim = 0;
-  std::string preset;
-  std::string method = "cec";  // or the baseline's: dt, at, bc_rnn, bcq, cql
-  bool baseline = false;       // forward(obs, reward, episode_start, first, state)
-};
-
-PolicySpec read_spec(const torch::jit::Module& m, const std::string& path) {
-  PolicySpec s;
-  s.baseline = m.hasattr("interface") && m.hasattr("method") && m.attr("method").toStringRef() != "cec";
-  for (const char* a : {"obs_keys", "obs_shapes", "obs_dtypes", "action_discrete", "n_actions", "action_dim", "preset"})
-    if (!m.hasattr(a)) cec::fail_input(path, a, "the metadata of a cec exported policy", "a module without it");
-  if (!s.baseline && !m.hasattr("uses_prev_action"))
-    cec::fail_input(path, "uses_prev_action", "the metadata of a cec exported policy", "a module without it");
-  if (m.hasattr("method")) s.method = m.attr("method").toStringRef();
-  for (const auto& k : m.attr("obs_keys").toListRef()) s.keys.push_back(k.toStringRef());
-  for (const auto& d : m.attr("obs_dtypes").toListRef()) s.dtypes.push_back(d.toStringRef());
-  for (const auto& sh : m.attr("obs_shapes").toListRef()) s.shapes.push_back(sh.toIntVector());
-  s.discrete = m.attr("action_discrete").toBool();
-  s.uses_prev_action = !s.baseline && m.attr("uses_prev_action").toBool();
-  s.n_actions = m.attr("n_actions").toInt();
-  s.action_dim = m.attr("action_dim").toInt();
-  s.preset = m.attr("preset").toStringRef();
-  return s;
-}
+using cec::runner::PolicySpec;
 
 std::string shape_str(const std::vector<int64_t>& v) { return c10::str(torch::IntArrayRef(v)); }
 
@@ -95,16 +68,23 @@ struct Stepper {
   float reward = 0.0f;
   bool episode_start = true;
 
+  std::string path;  // the policy file, for error messages
+
+  // A module whose forward does not return (action, state) is a corrupt or foreign file: an input
+  // error naming it, not LibTorch's internal assertion.
   torch::Tensor step(const c10::Dict<std::string, torch::Tensor>& obs) {
     const torch::Tensor first_b = torch::full({1}, first, torch::kBool);
-    auto out = baseline ? module.forward({obs, torch::full({1}, reward), torch::full({1}, episode_start, torch::kBool),
-                                          first_b, state})
-                              .toTuple()
-                        : module.forward({obs, uses_prev ? c10::IValue(prev) : c10::IValue(), first_b, state}).toTuple();
-    state = out->elements()[1];
+    std::vector<c10::IValue> in =
+        baseline ? std::vector<c10::IValue>{obs, torch::full({1}, reward),
+                                            torch::full({1}, episode_start, torch::kBool), first_b, state}
+                 : std::vector<c10::IValue>{obs, uses_prev ? c10::IValue(prev) : c10::IValue(), first_b, state};
+    const c10::IValue out = cec::runner::call_method(module, path, "forward", std::move(in));
+    if (!out.isTuple() || out.toTupleRef().elements().size() != 2 || !out.toTupleRef().elements()[0].isTensor())
+      cec::fail_input(path, "forward", "an (action tensor, state) tuple", "a value of type " + out.tagKind());
+    state = out.toTupleRef().elements()[1];
     first = false;
     episode_start = false;
-    return out->elements()[0].toTensor();
+    return out.toTupleRef().elements()[0].toTensor();
   }
 };
 
@@ -166,8 +146,8 @@ std::vector<EpisodeResult> run_episodes(torch::jit::Module& m, const PolicySpec&
                       shape_str(spec.shapes[i]) + " " + spec.dtypes[i]);
     fields.push_back(f);
   }
-  Stepper stepper{m, m.run_method("initial_state", int64_t{1}), torch::full({1}, -1, torch::kInt64), true,
-                  spec.uses_prev_action, spec.baseline};
+  Stepper stepper{m, cec::runner::call_method(m, path, "initial_state", {int64_t{1}}),
+                  torch::full({1}, -1, torch::kInt64), true, spec.uses_prev_action, spec.baseline, 0.0f, true, path};
   std::vector<EpisodeResult> results;
   for (int64_t e = 0; e < episodes; ++e) {
     cec::envs::EpisodeConfig cfg;
@@ -216,16 +196,9 @@ int run(const std::vector<std::string>& argv) {
   const uint64_t seed = static_cast<uint64_t>(args.get_int("--seed", 0));
   cec::core::init_runtime(static_cast<int>(args.get_int("--threads", 1)));
 
-  if (!std::filesystem::is_regular_file(path)) cec::fail_input(path, "", "a file written by `cec export`", "no such file");
-  torch::jit::ExtraFilesMap extra{{"cec_metadata.json", ""}};
-  torch::jit::Module m;
-  try {
-    m = torch::jit::load(path, torch::kCPU, extra);
-  } catch (const c10::Error& e) {
-    cec::fail_input(path, "", "a TorchScript file written by `cec export`", e.what_without_backtrace());
-  }
-  m.eval();
-  const PolicySpec spec = read_spec(m, path);
+  cec::runner::LoadedPolicy loaded = cec::runner::load_policy_file(path);
+  torch::jit::Module& m = loaded.module;
+  const PolicySpec& spec = loaded.spec;
   torch::NoGradGuard no_grad;
   const std::string method = spec.baseline ? "method " + spec.method + ", " : "";
   std::printf("policy %s (%spreset %s), env %s, %lld episodes, seed %llu\n", path.c_str(), method.c_str(),
