@@ -1,5 +1,5 @@
 """Runs a cec exported policy with Python's torch.jit.load on the deterministic inputs of
-tests/export/policy_export_test.cpp (formula_obs) and writes one action per line
+tests/export/test_policy_export.cpp (formula_obs) and writes one action per line
 (an integer, or the continuous action's values separated by spaces).
 
 An exported baseline (its `interface` attribute; tests/baselines/test_baseline_export.cpp) runs
