@@ -24,6 +24,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Catch2 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Protobuf REQUIRED)
+find_package(ZLIB REQUIRED)
 if(NOT Protobuf_PROTOC_EXECUTABLE)
   message(FATAL_ERROR "protoc not found: install protobuf-compiler (scripts/setup.sh)")
 endif()
@@ -42,7 +43,7 @@ add_library(cec_pch OBJECT cmake/pch.cpp)
 target_link_libraries(cec_pch PUBLIC ${TORCH_LIBRARIES} spdlog::spdlog)
 target_precompile_headers(cec_pch PUBLIC cmake/pch.h)
 
-cec_library(cec_core     cec/core    ${TORCH_LIBRARIES} spdlog::spdlog Threads::Threads protobuf::libprotobuf)
+cec_library(cec_core     cec/core    ${TORCH_LIBRARIES} spdlog::spdlog Threads::Threads protobuf::libprotobuf ZLIB::ZLIB)
 # TensorBoard's Event messages (cec/core/tensorboard_event.proto) as C++, generated at build time
 # into build/proto/cec/core/; only cec/core/tensorboard.cpp includes them. The full libprotobuf:
 # LibTorch loads it already, and lite code runs on it.
@@ -78,7 +79,13 @@ if(CEC_RUNNER_SOURCES)
   target_precompile_headers(cec-run-policy REUSE_FROM cec_pch)
 endif()
 
-# libFuzzer targets of every reader of outside bytes (fuzz/, scripts/fuzz.sh): clang only.
+# Every reader of outside bytes as the fuzz targets and the findings' regression test feed them
+# (fuzz/readers.h); the libFuzzer targets themselves (fuzz/, scripts/fuzz.sh) need clang.
+add_library(cec_fuzz_readers STATIC fuzz/readers.cpp fuzz/fuzz_util.cpp cec/export/runner/policy_file.cpp)
+target_link_libraries(cec_fuzz_readers PUBLIC cec_config ${HDF5_C_LIBRARIES})
+target_include_directories(cec_fuzz_readers PUBLIC ${CMAKE_SOURCE_DIR}/fuzz ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(cec_fuzz_readers PRIVATE CEC_FUZZ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_precompile_headers(cec_fuzz_readers REUSE_FROM cec_pch)
 option(CEC_FUZZ "Build the libFuzzer targets under fuzz/ (needs clang; see scripts/fuzz.sh)" OFF)
 if(CEC_FUZZ)
   add_subdirectory(fuzz)

@@ -1,24 +1,14 @@
-# One libFuzzer binary per fuzz/fuzz_<name>.cpp (docs/reliability.md, scripts/fuzz.sh). The whole
-# build is compiled with -fsanitize=fuzzer-no-link,address,undefined by scripts/fuzz.sh; the
-# binaries add libFuzzer's main. Each target links the libraries its reader lives in.
+# One libFuzzer binary per reader of outside bytes (fuzz/readers.h; docs/reliability.md,
+# scripts/fuzz.sh). scripts/fuzz.sh compiles the whole build with
+# -fsanitize=fuzzer-no-link,address,undefined; the binaries add libFuzzer's main. The readers are a
+# library of their own, shared with the regression test of the findings (tests/fuzz/).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "CEC_FUZZ needs clang (libFuzzer): configure with CXX=clang++ (scripts/fuzz.sh), found ${CMAKE_CXX_COMPILER_ID}")
 endif()
-function(cec_fuzz name)
-  add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_util.cpp)
-  target_link_libraries(fuzz_${name} PRIVATE ${ARGN})
-  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
-  target_precompile_headers(fuzz_${name} REUSE_FROM cec_pch)
-endfunction()
-cec_fuzz(json cec_eval)
-cec_fuzz(episode_store cec_io)
-cec_fuzz(robomimic cec_io)
-cec_fuzz(checkpoint cec_train)
-cec_fuzz(config cec_config)
-cec_fuzz(overrides cec_config)
-cec_fuzz(policy cec_envs cec_core ${TORCH_LIBRARIES})
-target_sources(fuzz_policy PRIVATE ${CMAKE_SOURCE_DIR}/cec/export/runner/policy_file.cpp)
-foreach(t json episode_store robomimic checkpoint config overrides policy)
-  target_compile_definitions(fuzz_${t} PRIVATE CEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_include_directories(fuzz_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_C_INCLUDE_DIRS})
+foreach(reader json config overrides episode_store robomimic checkpoint policy)
+  add_executable(fuzz_${reader} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_target.cpp)
+  target_compile_definitions(fuzz_${reader} PRIVATE CEC_FUZZ_READER="${reader}")
+  target_link_libraries(fuzz_${reader} PRIVATE cec_fuzz_readers)
+  target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer)
+  target_precompile_headers(fuzz_${reader} REUSE_FROM cec_pch)
 endforeach()

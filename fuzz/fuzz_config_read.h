@@ -45,7 +45,7 @@ inline void read_config(int kind, const std::string& file, const std::vector<std
       break;
     }
     default: {
-      const auto o = config::load_options<envs::MazeEnvOptions>(file, overrides);
+      const auto o = config::load_options<envs::maze::MazeEnvOptions>(file, overrides);
       (void)config::dump(config::to_yaml(o));
       break;
     }

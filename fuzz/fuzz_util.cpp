@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <typeinfo>
@@ -47,31 +48,24 @@ void write_file(const std::string& path, const std::string& text) {
   write_file(path, reinterpret_cast<const uint8_t*>(text.data()), text.size());
 }
 
-namespace {
-[[noreturn]] void finding(const char* kind, const std::string& what) {
-  std::fprintf(stderr, "\nfuzz finding: %s escaped the reader: %s\n", kind, what.c_str());
-  std::fflush(stderr);
-  std::abort();
-}
-}  // namespace
-
-void expect_clear_error(const std::string& names, const std::function<void()>& read) {
+std::string expect_clear_error(const std::string& names, const std::function<void()>& read) {
   try {
     read();
   } catch (const cec::InputError&) {
     // The intended outcome for a corrupt input.
   } catch (const cec::Error& e) {
     if (std::string(e.what()).find(names) == std::string::npos)
-      finding("a cec::Error not naming the input", std::string(e.what()) + " (expected it to name " + names + ")");
+      return std::string("a cec::Error not naming ") + names + ": " + e.what();
   } catch (const c10::Error& e) {
-    finding("c10::Error", e.what_without_backtrace());
+    return std::string("c10::Error: ") + e.what_without_backtrace();
   } catch (const std::exception& e) {
-    finding(typeid(e).name(), e.what());
+    return std::string(typeid(e).name()) + ": " + e.what();
   } catch (...) {
-    finding("an exception of unknown type", "");
+    return "an exception of unknown type";
   }
+  return "";
 }
 
-std::string source_dir() { return CEC_SOURCE_DIR; }
+std::string source_dir() { return CEC_FUZZ_SOURCE_DIR; }
 
 }  // namespace cec::fuzz

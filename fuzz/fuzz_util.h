@@ -1,7 +1,7 @@
-// Shared parts of the libFuzzer targets (docs/reliability.md "Fuzzing"): a scratch folder in
-// memory for the input file, and the rule every target enforces: a corrupt input may only end in a
-// cec::InputError (or a cec::Error naming the file); any other exception, a signal, a hang or an
-// allocation of absurd size is a finding (libFuzzer stops and writes the input as crash-*).
+// Shared parts of the fuzz readers (docs/reliability.md "Fuzzing"): a scratch folder in memory
+// for the input file, and the rule every reader is held to: a corrupt input may only end in a
+// cec::InputError (or a cec::Error naming the file); any other exception is a finding, as are a
+// signal, a hang or an allocation of absurd size (caught by libFuzzer and the sanitizers).
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -21,12 +21,12 @@ std::string fresh_dir();
 void write_file(const std::string& path, const uint8_t* data, size_t size);
 void write_file(const std::string& path, const std::string& text);
 
-// Runs `read`. Returns normally when it succeeds or throws a clear input error; aborts with the
-// exception's type and message otherwise. `names` is what a cec::Error's message must contain to
-// count as clear (the file or the key that was read).
-void expect_clear_error(const std::string& names, const std::function<void()>& read);
+// Runs `read`: "" when it succeeds or throws a clear input error, otherwise the escaped
+// exception's type and message. `names` is what a cec::Error's message must contain to count as
+// clear (the file that was read).
+std::string expect_clear_error(const std::string& names, const std::function<void()>& read);
 
-// The project's source folder (for the shipped configs a target starts from).
+// The project's source folder (for the shipped configs a reader starts from).
 std::string source_dir();
 
 }  // namespace cec::fuzz

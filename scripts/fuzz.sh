@@ -7,8 +7,8 @@
 # the shipped configs; evaluation summaries), then runs each target for SECONDS (default 120) and
 # prints its executions, corpus size and findings. A finding (a signal, an exception other than a
 # clear input error, a timeout over 10 s, an allocation over 1 GiB or RSS over 2.5 GiB) is written
-# to build-fuzz/findings/<target>-*; make it a regression test (tests/io/test_fuzz_regressions.cpp
-# replays tests/data/fuzz/) and fix it. Exit status: non-zero when a target found anything.
+# to build-fuzz/findings/<target>-*: fix it and copy it to tests/fuzz/findings/<target>/, which
+# tests/fuzz/test_fuzz_regressions.cpp replays through the same readers (fuzz/readers.h). Exit status: non-zero when a target found anything.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 REPO=$PWD
@@ -49,7 +49,7 @@ if [ ! -f "$S/.done" ]; then
   W=$B/seed_work && rm -rf "$W" && mkdir -p "$W"
   export CEC_THREADS=1
   # An episode store of a few PPO episodes on a small maze: one episode file per seed.
-  "$CEC" collect ppo scripts/configs/ppo_goal_maze_cpu.yaml total_frames=2048 num_envs=4 rollout=64 \
+  "$CEC" collect ppo scripts/configs/ppo_goal_maze_cpu.yaml total_frames=4096 num_envs=4 rollout=64 env.difficulty=2 levels=[] \
     --out "$W/ppo" > "$W/ppo.log" 2>&1 || { echo "fuzz.sh: seed store failed (see $W/ppo.log)"; exit 1; }
   n=0
   for f in "$W"/ppo/episodes/*.h5; do cp "$f" "$(seed_dir episode_store)/store_$n.h5"; n=$((n + 1)); done
@@ -61,7 +61,7 @@ if [ ! -f "$S/.done" ]; then
   "$CEC" collect demos lift --n 6 --images --out "$(seed_dir robomimic)/lift_image.hdf5" > "$W/demos.log" 2>&1 ||
     { echo "fuzz.sh: seed demos failed (see $W/demos.log)"; exit 1; }
   # A checkpoint of the synthetic config (what fuzz_checkpoint loads into) and its export.
-  "$CEC" train scripts/configs/train_synthetic.yaml train.total_steps=2 train.checkpoint_every=2 \
+  "$CEC" train scripts/configs/train_synthetic.yaml train.total_steps=2 train.warmup_steps=1 train.checkpoint_every=2 \
     name=synthetic runs_dir="$W/runs" > "$W/train.log" 2>&1 || { echo "fuzz.sh: seed training failed (see $W/train.log)"; exit 1; }
   cp "$W"/runs/synthetic/checkpoints/step_*.pt "$(seed_dir checkpoint)/"
   "$CEC" export "$W/runs/synthetic" --out "$(seed_dir policy)/synthetic.pt" > "$W/export.log" 2>&1 ||
@@ -83,6 +83,14 @@ if [ ! -f "$S/.done" ]; then
   touch "$S/.done"
 fi
 
+# allocator_may_return_null: an absurd request (above ASan's 1 TiB maximum) returns NULL, as glibc's
+# malloc does in production, so the caller's error path runs (libhdf5 asks for sizes read from a
+# corrupt file's metadata and fails cleanly on NULL); requests between 1 GiB and that are findings
+# (-malloc_limit_mb). LeakSanitizer: libhdf5's own error-path leaks suppressed (lsan.supp).
+export ASAN_OPTIONS="allocator_may_return_null=1:detect_leaks=1:detect_stack_use_after_return=0"
+export LSAN_OPTIONS="suppressions=$REPO/scripts/sanitizer/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export CEC_THREADS=1
 status=0
 mkdir -p "$B/findings" "$B/corpus"
 for t in $TARGETS; do
@@ -90,7 +98,7 @@ for t in $TARGETS; do
   log=$B/fuzz_$t.log
   # -timeout: one input over 10 s is a hang; -malloc_limit_mb: one allocation over 1 GiB (a size
   # read from the file and not capped) is a finding; the RSS limit bounds the whole process.
-  "$B/fuzz_$t" "$B/corpus/$t" "$S/$t" -max_total_time="$TIME" -timeout=10 -rss_limit_mb=2560 \
+  "$B/fuzz/fuzz_$t" "$B/corpus/$t" "$S/$t" -max_total_time="$TIME" -timeout=10 -rss_limit_mb=2560 \
     -malloc_limit_mb=1024 -print_final_stats=1 -artifact_prefix="$B/findings/$t-" > "$log" 2>&1
   code=$?
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)

@@ -8,6 +8,7 @@
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
+#include "cec/core/zip_check.h"
 #include "cec/core/progress.h"
 #include "cec/train/checkpoint.h"
 #include "cec/train/metrics_log.h"
@@ -41,9 +42,10 @@ void save_baseline_checkpoint(const std::string& path, const Algorithm& algorith
 
 BaselineCheckpoint load_baseline_checkpoint(const std::string& path, Algorithm& algorithm) {
   if (!core::file_exists(path)) fail_input(path, "", "a baseline checkpoint file", "no such file");
+  const std::string bytes = core::read_verified_archive(path, "a checkpoint written by `cec train`");
   torch::serialize::InputArchive ar;
   try {
-    ar.load_from(path, torch::kCPU);
+    ar.load_from(bytes.data(), bytes.size(), torch::kCPU);
   } catch (const std::exception& e) {
     fail_input(path, "", "a checkpoint written by `cec train`", std::string("an unreadable file (") + e.what() + ")");
   }

@@ -61,6 +61,9 @@ YAML::Node load_with_overrides(const std::string& file, const std::vector<std::s
       fail_input(file, "", "valid YAML", e.what());
     }
     if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+    // A config is a mapping at the top; anything else would reach the binders as yaml-cpp's
+    // BadSubscript (found by fuzz_config).
+    if (!root.IsMap()) fail_input(file, "", "a mapping of keys at the top (key: value lines)", describe_node(root));
   }
   for (const auto& o : overrides) apply_override(root, o);
   return root;

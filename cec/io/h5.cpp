@@ -454,6 +454,17 @@ torch::Tensor read_rows(const File& f, const std::string& path, int64_t begin, i
   std::vector<int64_t> out_shape = d.dims;
   out_shape[0] = end - begin;
   const torch::ScalarType dtype = as.value_or(*d.dtype);
+  // IEEE half has no native HDF5 memory type: HDF5 converts it to float32, torch to half.
+  if (dtype == torch::kHalf) return read_rows(f, path, begin, end, torch::kFloat32).to(torch::kHalf);
+  // The shape comes from the file: a damaged header must not become an absurd allocation.
+  const int64_t element = static_cast<int64_t>(c10::elementSize(dtype));
+  int64_t bytes = element;
+  for (int64_t n : out_shape) {
+    if (n < 0 || (n > 0 && bytes > kMaxReadBytes / n))
+      fail_input(f.path, path, "a dataset of at most " + std::to_string(kMaxReadBytes >> 30) + " GiB per read",
+                 "dims " + c10::str(torch::IntArrayRef(d.dims)) + " of " + dtype_name(dtype));
+    bytes *= n;
+  }
   torch::Tensor out = torch::empty(out_shape, torch::TensorOptions().dtype(dtype));
   if (out.numel() == 0) return out;
   Handle fspace(H5Dget_space(dset));

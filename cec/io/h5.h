@@ -101,7 +101,11 @@ struct WriteOptions {
 // Writes a contiguous copy of `t` (any supported dtype; bool as h5py's bool enum) at `path`.
 void write_dataset(const File& f, const std::string& path, const torch::Tensor& t,
                    const WriteOptions& options = {});
-// Rows [begin, end) along the first axis, converted by HDF5 to `as` (default: the stored dtype).
+// The most one read_rows call allocates: a larger shape in a file is an input error (a damaged
+// header), not an allocation. 16 GiB: above any dataset the framework reads whole.
+inline constexpr int64_t kMaxReadBytes = int64_t{16} << 30;
+// Rows [begin, end) along the first axis, converted by HDF5 to `as` (default: the stored dtype;
+// IEEE half is read through float32).
 torch::Tensor read_rows(const File& f, const std::string& path, int64_t begin, int64_t end,
                         std::optional<torch::ScalarType> as = std::nullopt);
 // A 1-D dataset of fixed- or variable-length strings.

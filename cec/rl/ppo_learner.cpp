@@ -10,6 +10,7 @@
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
+#include "cec/core/zip_check.h"
 #include "cec/core/tensorboard.h"
 #include "cec/io/episode_store.h"
 #include "cec/rl/learning_curve.h"
@@ -315,9 +316,10 @@ void PpoLearner::save_checkpoint() {
 
 void PpoLearner::load_checkpoint() {
   const std::string& path = paths_.checkpoint();
+  const std::string bytes = core::read_verified_archive(path, "a cec PPO checkpoint (torch archive)");
   torch::serialize::InputArchive ar;
   try {
-    ar.load_from(path);
+    ar.load_from(bytes.data(), bytes.size());
   } catch (const c10::Error&) {
     fail_input(path, "checkpoint", "a cec PPO checkpoint (torch archive)", "an unreadable file");
   }

@@ -3,6 +3,7 @@
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
+#include "cec/core/zip_check.h"
 
 namespace cec::rl {
 
@@ -93,9 +94,10 @@ PpoPolicy::PpoPolicy(PolicyArch arch, ActorCritic net) : arch_(std::move(arch)),
 
 PpoPolicy PpoPolicy::load(const std::string& path, torch::Device device) {
   if (!core::file_exists(path)) fail_input(path, "policy file", "an existing file", "no such file");
+  const std::string bytes = core::read_verified_archive(path, "a cec PPO policy (torch archive)");
   torch::serialize::InputArchive ar;
   try {
-    ar.load_from(path, device);
+    ar.load_from(bytes.data(), bytes.size(), device);
   } catch (const c10::Error& e) {
     fail_input(path, "policy file", "a cec PPO policy (torch archive)", "an unreadable file");
   }

@@ -7,6 +7,7 @@
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
+#include "cec/core/zip_check.h"
 #include "cec/dist/group.h"
 
 namespace cec::train {
@@ -65,9 +66,10 @@ void read_named(torch::serialize::InputArchive& ar, const std::string& path, con
 
 torch::serialize::InputArchive open_archive(const std::string& path) {
   if (!core::file_exists(path)) fail_input(path, "", "a checkpoint file", "no such file");
+  const std::string bytes = core::read_verified_archive(path, "a checkpoint written by `cec train`");
   torch::serialize::InputArchive ar;
   try {
-    ar.load_from(path, torch::kCPU);
+    ar.load_from(bytes.data(), bytes.size(), torch::kCPU);
   } catch (const std::exception& e) {
     fail_input(path, "", "a checkpoint written by `cec train`", std::string("an unreadable file (") + e.what() + ")");
   }

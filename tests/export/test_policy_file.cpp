@@ -116,7 +116,7 @@ TEST_CASE("cec-run-policy: metadata of the wrong type or value is an input error
   }
 }
 
-TEST_CASE("cec-run-policy: a truncated export is an input error, not a signal", "[export][runner]") {
+TEST_CASE("cec-run-policy: a truncated or damaged export is an input error, not a signal or wrong weights", "[export][runner]") {
   const auto dir = temp_dir("policy_file_cut");
   const std::string good = (dir / "good.pt").string(), cut = (dir / "cut.pt").string();
   CecPolicy policy(small_maze("symbolic"));
@@ -127,6 +127,15 @@ TEST_CASE("cec-run-policy: a truncated export is an input error, not a signal", 
     const Outcome o = run_policy(cut);
     INFO(keep << " of " << bytes.size() << " bytes: " << o.text);
     CHECK(o.code == 1);
-    CHECK_THAT(o.text, Catch::Contains(cut + ": expected a TorchScript file written by `cec export`"));
+    CHECK_THAT(o.text, Catch::Contains(cut + ": expected a zip archive") &&
+                           Catch::Contains("(a TorchScript file written by `cec export`)"));
   }
+  // One flipped byte in the weights: refused before LibTorch reads it (LibTorch skips the CRCs).
+  std::string damaged = bytes;
+  damaged[bytes.size() / 3] = static_cast<char>(damaged[bytes.size() / 3] ^ 0x01);
+  std::ofstream(cut, std::ios::binary).write(damaged.data(), static_cast<std::streamsize>(damaged.size()));
+  const Outcome o = run_policy(cut);
+  INFO(o.text);
+  CHECK(o.code == 1);
+  CHECK_THAT(o.text, Catch::Contains(cut + ": zip entry '") && Catch::Contains("the file is damaged"));
 }

@@ -204,6 +204,10 @@ TEST_CASE("h5: hand-made datasets of the wrong shape or type are errors naming f
   REQUIRE(dh.dtype.has_value());
   CHECK(*dh.dtype == torch::kFloat16);
   CHECK(torch::equal(h5::read_rows(f, "/data/half", 0, -1, torch::kFloat32), torch::tensor({1.0f, 2.0f})));
+  // ... and read as stored: float16 (through float32: HDF5 has no native half memory type).
+  const torch::Tensor as_stored = h5::read_rows(f, "/data/half", 0, -1);
+  CHECK(as_stored.scalar_type() == torch::kHalf);
+  CHECK(torch::equal(as_stored, torch::tensor({1.0f, 2.0f}).to(torch::kHalf)));
   const h5::Handle names = h5::open_dataset(f, "/data/names");
   CHECK(h5::describe(f, names, "/data/names").type_name == "string");
 }
@@ -333,4 +337,27 @@ TEST_CASE("h5: files that are not readable HDF5 are errors naming the file", "[h
   CHECK_THAT(error_of([&] { h5::open_file(text); }),
              Catch::Contains(text) && Catch::Contains("a truncated, corrupt or non-HDF5 file"));
   CHECK_THROWS_AS(h5::open_file(text), cec::InputError);
+}
+
+TEST_CASE("h5: a shape beyond what one read may allocate is an error naming the dataset, not an allocation", "[h5]") {
+  const std::string path = temp_path("huge.h5");
+  {
+    // A chunked dataset declares its extent without storing it: 2^31 x 2^10 float64 = 16 TiB.
+    const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t dims[2] = {hsize_t{1} << 31, hsize_t{1} << 10}, chunk[2] = {1, 1024};
+    const hid_t space = H5Screate_simple(2, dims, nullptr);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(dcpl, 2, chunk);
+    const hid_t d = H5Dcreate2(f, "/huge", H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    REQUIRE(d >= 0);
+    H5Dclose(d);
+    H5Pclose(dcpl);
+    H5Sclose(space);
+    H5Fclose(f);
+  }
+  h5::File f = h5::open_file(path);
+  const std::string e = error_of([&] { h5::read_rows(f, "/huge", 0, -1); });
+  CHECK_THAT(e, Catch::Contains(path + ": /huge: expected a dataset of at most 16 GiB per read, found dims [2147483648, 1024] of float64"));
+  // A slice of it is fine (unwritten chunks read as the fill value, 0).
+  CHECK(torch::equal(h5::read_rows(f, "/huge", 5, 7), torch::zeros({2, 1024}, torch::kFloat64)));
 }

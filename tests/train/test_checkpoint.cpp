@@ -124,3 +124,33 @@ TEST_CASE("a checkpoint of the pre-release block is refused naming the block") {
                                                           Catch::Contains("pre-release block") &&
                                                           Catch::Contains("retrain"));
 }
+
+TEST_CASE("a checkpoint with one damaged byte in a tensor is refused, not loaded with a wrong weight") {
+  // LibTorch's reader skips the zip's CRC-32s: before core::verify_zip_archive this loaded with
+  // the flipped weight (found by fuzz_checkpoint, docs/reliability.md).
+  const std::string dir = fresh_dir("checkpoint_damage");
+  Net net(4);
+  torch::NoGradGuard no_grad;
+  net->a->weight.fill_(1234.5678f);  // a byte pattern to find in the file
+  torch::optim::AdamW opt(net->parameters());
+  const std::string path = checkpoint_path(dir, 1);
+  save_checkpoint(path, *net, opt, CheckpointMeta{1, 1});
+  std::string bytes = cec::core::read_text(path);
+  const float v = 1234.5678f;
+  const size_t at = bytes.find(std::string(reinterpret_cast<const char*>(&v), sizeof v));
+  REQUIRE(at != std::string::npos);
+  bytes[at + 1] = static_cast<char>(bytes[at + 1] ^ 0x10);
+  cec::core::atomic_write_text(path, bytes);
+  Net other(4);
+  REQUIRE_THROWS_AS(load_model_weights(path, *other), cec::InputError);
+  REQUIRE_THROWS_WITH(load_checkpoint(path, *other, &opt),
+                      Catch::Contains(path) && Catch::Contains("zip entry 'archive/data/") &&
+                          Catch::Contains("the file is damaged"));
+  // Truncated anywhere: an input error naming the file.
+  const std::string whole = cec::core::read_text(checkpoint_path(dir, 1));
+  for (size_t keep : {size_t{0}, size_t{10}, whole.size() / 3, whole.size() - 1}) {
+    cec::core::atomic_write_text(path, whole.substr(0, keep));
+    INFO(keep);
+    REQUIRE_THROWS_AS(load_model_weights(path, *other), cec::InputError);
+  }
+}

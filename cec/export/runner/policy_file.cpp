@@ -1,8 +1,10 @@
 #include "cec/export/runner/policy_file.h"
 
 #include <filesystem>
+#include <sstream>
 
 #include "cec/core/error.h"
+#include "cec/core/zip_check.h"
 
 namespace cec::runner {
 
@@ -108,8 +110,10 @@ LoadedPolicy load_policy_file(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec)) fail_input(path, "", "a file written by `cec export`", "no such file");
   torch::jit::ExtraFilesMap extra{{"cec_metadata.json", ""}};
   LoadedPolicy p;
+  const std::string bytes = core::read_verified_archive(path, "a TorchScript file written by `cec export`");
   try {
-    p.module = torch::jit::load(path, torch::kCPU, extra);
+    std::istringstream in(bytes);
+    p.module = torch::jit::load(in, torch::kCPU, extra);
     p.module.eval();
   } catch (const c10::Error& e) {
     fail_input(path, "", "a TorchScript file written by `cec export`", e.what_without_backtrace());
