@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "cec/core/error.h"
+#include "models/script_writer.h"
 
 namespace cec::models {
 
@@ -63,6 +64,17 @@ torch::Tensor sample_rows(const torch::Tensor& probs_nk, core::Rng& rng) {
   // The first index whose CDF exceeds u; the clamp guards against a CDF that rounds below 1.
   const auto idx = (cdf_nk <= u_n1).sum(-1).clamp_max(k - 1);
   return idx.to(probs_nk.device());
+}
+
+void categorical_head_script(script::Writer& W, const CategoricalHeadOptions& options, int indent, const std::string& in,
+                             const std::string& path) {
+  mlp_script(W, indent, "logits", in, path + ".mlp", options.layers());
+  W.line(indent, "params: Dict[str, Tensor] = {\"logits\": logits}");
+}
+
+void categorical_action_script(script::Writer& W, int indent) {
+  W.line(indent, "# Deterministic action: the argmax of the logits (the paper's evaluation).");
+  W.line(indent, "return params[\"logits\"].argmax(-1)");
 }
 
 }  // namespace cec::models

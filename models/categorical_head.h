@@ -3,11 +3,17 @@
 #pragma once
 #include <torch/torch.h>
 
+#include <string>
+
 #include "cec/core/rng.h"
 #include "models/head_params.h"
 #include "models/mlp.h"
 
 namespace cec::models {
+
+namespace script {
+class Writer;
+}  // namespace script
 
 struct CategoricalHeadOptions {
   TORCH_ARG(int64_t, n_actions) = 7;  // Goal Maze / Irreversible Path: 7; Watermaze: 15
@@ -49,6 +55,14 @@ class CategoricalHeadImpl : public torch::nn::Module {
   Mlp mlp_{nullptr};
 };
 TORCH_MODULE(CategoricalHead);
+
+// TorchScript twins (cec/export). categorical_head_script: forward as lines (at `indent`) that
+// define the Dict[str, Tensor] variable `params` = {"logits": [N, n_actions]} from the [N, in_dim]
+// variable `in`, the head's weights at `path`. categorical_action_script: act(deterministic=true)
+// (the argmax) as the lines, ending in `return`, of a method whose argument is `params`.
+void categorical_head_script(script::Writer& W, const CategoricalHeadOptions& options, int indent, const std::string& in,
+                             const std::string& path);
+void categorical_action_script(script::Writer& W, int indent);
 
 // One index per row of probs_nk [N, K] (rows sum to 1) by inverse-CDF sampling with rng; shared
 // by the categorical head and the GMM's mode choice. Returns [N] int64 on probs' device.

@@ -7,6 +7,8 @@
 
 #include "cec/core/error.h"
 #include "models/fan_in_init.h"
+#include "models/image_encoder_script.h"
+#include "models/script_writer.h"
 
 namespace cec::models {
 
@@ -222,6 +224,55 @@ torch::Tensor CecPolicyImpl::sample(const HeadParams& params, bool deterministic
         "CecPolicy::sample: sampling (and the GMM's low-noise evaluation) needs a generator; rng is null");
   if (categorical_) return categorical_->act(params, deterministic, rng);
   return gmm_->act(params, deterministic, *rng);
+}
+
+void cec_policy_script(script::Writer& W, const CecPolicyOptions& o) {
+  using script::layer_norm;
+  using script::linear;
+  std::vector<ObsKeySpec> images, low_dim;
+  for (const auto& k : o.observations()) (k.is_image() ? images : low_dim).push_back(k);
+  std::sort(images.begin(), images.end(), [](const ObsKeySpec& a, const ObsKeySpec& b) { return a.key < b.key; });
+  ImageEncoderSpec e;
+  e.kind = o.encoder();
+  e.impala = o.impala();
+  e.symbolic = o.symbolic();
+  e.camera = o.camera();
+  for (size_t i = 0; i < images.size(); ++i)
+    image_encoder_script(W, "_encode_" + std::to_string(i), "encoder_" + images[i].key, images[i], e);
+
+  W.line(0, "def _encode(self, obs: Dict[str, Tensor], prev_action: Optional[Tensor]) -> Tensor:");
+  W.line(1, "# models/cec_policy encode(): image features (sorted keys), low-dim (sorted keys), previous action.");
+  W.line(1, "feats: List[Tensor] = []");
+  for (size_t i = 0; i < images.size(); ++i)
+    W.line(1, "feats.append(self._encode_" + std::to_string(i) + "(obs[" + script::py_str(images[i].key) + "]))");
+  low_dim_script(W, 1, low_dim, "obs", "feats");
+  if (o.use_prev_action()) {
+    auto pa = o.prev_action();
+    pa.n_actions(o.categorical().n_actions());
+    W.line(1, "if prev_action is not None:");
+    const std::string embedding = prev_action_script(W, pa, 2, "prev_action", "prev_action");
+    W.line(2, "feats.append(" + embedding + ")");
+  }
+  W.line(1, "return " + linear(W, "torch.cat(feats, -1)", "in_proj"));
+  W.blank();
+
+  transformer_xl_script(W, o.txl(), "_transformer", "transformer");
+
+  const int64_t D = o.txl().hidden();
+  const bool categorical = o.head() == "categorical";
+  W.line(0, "def _head(self, y: Tensor) -> Dict[str, Tensor]:");
+  W.line(1, "# Post-block of the release (ReLU, LN, Linear, ReLU, LN), then the action head.");
+  W.line(1, "h = " + layer_norm(W, "torch.relu(y)", "post_ln0", D));
+  W.line(1, "h = " + layer_norm(W, "torch.relu(" + linear(W, "h", "post_linear") + ")", "post_ln1", D));
+  if (categorical) categorical_head_script(W, o.categorical(), 1, "h", "head");
+  else gmm_head_script(W, o.gmm(), 1, "h", "head");
+  W.line(1, "return params");
+  W.blank();
+
+  W.line(0, "def action_of(self, params: Dict[str, Tensor]) -> Tensor:");
+  if (categorical) categorical_action_script(W, 1);
+  else gmm_mode_mean_script(W, o.gmm(), 1);
+  W.blank();
 }
 
 }  // namespace cec::models

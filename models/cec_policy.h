@@ -22,6 +22,10 @@
 
 namespace cec::models {
 
+namespace script {
+class Writer;
+}  // namespace script
+
 // Which observation goes where: every 3-D key of `observations` (an image or a symbolic view, CHW)
 // gets its own encoder of type `encoder`; every 1-D key is concatenated raw (sorted by key).
 // Image features come first (sorted by key), then low-dim, then the previous-action embedding.
@@ -154,5 +158,14 @@ class CecPolicyImpl : public torch::nn::Module {
   int64_t feature_dim_ = 0;
 };
 TORCH_MODULE(CecPolicy);
+
+// TorchScript twin of step() and most_likely_action() in eval mode, without the input checks
+// (cec/export adds those and the public methods), the weights at the policy's own paths:
+//   _encode_<i>(x) -> [B, F]  the encoder of the i-th image key (sorted)
+//   _encode(obs, prev_action) -> [B, hidden]  encode() and the input projection
+//   _transformer(x, first, state, inplace)  TransformerXL step (transformer_xl_script)
+//   _head(y) -> Dict[str, Tensor]  decode(): the post-block and the head's parameters
+//   action_of(params) -> Tensor  most_likely_action()
+void cec_policy_script(script::Writer& W, const CecPolicyOptions& options);
 
 }  // namespace cec::models

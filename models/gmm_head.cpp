@@ -6,6 +6,7 @@
 
 #include "cec/core/error.h"
 #include "models/categorical_head.h"
+#include "models/script_writer.h"
 
 namespace cec::models {
 
@@ -82,6 +83,27 @@ torch::Tensor GmmHeadImpl::act(const HeadParams& params, bool low_noise, core::R
   auto out_shape = lead;
   out_shape.push_back(a_dim);
   return (mean_na + scale_na * eps_na).reshape(out_shape);
+}
+
+void gmm_head_script(script::Writer& W, const GmmHeadOptions& options, int indent, const std::string& in,
+                     const std::string& path) {
+  const std::string shape = "[" + in + ".size(0), " + std::to_string(options.modes()) + ", " +
+                            std::to_string(options.action_dim()) + "]";
+  mlp_script(W, indent, "m", in, path + ".mean_mlp", options.layers());
+  mlp_script(W, indent, "s", in, path + ".scale_mlp", options.layers());
+  mlp_script(W, indent, "mix", in, path + ".logit_mlp", options.layers());
+  W.line(indent, "means = torch.tanh(m).reshape(" + shape + ")");
+  W.line(indent, "scales = (torch.softplus(s, 1, 20) + " + script::num(options.min_scale()) + ").reshape(" + shape + ")");
+  W.line(indent, "params: Dict[str, Tensor] = {\"means\": means, \"scales\": scales, \"mix_logits\": mix}");
+}
+
+void gmm_mode_mean_script(script::Writer& W, const GmmHeadOptions& options, int indent) {
+  W.line(indent, "# Deterministic action: the mean of the most likely mode (docs/export.md).");
+  W.line(indent, "means = params[\"means\"]");
+  W.line(indent, "mode = params[\"mix_logits\"].argmax(-1)");
+  W.line(indent, "pick = mode.reshape([means.size(0), 1, 1]).expand([means.size(0), 1, " +
+                     std::to_string(options.action_dim()) + "])");
+  W.line(indent, "return means.gather(1, pick).squeeze(1)");
 }
 
 }  // namespace cec::models

@@ -3,11 +3,17 @@
 #pragma once
 #include <torch/torch.h>
 
+#include <string>
+
 #include "cec/core/rng.h"
 #include "models/head_params.h"
 #include "models/mlp.h"
 
 namespace cec::models {
+
+namespace script {
+class Writer;
+}  // namespace script
 
 struct GmmHeadOptions {
   TORCH_ARG(int64_t, action_dim) = 7;
@@ -60,5 +66,13 @@ class GmmHeadImpl : public torch::nn::Module {
   Mlp mean_mlp_{nullptr}, scale_mlp_{nullptr}, logit_mlp_{nullptr};
 };
 TORCH_MODULE(GmmHead);
+
+// TorchScript twins (cec/export). gmm_head_script: forward as lines (at `indent`) that define the
+// Dict[str, Tensor] variable `params` = {"means", "scales", "mix_logits"} from the [N, in_dim]
+// variable `in`, the head's weights at `path`. gmm_mode_mean_script: mode_mean as the lines,
+// ending in `return` ([N, action_dim]), of a method whose argument is `params`.
+void gmm_head_script(script::Writer& W, const GmmHeadOptions& options, int indent, const std::string& in,
+                     const std::string& path);
+void gmm_mode_mean_script(script::Writer& W, const GmmHeadOptions& options, int indent);
 
 }  // namespace cec::models

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "cec/core/error.h"
+#include "models/script_writer.h"
 
 namespace cec::models {
 
@@ -19,6 +20,9 @@ void check_crop(const torch::Tensor& x, int64_t h, int64_t w, const char* what) 
         std::string(what) + ": crop " + std::to_string(h) + "x" + std::to_string(w) + " does not fit images " +
             c10::str(x.sizes()));
 }
+
+// Rounded down, so an odd margin leaves the extra row/column at the bottom/right.
+int64_t center_offset(int64_t side, int64_t crop) { return (side - crop) / 2; }
 }  // namespace
 
 torch::Tensor random_crop(const torch::Tensor& x_nchw, int64_t h, int64_t w, core::Rng& rng) {
@@ -38,8 +42,19 @@ torch::Tensor random_crop(const torch::Tensor& x_nchw, int64_t h, int64_t w, cor
 
 torch::Tensor center_crop(const torch::Tensor& x_nchw, int64_t h, int64_t w) {
   check_crop(x_nchw, h, w, "center_crop");
-  const int64_t oy = (x_nchw.size(2) - h) / 2, ox = (x_nchw.size(3) - w) / 2;
+  const int64_t oy = center_offset(x_nchw.size(2), h), ox = center_offset(x_nchw.size(3), w);
   return x_nchw.narrow(2, oy, h).narrow(3, ox, w);
+}
+
+std::string to_unit_float_script(const std::string& x, bool uint8) {
+  const std::string f = x + ".to(" + script::code(script::kFloat32) + ")";
+  return uint8 ? f + " / 255.0" : f;
+}
+
+void center_crop_script(script::Writer& W, int indent, const std::string& x, int64_t in_h, int64_t in_w, int64_t h,
+                        int64_t w) {
+  W.line(indent, x + " = " + x + ".narrow(2, " + std::to_string(center_offset(in_h, h)) + ", " + std::to_string(h) +
+                     ").narrow(3, " + std::to_string(center_offset(in_w, w)) + ", " + std::to_string(w) + ")");
 }
 
 }  // namespace cec::models

@@ -7,6 +7,7 @@
 #include "cec/core/error.h"
 #include "models/fan_in_init.h"
 #include "models/image_ops.h"
+#include "models/script_writer.h"
 
 namespace cec::models {
 
@@ -70,6 +71,22 @@ torch::Tensor ImpalaCnnImpl::forward(const torch::Tensor& x) {
   auto y = torch::relu(dense_->forward(h.flatten(1)));
   if (seq) return y.view({x.size(0), x.size(1), options_.out_dim()});
   return y;
+}
+
+void impala_cnn_script(script::Writer& W, const ImpalaCnnOptions& options, const std::string& path, bool uint8) {
+  using script::conv;
+  W.line(1, "h = " + to_unit_float_script("x", uint8));
+  for (size_t s = 0; s < options.channels().size(); ++s) {
+    const std::string sp = path + ".stack" + std::to_string(s);
+    W.line(1, "h = torch.relu(" + conv(W, "h", sp + "_conv", 1, 1) + ")");
+    W.line(1, "h = torch.max_pool2d(h, [3, 3], [2, 2], [1, 1], [1, 1], False)");
+    for (int64_t b = 0; b < options.blocks(); ++b) {
+      const std::string bp = sp + "_block" + std::to_string(b);
+      W.line(1, "h = h + torch.relu(" + conv(W, "torch.relu(" + conv(W, "h", bp + "_conv0", 1, 1) + ")", bp + "_conv1", 1, 1) +
+                    ")");
+    }
+  }
+  W.line(1, "return torch.relu(" + script::linear(W, "torch.flatten(h, 1)", path + ".dense") + ")");
 }
 
 }  // namespace cec::models

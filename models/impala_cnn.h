@@ -3,9 +3,14 @@
 #pragma once
 #include <torch/torch.h>
 
+#include <string>
 #include <vector>
 
 namespace cec::models {
+
+namespace script {
+class Writer;
+}  // namespace script
 
 struct ImpalaCnnOptions {
   // Input image, CHW. Taken from the policy's observation spec, so not a config key.
@@ -45,5 +50,10 @@ class ImpalaCnnImpl : public torch::nn::Module {
   torch::nn::Linear dense_{nullptr};
 };
 TORCH_MODULE(ImpalaCnn);
+
+// TorchScript twin of ImpalaCnnImpl::forward (cec/export): the body (indent 1) of a method whose
+// argument `x` is [N, C, H, W] (uint8 if `uint8`, else float), returning [N, out_dim]; the
+// module's weights at `path`.
+void impala_cnn_script(script::Writer& W, const ImpalaCnnOptions& options, const std::string& path, bool uint8);
 
 }  // namespace cec::models

@@ -4,11 +4,18 @@
 #include <algorithm>
 
 #include "cec/core/error.h"
+#include "models/script_writer.h"
 
 namespace cec::models {
 
+namespace {
+void sort_by_key(std::vector<ObsKeySpec>& keys) {
+  std::sort(keys.begin(), keys.end(), [](const ObsKeySpec& a, const ObsKeySpec& b) { return a.key < b.key; });
+}
+}  // namespace
+
 LowDimConcatImpl::LowDimConcatImpl(std::vector<ObsKeySpec> keys) : keys_(std::move(keys)) {
-  std::sort(keys_.begin(), keys_.end(), [](const ObsKeySpec& a, const ObsKeySpec& b) { return a.key < b.key; });
+  sort_by_key(keys_);
   for (const auto& k : keys_) {
     check(k.is_low_dim(), "LowDimConcat: key '" + k.key + "' is not 1-D");
     out_dim_ += k.shape[0];
@@ -28,6 +35,13 @@ torch::Tensor LowDimConcatImpl::forward(const std::map<std::string, torch::Tenso
   }
   check(!parts.empty(), "LowDimConcat: no keys");
   return torch::cat(parts, -1);
+}
+
+void low_dim_script(script::Writer& W, int indent, std::vector<ObsKeySpec> keys, const std::string& dict,
+                    const std::string& list) {
+  sort_by_key(keys);
+  for (const auto& k : keys)
+    W.line(indent, list + ".append(" + dict + "[" + script::py_str(k.key) + "].to(" + script::code(script::kFloat32) + "))");
 }
 
 }  // namespace cec::models

@@ -11,6 +11,10 @@
 
 namespace cec::models {
 
+namespace script {
+class Writer;
+}  // namespace script
+
 class LowDimConcatImpl : public torch::nn::Module {
  public:
   // keys: 1-D observation specs, in any order; they are sorted by key here.
@@ -27,5 +31,11 @@ class LowDimConcatImpl : public torch::nn::Module {
   int64_t out_dim_ = 0;
 };
 TORCH_MODULE(LowDimConcat);
+
+// TorchScript twin of LowDimConcatImpl::forward (cec/export): lines (at `indent`) that append each
+// key of the Dict[str, Tensor] variable `dict` as float32, in sorted key order, to the
+// List[Tensor] variable `list`.
+void low_dim_script(script::Writer& W, int indent, std::vector<ObsKeySpec> keys, const std::string& dict,
+                    const std::string& list);
 
 }  // namespace cec::models

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "cec/core/error.h"
+#include "models/script_writer.h"
 
 namespace cec::models {
 
@@ -29,6 +30,16 @@ torch::Tensor MlpImpl::forward(const torch::Tensor& x) {
     if (i + 1 < linears_.size()) h = torch::relu(h);
   }
   return h;
+}
+
+void mlp_script(script::Writer& W, int indent, const std::string& out, const std::string& in, const std::string& path,
+                int64_t layers) {
+  std::string x = in;
+  for (int64_t i = 0; i < layers; ++i) {
+    const std::string lin = script::linear(W, x, path + ".linear" + std::to_string(i));
+    W.line(indent, out + " = " + (i + 1 < layers ? "torch.relu(" + lin + ")" : lin));
+    x = out;
+  }
 }
 
 }  // namespace cec::models

@@ -3,7 +3,13 @@
 #pragma once
 #include <torch/torch.h>
 
+#include <string>
+
 namespace cec::models {
+
+namespace script {
+class Writer;
+}  // namespace script
 
 struct MlpOptions {
   MlpOptions(int64_t in_dim, int64_t hidden, int64_t out_dim, int64_t layers)
@@ -29,5 +35,10 @@ class MlpImpl : public torch::nn::Module {
   std::vector<torch::nn::Linear> linears_;
 };
 TORCH_MODULE(Mlp);
+
+// TorchScript twin of MlpImpl::forward (cec/export): lines `out = ...` at `indent` that apply the
+// Mlp at weight path `path` with `layers` Linear layers to the expression `in` (read once).
+void mlp_script(script::Writer& W, int indent, const std::string& out, const std::string& in, const std::string& path,
+                int64_t layers);
 
 }  // namespace cec::models

@@ -2,6 +2,7 @@
 #include "models/prev_action.h"
 
 #include "cec/core/error.h"
+#include "models/script_writer.h"
 
 namespace cec::models {
 
@@ -23,6 +24,13 @@ torch::Tensor PrevActionEmbeddingImpl::forward(const torch::Tensor& prev_bt) {
   }
   const auto idx = torch::where(prev_bt < 0, torch::full_like(prev_bt, options_.n_actions()), prev_bt);
   return table_->forward(idx);
+}
+
+std::string prev_action_script(script::Writer& W, const PrevActionOptions& options, int indent, const std::string& prev,
+                               const std::string& path) {
+  W.line(indent, "idx = torch.where(" + prev + " < 0, torch.full_like(" + prev + ", " +
+                     std::to_string(options.n_actions()) + "), " + prev + ")");
+  return "torch.embedding(" + W.w(path + ".table.weight") + ", idx)";
 }
 
 }  // namespace cec::models

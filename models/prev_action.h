@@ -3,7 +3,13 @@
 #pragma once
 #include <torch/torch.h>
 
+#include <string>
+
 namespace cec::models {
+
+namespace script {
+class Writer;
+}  // namespace script
 
 struct PrevActionOptions {
   PrevActionOptions(int64_t n_actions = 7) : n_actions_(n_actions) {}
@@ -34,5 +40,11 @@ class PrevActionEmbeddingImpl : public torch::nn::Module {
   torch::nn::Embedding table_{nullptr};
 };
 TORCH_MODULE(PrevActionEmbedding);
+
+// TorchScript twin of PrevActionEmbeddingImpl::forward (cec/export), inputs assumed in range: the
+// line `idx = ...` (at `indent`) for the int64 expression `prev`, and the returned expression of
+// the embedding rows; the module's weights at `path`.
+std::string prev_action_script(script::Writer& W, const PrevActionOptions& options, int indent, const std::string& prev,
+                               const std::string& path);
 
 }  // namespace cec::models

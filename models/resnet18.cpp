@@ -3,6 +3,7 @@
 #include "models/resnet18.h"
 
 #include "cec/core/error.h"
+#include "models/script_writer.h"
 
 namespace cec::models {
 
@@ -18,7 +19,7 @@ torch::nn::AnyModule ResNet18Impl::make_norm(const std::string& name, int64_t ch
   if (options_.norm() == "batch")
     return torch::nn::AnyModule(register_module(name, torch::nn::BatchNorm2d(channels)));
   return torch::nn::AnyModule(
-      register_module(name, torch::nn::GroupNorm(torch::nn::GroupNormOptions(channels / 16, channels))));
+      register_module(name, torch::nn::GroupNorm(torch::nn::GroupNormOptions(norm_groups(channels), channels))));
 }
 
 ResNet18Impl::ResNet18Impl(const ResNet18Options& options) : options_(options) {
@@ -26,11 +27,10 @@ ResNet18Impl::ResNet18Impl(const ResNet18Options& options) : options_(options) {
     fail_input("ResNet18Options", "norm", "\"batch\" or \"group\"", "\"" + options_.norm() + "\"");
   stem_ = register_module("conv1", conv(options_.in_channels(), 64, 7, 2, 3));
   stem_norm_ = make_norm("bn1", 64);
-  const int64_t widths[4] = {64, 128, 256, 512};
   int64_t in = 64;
   for (int stage = 0; stage < 4; ++stage) {
     for (int j = 0; j < 2; ++j) {
-      const int64_t out = widths[stage];
+      const int64_t out = kStageWidths[stage];
       const int64_t stride = (stage > 0 && j == 0) ? 2 : 1;
       const std::string p = "layer" + std::to_string(stage + 1) + "_" + std::to_string(j) + "_";
       Block b;
@@ -67,6 +67,38 @@ torch::Tensor ResNet18Impl::forward(const torch::Tensor& x_nchw) {
   h = torch::max_pool2d(h, 3, 2, 1);
   for (auto& b : blocks_) h = run_block(b, h);
   return h;
+}
+
+std::string resnet18_norm_script(const script::Writer& W, const std::string& x, const std::string& path,
+                                 const std::string& norm, int64_t channels) {
+  if (norm == "batch")
+    return "torch.batch_norm(" + x + ", " + W.w(path + ".weight") + ", " + W.w(path + ".bias") + ", " +
+           W.w(path + ".running_mean") + ", " + W.w(path + ".running_var") + ", False, 0.1, 1e-05, False)";
+  return "torch.group_norm(" + x + ", " + std::to_string(ResNet18Impl::norm_groups(channels)) + ", " +
+         W.w(path + ".weight") + ", " + W.w(path + ".bias") + ", 1e-05, False)";
+}
+
+void resnet18_script(script::Writer& W, const ResNet18Options& options, const std::string& path) {
+  using script::conv;
+  const std::string& nk = options.norm();
+  auto norm = [&](const std::string& x, const std::string& p, int64_t channels) {
+    return resnet18_norm_script(W, x, p, nk, channels);
+  };
+  W.line(1, "h = torch.relu(" + norm(conv(W, "h", path + ".conv1", 2, 3), path + ".bn1", 64) + ")");
+  W.line(1, "h = torch.max_pool2d(h, [3, 3], [2, 2], [1, 1], [1, 1], False)");
+  for (int stage = 0; stage < 4; ++stage) {
+    for (int j = 0; j < 2; ++j) {
+      const int64_t out = ResNet18Impl::kStageWidths[stage];
+      const int64_t stride = (stage > 0 && j == 0) ? 2 : 1;
+      const std::string bp = path + ".layer" + std::to_string(stage + 1) + "_" + std::to_string(j) + "_";
+      W.line(1, "g = torch.relu(" + norm(conv(W, "h", bp + "conv1", stride, 1), bp + "bn1", out) + ")");
+      W.line(1, "g = " + norm(conv(W, "g", bp + "conv2", 1, 1), bp + "bn2", out));
+      if (W.has(bp + "downsample.weight"))
+        W.line(1, "h = torch.relu(g + " + norm(conv(W, "h", bp + "downsample", stride, 0), bp + "downsample_bn", out) + ")");
+      else
+        W.line(1, "h = torch.relu(g + h)");
+    }
+  }
 }
 
 }  // namespace cec::models

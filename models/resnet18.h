@@ -8,6 +8,10 @@
 
 namespace cec::models {
 
+namespace script {
+class Writer;
+}  // namespace script
+
 struct ResNet18Options {
   TORCH_ARG(int64_t, in_channels) = 3;
   // "batch" (torchvision, robomimic, the paper) or "group" (GroupNorm, 16 channels per group:
@@ -29,6 +33,10 @@ class ResNet18Impl : public torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& x_nchw);
 
   static constexpr int64_t kOutChannels = 512;
+  // Channels of the four stages (two basic blocks each, stride 2 from the second stage on).
+  static constexpr int64_t kStageWidths[4] = {64, 128, 256, kOutChannels};
+  // Groups of the "group" norm over `channels`: 16 channels per group.
+  static int64_t norm_groups(int64_t channels) { return channels / 16; }
   // Spatial size of the output for an input side `side`.
   static int64_t out_side(int64_t side);
   const ResNet18Options& options() const { return options_; }
@@ -47,5 +55,13 @@ class ResNet18Impl : public torch::nn::Module {
   std::vector<Block> blocks_;
 };
 TORCH_MODULE(ResNet18);
+
+// TorchScript twins (cec/export), in eval mode (BatchNorm running statistics): the expression of
+// the norm layer of kind `norm` ("batch" or "group") at `path` over `channels` applied to x, and
+// ResNet18Impl::forward as lines (indent 1) that replace the float [N, C, H, W] variable `h` by
+// the trunk's output, the module's weights at `path`.
+std::string resnet18_norm_script(const script::Writer& W, const std::string& x, const std::string& path,
+                                 const std::string& norm, int64_t channels);
+void resnet18_script(script::Writer& W, const ResNet18Options& options, const std::string& path);
 
 }  // namespace cec::models

@@ -3,6 +3,7 @@
 
 #include "cec/core/error.h"
 #include "models/image_ops.h"
+#include "models/script_writer.h"
 
 namespace cec::models {
 
@@ -50,6 +51,18 @@ torch::Tensor ResNetSpatialSoftmaxImpl::forward(const torch::Tensor& x, core::Rn
   if (proj_) y = proj_->forward(y);
   if (seq) return y.view({x.size(0), x.size(1), y.size(-1)});
   return y;
+}
+
+void resnet_spatial_softmax_script(script::Writer& W, const ResNetSpatialSoftmaxOptions& options,
+                                   const std::string& path, bool uint8) {
+  const auto& s = options.in_shape();
+  if (options.crop_height() > 0 || options.crop_width() > 0)
+    center_crop_script(W, 1, "x", s[1], s[2], options.crop_height(), options.crop_width());
+  W.line(1, "h = " + to_unit_float_script("x", uint8));
+  resnet18_script(W, options.resnet(), path + ".resnet");
+  spatial_softmax_script(W, options.spatial_softmax(), path + ".spatial_softmax");
+  if (options.feature_dim() > 0) W.line(1, "f = " + script::linear(W, "f", path + ".proj"));
+  W.line(1, "return f");
 }
 
 }  // namespace cec::models

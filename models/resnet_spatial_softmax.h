@@ -4,6 +4,7 @@
 #pragma once
 #include <torch/torch.h>
 
+#include <string>
 #include <vector>
 
 #include "cec/core/rng.h"
@@ -11,6 +12,10 @@
 #include "models/spatial_softmax.h"
 
 namespace cec::models {
+
+namespace script {
+class Writer;
+}  // namespace script
 
 struct ResNetSpatialSoftmaxOptions {
   // Input image, CHW. Taken from the policy's observation spec, so not a config key.
@@ -56,5 +61,12 @@ class ResNetSpatialSoftmaxImpl : public torch::nn::Module {
   torch::nn::Linear proj_{nullptr};
 };
 TORCH_MODULE(ResNetSpatialSoftmax);
+
+// TorchScript twin of ResNetSpatialSoftmaxImpl::forward in eval mode (centre crop, BatchNorm
+// running statistics; cec/export): the body (indent 1) of a method whose argument `x` is
+// [N, C, H, W] with CHW = in_shape (uint8 if `uint8`, else float), returning [N, out_dim()]; the
+// module's weights at `path`.
+void resnet_spatial_softmax_script(script::Writer& W, const ResNetSpatialSoftmaxOptions& options,
+                                   const std::string& path, bool uint8);
 
 }  // namespace cec::models

@@ -2,6 +2,7 @@
 #include "models/spatial_softmax.h"
 
 #include "cec/core/error.h"
+#include "models/script_writer.h"
 
 namespace cec::models {
 
@@ -35,5 +36,21 @@ torch::Tensor SpatialSoftmaxImpl::keypoints(const torch::Tensor& f_nchw) {
 }
 
 torch::Tensor SpatialSoftmaxImpl::forward(const torch::Tensor& f_nchw) { return keypoints(f_nchw).flatten(1); }
+
+void spatial_softmax_script(script::Writer& W, const SpatialSoftmaxOptions& options, const std::string& path) {
+  const std::string f32 = script::code(script::kFloat32);
+  if (options.keypoints() > 0) W.line(1, "h = " + script::conv(W, "h", path + ".conv", 1, 0));
+  W.line(1, "n = h.size(0)");
+  W.line(1, "kp = h.size(1)");
+  W.line(1, "hh = h.size(2)");
+  W.line(1, "ww = h.size(3)");
+  W.line(1, "attn = torch.softmax((h / " + W.w(path + ".temperature") +
+                ").reshape([n, kp, hh * ww]), -1).reshape([n, kp, hh, ww])");
+  W.line(1, "pos_x = torch.linspace(-1.0, 1.0, ww, dtype=" + f32 + ", device=h.device)");
+  W.line(1, "pos_y = torch.linspace(-1.0, 1.0, hh, dtype=" + f32 + ", device=h.device)");
+  W.line(1, "kx = (attn.sum(2) * pos_x).sum(-1)");
+  W.line(1, "ky = (attn.sum(3) * pos_y).sum(-1)");
+  W.line(1, "f = torch.stack([kx, ky], -1).flatten(1)");
+}
 
 }  // namespace cec::models

@@ -3,7 +3,13 @@
 #pragma once
 #include <torch/torch.h>
 
+#include <string>
+
 namespace cec::models {
+
+namespace script {
+class Writer;
+}  // namespace script
 
 struct SpatialSoftmaxOptions {
   SpatialSoftmaxOptions(int64_t in_channels = 512) : in_channels_(in_channels) {}
@@ -42,5 +48,9 @@ class SpatialSoftmaxImpl : public torch::nn::Module {
   torch::Tensor temperature_;
 };
 TORCH_MODULE(SpatialSoftmax);
+
+// TorchScript twin of SpatialSoftmaxImpl::forward (cec/export): lines (indent 1) that read the
+// float [N, C, H, W] variable `h` and define `f` [N, 2K]; the module's weights at `path`.
+void spatial_softmax_script(script::Writer& W, const SpatialSoftmaxOptions& options, const std::string& path);
 
 }  // namespace cec::models

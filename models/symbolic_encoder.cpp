@@ -2,6 +2,7 @@
 #include "models/symbolic_encoder.h"
 
 #include "cec/core/error.h"
+#include "models/script_writer.h"
 
 namespace cec::models {
 
@@ -52,6 +53,26 @@ torch::Tensor SymbolicEncoderImpl::forward(const torch::Tensor& x) {
 torch::Tensor SymbolicEncoderImpl::normalise(const torch::Tensor& x_nchw) const {
   const auto h = x_nchw.to(torch::kFloat32);
   return (h - offset_c11_.to(h.device())) * scale_c11_.to(h.device());
+}
+
+void symbolic_encoder_script(script::Writer& W, const SymbolicEncoderOptions& options, const std::string& path) {
+  using script::code;
+  using script::kFloat32;
+  using script::num;
+  W.line(1, "h = x.to(" + code(kFloat32) + ")");
+  // normalise(): (x - offset) * scale per plane.
+  const auto pn = symbolic_plane_norm(options.view(), options.in_shape()[0]);
+  std::string off = "[", sc = "[";
+  for (size_t c = 0; c < pn.offset.size(); ++c) {
+    off += (c ? ", " : "") + num(pn.offset[c]);
+    sc += (c ? ", " : "") + num(pn.scale[c]);
+  }
+  W.line(1, "h = (h - torch.tensor(" + off + "], dtype=" + code(kFloat32) +
+                ", device=h.device).view([-1, 1, 1])) * torch.tensor(" + sc + "], dtype=" + code(kFloat32) +
+                ", device=h.device).view([-1, 1, 1])");
+  for (size_t i = 0; i < options.channels().size(); ++i)
+    W.line(1, "h = torch.relu(" + script::conv(W, "h", path + ".conv" + std::to_string(i), 1, 1) + ")");
+  W.line(1, "return torch.relu(" + script::linear(W, "torch.flatten(h, 1)", path + ".dense") + ")");
 }
 
 }  // namespace cec::models

@@ -9,6 +9,10 @@
 
 namespace cec::models {
 
+namespace script {
+class Writer;
+}  // namespace script
+
 struct SymbolicEncoderOptions {
   // Input planes, CHW. Taken from the policy's observation spec, so not a config key.
   TORCH_ARG(std::vector<int64_t>, in_shape) = std::vector<int64_t>{8, 9, 9};
@@ -55,5 +59,10 @@ class SymbolicEncoderImpl : public torch::nn::Module {
   torch::nn::Linear dense_{nullptr};
 };
 TORCH_MODULE(SymbolicEncoder);
+
+// TorchScript twin of SymbolicEncoderImpl::forward (cec/export): the body (indent 1) of a method
+// whose argument `x` is [N, C, H, W] with C = in_shape[0] planes (any dtype), returning
+// [N, out_dim]; the module's weights at `path`.
+void symbolic_encoder_script(script::Writer& W, const SymbolicEncoderOptions& options, const std::string& path);
 
 }  // namespace cec::models

@@ -13,6 +13,7 @@
 #include "models/fan_in_init.h"
 #include "models/kernels/band_attention.h"
 #include "models/kernels/step_kernels.h"
+#include "models/script_writer.h"
 
 namespace cec::models {
 namespace {
@@ -390,6 +391,61 @@ torch::Tensor TransformerXLImpl::forward_reference(const torch::Tensor& x_bLd, c
     x = x + torch::relu(Lr.w2(torch::relu(Lr.w1(Lr.ln_mlp(x)))));
   }
   return x;
+}
+
+void transformer_xl_script(script::Writer& W, const TransformerXLOptions& t, const std::string& name,
+                           const std::string& path) {
+  using script::layer_norm;
+  using script::linear;
+  const int64_t M = t.max_len(), D = t.hidden(), H = t.heads(), dh = D / H, n = t.n_rel_basis();
+  const std::string Ms = std::to_string(M), Ds = std::to_string(D), Hs = std::to_string(H), dhs = std::to_string(dh);
+  const std::string i64 = script::code(script::kInt64);
+  W.line(0, "def " + name +
+                "(self, x: Tensor, first: Tensor, state: Dict[str, Tensor], inplace: bool) -> Tuple[Tensor, Dict[str, Tensor]]:");
+  W.line(1, "# models/transformer_xl step(): the new step overwrites ring slot w (the oldest), a `first`");
+  W.line(1, "# row forgets every other slot; slot s is (w - s) mod M steps old. Unless inplace, the");
+  W.line(1, "# state's tensors are copied first (the memory is then a pure input).");
+  W.line(1, "B = x.size(0)");
+  W.line(1, "w = int(state[\"offset\"])");
+  W.line(1, "valid = state[\"valid\"] if inplace else state[\"valid\"].clone()");
+  W.line(1, "valid.masked_fill_(first.unsqueeze(1), 0)");
+  W.line(1, "valid.select(1, w).fill_(1)");
+  W.line(1, "hidden_mask = valid.logical_not().unsqueeze(1)");
+  W.line(1, "age = torch.remainder(torch.arange(" + Ms + ", dtype=" + i64 + ", device=x.device).neg() + w, " + Ms + ")");
+  for (int64_t l = 0; l < t.layers(); ++l) {
+    const std::string p = path + ".block" + std::to_string(l) + "_", ls = std::to_string(l);
+    W.line(1, "# block " + ls + " (release: LN_pre replaces the residual stream; ReLU after W2)");
+    W.line(1, "x = " + layer_norm(W, "x", p + "ln_pre", D));
+    W.line(1, "h = " + layer_norm(W, "x", p + "ln_attn", D));
+    W.line(1, "k_" + ls + " = state[\"k_" + ls + "\"] if inplace else state[\"k_" + ls + "\"].clone()");
+    W.line(1, "v_" + ls + " = state[\"v_" + ls + "\"] if inplace else state[\"v_" + ls + "\"].clone()");
+    W.line(1, "k_" + ls + ".select(1, w).copy_(" + linear(W, "h", p + "k") + ")");
+    W.line(1, "v_" + ls + ".select(1, w).copy_(" + linear(W, "h", p + "v") + ")");
+    W.line(1, "q = " + linear(W, "h", p + "q") + ".reshape([B, " + Hs + ", " + dhs + ", 1])");
+    W.line(1, "rel = " + linear(W, "h", p + "rel") + ".reshape([B, " + Hs + ", " + std::to_string(n) + "])");
+    W.line(1, "bias = torch.matmul(rel, " + W.w(p + "rel_basis") + ").index_select(2, age)");
+    W.line(1, "keys = k_" + ls + ".reshape([B, " + Ms + ", " + Hs + ", " + dhs + "]).transpose(1, 2)");
+    W.line(1, "logits = torch.matmul(keys, q).squeeze(3) / " + script::num(static_cast<double>(dh)) + " + bias");
+    W.line(1, "probs = torch.softmax(logits.masked_fill(hidden_mask, float(\"-inf\")), 2)");
+    W.line(1, "values = v_" + ls + ".reshape([B, " + Ms + ", " + Hs + ", " + dhs + "]).transpose(1, 2)");
+    W.line(1, "att = torch.matmul(probs.unsqueeze(2), values).reshape([B, " + Ds + "])");
+    W.line(1, "x = x + " + linear(W, "att", p + "proj"));
+    W.line(1, "x = x + torch.relu(" +
+                  linear(W, "torch.relu(" + linear(W, layer_norm(W, "x", p + "ln_mlp", D), p + "w1") + ")", p + "w2") + ")");
+  }
+  std::string dict = "{";
+  for (int64_t l = 0; l < t.layers(); ++l) {
+    const std::string ls = std::to_string(l);
+    dict += "\"k_" + ls + "\": k_" + ls + ", \"v_" + ls + "\": v_" + ls + ", ";
+  }
+  dict += "\"valid\": valid, \"offset\": offset}";
+  W.line(1, "if inplace:");
+  W.line(2, "offset = state[\"offset\"].fill_((w + 1) % " + Ms + ")");
+  W.line(1, "else:");
+  W.line(2, "offset = torch.tensor((w + 1) % " + Ms + ", dtype=" + i64 + ", device=state[\"offset\"].device)");
+  W.line(1, "new_state: Dict[str, Tensor] = " + dict);
+  W.line(1, "return x, new_state");
+  W.blank();
 }
 
 }  // namespace cec::models

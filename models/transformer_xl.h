@@ -15,10 +15,15 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
 namespace cec::models {
+
+namespace script {
+class Writer;
+}  // namespace script
 
 // Hyperparameters of the backbone; defaults are the maze preset of the paper (hidden 256, 4 layers,
 // 8 heads, ratio 4, context 500, memory 1000).
@@ -116,5 +121,14 @@ class TransformerXLImpl : public torch::nn::Module {
   std::shared_ptr<InferenceCache> inference_;
 };
 TORCH_MODULE(TransformerXL);
+
+// TorchScript twin of TransformerXLImpl::step (cec/export), in fp32 throughout: the method
+//   def <name>(self, x: Tensor, first: Tensor, state: Dict[str, Tensor], inplace: bool)
+//       -> Tuple[Tensor, Dict[str, Tensor]]
+// x [B, hidden], first [B] bool, state the TxlState as a dictionary ("k_<l>", "v_<l>", "valid",
+// "offset" as an int64 scalar tensor); it returns y [B, hidden] and the new state. Unless inplace,
+// the state's tensors are copied first (the memory is then a pure input). Weights at `path`.
+void transformer_xl_script(script::Writer& W, const TransformerXLOptions& options, const std::string& name,
+                           const std::string& path);
 
 }  // namespace cec::models

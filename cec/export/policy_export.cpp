@@ -1,22 +1,19 @@
-// TorchScript export: the policy's parameters become module attributes and its evaluation step is
-// written out as TorchScript source, layer by layer, from the options (so the source names every
-// weight it reads and mirrors models/ one to one); metadata as attributes and an archive file.
+// TorchScript export: the policy's parameters become module attributes; its evaluation step is the
+// TorchScript twin the modules write of themselves (models::cec_policy_script), wrapped here in
+// the exported interface (input checks, initial_state, forward, ...); metadata as attributes and
+// an archive file.
 #include "cec/export/policy_export.h"
 
-#include <algorithm>
-#include <cctype>
-#include <cstdio>
 #include <filesystem>
-#include <map>
 #include <set>
 #include <sstream>
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/core/json.h"
+#include "cec/core/zip_check.h"
 #include "cec/export/options_json.h"
 #include "cec/export/script_writer.h"
-#include "models/resnet18.h"
 
 namespace fs = std::filesystem;
 
@@ -25,19 +22,8 @@ namespace {
 
 using models::CecPolicyImpl;
 using models::CecPolicyOptions;
-using models::ObsKeySpec;
 
 using namespace script;
-
-// The policy's image encoder of key k as `_encode_<index>` (script_writer's emitters).
-void image_encoder(Writer& W, const CecPolicyOptions& o, const ObsKeySpec& k, size_t index) {
-  ImageEncoderSpec e;
-  e.kind = o.encoder();
-  e.impala = o.impala();
-  e.symbolic = o.symbolic();
-  e.camera = o.camera();
-  image_encoder_method(W, "_encode_" + std::to_string(index), "encoder_" + k.key, k, e);
-}
 
 void check_method(Writer& W, const CecPolicyOptions& o) {
   const auto& t = o.txl();
@@ -77,119 +63,6 @@ void check_method(Writer& W, const CecPolicyOptions& o) {
   W.line(1, "if w < 0 or w >= " + std::to_string(M) + ":");
   W.line(2, fail("state['offset']", "an int64 scalar tensor in [0, " + std::to_string(M) + ")", "str(w)"));
   W.line(1, "return B");
-  W.blank();
-}
-
-void encode_method(Writer& W, const CecPolicyOptions& o) {
-  std::vector<ObsKeySpec> images, low_dim;
-  for (const auto& k : o.observations()) (k.is_image() ? images : low_dim).push_back(k);
-  auto by_key = [](const ObsKeySpec& a, const ObsKeySpec& b) { return a.key < b.key; };
-  std::sort(images.begin(), images.end(), by_key);
-  std::sort(low_dim.begin(), low_dim.end(), by_key);
-  for (size_t i = 0; i < images.size(); ++i) image_encoder(W, o, images[i], i);
-
-  W.line(0, "def _encode(self, obs: Dict[str, Tensor], prev_action: Optional[Tensor]) -> Tensor:");
-  W.line(1, "# models/cec_policy encode(): image features (sorted keys), low-dim (sorted keys), previous action.");
-  W.line(1, "feats: List[Tensor] = []");
-  for (size_t i = 0; i < images.size(); ++i)
-    W.line(1, "feats.append(self._encode_" + std::to_string(i) + "(obs[" + py_str(images[i].key) + "]))");
-  for (const auto& k : low_dim) W.line(1, "feats.append(obs[" + py_str(k.key) + "].to(" + std::to_string(kFloat32) + "))");
-  if (o.use_prev_action()) {
-    W.line(1, "if prev_action is not None:");
-    W.line(2, "idx = torch.where(prev_action < 0, torch.full_like(prev_action, " +
-                  std::to_string(o.categorical().n_actions()) + "), prev_action)");
-    W.line(2, "feats.append(torch.embedding(" + W.w("prev_action.table.weight") + ", idx))");
-  }
-  W.line(1, "return " + linear(W, "torch.cat(feats, -1)", "in_proj"));
-  W.blank();
-}
-
-void txl_method(Writer& W, const CecPolicyOptions& o) {
-  const auto& t = o.txl();
-  const int64_t M = t.max_len(), D = t.hidden(), H = t.heads(), dh = D / H, n = t.n_rel_basis();
-  const std::string Ms = std::to_string(M), Ds = std::to_string(D), Hs = std::to_string(H), dhs = std::to_string(dh);
-  W.line(0, "def _transformer(self, x: Tensor, first: Tensor, state: Dict[str, Tensor], inplace: bool) -> Tuple[Tensor, Dict[str, Tensor]]:");
-  W.line(1, "# models/transformer_xl step(): the new step overwrites ring slot w (the oldest), a `first`");
-  W.line(1, "# row forgets every other slot; slot s is (w - s) mod M steps old. Unless inplace, the");
-  W.line(1, "# state's tensors are copied first (the memory is then a pure input).");
-  W.line(1, "B = x.size(0)");
-  W.line(1, "w = int(state[\"offset\"])");
-  W.line(1, "valid = state[\"valid\"] if inplace else state[\"valid\"].clone()");
-  W.line(1, "valid.masked_fill_(first.unsqueeze(1), 0)");
-  W.line(1, "valid.select(1, w).fill_(1)");
-  W.line(1, "hidden_mask = valid.logical_not().unsqueeze(1)");
-  W.line(1, "age = torch.remainder(torch.arange(" + Ms + ", dtype=" + std::to_string(kInt64) + ", device=x.device).neg() + w, " + Ms + ")");
-  for (int64_t l = 0; l < t.layers(); ++l) {
-    const std::string p = "transformer.block" + std::to_string(l) + "_", ls = std::to_string(l);
-    W.line(1, "# block " + ls + " (release: LN_pre replaces the residual stream; ReLU after W2)");
-    W.line(1, "x = " + layer_norm(W, "x", p + "ln_pre", D));
-    W.line(1, "h = " + layer_norm(W, "x", p + "ln_attn", D));
-    W.line(1, "k_" + ls + " = state[\"k_" + ls + "\"] if inplace else state[\"k_" + ls + "\"].clone()");
-    W.line(1, "v_" + ls + " = state[\"v_" + ls + "\"] if inplace else state[\"v_" + ls + "\"].clone()");
-    W.line(1, "k_" + ls + ".select(1, w).copy_(" + linear(W, "h", p + "k") + ")");
-    W.line(1, "v_" + ls + ".select(1, w).copy_(" + linear(W, "h", p + "v") + ")");
-    W.line(1, "q = " + linear(W, "h", p + "q") + ".reshape([B, " + Hs + ", " + dhs + ", 1])");
-    W.line(1, "rel = " + linear(W, "h", p + "rel") + ".reshape([B, " + Hs + ", " + std::to_string(n) + "])");
-    W.line(1, "bias = torch.matmul(rel, " + W.w(p + "rel_basis") + ").index_select(2, age)");
-    W.line(1, "keys = k_" + ls + ".reshape([B, " + Ms + ", " + Hs + ", " + dhs + "]).transpose(1, 2)");
-    W.line(1, "logits = torch.matmul(keys, q).squeeze(3) / " + num(static_cast<double>(dh)) + " + bias");
-    W.line(1, "probs = torch.softmax(logits.masked_fill(hidden_mask, float(\"-inf\")), 2)");
-    W.line(1, "values = v_" + ls + ".reshape([B, " + Ms + ", " + Hs + ", " + dhs + "]).transpose(1, 2)");
-    W.line(1, "att = torch.matmul(probs.unsqueeze(2), values).reshape([B, " + Ds + "])");
-    W.line(1, "x = x + " + linear(W, "att", p + "proj"));
-    W.line(1, "x = x + torch.relu(" +
-                  linear(W, "torch.relu(" + linear(W, layer_norm(W, "x", p + "ln_mlp", D), p + "w1") + ")", p + "w2") +
-                  ")");
-  }
-  std::string dict = "{";
-  for (int64_t l = 0; l < t.layers(); ++l) {
-    const std::string ls = std::to_string(l);
-    dict += "\"k_" + ls + "\": k_" + ls + ", \"v_" + ls + "\": v_" + ls + ", ";
-  }
-  dict += "\"valid\": valid, \"offset\": offset}";
-  W.line(1, "if inplace:");
-  W.line(2, "offset = state[\"offset\"].fill_((w + 1) % " + Ms + ")");
-  W.line(1, "else:");
-  W.line(2, "offset = torch.tensor((w + 1) % " + Ms + ", dtype=" + std::to_string(kInt64) + ", device=state[\"offset\"].device)");
-  W.line(1, "new_state: Dict[str, Tensor] = " + dict);
-  W.line(1, "return x, new_state");
-  W.blank();
-}
-
-void head_methods(Writer& W, const CecPolicyOptions& o) {
-  const int64_t D = o.txl().hidden();
-  W.line(0, "def _head(self, y: Tensor) -> Dict[str, Tensor]:");
-  W.line(1, "# Post-block of the release (ReLU, LN, Linear, ReLU, LN), then the action head.");
-  W.line(1, "h = " + layer_norm(W, "torch.relu(y)", "post_ln0", D));
-  W.line(1, "h = " + layer_norm(W, "torch.relu(" + linear(W, "h", "post_linear") + ")", "post_ln1", D));
-  if (o.head() == "categorical") {
-    mlp(W, 1, "logits", "h", "head.mlp", o.categorical().layers());
-    W.line(1, "params: Dict[str, Tensor] = {\"logits\": logits}");
-  } else {
-    const auto& g = o.gmm();
-    const std::string K = std::to_string(g.modes()), A = std::to_string(g.action_dim());
-    mlp(W, 1, "m", "h", "head.mean_mlp", g.layers());
-    mlp(W, 1, "s", "h", "head.scale_mlp", g.layers());
-    mlp(W, 1, "mix", "h", "head.logit_mlp", g.layers());
-    W.line(1, "means = torch.tanh(m).reshape([h.size(0), " + K + ", " + A + "])");
-    W.line(1, "scales = (torch.softplus(s, 1, 20) + " + num(g.min_scale()) + ").reshape([h.size(0), " + K + ", " + A + "])");
-    W.line(1, "params: Dict[str, Tensor] = {\"means\": means, \"scales\": scales, \"mix_logits\": mix}");
-  }
-  W.line(1, "return params");
-  W.blank();
-
-  W.line(0, "def action_of(self, params: Dict[str, Tensor]) -> Tensor:");
-  if (o.head() == "categorical") {
-    W.line(1, "# Deterministic action: the argmax of the logits (the paper's evaluation).");
-    W.line(1, "return params[\"logits\"].argmax(-1)");
-  } else {
-    const std::string A = std::to_string(o.gmm().action_dim());
-    W.line(1, "# Deterministic action: the mean of the most likely mode (docs/export.md).");
-    W.line(1, "means = params[\"means\"]");
-    W.line(1, "mode = params[\"mix_logits\"].argmax(-1)");
-    W.line(1, "pick = mode.reshape([means.size(0), 1, 1]).expand([means.size(0), 1, " + A + "])");
-    W.line(1, "return means.gather(1, pick).squeeze(1)");
-  }
   W.blank();
 }
 
@@ -245,9 +118,7 @@ std::string policy_source(CecPolicyImpl& policy) {
   Writer W(policy);
   dtype_name_method(W);
   check_method(W, o);
-  encode_method(W, o);
-  txl_method(W, o);
-  head_methods(W, o);
+  models::cec_policy_script(W, o);
   public_methods(W, o);
   return W.str();
 }
@@ -307,7 +178,8 @@ torch::jit::Module load_exported(const std::string& path, std::string* metadata)
   torch::jit::ExtraFilesMap extra{{kMetadataFile, ""}};
   torch::jit::Module m;
   try {
-    m = torch::jit::load(path, torch::kCPU, extra);
+    std::istringstream in(core::read_verified_archive(path, "an exported policy file (cec export)"));
+    m = torch::jit::load(in, torch::kCPU, extra);
   } catch (const c10::Error& e) {
     fail_input(path, "", "a TorchScript archive", std::string("a file torch::jit::load refuses: ") + e.what_without_backtrace());
   }

@@ -45,7 +45,8 @@ torch::jit::Module export_policy(models::CecPolicyImpl& policy, const ExportOpti
 // The metadata JSON of an exported module (also stored in the archive as kMetadataFile).
 std::string metadata_json(const torch::jit::Module& module);
 
-// module.save with the metadata JSON as an extra file; written to a temporary file and renamed.
+// module.save with the metadata JSON as an extra file, written through core::atomic_write_text
+// (a temporary file, fsync, rename, fsync of the folder): a crash leaves the old file or the new one.
 void save_exported(const torch::jit::Module& module, const std::string& path);
 
 // torch::jit::load plus the metadata file; errors name the path and what is missing.

@@ -1,91 +1,67 @@
-// The shared part of the TorchScript exports (cec/export/policy_export.cpp for CEC, the
-// baselines' *_script.cpp emitters beside their models): a writer of TorchScript source that
-// names the native weights it reads, one-line emitters of the common layers (Linear, LayerNorm,
-// Conv2d, norms, the Mlp of models/mlp.h), the image encoders of models/ (IMPALA CNN, symbolic
-// encoder, ResNet-18 + spatial softmax) as methods, input checks in the layout of cec::fail_input,
-// and the module plumbing (weights copied in as attributes, the spec metadata).
+// The packaging side of the TorchScript exports (cec/export/policy_export.cpp for CEC, the
+// baselines' *_script.cpp emitters beside their models): input checks in the layout of
+// cec::fail_input and the module plumbing (the spec metadata). The source writer, the layer
+// expressions and the weight copy live in models/script_writer.h, each model module's TorchScript
+// twin beside its forward() (models/*: `*_script`); their names are re-exported here so that the
+// emitters outside models/ write `script::Writer`, `script::linear`, `script::mlp` as before.
 #pragma once
 #include <torch/script.h>
 #include <torch/torch.h>
 
-#include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
-#include "models/impala_cnn.h"
+#include "models/image_encoder_script.h"
+#include "models/mlp.h"
 #include "models/obs_spec.h"
-#include "models/resnet_spatial_softmax.h"
-#include "models/symbolic_encoder.h"
+#include "models/resnet18.h"
+#include "models/script_writer.h"
 
 namespace cec::exporting::script {
 
+using models::script::attr_name;
+using models::script::code;
+using models::script::conv;
+using models::script::copy_weights;
+using models::script::kBool;
+using models::script::kFloat32;
+using models::script::kFloat64;
+using models::script::kInt64;
+using models::script::kUInt8;
+using models::script::layer_norm;
+using models::script::linear;
+using models::script::num;
+using models::script::py_str;
+using models::script::Writer;
+using models::ImageEncoderSpec;
+
 // Where every exported module's input errors come from (the first part of their message).
 inline constexpr const char* kWhere = "cec exported policy";
-// TorchScript's integer codes of the dtypes (c10::ScalarType), used instead of torch.<dtype> names.
-inline constexpr int kUInt8 = static_cast<int>(torch::kUInt8);
-inline constexpr int kInt64 = static_cast<int>(torch::kInt64);
-inline constexpr int kFloat32 = static_cast<int>(torch::kFloat32);
-inline constexpr int kFloat64 = static_cast<int>(torch::kFloat64);
-inline constexpr int kBool = static_cast<int>(torch::kBool);
-inline std::string code(int dtype_code) { return std::to_string(dtype_code); }
 
-// A Python string literal.
-std::string py_str(const std::string& s);
-// A float literal that keeps every digit ("1.0", "0.10000000000000001").
-std::string num(double v);
 // "[B, 3, 72, 96]": the spec text of the error messages, and the TorchScript list a shape is
 // compared with (B is the batch variable there).
 std::string lead_shape(const std::vector<int64_t>& shape);
-// Attribute name of a native parameter/buffer path ("encoder_rgb.stack0_conv.weight" ->
-// "encoder_rgb__stack0_conv__weight"): TorchScript attributes cannot hold dots.
-std::string attr_name(const std::string& path);
 
-// The source text under construction plus the set of weights it may refer to (the paths of the
-// modules added, each under its prefix: add_weights(vae, "vae.") -> "vae.decoder.linear0.weight").
-class Writer {
- public:
-  Writer() = default;
-  explicit Writer(const torch::nn::Module& module, const std::string& prefix = "") { add_weights(module, prefix); }
-  void add_weights(const torch::nn::Module& module, const std::string& prefix = "");
-  // "self.<attr>" for a native weight path; a path the modules do not have is a bug of the emitter.
-  std::string w(const std::string& path) const;
-  bool has(const std::string& path) const { return names_.count(path) > 0; }
-  void line(int indent, const std::string& text) { out_ << std::string(4 * indent, ' ') << text << "\n"; }
-  void blank() { out_ << "\n"; }
-  std::string str() const { return out_.str(); }
-
- private:
-  std::set<std::string> names_;
-  std::ostringstream out_;
-};
-
-// Expressions of one layer applied to the expression x, the layer's weights at `path`.
-std::string linear(const Writer& W, const std::string& x, const std::string& path);
-std::string layer_norm(const Writer& W, const std::string& x, const std::string& path, int64_t d, double eps = 1e-5);
-std::string conv(const Writer& W, const std::string& x, const std::string& path, int64_t stride, int64_t pad);
-// models/resnet18's norm layer in eval mode: "batch" (running statistics) or "group" (16 groups).
-std::string norm(const Writer& W, const std::string& x, const std::string& path, const std::string& kind,
-                 int64_t channels);
+// models/resnet18's norm layer in eval mode: "batch" (running statistics) or "group" (16 channels
+// per group).
+inline std::string norm(const Writer& W, const std::string& x, const std::string& path, const std::string& kind,
+                        int64_t channels) {
+  return models::resnet18_norm_script(W, x, path, kind, channels);
+}
 // Lines `out = ...` of an Mlp (models/mlp.h) at `path` with `layers` Linear layers, ReLU between.
-void mlp(Writer& W, int indent, const std::string& out, const std::string& in, const std::string& path, int64_t layers);
+inline void mlp(Writer& W, int indent, const std::string& out, const std::string& in, const std::string& path,
+                int64_t layers) {
+  models::mlp_script(W, indent, out, in, path, layers);
+}
 // The same for a stack of Linear layers at path + "linear<i>" (robomimic's ObsMlp layout); the
 // input expression `in` is read once.
 void linears(Writer& W, int indent, const std::string& out, const std::string& in, const std::string& path,
              size_t count);
-
-// An image encoder of models/ as `def <name>(self, x: Tensor) -> Tensor`: obs [B, C, H, W]
-// (uint8 or float) -> features [B, F], in eval mode (centre crop, BatchNorm running statistics).
-// kind "impala" (models/impala_cnn), "symbolic" (models/symbolic_encoder) or anything else
-// (models/resnet_spatial_softmax, from `camera`); the weights under `path`.
-struct ImageEncoderSpec {
-  std::string kind;
-  models::ImpalaCnnOptions impala;
-  models::SymbolicEncoderOptions symbolic;
-  models::ResNetSpatialSoftmaxOptions camera;
-};
-void image_encoder_method(Writer& W, const std::string& name, const std::string& path, const models::ObsKeySpec& key,
-                          const ImageEncoderSpec& encoder);
+// An image encoder of models/ as `def <name>(self, x: Tensor) -> Tensor` (models/image_encoder_script.h).
+inline void image_encoder_method(Writer& W, const std::string& name, const std::string& path,
+                                 const models::ObsKeySpec& key, const ImageEncoderSpec& encoder) {
+  models::image_encoder_script(W, name, path, key, encoder);
+}
 
 // `def _dtype_name(self, x: Tensor) -> str` for the error messages.
 void dtype_name_method(Writer& W);
@@ -106,10 +82,6 @@ void check_vector(Writer& W, int indent, const std::string& name, int dtype, con
 void check_state_key(Writer& W, int indent, const std::string& key, const std::string& want, int dtype,
                      const std::string& spec);
 
-// Copies the parameters and buffers of `module` into `m` as attributes named attr_name(prefix +
-// path) (detached, cloned, contiguous); `used` catches two weights mapping to one name.
-void copy_weights(torch::jit::Module& m, const torch::nn::Module& module, const std::string& prefix,
-                  std::set<std::string>& used);
 // The attributes every exported module has: cec_format_version, framework_version, preset,
 // source, obs_keys, obs_shapes, obs_dtypes, action_discrete, n_actions, action_dim,
 // observation_spec_json, action_spec_json.

@@ -1,11 +1,16 @@
 // Categorical head: log_prob and entropy against hand-computed log-softmax, argmax, sampling
 // frequencies from an explicit generator, and out-of-range actions rejected.
+#include <torch/script.h>
+#include <torch/torch.h>
+// After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
 #include "cec/core/error.h"
 #include "models/categorical_head.h"
+#include "models/script_writer.h"
+#include "script_parity.h"
 
 using namespace cec::models;
 
@@ -57,4 +62,27 @@ TEST_CASE("categorical log_prob rejects out-of-range actions") {
   REQUIRE_THROWS_WITH(head->log_prob(p, torch::tensor({0, 3}, torch::kLong)), Catch::Contains("[0, 3)"));
   REQUIRE_THROWS_AS(head->log_prob(p, torch::tensor({0, -1}, torch::kLong)), cec::InputError);
   REQUIRE_THROWS_AS(head->log_prob(p, torch::zeros({2}, torch::kFloat)), cec::InputError);
+}
+
+TEST_CASE("categorical head: the TorchScript twins equal forward and the argmax action", "[export]") {
+  for (int64_t layers : {1, 3}) {
+    torch::manual_seed(7);
+    CategoricalHead head(12, CategoricalHeadOptions().hidden(16).layers(layers).last_layer_gain(1.0));
+    script::Writer W(*head, "head.");
+    W.line(0, "def forward(self, h: Tensor) -> Dict[str, Tensor]:");
+    categorical_head_script(W, head->options(), 1, "h", "head");
+    W.line(1, "return params");
+    W.line(0, "def action_of(self, params: Dict[str, Tensor]) -> Tensor:");
+    categorical_action_script(W, 1);
+    auto m = cec::models_test::compile_script(*head, "head.", W.str());
+    for (int64_t n : {1, 4, 9}) {
+      const auto h = torch::randn({n, 12});
+      const auto native = head->forward(h);
+      const auto params = m.forward({h});
+      const auto logits = params.toGenericDict().at("logits").toTensor();
+      cec::models_test::check_parity("categorical_head/logits", native.logits_na, logits);
+      cec::models_test::check_parity("categorical_head/action", head->act(native, true, nullptr),
+                                     m.run_method("action_of", params).toTensor());
+    }
+  }
 }

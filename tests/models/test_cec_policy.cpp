@@ -1,11 +1,16 @@
 // CecPolicy: both presets run on a tiny batch, the masked NLL matches a hand reduction and falls
 // under a few optimiser steps on a fixed batch; chunking carries the memory; inputs are checked.
+#include <torch/script.h>
+#include <torch/torch.h>
+// After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
 #include "cec/core/error.h"
 #include "models/cec_policy.h"
+#include "models/script_writer.h"
+#include "script_parity.h"
 
 using namespace cec::models;
 
@@ -241,4 +246,76 @@ TEST_CASE("policy step (evaluation path) gives the chunk forward's distribution"
   auto fresh = policy->initial_state(B);
   const auto q = policy->step(obs_2, prev.select(1, 2), torch::zeros({B}, torch::kBool), fresh);
   REQUIRE((q.logits_na - logits_btn.select(1, 2)).abs().max().item<double>() > 0.1);
+}
+
+TEST_CASE("cec policy: the TorchScript twin equals step() and most_likely_action()", "[export]") {
+  // Sizes where the native step is fp32 too (no fp16 kernels), logits spread so argmaxes do not tie.
+  auto small = [](CecPolicyOptions o) {
+    o.txl().hidden(20).layers(2).heads(4).pointwise_ratio(3).context_len(8).memory_size(40).n_rel_basis(5);
+    o.categorical().hidden(16).last_layer_gain(1.0);
+    o.gmm().hidden(16).modes(3).mean_last_layer_gain(1.0);
+    return o;
+  };
+  CecPolicyOptions impala = small(CecPolicyOptions::maze());
+  impala.observations({{"rgb", {3, 20, 24}, "uint8"}}).impala().channels({4, 8}).out_dim(24);
+  CecPolicyOptions symbolic = small(CecPolicyOptions::maze());
+  symbolic.observations({{"symbolic", {4, 9, 9}, "uint8"}}).encoder("symbolic").use_prev_action(false);
+  symbolic.symbolic().channels({8, 8}).out_dim(24);
+  CecPolicyOptions manip = small(CecPolicyOptions::manip());
+  manip.observations({{"agentview_image", {3, 24, 24}, "uint8"},
+                      {"robot0_eye_in_hand_image", {3, 24, 24}, "uint8"},
+                      {"robot0_eef_pos", {3}, "float32"},
+                      {"robot0_gripper_qpos", {2}, "float32"}});
+  manip.camera().crop_height(20).crop_width(20).feature_dim(16).spatial_softmax().keypoints(8);
+  manip.camera().resnet().norm("group");
+  const std::pair<const char*, CecPolicyOptions> cases[] = {{"impala", impala}, {"symbolic", symbolic}, {"manip", manip}};
+  for (const auto& [name, o] : cases) {
+    torch::manual_seed(11);
+    CecPolicy policy(o);
+    policy->eval();
+    script::Writer W(*policy);
+    cec_policy_script(W, o);
+    W.line(0, "def step(self, obs: Dict[str, Tensor], prev_action: Optional[Tensor], first: Tensor, state: Dict[str, Tensor]) -> Tuple[Dict[str, Tensor], Dict[str, Tensor]]:");
+    W.line(1, "y, new_state = self._transformer(self._encode(obs, prev_action), first, state, False)");
+    W.line(1, "return self._head(y), new_state");
+    auto m = cec::models_test::compile_script(*policy, "", W.str());
+    const bool categorical = o.head() == "categorical";
+    for (int64_t B : {1, 3}) {
+      PolicyState native = policy->initial_state(B);
+      c10::Dict<std::string, torch::Tensor> empty;
+      for (size_t l = 0; l < native.txl.k_bmd.size(); ++l) {
+        empty.insert("k_" + std::to_string(l), torch::zeros_like(native.txl.k_bmd[l]));
+        empty.insert("v_" + std::to_string(l), torch::zeros_like(native.txl.v_bmd[l]));
+      }
+      empty.insert("valid", torch::zeros_like(native.txl.valid_bm));
+      empty.insert("offset", torch::zeros({}, torch::kInt64));
+      c10::IValue state = empty;
+      std::vector<torch::Tensor> out_native, out_script, act_native, act_script;
+      for (int64_t t = 0; t < 6; ++t) {
+        ObsMap obs;
+        c10::Dict<std::string, torch::Tensor> obs_dict;
+        for (const auto& k : o.observations()) {
+          std::vector<int64_t> shape{B};
+          shape.insert(shape.end(), k.shape.begin(), k.shape.end());
+          obs[k.key] = k.dtype == "uint8" ? torch::randint(0, 256, shape, torch::kUInt8) : torch::randn(shape);
+          obs_dict.insert(k.key, obs[k.key]);
+        }
+        const auto prev = torch::randint(-1, o.categorical().n_actions(), {B}, torch::kInt64);
+        const auto first = torch::full({B}, t == 0, torch::kBool);
+        const HeadParams p = policy->step(obs, o.use_prev_action() ? prev : torch::Tensor(), first, native);
+        const auto out = m.run_method("step", obs_dict, o.use_prev_action() ? c10::IValue(prev) : c10::IValue(), first, state)
+                             .toTuple();
+        state = out->elements()[1];
+        const auto params = out->elements()[0].toGenericDict();
+        out_native.push_back(categorical ? p.logits_na : p.means_nka.flatten(1));
+        out_script.push_back(params.at(categorical ? "logits" : "means").toTensor().flatten(1));
+        act_native.push_back(policy->most_likely_action(p));
+        act_script.push_back(m.run_method("action_of", out->elements()[0]).toTensor());
+      }
+      const std::string what = std::string("cec_policy/") + name;
+      cec::models_test::check_parity(what + (categorical ? "/logits" : "/means"), torch::stack(out_native),
+                                     torch::stack(out_script));
+      cec::models_test::check_parity(what + "/action", torch::stack(act_native), torch::stack(act_script));
+    }
+  }
 }

@@ -1,5 +1,8 @@
 // GMM head: the mixture log-density against a hand-written log-sum-exp of diagonal Gaussians,
 // the output constraints, low-noise evaluation and full sampling statistics.
+#include <torch/script.h>
+#include <torch/torch.h>
+// After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -7,6 +10,8 @@
 
 #include "cec/core/error.h"
 #include "models/gmm_head.h"
+#include "models/script_writer.h"
+#include "script_parity.h"
 
 using namespace cec::models;
 
@@ -125,4 +130,29 @@ TEST_CASE("gmm log_prob rejects wrong shapes and non-finite actions") {
   auto bad = torch::zeros({3, 2});
   bad[1][0] = std::nan("");
   REQUIRE_THROWS_WITH(head->log_prob(p, bad), Catch::Contains("finite"));
+}
+
+TEST_CASE("gmm head: the TorchScript twins equal forward and mode_mean", "[export]") {
+  for (int64_t layers : {1, 2}) {
+    torch::manual_seed(8);
+    GmmHead head(12, GmmHeadOptions().action_dim(2).modes(3).hidden(16).layers(layers).mean_last_layer_gain(1.0));
+    script::Writer W(*head, "head.");
+    W.line(0, "def forward(self, h: Tensor) -> Dict[str, Tensor]:");
+    gmm_head_script(W, head->options(), 1, "h", "head");
+    W.line(1, "return params");
+    W.line(0, "def action_of(self, params: Dict[str, Tensor]) -> Tensor:");
+    gmm_mode_mean_script(W, head->options(), 1);
+    auto m = cec::models_test::compile_script(*head, "head.", W.str());
+    for (int64_t n : {1, 4, 9}) {
+      const auto h = torch::randn({n, 12}) * 2.0;
+      const auto native = head->forward(h);
+      const auto params = m.forward({h});
+      const auto d = params.toGenericDict();
+      cec::models_test::check_parity("gmm_head/means", native.means_nka, d.at("means").toTensor());
+      cec::models_test::check_parity("gmm_head/scales", native.scales_nka, d.at("scales").toTensor());
+      cec::models_test::check_parity("gmm_head/mix_logits", native.mix_logits_nk, d.at("mix_logits").toTensor());
+      cec::models_test::check_parity("gmm_head/mode_mean", head->mode_mean(native),
+                                     m.run_method("action_of", params).toTensor());
+    }
+  }
 }

@@ -1,10 +1,15 @@
 // Crops: training crops are random windows of the image that differ across draws and replay from
 // the same seed; the evaluation crop is the centre window.
+#include <torch/script.h>
+#include <torch/torch.h>
+// After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
 #include <catch2/catch.hpp>
 
 #include <set>
 
 #include "models/image_ops.h"
+#include "models/script_writer.h"
+#include "script_parity.h"
 
 using namespace cec::models;
 
@@ -63,4 +68,20 @@ TEST_CASE("to_unit_float scales uint8 by 1/255") {
   REQUIRE(y.scalar_type() == torch::kFloat);
   REQUIRE(y[1].item<double>() == Approx(0.2));
   REQUIRE(y[2].item<double>() == Approx(1.0));
+}
+
+TEST_CASE("centre crop and unit-float conversion: the TorchScript twins equal the native ops", "[export]") {
+  torch::nn::Module none;
+  for (bool uint8 : {true, false}) {
+    for (auto crop : std::vector<std::pair<int64_t, int64_t>>{{4, 6}, {9, 11}, {1, 1}}) {
+      script::Writer W;
+      W.line(0, "def forward(self, x: Tensor) -> Tensor:");
+      center_crop_script(W, 1, "x", 9, 11, crop.first, crop.second);
+      W.line(1, "return " + to_unit_float_script("x", uint8));
+      auto m = cec::models_test::compile_script(none, "", W.str());
+      const auto x = uint8 ? torch::randint(0, 256, {2, 3, 9, 11}, torch::kUInt8) : torch::rand({2, 3, 9, 11});
+      cec::models_test::check_parity("center_crop+to_unit_float/" + std::string(uint8 ? "uint8" : "float"),
+                                     to_unit_float(center_crop(x, crop.first, crop.second)), m.forward({x}).toTensor());
+    }
+  }
 }

@@ -1,8 +1,13 @@
 // IMPALA CNN: documented shapes, uint8 input scaled by 1/255, B*T flattening.
+#include <torch/script.h>
+#include <torch/torch.h>
+// After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
 #include <catch2/catch.hpp>
 
 #include "cec/core/error.h"
 #include "models/impala_cnn.h"
+#include "models/script_writer.h"
+#include "script_parity.h"
 
 using namespace cec::models;
 
@@ -43,4 +48,27 @@ TEST_CASE("impala cnn layer layout: parameter count of conv, one residual block 
   const int64_t stacks = conv(3, 16) + 2 * conv(16, 16) + conv(16, 32) + 2 * conv(32, 32) + conv(32, 32) + 2 * conv(32, 32);
   const int64_t dense = 32 * 9 * 12 * 256 + 256;
   REQUIRE(n == stacks + dense);
+}
+
+TEST_CASE("impala cnn: the TorchScript twin equals forward", "[export]") {
+  struct Case {
+    std::vector<int64_t> shape, channels;
+    int64_t blocks;
+    bool uint8;
+  };
+  const Case cases[] = {{{3, 20, 24}, {4, 8}, 1, true}, {{3, 13, 17}, {4, 6, 8}, 2, false}, {{1, 9, 9}, {5}, 0, true}};
+  for (const auto& c : cases) {
+    torch::manual_seed(1);
+    ImpalaCnn cnn(ImpalaCnnOptions().in_shape(c.shape).channels(c.channels).blocks(c.blocks).out_dim(12));
+    script::Writer W(*cnn, "cnn.");
+    W.line(0, "def forward(self, x: Tensor) -> Tensor:");
+    impala_cnn_script(W, cnn->options(), "cnn", c.uint8);
+    auto m = cec::models_test::compile_script(*cnn, "cnn.", W.str());
+    for (int64_t n : {1, 3}) {
+      std::vector<int64_t> shape{n};
+      shape.insert(shape.end(), c.shape.begin(), c.shape.end());
+      const auto x = c.uint8 ? torch::randint(0, 256, shape, torch::kUInt8) : torch::rand(shape);
+      cec::models_test::check_parity("impala_cnn", cnn->forward(x), m.forward({x}).toTensor());
+    }
+  }
 }

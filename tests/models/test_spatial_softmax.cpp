@@ -1,7 +1,12 @@
 // Spatial softmax: a one-hot feature map puts its keypoint on that cell's normalised coordinates.
+#include <torch/script.h>
+#include <torch/torch.h>
+// After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
 #include <catch2/catch.hpp>
 
+#include "models/script_writer.h"
 #include "models/spatial_softmax.h"
+#include "script_parity.h"
 
 using namespace cec::models;
 
@@ -48,4 +53,21 @@ TEST_CASE("spatial softmax through an identity 1x1 conv and a temperature") {
   REQUIRE(ss->parameters().size() == 2);  // fixed temperature: conv weight and bias only
   SpatialSoftmax learn(SpatialSoftmaxOptions(C).keypoints(C).learnable_temperature(true));
   REQUIRE(learn->parameters().size() == 3);
+}
+
+TEST_CASE("spatial softmax: the TorchScript twin equals forward", "[export]") {
+  for (int64_t keypoints : {4, 0}) {
+    torch::manual_seed(3);
+    SpatialSoftmax ss(SpatialSoftmaxOptions(8).keypoints(keypoints).temperature(0.5));
+    script::Writer W(*ss, "ss.");
+    W.line(0, "def forward(self, h: Tensor) -> Tensor:");
+    spatial_softmax_script(W, ss->options(), "ss");
+    W.line(1, "return f");
+    auto m = cec::models_test::compile_script(*ss, "ss.", W.str());
+    for (auto shape : {std::vector<int64_t>{1, 8, 5, 7}, std::vector<int64_t>{3, 8, 3, 3}}) {
+      const auto h = torch::randn(shape) * 2.0;
+      cec::models_test::check_parity("spatial_softmax/k" + std::to_string(keypoints), ss->forward(h),
+                                     m.forward({h}).toTensor());
+    }
+  }
 }

@@ -1,11 +1,14 @@
 // Symbolic-view encoder: documented shapes for uint8 and float planes, the per-plane
 // normalisation of the maze view, and an output that responds to the goal plane.
+#include <torch/script.h>
 #include <torch/torch.h>
 // After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
 #include <catch2/catch.hpp>
 
 #include "cec/core/error.h"
+#include "models/script_writer.h"
 #include "models/symbolic_encoder.h"
+#include "script_parity.h"
 
 using namespace cec::models;
 
@@ -76,4 +79,27 @@ TEST_CASE("the encoder's output responds to the goal plane as much as to the wal
   const double goal_raw = (raw->forward(with_goal) - yr).norm().item<double>() / yr.norm().item<double>();
   INFO("raw goal " << goal_raw);
   CHECK(goal_raw < 0.25 * goal);
+}
+
+TEST_CASE("symbolic encoder: the TorchScript twin equals forward", "[export]") {
+  struct Case {
+    std::vector<int64_t> shape;
+    std::string view;
+    bool uint8;
+  };
+  const Case cases[] = {{{4, 9, 9}, "maze", true}, {{3, 7, 5}, "raw", false}, {{4, 5, 5}, "maze", false}};
+  for (const auto& c : cases) {
+    torch::manual_seed(2);
+    SymbolicEncoder enc(SymbolicEncoderOptions().in_shape(c.shape).channels({6, 8}).out_dim(10).view(c.view));
+    script::Writer W(*enc, "enc.");
+    W.line(0, "def forward(self, x: Tensor) -> Tensor:");
+    symbolic_encoder_script(W, enc->options(), "enc");
+    auto m = cec::models_test::compile_script(*enc, "enc.", W.str());
+    for (int64_t n : {1, 4}) {
+      std::vector<int64_t> shape{n};
+      shape.insert(shape.end(), c.shape.begin(), c.shape.end());
+      const auto x = c.uint8 ? torch::randint(0, 256, shape, torch::kUInt8) : torch::rand(shape) * 3.0;
+      cec::models_test::check_parity("symbolic_encoder/" + c.view, enc->forward(x), m.forward({x}).toTensor());
+    }
+  }
 }

@@ -1,5 +1,6 @@
 // Invariants of the Transformer-XL memory: chunked processing equals one dense band-masked pass
 // (outputs and gradients), `first` resets, the empty cache is never read, detach, the step path.
+#include <torch/script.h>
 #include <torch/torch.h>
 // After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
 #include <catch2/catch.hpp>
@@ -8,11 +9,15 @@
 #include <vector>
 
 #include "cec/core/error.h"
+#include "models/script_writer.h"
 #include "models/transformer_xl.h"
+#include "script_parity.h"
 
 using cec::models::TransformerXL;
 using cec::models::TransformerXLOptions;
 using cec::models::TxlState;
+using cec::models::transformer_xl_script;
+namespace script = cec::models::script;
 
 namespace {
 
@@ -212,4 +217,51 @@ TEST_CASE("threads stepping one module with their own states get the single-thre
 TEST_CASE("bad options name the key", "[txl]") {
   CHECK_THROWS_AS(TransformerXL(TransformerXLOptions().context_len(10).memory_size(10)), cec::InputError);
   CHECK_THROWS_WITH(TransformerXL(TransformerXLOptions().hidden(30).heads(8)), Catch::Contains("hidden"));
+}
+
+namespace {
+// TxlState as the twin's state dictionary (keys of transformer_xl_script).
+c10::IValue state_dict(const TxlState& s) {
+  c10::Dict<std::string, torch::Tensor> d;
+  for (size_t l = 0; l < s.k_bmd.size(); ++l) {
+    d.insert("k_" + std::to_string(l), s.k_bmd[l].clone());
+    d.insert("v_" + std::to_string(l), s.v_bmd[l].clone());
+  }
+  d.insert("valid", s.valid_bm.clone());
+  d.insert("offset", torch::tensor(s.offset, torch::kInt64).reshape({}));
+  return d;
+}
+}  // namespace
+
+TEST_CASE("transformer-xl: the TorchScript twin equals step(), with resets and the ring wrapping", "[export]") {
+  const auto wide = TransformerXLOptions().hidden(20).layers(2).heads(4).pointwise_ratio(3).context_len(8).memory_size(40).n_rel_basis(5);
+  for (const auto& o : {small_options(), wide}) {
+    torch::manual_seed(10);
+    TransformerXL txl(o);
+    script::Writer W(*txl, "txl.");
+    transformer_xl_script(W, o, "step", "txl");
+    auto m = cec::models_test::compile_script(*txl, "txl.", W.str());
+    for (int64_t B : {1, 3}) {
+      for (bool inplace : {false, true}) {
+        TxlState native = txl->initial_state(B);
+        c10::IValue state = state_dict(native);
+        std::vector<torch::Tensor> ys_native, ys_script;
+        for (int64_t t = 0; t < o.max_len() + 4; ++t) {  // past max_len steps: the ring wraps
+          const auto x = torch::randn({B, o.hidden()});
+          auto first = torch::rand({B}) < 0.15;
+          if (t == 0) first.fill_(true);
+          ys_native.push_back(txl->step(x, first, native));
+          const auto out = m.run_method("step", x, first, state, inplace).toTuple();
+          ys_script.push_back(out->elements()[0].toTensor());
+          state = out->elements()[1];
+        }
+        const std::string what = "transformer_xl/h" + std::to_string(o.hidden()) + (inplace ? "/inplace" : "");
+        cec::models_test::check_parity(what, torch::stack(ys_native), torch::stack(ys_script));
+        const auto d = state.toGenericDict();
+        cec::models_test::check_parity(what + "/k_1", native.k_bmd[1], d.at("k_1").toTensor());
+        CHECK(torch::equal(native.valid_bm, d.at("valid").toTensor()));
+        CHECK(native.offset == d.at("offset").toTensor().item<int64_t>());
+      }
+    }
+  }
 }

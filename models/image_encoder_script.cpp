@@ -1,0 +1,27 @@
+// One TorchScript method per image encoder: the dispatch on the encoder kind.
+#include "models/image_encoder_script.h"
+
+namespace cec::models {
+
+void image_encoder_script(script::Writer& W, const std::string& name, const std::string& path, const ObsKeySpec& key,
+                          const ImageEncoderSpec& e) {
+  const auto& s = key.shape;
+  const char* file = e.kind == "impala" ? "impala_cnn" : e.kind == "symbolic" ? "symbolic_encoder" : "resnet_spatial_softmax";
+  W.line(0, "def " + name + "(self, x: Tensor) -> Tensor:");
+  W.line(1, "# obs[" + script::py_str(key.key) + "] [B, " + std::to_string(s[0]) + ", " + std::to_string(s[1]) + ", " +
+                std::to_string(s[2]) + "] -> features [B, F] (models/" + file + ")");
+  const bool uint8 = key.dtype == "uint8";
+  if (e.kind == "impala") {
+    auto o = e.impala;
+    impala_cnn_script(W, o.in_shape(s), path, uint8);
+  } else if (e.kind == "symbolic") {
+    auto o = e.symbolic;
+    symbolic_encoder_script(W, o.in_shape(s), path);
+  } else {
+    auto o = e.camera;
+    resnet_spatial_softmax_script(W, o.in_shape(s), path, uint8);
+  }
+  W.blank();
+}
+
+}  // namespace cec::models
