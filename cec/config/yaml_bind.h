@@ -113,7 +113,11 @@ void from_yaml(const YAML::Node& node, T& out, const std::string& path, const st
     Reader<T> r{node, path, source, {}, {}};
     out.fields(r);
     for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
+      // A key that is itself a list or mapping (`{[a, b]: 1}`) is no config key (found by fuzz_config).
+      if (!kv.first.IsScalar())
+        fail_input(source, "a key under '" + (path.empty() ? std::string("<root>") : path) + "'", "a key name",
+                   describe_node(kv.first));
+      const std::string key = kv.first.Scalar();
       if (!r.known.count(key)) {
         std::string valid;
         for (const auto& k : r.order) valid += (valid.empty() ? "" : ", ") + k;

@@ -24,6 +24,21 @@ void init() {
   }
 }
 
+void require_threadsafe(const std::string& path) {
+  static const bool threadsafe = [] {
+    hbool_t ts = false;
+    return H5is_library_threadsafe(&ts) >= 0 && ts;
+  }();
+  if (!threadsafe) {
+    unsigned major = 0, minor = 0, release = 0;
+    H5get_libversion(&major, &minor, &release);
+    throw Error(path + ": the HDF5 library (" + std::to_string(major) + "." + std::to_string(minor) + "." +
+                std::to_string(release) +
+                ") is not built thread-safe, and the readers are used from several threads without a lock "
+                "of their own: link an HDF5 built with --enable-threadsafe (Debian's libhdf5 is)");
+  }
+}
+
 std::string error_text() {
   std::vector<std::string> messages;
   H5Ewalk2(
@@ -312,6 +327,8 @@ std::string read_attr_string(const File& f, hid_t obj, const std::string& obj_pa
     return s;
   }
   const size_t n = H5Tget_size(a.type);
+  if (n > (size_t{64} << 20))  // a width from the file: capped before allocating
+    fail_input(f.path, key, "a string of at most 64 MiB", std::to_string(n) + " bytes");
   std::string s(n, '\0');
   if (H5Aread(a.attr, a.type, s.data()) < 0) fail_h5(f.path, key, expected);
   const size_t end = s.find('\0');
@@ -491,6 +508,9 @@ std::vector<std::string> read_strings(const File& f, const std::string& path) {
   const hssize_t n = H5Sget_simple_extent_npoints(space);
   std::vector<std::string> out;
   if (n <= 0) return out;
+  if (static_cast<uint64_t>(n) > static_cast<uint64_t>(kMaxReadBytes) / sizeof(char*))
+    fail_input(f.path, path, "at most " + std::to_string(kMaxReadBytes / static_cast<int64_t>(sizeof(char*))) + " strings",
+               std::to_string(n));
   if (H5Tis_variable_str(type) > 0) {
     Handle mem(H5Tcopy(H5T_C_S1));
     H5Tset_size(mem, H5T_VARIABLE);
@@ -503,6 +523,10 @@ std::vector<std::string> read_strings(const File& f, const std::string& path) {
     return out;
   }
   const size_t size = H5Tget_size(type);
+  // Count and width come from the file: capped before allocating (found by fuzz_robomimic).
+  if (size == 0 || static_cast<uint64_t>(n) > static_cast<uint64_t>(kMaxReadBytes) / size)
+    fail_input(f.path, path, "strings of at most " + std::to_string(kMaxReadBytes >> 30) + " GiB in all",
+               std::to_string(n) + " strings of " + std::to_string(size) + " bytes");
   std::vector<char> buf(size * static_cast<size_t>(n));
   if (H5Dread(dset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0) {
     fail_input(f.path, path, "readable strings", "a read failure (" + error_text() + ")");
