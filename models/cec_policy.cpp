@@ -182,16 +182,14 @@ torch::Tensor CecPolicyImpl::log_prob(const HeadParams& params, const torch::Ten
   return categorical_ ? categorical_->log_prob(params, actions) : gmm_->log_prob(params, actions);
 }
 
-torch::Tensor CecPolicyImpl::nll(const HeadParams& params, const torch::Tensor& actions,
-                                 const torch::Tensor& mask_bt) const {
+torch::Tensor CecPolicyImpl::nll_sum(const HeadParams& params, const torch::Tensor& actions,
+                                     const torch::Tensor& mask_bt) const {
   const auto lp = log_prob(params, actions);
   if (mask_bt.sizes() != lp.sizes())
-    fail_input("CecPolicy::nll", "mask", "shape " + c10::str(lp.sizes()), c10::str(mask_bt.sizes()));
-  const auto m = mask_bt.to(lp.scalar_type());
-  // A padded step may hold any action value; where() keeps its (possibly -inf) log-prob out of the
-  // sum and out of the gradient.
-  const auto masked = torch::where(mask_bt.to(torch::kBool), lp, torch::zeros_like(lp));
-  return -masked.sum() / m.sum().clamp_min(1.0);
+    fail_input("CecPolicy::nll_sum", "mask", "shape " + c10::str(lp.sizes()), c10::str(mask_bt.sizes()));
+  // A padded step may hold any action value; where(), not a product, keeps its (possibly -inf)
+  // log-prob out of the sum and out of the gradient.
+  return -torch::where(mask_bt.to(torch::kBool), lp, torch::zeros_like(lp)).sum();
 }
 
 HeadParams CecPolicyImpl::step(const ObsMap& obs_b, const torch::Tensor& prev_action_b, const torch::Tensor& first_b,

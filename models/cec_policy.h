@@ -79,7 +79,6 @@ struct PolicyState {
   TxlState txl;
   int64_t batch() const { return txl.batch(); }
   PolicyState clone() const { return {txl.clone()}; }
-  PolicyState index_rows(const torch::Tensor& rows_b) const { return {txl.index_rows(rows_b)}; }
 };
 
 struct PolicyOutput {
@@ -108,8 +107,9 @@ class CecPolicyImpl : public torch::nn::Module {
 
   // log pi(a_t | ...) per step, [B, T]; actions [B, T] int64 or [B, T, A] float.
   torch::Tensor log_prob(const HeadParams& params, const torch::Tensor& actions) const;
-  // Mean negative log-likelihood over the steps where mask_bt is true (0 if there are none).
-  torch::Tensor nll(const HeadParams& params, const torch::Tensor& actions, const torch::Tensor& mask_bt) const;
+  // Negative log-likelihood summed over the steps where mask_bt [B, T] is true (the training loss
+  // divides the sum over a batch's chunks by its valid steps). A masked-out step may hold any action.
+  torch::Tensor nll_sum(const HeadParams& params, const torch::Tensor& actions, const torch::Tensor& mask_bt) const;
 
   // One evaluation step for B parallel runs, without autograd: obs_b key -> [B, ...], prev_action_b
   // [B] int64 (-1 = none), first_b [B] bool (true at the start of a run only: the memory is kept

@@ -59,15 +59,6 @@ TxlState TxlState::clone() const {
   return s;
 }
 
-TxlState TxlState::index_rows(const torch::Tensor& rows_b) const {
-  TxlState s;
-  for (const auto& k : k_bmd) s.k_bmd.push_back(k.index_select(0, rows_b));
-  for (const auto& v : v_bmd) s.v_bmd.push_back(v.index_select(0, rows_b));
-  s.valid_bm = valid_bm.index_select(0, rows_b);
-  s.offset = offset;
-  return s;
-}
-
 // fp16 copies of the weights for step(), rebuilt whenever a parameter was changed (detected via the
 // tensors' version counters, which every in-place update such as an optimiser step bumps). A
 // built set of copies is immutable and shared: threads stepping one module each take the current

@@ -74,8 +74,6 @@ struct TxlState {
   // A copy whose tensors share no storage with this one (needed before `step` if the caller keeps
   // the old state).
   TxlState clone() const;
-  // Row subset / reordering, e.g. to drop finished evaluation runs: rows_b is an int64 index.
-  TxlState index_rows(const torch::Tensor& rows_b) const;
 };
 
 class TransformerXLImpl : public torch::nn::Module {

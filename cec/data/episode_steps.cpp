@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "cec/core/error.h"
+#include "cec/core/non_finite.h"
 
 namespace cec::data {
 
@@ -13,22 +14,12 @@ bool contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
 
-// First non-finite element of a floating tensor as "NaN at step t" / "inf at step t", or "".
-std::string first_non_finite(const torch::Tensor& t) {
-  if (!t.is_floating_point() || t.numel() == 0) return "";
-  const torch::Tensor bad_t = (~torch::isfinite(t)).reshape({t.size(0), -1}).any(1);
-  if (!bad_t.any().item<bool>()) return "";
-  const int64_t step = bad_t.nonzero()[0][0].item<int64_t>();
-  const torch::Tensor row = t[step];
-  return std::string(row.isnan().any().item<bool>() ? "NaN" : "inf") + " at step " + std::to_string(step);
-}
-
 void check_steps(const std::string& path, const std::string& what, const torch::Tensor& t, int64_t length) {
   if (!t.defined() || t.dim() == 0 || t.size(0) != length)
     fail_input(path, what, std::to_string(length) + " steps (the episode length)",
                t.defined() && t.dim() > 0 ? std::to_string(t.size(0)) + " steps" : "no time axis");
-  const std::string bad = first_non_finite(t);
-  if (!bad.empty()) fail_input(path, what, "finite values", bad);
+  if (const core::NonFinite bad = core::first_non_finite(t))
+    fail_input(path, what, "finite values", std::string(bad.nan ? "NaN" : "inf") + " at step " + std::to_string(bad.step));
 }
 
 }  // namespace

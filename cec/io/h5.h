@@ -16,6 +16,13 @@ namespace cec::io::h5 {
 
 // Silences HDF5's automatic error printing (idempotent, thread-safe). Called by every open/create.
 void init();
+// Fails (cec::Error naming `path`) unless the linked HDF5 library is built thread-safe; asked of the
+// library once per process. The readers (EpisodeReader, RoboMimicReader) call it when they open:
+// the loader's worker threads read through them at once with no lock of ours around HDF5 (the
+// episode store takes none; a RoboMimic file's mutex serialises that file only), so it is the
+// thread-safe build's global lock, one for the whole library, that keeps HDF5 consistent. That lock
+// also means the workers' HDF5 calls (including decompression) run one at a time.
+void require_threadsafe(const std::string& path);
 // The messages of the current thread's HDF5 error stack (innermost first), then clears it.
 std::string error_text();
 

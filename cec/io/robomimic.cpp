@@ -13,6 +13,7 @@
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
+#include "cec/core/non_finite.h"
 #include "cec/io/h5.h"
 
 namespace fs = std::filesystem;
@@ -38,20 +39,10 @@ int64_t demo_number(const std::string& name) {
   return std::stoll(m[1]);
 }
 
-// The first (step, column) holding a NaN/inf, or step -1.
-std::pair<int64_t, int64_t> first_non_finite(const torch::Tensor& t) {
-  if (!is_float(t.scalar_type()) || t.numel() == 0) return {-1, -1};
-  torch::Tensor bad = torch::isfinite(t).logical_not().reshape({t.size(0), -1});
-  if (!bad.any().item<bool>()) return {-1, -1};
-  torch::Tensor nz = bad.nonzero()[0];
-  return {nz[0].item<int64_t>(), nz[1].item<int64_t>()};
-}
-
 void require_finite(const std::string& where, const std::string& key, const torch::Tensor& t, int64_t offset = 0) {
-  const auto [s, c] = first_non_finite(t);
-  if (s >= 0) {
+  if (const core::NonFinite bad = core::first_non_finite(t)) {
     fail_input(where, key, "finite values",
-               "NaN or inf at step " + std::to_string(s + offset) + ", element " + std::to_string(c));
+               "NaN or inf at step " + std::to_string(bad.step + offset) + ", element " + std::to_string(bad.element));
   }
 }
 
@@ -83,6 +74,7 @@ struct RoboMimicReader::Impl {
 };
 
 RoboMimicReader::RoboMimicReader(const std::string& path) : path_(path), impl_(std::make_unique<Impl>()) {
+  h5::require_threadsafe(path);
   impl_->file = h5::open_file(path);
   const h5::File& f = impl_->file;
   h5::Handle data = h5::open_group(f, "/data");

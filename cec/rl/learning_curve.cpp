@@ -43,13 +43,10 @@ std::vector<UpdateStats> read_metrics_csv(const std::string& path) {
       v.push_back(std::strtod(cell.c_str(), &end));
       if (cell.empty() || *end != 0) v.clear(), row.setstate(std::ios::failbit);
     }
-    if (v.size() != 14) fail_input(path, "line " + std::to_string(n), "14 numbers separated by commas", line);
-    UpdateStats s;
-    s.update = int64_t(v[0]), s.frames = int64_t(v[1]), s.level = int(v[2]), s.difficulty = v[3];
-    s.episodes = int64_t(v[4]), s.success_rate = v[5], s.mean_return = v[6], s.mean_length = v[7];
-    s.policy_loss = v[8], s.value_loss = v[9], s.entropy = v[10], s.approx_kl = v[11], s.clip_fraction = v[12];
-    s.fps = v[13];
-    out.push_back(s);
+    if (v.size() != UpdateStats::columns())
+      fail_input(path, "line " + std::to_string(n), std::to_string(UpdateStats::columns()) + " numbers separated by commas",
+                 line);
+    out.push_back(UpdateStats::from_values(v.data()));
   }
   return out;
 }

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
@@ -21,39 +22,42 @@
 namespace cec::rl {
 
 namespace {
-constexpr int kStatsCols = 15;
+// The checkpoint keeps the history as float64 [updates, kStatsCols]: UpdateStats::values(), then
+// zeros (one spare column, so that checkpoints of this layout stay readable both ways).
+constexpr int64_t kStatsCols = 15;
 
 double secs_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
-
-std::vector<double> to_row(const UpdateStats& s) {
-  return {double(s.update), double(s.frames), double(s.level), s.difficulty, double(s.episodes), s.success_rate,
-          s.mean_return, s.mean_length, s.policy_loss, s.value_loss, s.entropy, s.approx_kl, s.clip_fraction,
-          s.fps, 0.0};
-}
-UpdateStats from_row(const double* r) {
-  UpdateStats s;
-  s.update = int64_t(r[0]), s.frames = int64_t(r[1]), s.level = int(r[2]), s.difficulty = r[3];
-  s.episodes = int64_t(r[4]), s.success_rate = r[5], s.mean_return = r[6], s.mean_length = r[7];
-  s.policy_loss = r[8], s.value_loss = r[9], s.entropy = r[10], s.approx_kl = r[11], s.clip_fraction = r[12];
-  s.fps = r[13];
-  return s;
-}
 }  // namespace
 
 std::string UpdateStats::csv_header() {
-  return "update,frames,level,difficulty,episodes,success_rate,mean_return,mean_length,policy_loss,value_loss,"
-         "entropy,approx_kl,clip_fraction,fps";
+  std::string h;
+  UpdateStats().fields([&](const char* name, const auto&, Scalar) { h += (h.empty() ? "" : ",") + std::string(name); });
+  return h;
 }
 
 std::string UpdateStats::csv() const {
   std::ostringstream o;
-  o << update << ',' << frames << ',' << level << ',' << difficulty << ',' << episodes << ',' << success_rate << ','
-    << mean_return << ',' << mean_length << ',' << policy_loss << ',' << value_loss << ',' << entropy << ','
-    << approx_kl << ',' << clip_fraction << ',' << fps;
+  const char* sep = "";
+  fields([&](const char*, const auto& x, Scalar) { o << sep << x, sep = ","; });
   return o.str();
 }
+
+std::vector<double> UpdateStats::values() const {
+  std::vector<double> v;
+  fields([&](const char*, const auto& x, Scalar) { v.push_back(static_cast<double>(x)); });
+  return v;
+}
+
+UpdateStats UpdateStats::from_values(const double* v) {
+  UpdateStats s;
+  size_t c = 0;
+  s.fields([&](const char*, auto& x, Scalar) { x = static_cast<std::remove_reference_t<decltype(x)>>(v[c++]); });
+  return s;
+}
+
+size_t UpdateStats::columns() { return UpdateStats().values().size(); }
 
 PpoLearner::PpoLearner(const PpoOptions& options, const std::string& run_dir, const std::string& where)
     : options_(options), where_(where), paths_{run_dir}, rng_(core::mix_seed(options.seed, 0x9e0)) {
@@ -296,10 +300,11 @@ void PpoLearner::save_checkpoint() {
   ar.write("run.rng", c10::IValue(rng_.state()));
   ar.write("run.num_envs", c10::IValue(int64_t(options_.num_envs)));
   ar.write("run.h", h_nh_);
+  check(UpdateStats::columns() <= kStatsCols, "UpdateStats has more columns than the checkpoint's history");
   auto hist = torch::zeros({int64_t(history_.size()), kStatsCols}, torch::kFloat64);
   for (size_t i = 0; i < history_.size(); ++i) {
-    const auto r = to_row(history_[i]);
-    for (int c = 0; c < kStatsCols; ++c) hist[i][c] = r[c];
+    const auto r = history_[i].values();
+    for (size_t c = 0; c < r.size(); ++c) hist[i][c] = r[c];
   }
   ar.write("run.history", hist);
   const auto running = envs_->running_state();
@@ -357,8 +362,11 @@ void PpoLearner::load_checkpoint() {
   rng_.set_state(get("run.rng").toStringRef());
   h_nh_ = get_tensor("run.h");
   const auto hist = get_tensor("run.history").contiguous();
+  if (hist.dim() != 2 || hist.size(1) != kStatsCols || hist.scalar_type() != torch::kFloat64)
+    fail_input(path, "run.history", "float64 [updates, " + std::to_string(kStatsCols) + "]",
+               std::string(c10::toString(hist.scalar_type())) + " " + c10::str(hist.sizes()));
   history_.clear();
-  for (int64_t i = 0; i < hist.size(0); ++i) history_.push_back(from_row(hist.data_ptr<double>() + i * kStatsCols));
+  for (int64_t i = 0; i < hist.size(0); ++i) history_.push_back(UpdateStats::from_values(hist.data_ptr<double>() + i * kStatsCols));
   std::vector<RunningEpisodeState> running(num_envs);
   for (int64_t i = 0; i < num_envs; ++i) {
     const std::string k = "env." + std::to_string(i);
@@ -389,16 +397,11 @@ void PpoLearner::load_checkpoint() {
 
 void PpoLearner::write_tensorboard(const UpdateStats& s) {
   if (!tensorboard_) return;
-  std::vector<std::pair<std::string, double>> v = {
-      {"ppo/frames_per_s", s.fps},      {"ppo/policy_loss", s.policy_loss}, {"ppo/value_loss", s.value_loss},
-      {"ppo/entropy", s.entropy},       {"ppo/approx_kl", s.approx_kl},     {"ppo/clip_fraction", s.clip_fraction},
-      {"ppo/difficulty", s.difficulty}};
-  // metrics.csv writes 0 for an update in which no episode ended; a curve skips it instead.
-  if (s.episodes > 0) {
-    v.emplace_back("ppo/success_rate", s.success_rate);
-    v.emplace_back("ppo/mean_return", s.mean_return);
-    v.emplace_back("ppo/mean_length", s.mean_length);
-  }
+  std::vector<std::pair<std::string, double>> v;
+  s.fields([&](const char*, const auto& x, UpdateStats::Scalar scalar) {
+    // metrics.csv writes 0 for an update in which no episode ended; a curve skips it instead.
+    if (scalar.tag && (!scalar.per_episode || s.episodes > 0)) v.emplace_back(scalar.tag, static_cast<double>(x));
+  });
   tensorboard_->scalars(s.frames, v);
 }
 

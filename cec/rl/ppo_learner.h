@@ -37,8 +37,45 @@ struct UpdateStats {
   double fps = 0;  // frames per second of this update, end to end (env + inference + learning)
   // Wall-clock split of this update (not saved in metrics.csv).
   double env_seconds = 0, inference_seconds = 0, learn_seconds = 0, record_seconds = 0;
+
+  // Where a column goes besides metrics.csv: its TensorBoard tag (none: not a scalar there), and
+  // whether it is a mean over the update's episodes (not logged when none ended; the CSV has 0).
+  struct Scalar {
+    const char* tag = nullptr;
+    bool per_episode = false;
+  };
+  // The saved columns, in metrics.csv order (also the checkpoint's history columns):
+  // v(column name, member, Scalar). Every writer and reader of them iterates this one list.
+  template <class V>
+  void fields(V&& v) { fields_of(*this, v); }
+  template <class V>
+  void fields(V&& v) const { fields_of(*this, v); }
+
   std::string csv() const;
   static std::string csv_header();
+  // The saved columns as numbers, and back (integer columns truncated); columns() of them.
+  std::vector<double> values() const;
+  static UpdateStats from_values(const double* v);
+  static size_t columns();
+
+ private:
+  template <class Self, class V>
+  static void fields_of(Self& s, V& v) {
+    v("update", s.update, Scalar{});
+    v("frames", s.frames, Scalar{});
+    v("level", s.level, Scalar{});
+    v("difficulty", s.difficulty, Scalar{"ppo/difficulty"});
+    v("episodes", s.episodes, Scalar{});
+    v("success_rate", s.success_rate, Scalar{"ppo/success_rate", true});
+    v("mean_return", s.mean_return, Scalar{"ppo/mean_return", true});
+    v("mean_length", s.mean_length, Scalar{"ppo/mean_length", true});
+    v("policy_loss", s.policy_loss, Scalar{"ppo/policy_loss"});
+    v("value_loss", s.value_loss, Scalar{"ppo/value_loss"});
+    v("entropy", s.entropy, Scalar{"ppo/entropy"});
+    v("approx_kl", s.approx_kl, Scalar{"ppo/approx_kl"});
+    v("clip_fraction", s.clip_fraction, Scalar{"ppo/clip_fraction"});
+    v("fps", s.fps, Scalar{"ppo/frames_per_s"});
+  }
 };
 
 struct RunPaths {

@@ -74,9 +74,7 @@ BatchLoss batch_loss(models::CecPolicyImpl& policy, const data::Batch& batch, bo
     const auto mask = chunk(batch.mask);
     auto out_k = policy.forward(obs, chunk(prev_bs), chunk(first_bs), state, rng);
     state = std::move(out_k.state);
-    const auto lp = policy.log_prob(out_k.params, chunk(batch.actions));
-    // where(), not a product: a padded step's log-prob may be -inf and must not reach the sum.
-    nll_sum = nll_sum - torch::where(mask, lp, torch::zeros_like(lp)).sum();
+    nll_sum = nll_sum + policy.nll_sum(out_k.params, chunk(batch.actions), mask);
   }
   out.loss = nll_sum / static_cast<double>(out.valid_steps);
   return out;

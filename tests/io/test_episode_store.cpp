@@ -294,23 +294,3 @@ TEST_CASE("a second writer on the same store is refused", "[io][store]") {
   EpisodeWriter a(dir);
   CHECK_THROWS_WITH(EpisodeWriter(dir), Catch::Contains("another writer"));
 }
-
-TEST_CASE("EpisodeBuffer stacks steps into an episode the store accepts", "[io][store]") {
-  const std::string dir = temp_dir("buffer");
-  cec::io::EpisodeBuffer buf;
-  for (int t = 0; t < 4; ++t) {
-    buf.add_step({{"x", torch::full({2}, static_cast<float>(t))}}, torch::tensor(int64_t{t % 2}), 0.5 * t, t == 3);
-  }
-  EpisodeInfo info;
-  info.task = "t";
-  Episode ep = buf.take(info);
-  CHECK(buf.size() == 0);
-  CHECK(ep.info.length == 4);
-  CHECK(ep.obs.at("x").sizes() == torch::IntArrayRef({4, 2}));
-  {
-    EpisodeWriter w(dir);
-    w.append(ep);
-  }
-  EpisodeReader r(dir);
-  require_same(ep, r.read(0));
-}

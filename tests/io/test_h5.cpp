@@ -361,3 +361,10 @@ TEST_CASE("h5: a shape beyond what one read may allocate is an error naming the 
   // A slice of it is fine (unwritten chunks read as the fill value, 0).
   CHECK(torch::equal(h5::read_rows(f, "/huge", 5, 7), torch::zeros({2, 1024}, torch::kFloat64)));
 }
+
+TEST_CASE("h5: the linked library is thread-safe, as the readers' open requires", "[h5]") {
+  hbool_t threadsafe = false;
+  REQUIRE(H5is_library_threadsafe(&threadsafe) >= 0);
+  CHECK(threadsafe);
+  CHECK_NOTHROW(h5::require_threadsafe("some/store"));
+}

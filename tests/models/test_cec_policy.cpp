@@ -40,7 +40,7 @@ std::pair<double, double> fit(CecPolicy& policy, const ObsMap& obs, const torch:
   for (int i = 0; i <= steps; ++i) {
     cec::core::Rng rng(crop_seed);  // the same crops every step: a fixed batch
     auto out = policy->forward(obs, prev, first, policy->initial_state(first.size(0)), &rng);
-    auto loss = policy->nll(out.params, actions, mask);
+    auto loss = policy->nll_sum(out.params, actions, mask) / mask.sum().item<double>();
     REQUIRE(std::isfinite(loss.item<double>()));
     if (i == 0) before = loss.item<double>();
     if (i == steps) {
@@ -80,8 +80,8 @@ TEST_CASE("maze preset: forward shapes, masked nll, nll falls on a fixed batch")
   REQUIRE(out.params.logits_na.sizes() == torch::IntArrayRef({B, T, 7}));
   REQUIRE(out.state.batch() == B);
   const auto lp = policy->log_prob(out.params, actions);
-  const double manual = -(lp.sum() - lp[1][3]).item<double>() / 7.0;
-  REQUIRE(policy->nll(out.params, actions, mask).item<double>() == Approx(manual).epsilon(1e-6));
+  const double manual = -(lp.sum() - lp[1][3]).item<double>();
+  REQUIRE(policy->nll_sum(out.params, actions, mask).item<double>() == Approx(manual).epsilon(1e-6));
 
   const auto [before, after] = fit(policy, obs, prev, first, actions, mask, 6, 0);
   REQUIRE(after < before - 0.05);

@@ -12,6 +12,24 @@
 namespace fs = std::filesystem;
 using namespace cec;
 
+TEST_CASE("metrics.csv columns: names, order and number format of an update", "[rl][plot]") {
+  CHECK(rl::UpdateStats::csv_header() ==
+        "update,frames,level,difficulty,episodes,success_rate,mean_return,mean_length,policy_loss,value_loss,"
+        "entropy,approx_kl,clip_fraction,fps");
+  rl::UpdateStats s;
+  s.update = 3, s.frames = 12345678901, s.level = 2, s.difficulty = 1.5, s.episodes = 7;
+  s.success_rate = 0.25, s.mean_return = -0.125, s.mean_length = 33.5, s.policy_loss = 1e-7;
+  s.value_loss = 2.5, s.entropy = 1.0 / 3.0, s.approx_kl = 0.0625, s.clip_fraction = 0.5, s.fps = 1234.5678;
+  s.env_seconds = 9;  // not a column
+  CHECK(s.csv() == "3,12345678901,2,1.5,7,0.25,-0.125,33.5,1e-07,2.5,0.333333,0.0625,0.5,1234.57");
+  const auto v = s.values();
+  REQUIRE(v.size() == rl::UpdateStats::columns());
+  CHECK(v.size() == 14);
+  const rl::UpdateStats back = rl::UpdateStats::from_values(v.data());
+  CHECK(back.csv() == s.csv());
+  CHECK(back.env_seconds == 0);
+}
+
 TEST_CASE("learning curve from metrics.csv: per-level success, return on the right axis", "[rl][plot]") {
   const auto dir = fs::temp_directory_path() / ("cec_test_curve_" + std::to_string(::getpid()));
   fs::remove_all(dir);

@@ -18,6 +18,7 @@
 
 #include "cec/core/error.h"
 #include "cec/io/episode_store.h"
+#include "cec/rl/learning_curve.h"
 #include "cec/rl/ppo_learner.h"
 #include "envs/maze/maze_env.h"
 #include "test_paths.h"
@@ -263,6 +264,16 @@ TEST_CASE("A PPO run killed with SIGKILL and resumed records no episode missing 
   auto a = PpoPolicy::load(ref + "/policy_final.pt"), b = PpoPolicy::load(run + "/policy_final.pt");
   auto pa = a.net()->parameters(), pb = b.net()->parameters();
   for (size_t i = 0; i < pa.size(); ++i) CHECK(torch::equal(pa[i], pb[i]));
+  // The update history crosses the kill in the checkpoint: metrics.csv is the uninterrupted run's
+  // but for the wall-clock fps column (the last).
+  const auto ha = read_metrics_csv(ref + "/metrics.csv"), hb = read_metrics_csv(run + "/metrics.csv");
+  REQUIRE(ha.size() == hb.size());
+  for (size_t i = 0; i < ha.size(); ++i) {
+    auto va = ha[i].values(), vb = hb[i].values();
+    va.back() = vb.back() = 0;
+    INFO("update " << ha[i].update);
+    CHECK(va == vb);
+  }
 }
 
 // The quickstart builds its two source agents on two threads at once; the initial weights must be

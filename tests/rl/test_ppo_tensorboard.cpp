@@ -65,6 +65,10 @@ TEST_CASE("PPO writes ppo/* TensorBoard scalars of every update at its frames", 
   const auto entropy = by_step(cec::test::tfevents_scalars(files, "ppo/entropy"));
   const auto success = by_step(cec::test::tfevents_scalars(files, "ppo/success_rate"));
   const auto ret = by_step(cec::test::tfevents_scalars(files, "ppo/mean_return"));
+  const auto length = by_step(cec::test::tfevents_scalars(files, "ppo/mean_length"));
+  const auto kl = by_step(cec::test::tfevents_scalars(files, "ppo/approx_kl"));
+  const auto clip = by_step(cec::test::tfevents_scalars(files, "ppo/clip_fraction"));
+  const auto difficulty = by_step(cec::test::tfevents_scalars(files, "ppo/difficulty"));
   size_t with_episodes = 0;
   for (size_t i = 0; i < h.size(); ++i) {
     INFO("update " << h[i].update);
@@ -73,14 +77,19 @@ TEST_CASE("PPO writes ppo/* TensorBoard scalars of every update at its frames", 
     CHECK(policy_loss.at(h[i].frames) == static_cast<float>(h[i].policy_loss));
     CHECK(value_loss.at(h[i].frames) == static_cast<float>(h[i].value_loss));
     CHECK(entropy.at(h[i].frames) == static_cast<float>(h[i].entropy));
+    CHECK(kl.at(h[i].frames) == static_cast<float>(h[i].approx_kl));
+    CHECK(clip.at(h[i].frames) == static_cast<float>(h[i].clip_fraction));
+    CHECK(difficulty.at(h[i].frames) == static_cast<float>(h[i].difficulty));
     // Updates in which no episode ended have no success or return point (metrics.csv writes 0).
     CHECK(success.count(h[i].frames) == (h[i].episodes > 0 ? 1u : 0u));
     if (h[i].episodes == 0) continue;
     ++with_episodes;
     CHECK(success.at(h[i].frames) == static_cast<float>(h[i].success_rate));
     CHECK(ret.at(h[i].frames) == static_cast<float>(h[i].mean_return));
+    CHECK(length.at(h[i].frames) == static_cast<float>(h[i].mean_length));
   }
   CHECK(with_episodes > 0);
+  CHECK(length.size() == with_episodes);
 }
 
 TEST_CASE("PPO with tensorboard: false writes no events file", "[rl][ppo][tensorboard]") {
