@@ -96,6 +96,7 @@ mkdir -p "$B/findings" "$B/corpus"
 for t in $TARGETS; do
   mkdir -p "$B/corpus/$t" "$S/$t"
   log=$B/fuzz_$t.log
+  touch "$log.start"  # findings of this run only: older ones stay in findings/ until fixed and moved
   # -timeout: one input over 10 s is a hang; -malloc_limit_mb: one allocation over 1 GiB (a size
   # read from the file and not capped) is a finding; the RSS limit bounds the whole process.
   "$B/fuzz/fuzz_$t" "$B/corpus/$t" "$S/$t" -max_total_time="$TIME" -timeout=10 -rss_limit_mb=2560 \
@@ -103,7 +104,7 @@ for t in $TARGETS; do
   code=$?
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
   corpus=$(ls "$B/corpus/$t" | wc -l)
-  found=$(ls "$B/findings" | grep -c "^$t-")
+  found=$(find "$B/findings" -name "$t-*" -newer "$log.start" | wc -l)
   echo "  fuzz_$t: exit $code, ${execs:-0} executions in $TIME s, corpus $corpus, findings $found"
   if [ "$code" -ne 0 ] || [ "$found" -ne 0 ]; then
     status=1
