@@ -9,6 +9,7 @@
 #include <deque>
 
 #include "cec/core/error.h"
+#include "envs/grid_bfs.h"
 #include "envs/maze/irreversible_path.h"
 
 using namespace cec::envs::maze;
@@ -19,21 +20,9 @@ std::array<std::array<int, 2>, 4> neighbours(int x, int y) { return {{{x + 1, y}
 
 // BFS distances from (x0, y0) over platforms; `downhill` allows only moves to a lower platform.
 std::vector<int> search(const TextGrid& g, int x0, int y0, bool downhill) {
-  std::vector<int> d(g.entities.size(), -1);
-  std::deque<int> q{y0 * g.width + x0};
-  d[q.front()] = 0;
-  while (!q.empty()) {
-    const int c = q.front();
-    q.pop_front();
-    const int x = c % g.width, y = c / g.width;
-    for (const auto& [nx, ny] : neighbours(x, y)) {
-      if (!g.open(nx, ny) || d[ny * g.width + nx] >= 0) continue;
-      if (downhill && digit_height(g.var(nx, ny)) >= digit_height(g.var(x, y))) continue;
-      d[ny * g.width + nx] = d[c] + 1;
-      q.push_back(ny * g.width + nx);
-    }
-  }
-  return d;
+  return test::grid_bfs(g, x0, y0, [&](int x, int y, int nx, int ny) {
+    return g.open(nx, ny) && (!downhill || digit_height(g.var(nx, ny)) < digit_height(g.var(x, y)));
+  });
 }
 
 int degree(const TextGrid& g, int x, int y) {

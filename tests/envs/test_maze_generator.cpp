@@ -7,31 +7,19 @@
 #include <set>
 
 #include "envs/maze/irreversible_path.h"
+#include "envs/grid_bfs.h"
 #include "envs/maze/maze_generator.h"
 
 using namespace cec::envs::maze;
 
 namespace {
 
-// Independent BFS over open cells: number of steps from (x, y), -1 where unreachable.
+// Independent BFS over open cells (not walls '*' nor closed doors 'X'): steps from (x0, y0).
 std::vector<int> bfs(const TextGrid& g, int x0, int y0) {
-  std::vector<int> d(g.entities.size(), -1);
-  std::deque<int> q{y0 * g.width + x0};
-  d[q.front()] = 0;
-  while (!q.empty()) {
-    const int c = q.front();
-    q.pop_front();
-    const int x = c % g.width, y = c / g.width;
-    const int nb[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
-    for (auto& n : nb) {
-      const char e = g.at(n[0], n[1]);
-      if (!g.inside(n[0], n[1]) || d[n[1] * g.width + n[0]] >= 0) continue;
-      if (e == '*' || e == 'X') continue;
-      d[n[1] * g.width + n[0]] = d[c] + 1;
-      q.push_back(n[1] * g.width + n[0]);
-    }
-  }
-  return d;
+  return test::grid_bfs(g, x0, y0, [&](int, int, int nx, int ny) {
+    const char e = g.at(nx, ny);
+    return e != '*' && e != 'X';
+  });
 }
 
 bool in_room(const GeneratedMaze& m, int x, int y) {
