@@ -33,6 +33,11 @@ void use_passive_openmp(char** argv) {
     ::setenv("OPENBLAS_CORETYPE", "Haswell", 1);
     changed = true;
   }
+  // LibTorch's ATen picks its CPU kernels the same way (AVX2 or AVX-512): AVX2 unless set.
+  if (std::getenv("ATEN_CPU_CAPABILITY") == nullptr && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    ::setenv("ATEN_CPU_CAPABILITY", "avx2", 1);
+    changed = true;
+  }
   if (!changed) return;
   ::execv("/proc/self/exe", argv);
   // exec failed (no /proc?): run on with the default policy.

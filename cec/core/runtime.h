@@ -11,7 +11,8 @@ namespace cec::core {
 // and re-executes the program with the same arguments (once; a failed exec just goes on).
 // The same re-exec fixes OpenBLAS's kernels (read at load time too): OPENBLAS_CORETYPE=Haswell
 // (AVX2 + FMA) unless set, so that machines of one kind whose CPUs differ in AVX-512 (AMD Zen 3 vs
-// Zen 4) run the same matrix kernels and round alike (docs/reliability.md, determinism).
+// Zen 4) run the same matrix kernels and round alike (docs/reliability.md, determinism); and
+// LibTorch's ATen kernels likewise: ATEN_CPU_CAPABILITY=avx2 unless set (`cec version` prints it).
 void use_passive_openmp(char** argv);
 
 // Whether the AVX-512 fp16 fast path of TransformerXL::step may be used: only with

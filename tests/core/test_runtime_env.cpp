@@ -20,3 +20,18 @@ TEST_CASE("cec runs OpenBLAS with the Haswell kernels unless OPENBLAS_CORETYPE i
   REQUIRE(chosen.code == 0);
   CHECK_THAT(chosen.output.substr(chosen.output.rfind("Core: ")), Catch::StartsWith("Core: Zen"));
 }
+
+TEST_CASE("cec runs LibTorch's ATen with the AVX2 kernels unless ATEN_CPU_CAPABILITY is set", "[cli]") {
+  // What LibTorch itself reports (at::show_config's "CPU capability usage"), printed by `cec version`.
+  const auto fixed = cec::test::shell(std::string(CEC_BINARY_DIR) + "/cec version");
+  REQUIRE(fixed.code == 0);
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) {
+    WARN("this CPU has no AVX2 + FMA: the default is LibTorch's own choice");
+    return;
+  }
+  CHECK_THAT(fixed.output, Catch::Contains("ATEN_CPU_CAPABILITY=avx2") && Catch::Contains("ATen CPU kernels: AVX2"));
+  // The user's choice is kept.
+  const auto chosen = cec::test::shell("ATEN_CPU_CAPABILITY=default " + std::string(CEC_BINARY_DIR) + "/cec version");
+  REQUIRE(chosen.code == 0);
+  CHECK_THAT(chosen.output, Catch::Contains("ATEN_CPU_CAPABILITY=default") && Catch::Contains("ATen CPU kernels: NO AVX"));
+}
