@@ -18,7 +18,7 @@ while (($#)); do
     --sanitize) SANITIZE=$2; shift 2 ;;
     --targets) TARGETS=$2; shift 2 ;;
     --jobs) JOBS=$2; shift 2 ;;
-    --no-cli) CLI="" FILTER="~[cli]"; shift ;;
+    --no-cli) CLI="" FILTER="~[cli]~[.]"; shift ;;  # (a negated filter alone also selects hidden cases)
     *) echo "check.sh: unknown argument '$1' (--sanitize address,undefined|thread --targets \"...\" --jobs N)" >&2; exit 2 ;;
   esac
 done

@@ -34,7 +34,7 @@ TEST_CASE("best_checkpoint: the highest plain success, the earliest of equals") 
   CHECK(eval::best_checkpoint({r(0.0, 0)}) == 0);
 }
 
-TEST_CASE("cec eval --all-checkpoints evaluates every checkpoint and reports the best") {
+TEST_CASE("cec eval --all-checkpoints evaluates every checkpoint and reports the best", "[cli]") {
   const std::string root = std::string(CEC_BINARY_DIR) + "/test_cmd_eval";
   fs::remove_all(root);
   const std::string run = root + "/hand";

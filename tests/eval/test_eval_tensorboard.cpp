@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 
 using test::json_number;
 
-TEST_CASE("cec eval writes eval/* TensorBoard scalars at the checkpoint's step", "[tensorboard]") {
+TEST_CASE("cec eval writes eval/* TensorBoard scalars at the checkpoint's step", "[tensorboard][cli]") {
   const std::string root = std::string(CEC_BINARY_DIR) + "/test_tmp/eval/tensorboard";
   fs::remove_all(root);
   const std::string run = root + "/hand";

@@ -111,7 +111,7 @@ std::vector<std::string> children(hid_t group) {
 
 }  // namespace
 
-TEST_CASE("cec collect demos writes a multi-human RoboMimic file", "[manip]") {
+TEST_CASE("cec collect demos writes a multi-human RoboMimic file", "[manip][cli]") {
   const std::string bin = std::string(CEC_BINARY_DIR) + "/cec";
   REQUIRE(std::filesystem::exists(bin));  // build the `cec` target first
   const std::string out = std::string(CEC_BINARY_DIR) + "/test_manip_demos.hdf5";
