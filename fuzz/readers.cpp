@@ -106,25 +106,21 @@ std::string checkpoint(const uint8_t* data, size_t size) {
 }
 
 // An exported policy as cec-run-policy reads it: load, spec, initial_state, one forward step on
-// zero observations of the spec's shapes.
+// zero observations of the spec's shapes (the runner's own Stepper).
 std::string policy(const uint8_t* data, size_t size) {
   const std::string file = fresh_dir() + "/policy.pt";
   write_file(file, data, size);
   return expect_clear_error(file, [&] {
     runner::LoadedPolicy p = runner::load_policy_file(file);
     torch::NoGradGuard no_grad;
-    const c10::IValue state = runner::call_method(p.module, file, "initial_state", {int64_t{1}});
+    runner::Stepper stepper(p.module, p.spec, file);
     c10::Dict<std::string, torch::Tensor> obs;
     for (size_t i = 0; i < p.spec.keys.size(); ++i) {
       std::vector<int64_t> shape{1};
       shape.insert(shape.end(), p.spec.shapes[i].begin(), p.spec.shapes[i].end());
       obs.insert(p.spec.keys[i], torch::zeros(shape, p.spec.dtypes[i] == "uint8" ? torch::kUInt8 : torch::kFloat32));
     }
-    const torch::Tensor first = torch::ones({1}, torch::kBool);
-    const c10::IValue prev = p.spec.uses_prev_action ? c10::IValue(torch::full({1}, -1, torch::kInt64)) : c10::IValue();
-    std::vector<c10::IValue> in = p.spec.baseline ? std::vector<c10::IValue>{obs, torch::zeros({1}), first, first, state}
-                                                  : std::vector<c10::IValue>{obs, prev, first, state};
-    (void)runner::call_method(p.module, file, "forward", std::move(in));
+    (void)stepper.step(obs);
   });
 }
 

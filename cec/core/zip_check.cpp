@@ -179,8 +179,6 @@ void verify_zip_bytes(const std::string& bytes, const std::string& path, const s
   }
 }
 
-void verify_zip_archive(const std::string& path, const std::string& what) { (void)read_verified_archive(path, what); }
-
 std::string read_verified_archive(const std::string& path, const std::string& what) {
   std::string bytes = read_text(path);
   verify_zip_bytes(bytes, path, what);

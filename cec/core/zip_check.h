@@ -9,10 +9,8 @@
 
 namespace cec::core {
 
-// Throws cec::InputError naming `path`, the entry and what was wrong; `what` names the expected
-// file in the message ("a checkpoint written by cec train").
-void verify_zip_archive(const std::string& path, const std::string& what);
-// The same on bytes in memory (`path` only names them in errors).
+// Checks archive bytes; throws cec::InputError naming `path`, the entry and what was wrong; `what`
+// names the expected file in the message ("a checkpoint written by cec train").
 void verify_zip_bytes(const std::string& bytes, const std::string& path, const std::string& what);
 // The file's bytes, verified: what a reader hands to LibTorch (read once, so the bytes checked are
 // the bytes loaded).

@@ -1,4 +1,4 @@
-// core::verify_zip_archive: a hand-made zip (fields and CRC-32 written by
+// core::read_verified_archive: a hand-made zip (fields and CRC-32 written by
 // hand), LibTorch's own archives (zip64, stored tensors, deflated TorchScript
 // code), and damage of each kind.
 #include <catch2/catch.hpp>

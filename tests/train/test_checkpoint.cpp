@@ -126,7 +126,7 @@ TEST_CASE("a checkpoint of the pre-release block is refused naming the block") {
 }
 
 TEST_CASE("a checkpoint with one damaged byte in a tensor is refused, not loaded with a wrong weight") {
-  // LibTorch's reader skips the zip's CRC-32s: before core::verify_zip_archive this loaded with
+  // LibTorch's reader skips the zip's CRC-32s: before core::read_verified_archive this loaded with
   // the flipped weight (found by fuzz_checkpoint, docs/reliability.md).
   const std::string dir = fresh_dir("checkpoint_damage");
   Net net(4);

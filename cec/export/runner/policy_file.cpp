@@ -134,4 +134,23 @@ c10::IValue call_method(torch::jit::Module& m, const std::string& path, const st
   }
 }
 
+Stepper::Stepper(torch::jit::Module& m, const PolicySpec& spec, std::string p)
+    : module(m), path(std::move(p)), uses_prev(spec.uses_prev_action), baseline(spec.baseline),
+      state(call_method(m, path, "initial_state", {int64_t{1}})) {}
+
+torch::Tensor Stepper::step(const c10::Dict<std::string, torch::Tensor>& obs) {
+  const torch::Tensor first_b = torch::full({1}, first, torch::kBool);
+  std::vector<c10::IValue> in =
+      baseline ? std::vector<c10::IValue>{obs, torch::full({1}, reward), torch::full({1}, episode_start, torch::kBool),
+                                          first_b, state}
+               : std::vector<c10::IValue>{obs, uses_prev ? c10::IValue(prev) : c10::IValue(), first_b, state};
+  const c10::IValue out = call_method(module, path, "forward", std::move(in));
+  if (!out.isTuple() || out.toTupleRef().elements().size() != 2 || !out.toTupleRef().elements()[0].isTensor())
+    fail_input(path, "forward", "an (action tensor, state) tuple", "a value of type " + out.tagKind());
+  state = out.toTupleRef().elements()[1];
+  first = false;
+  episode_start = false;
+  return out.toTupleRef().elements()[0].toTensor();
+}
+
 }  // namespace cec::runner

@@ -38,4 +38,23 @@ PolicySpec read_spec(const torch::jit::Module& m, const std::string& path);
 c10::IValue call_method(torch::jit::Module& m, const std::string& path, const std::string& method,
                         std::vector<c10::IValue> inputs);
 
+// One policy step on B = 1 in the module's interface: CEC policies take (obs, previous action or
+// None, first, state), baselines (obs, reward of the previous action, episode start, first, state).
+// The state starts from initial_state(1). A forward that does not return (action tensor, state) is
+// a corrupt or foreign file: an input error naming it, not LibTorch's internal assertion.
+struct Stepper {
+  Stepper(torch::jit::Module& module, const PolicySpec& spec, std::string path);
+  torch::Tensor step(const c10::Dict<std::string, torch::Tensor>& obs);
+
+  torch::jit::Module& module;
+  std::string path;
+  bool uses_prev, baseline;
+  c10::IValue state;
+  torch::Tensor prev = torch::full({1}, -1, torch::kInt64);  // the previous action (-1: none)
+  bool first = true;
+  // Baselines: the reward of the previous action and whether this step starts an episode.
+  float reward = 0.0f;
+  bool episode_start = true;
+};
+
 }  // namespace cec::runner

@@ -56,38 +56,6 @@ void report(int64_t episode, const EpisodeResult& r, std::vector<EpisodeResult>&
   std::fflush(stdout);
 }
 
-// One policy step on B = 1: (action, new state).
-struct Stepper {
-  torch::jit::Module& module;
-  c10::IValue state;
-  torch::Tensor prev = torch::full({1}, -1, torch::kInt64);
-  bool first = true;
-  bool uses_prev;
-  bool baseline = false;
-  // Baselines: the reward of the previous action and whether this step starts an episode.
-  float reward = 0.0f;
-  bool episode_start = true;
-
-  std::string path;  // the policy file, for error messages
-
-  // A module whose forward does not return (action, state) is a corrupt or foreign file: an input
-  // error naming it, not LibTorch's internal assertion.
-  torch::Tensor step(const c10::Dict<std::string, torch::Tensor>& obs) {
-    const torch::Tensor first_b = torch::full({1}, first, torch::kBool);
-    std::vector<c10::IValue> in =
-        baseline ? std::vector<c10::IValue>{obs, torch::full({1}, reward),
-                                            torch::full({1}, episode_start, torch::kBool), first_b, state}
-                 : std::vector<c10::IValue>{obs, uses_prev ? c10::IValue(prev) : c10::IValue(), first_b, state};
-    const c10::IValue out = cec::runner::call_method(module, path, "forward", std::move(in));
-    if (!out.isTuple() || out.toTupleRef().elements().size() != 2 || !out.toTupleRef().elements()[0].isTensor())
-      cec::fail_input(path, "forward", "an (action tensor, state) tuple", "a value of type " + out.tagKind());
-    state = out.toTupleRef().elements()[1];
-    first = false;
-    episode_start = false;
-    return out.toTupleRef().elements()[0].toTensor();
-  }
-};
-
 // The env the policy's observation spec asks for: a maze task (its rgb/symbolic keys set the
 // view) or Lift/Can (cameras when the policy reads images).
 std::unique_ptr<cec::envs::Env> make_env(const PolicySpec& spec, const std::string& path, const cec::core::Args& args) {
@@ -146,8 +114,7 @@ std::vector<EpisodeResult> run_episodes(torch::jit::Module& m, const PolicySpec&
                       shape_str(spec.shapes[i]) + " " + spec.dtypes[i]);
     fields.push_back(f);
   }
-  Stepper stepper{m, cec::runner::call_method(m, path, "initial_state", {int64_t{1}}),
-                  torch::full({1}, -1, torch::kInt64), true, spec.uses_prev_action, spec.baseline, 0.0f, true, path};
+  cec::runner::Stepper stepper(m, spec, path);
   std::vector<EpisodeResult> results;
   for (int64_t e = 0; e < episodes; ++e) {
     cec::envs::EpisodeConfig cfg;
