@@ -10,6 +10,13 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Unity builds: every library, the CLI and each test binary compile as one translation unit per
+# target (CMake's UNITY_BUILD, batch = the whole target), which instantiates LibTorch's templates
+# once per target instead of once per file: docs/building.md has the measured build times.
+# -DCEC_UNITY_BUILD=OFF compiles file by file (e.g. to check that every file includes what it uses).
+option(CEC_UNITY_BUILD "Compile each target as one unity translation unit" ON)
+set(CMAKE_UNITY_BUILD ${CEC_UNITY_BUILD})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 0)
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
@@ -51,7 +58,7 @@ protobuf_generate(TARGET cec_core LANGUAGE cpp PROTOS ${CMAKE_SOURCE_DIR}/cec/co
                   IMPORT_DIRS ${CMAKE_SOURCE_DIR} PROTOC_OUT_DIR ${CMAKE_BINARY_DIR}/proto)
 target_include_directories(cec_core PRIVATE ${CMAKE_BINARY_DIR}/proto ${CMAKE_BINARY_DIR}/generated)
 set_source_files_properties(${CMAKE_BINARY_DIR}/proto/cec/core/tensorboard_event.pb.cc PROPERTIES
-                            SKIP_PRECOMPILE_HEADERS ON)
+                            SKIP_PRECOMPILE_HEADERS ON SKIP_UNITY_BUILD_INCLUSION ON)
 cec_library(cec_dist     cec/dist    cec_core ${GLOO_LIB})
 cec_library(cec_io       cec/io      cec_core ${HDF5_C_LIBRARIES} INCLUDES ${HDF5_C_INCLUDE_DIRS})
 cec_library(cec_models   models      cec_core)

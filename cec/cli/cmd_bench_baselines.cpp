@@ -15,7 +15,7 @@
 
 namespace {
 
-const char* kHelp = R"(cec bench baselines CONFIG... [--steps 50] [--warmup 5] [key.sub=value ...]
+const char* kBenchBaselinesHelp = R"(cec bench baselines CONFIG... [--steps 50] [--warmup 5] [key.sub=value ...]
 
 For each baseline training config (method dt, at, bc_rnn, bcq or cql; e.g.
 scripts/configs/train_bcq_lift.yaml), loads its data, builds the method with its options and times
@@ -24,7 +24,7 @@ JSON line per config: method, threads, samples per update (transitions, window s
 steps), updates/s, samples/s, and the data size. Overrides apply to every config.
 CEC_THREADS sets the thread count.)";
 
-int run(const std::vector<std::string>& argv) {
+int run_bench_baselines(const std::vector<std::string>& argv) {
   cec::core::Args args(argv);
   args.allow_only({"--steps", "--warmup"});
   const long long steps = args.get_int("--steps", 50), warmup = args.get_int("--warmup", 5);
@@ -72,4 +72,4 @@ int run(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-CEC_COMMAND("bench baselines", "training throughput of DT, AT, BC-RNN, BCQ and CQL (samples/s)", kHelp, run);
+CEC_COMMAND("bench baselines", "training throughput of DT, AT, BC-RNN, BCQ and CQL (samples/s)", kBenchBaselinesHelp, run_bench_baselines);

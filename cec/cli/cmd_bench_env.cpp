@@ -25,7 +25,7 @@ double thread_cpu_seconds() {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-int run(const std::vector<std::string>& argv) {
+int run_bench_env(const std::vector<std::string>& argv) {
   const cec::core::Args args(argv);
   args.allow_only({"--steps", "--height", "--width", "--vector", "--threads", "--task"});
   const int64_t steps = args.get_int("--steps", 20000);
@@ -98,4 +98,4 @@ CEC_COMMAND("bench env", "steps/s of the maze tasks (RGB 72x96 and symbolic view
             "steps_per_sec_per_core divides by the thread's CPU time (robust on a shared machine);\n"
             "steps_per_sec_wall by elapsed time.\n"
             "--vector N also times a VectorEnv of N envs on T threads.",
-            run);
+            run_bench_env);

@@ -28,12 +28,12 @@ double cpu_now() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-struct Timing {
+struct ExportTiming {
   double wall_s, cpu_s;
 };
 
 template <class F>
-Timing time_steps(int64_t steps, F&& step) {
+ExportTiming time_steps(int64_t steps, F&& step) {
   for (int i = 0; i < 5; ++i) step();  // warm-up: allocator, weight copies, the JIT's profiling runs
   const auto w0 = std::chrono::steady_clock::now();
   const double c0 = cpu_now();
@@ -74,21 +74,21 @@ int run_bench_export(const std::vector<std::string>& argv) {
   const torch::Tensor first = torch::zeros({1}, torch::kBool);
   cec::core::Rng rng(0);
 
-  const Timing native = time_steps(steps, [&] {
+  const ExportTiming native = time_steps(steps, [&] {
     policy->act(obs, prev_on ? prev : torch::Tensor(), first, native_state, /*deterministic=*/true, &rng);
   });
-  const Timing exported = time_steps(steps, [&] {
+  const ExportTiming exported = time_steps(steps, [&] {
     auto out = module.forward({obs_dict, prev_on ? c10::IValue(prev) : c10::IValue(), first, export_state}).toTuple();
     export_state = out->elements()[1];
   });
   c10::IValue inplace_state = cec::exporting::to_state_dict(native_state.txl.clone());
-  const Timing inplace = time_steps(steps, [&] {
+  const ExportTiming inplace = time_steps(steps, [&] {
     auto out = module.get_method("step_inplace")({obs_dict, prev_on ? c10::IValue(prev) : c10::IValue(), first, inplace_state})
                    .toTuple();
     inplace_state = out->elements()[1];
   });
   const auto& t = policy->options().txl();
-  auto line = [&](const std::string& path, const Timing& tm) {
+  auto line = [&](const std::string& path, const ExportTiming& tm) {
     cec::core::JsonLine j;
     j.add("bench", "export").add("figure", "step_ms").add("preset", preset).add("path", path).add("batch", 1);
     j.add("memory_slots", t.max_len()).add("hidden", t.hidden()).add("layers", t.layers());

@@ -20,7 +20,7 @@
 
 namespace {
 
-const char* kHelp = R"(cec bench loader [--gb 0.5] [--dir /tmp] [--cache-fraction 0.25] [--batches 12]
+const char* kBenchLoaderHelp = R"(cec bench loader [--gb 0.5] [--dir /tmp] [--cache-fraction 0.25] [--batches 12]
                  [--threads 1,2] [--chunk-len 500] [--batch-size 4] [--levels 9] [--keep]
 
 Writes a synthetic episode store of --gb gigabytes of 72x96x3 uint8 observations (episodes of 60-160
@@ -56,7 +56,7 @@ std::vector<int64_t> parse_list(const std::string& s) {
   return out;
 }
 
-int run(const std::vector<std::string>& argv) {
+int run_bench_loader(const std::vector<std::string>& argv) {
   cec::core::Args args(argv, {"--keep"});
   args.allow_only({"--gb", "--dir", "--cache-fraction", "--batches", "--threads", "--chunk-len", "--batch-size",
                    "--levels", "--keep"});
@@ -198,4 +198,4 @@ int run(const std::vector<std::string>& argv) {
 }  // namespace
 
 CEC_COMMAND("bench loader", "sequences/s and peak RSS of the sequence loader on a store larger than its cache",
-            kHelp, run);
+            kBenchLoaderHelp, run_bench_loader);

@@ -14,7 +14,7 @@ namespace {
 using namespace cec::envs::manip;
 using Clock = std::chrono::steady_clock;
 
-int run(const std::vector<std::string>& argv) {
+int run_bench_manip(const std::vector<std::string>& argv) {
   const cec::core::Args args(argv);
   args.allow_only({"--steps", "--task"});
   const int64_t steps = args.get_int("--steps", 1000);
@@ -60,4 +60,4 @@ int run(const std::vector<std::string>& argv) {
 }  // namespace
 
 CEC_COMMAND("bench manip", "control steps/s of the manipulation tasks, low-dim and with cameras",
-            "usage: cec bench manip [--steps 1000] [--task lift|can]\n", run);
+            "usage: cec bench manip [--steps 1000] [--task lift|can]\n", run_bench_manip);

@@ -16,7 +16,7 @@
 
 namespace {
 
-const char* kHelp = R"(cec bench ppo [--frames N] [--rgb-frames N] [--curve-frames N] [--out DIR] [--env-threads K]
+const char* kBenchPpoHelp = R"(cec bench ppo [--frames N] [--rgb-frames N] [--curve-frames N] [--out DIR] [--env-threads K]
 
 Prints one JSON line per figure:
   ppo_fps (symbolic and rgb): frames/s of `cec collect ppo` end to end on goal_maze 5 rooms
@@ -107,7 +107,7 @@ void curve(int64_t frames, const std::string& dir, int env_threads) {
   std::printf("%s\n", j.str().c_str());
 }
 
-int run(const std::vector<std::string>& argv) {
+int run_bench_ppo(const std::vector<std::string>& argv) {
   cec::core::Args args(argv);
   args.allow_only({"--frames", "--rgb-frames", "--curve-frames", "--out", "--env-threads"});
   const std::string out = args.get("--out", "runs/bench_ppo");
@@ -121,4 +121,4 @@ int run(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-CEC_COMMAND("bench ppo", "PPO collection frames/s (symbolic, RGB) and a goal_maze learning curve", kHelp, run);
+CEC_COMMAND("bench ppo", "PPO collection frames/s (symbolic, RGB) and a goal_maze learning curve", kBenchPpoHelp, run_bench_ppo);

@@ -58,7 +58,7 @@ struct Timer {
   double cpu() const { return cpu_now() - cpu0; }
 };
 
-struct Timing {
+struct TxlTiming {
   double wall_s, cpu_s;
   double median_wall_s = 0;  // of one repetition (train: one iteration)
 };
@@ -84,7 +84,7 @@ struct DpTiming {
   double median_wait_s = 0;  // gradient all-reduce not hidden behind backward, per step
 };
 
-Timing train_time(const Preset& p, TransformerXL& model, int64_t iters, cec::dist::GradientSync* sync = nullptr,
+TxlTiming train_time(const Preset& p, TransformerXL& model, int64_t iters, cec::dist::GradientSync* sync = nullptr,
                   int64_t batch = 0, DpTiming* dp = nullptr) {
   const auto& o = p.options;
   const int64_t B = batch > 0 ? batch : p.batch;
@@ -125,7 +125,7 @@ Timing train_time(const Preset& p, TransformerXL& model, int64_t iters, cec::dis
 }
 
 // Time of `steps` step() calls at `batch` rows after the memory was filled.
-Timing step_time(const Preset& p, TransformerXL& model, int64_t batch, int64_t steps) {
+TxlTiming step_time(const Preset& p, TransformerXL& model, int64_t batch, int64_t steps) {
   const auto& o = p.options;
   torch::NoGradGuard no_grad;
   TxlState state = model->initial_state(batch);
@@ -156,7 +156,7 @@ int dp_rank(const Preset& p, int64_t iters, const std::shared_ptr<cec::dist::Gro
   TransformerXL model(p.options);
   cec::dist::GradientSync sync(shared, model->parameters(), int64_t(4) << 20);
   DpTiming dp;
-  const Timing t = train_time(p, model, iters, &sync, local, &dp);
+  const TxlTiming t = train_time(p, model, iters, &sync, local, &dp);
   // The all-reduce of every gradient alone (no backward to hide behind), per step.
   int64_t numel = 0;
   for (const auto& q : model->parameters()) numel += q.numel();
@@ -212,7 +212,7 @@ int run_bench_txl(const std::vector<std::string>& argv) {
     torch::set_num_threads(static_cast<int>(ranks));
     torch::manual_seed(0);
     TransformerXL model(p.options);
-    const Timing t = train_time(p, model, iters);
+    const TxlTiming t = train_time(p, model, iters);
     const double tokens = static_cast<double>(p.batch * p.chunks * p.options.context_len());
     const double single = tokens / t.median_wall_s;
     std::printf("%s\n", base_line(p, "train_tokens_per_s", p.batch).add("ranks", int64_t(1)).add("chunks", p.chunks)
@@ -239,7 +239,7 @@ int run_bench_txl(const std::vector<std::string>& argv) {
   torch::manual_seed(0);
   TransformerXL model(p.options);
   if (figure == "all" || figure == "train") {
-    const Timing t = train_time(p, model, iters);
+    const TxlTiming t = train_time(p, model, iters);
     const double tokens_per_iter = static_cast<double>(p.batch * p.chunks * p.options.context_len());
     // value: at the median iteration time (robust to other tenants of a shared VM); mean_value:
     // over the whole timed region.
@@ -250,13 +250,13 @@ int run_bench_txl(const std::vector<std::string>& argv) {
                             .add("wall_s", t.wall_s).add("cpu_s", t.cpu_s).str().c_str());
   }
   if (figure == "all" || figure == "step") {
-    const Timing t = step_time(p, model, 1, steps);
+    const TxlTiming t = step_time(p, model, 1, steps);
     std::printf("%s\n", base_line(p, "infer_ms_per_step", 1).add("steps", steps).add("value", t.wall_s * 1e3 / steps)
                             .add("wall_s", t.wall_s).add("cpu_s", t.cpu_s).str().c_str());
   }
   if (figure == "all" || figure == "batched") {
     const int64_t batch = 20, n = std::max<int64_t>(10, steps / 10);
-    const Timing t = step_time(p, model, batch, n);
+    const TxlTiming t = step_time(p, model, batch, n);
     std::printf("%s\n", base_line(p, "batched_steps_per_s", batch)
                             .add("steps", n).add("value", static_cast<double>(batch * n) / t.wall_s)
                             .add("wall_s", t.wall_s).add("cpu_s", t.cpu_s).str().c_str());

@@ -18,7 +18,7 @@ namespace {
 
 using namespace cec::envs::manip;
 
-const char* kHelp =
+const char* kCollectDemosHelp =
     "usage: cec collect demos TASK --out FILE.hdf5 [--n 300] [--images] [--seed 0]\n"
     "                         [--max-steps 500] [--valid-fraction 0.1]\n"
     "  TASK            lift or can\n"
@@ -109,7 +109,7 @@ std::vector<std::string> intersect(const std::vector<std::string>& a,
   return out;
 }
 
-int run(const std::vector<std::string>& argv) {
+int run_collect_demos(const std::vector<std::string>& argv) {
   const cec::core::Args args(argv, {"--images"});
   args.allow_only({"--out", "--n", "--images", "--seed", "--max-steps", "--valid-fraction"});
   const Task task = task_from_name(args.positional(0, "TASK"), "cec collect demos");
@@ -205,4 +205,4 @@ int run(const std::vector<std::string>& argv) {
 }  // namespace
 
 CEC_COMMAND("collect demos", "scripted multi-operator demos of Lift or Can as a RoboMimic file",
-            kHelp, run);
+            kCollectDemosHelp, run_collect_demos);

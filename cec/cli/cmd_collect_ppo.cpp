@@ -15,7 +15,7 @@
 
 namespace {
 
-const char* kHelp = R"(cec collect ppo CONFIG [key=value ...] [--out DIR] [--resume]
+const char* kCollectPpoHelp = R"(cec collect ppo CONFIG [key=value ...] [--out DIR] [--resume]
 
 Trains a PPO agent (encoder -> GRU -> actor/critic) on the maze task of CONFIG and records every
 episode it finishes while learning, with its learning stage (update index, frames), task,
@@ -35,7 +35,7 @@ Writes DIR/config.yaml, DIR/episodes/ (episode store), DIR/checkpoint.pt (traini
 DIR/policy_level<i>.pt after each level, DIR/policy_final.pt (the RL oracle, or the curriculum RL
 oracle when levels are set), DIR/metrics.csv and DIR/learning_curve.png.)";
 
-int run(const std::vector<std::string>& argv) {
+int run_collect_ppo(const std::vector<std::string>& argv) {
   cec::core::Args args(argv, {"--resume", "--help"});
   args.allow_only({"--resume", "--out", "--help"});
   const std::string config = args.positional(0, "CONFIG (a scripts/configs/ppo_*.yaml file)");
@@ -81,5 +81,5 @@ int run(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-CEC_COMMAND("collect ppo", "train PPO source agents on a maze task and record every episode they play", kHelp,
-            run);
+CEC_COMMAND("collect ppo", "train PPO source agents on a maze task and record every episode they play", kCollectPpoHelp,
+            run_collect_ppo);

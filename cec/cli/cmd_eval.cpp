@@ -18,7 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* kHelp =
+const char* kEvalHelp =
     "cec eval CONFIG --checkpoint PATH [--all-checkpoints] [--video FILE.mp4] [key.sub=value ...]\n"
     "\n"
     "Evaluates a policy with memory carried across the test episodes of each run (docs/evaluation.md).\n"
@@ -113,4 +113,4 @@ int run_eval(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-CEC_COMMAND("eval", "evaluate a trained policy or RL oracle (memory across episodes)", kHelp, run_eval);
+CEC_COMMAND("eval", "evaluate a trained policy or RL oracle (memory across episodes)", kEvalHelp, run_eval);

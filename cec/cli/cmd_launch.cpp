@@ -6,7 +6,7 @@
 
 namespace {
 
-const char* kHelp =
+const char* kLaunchHelp =
     "cec launch --nproc N [--nnodes M --node-rank R] [--master-addr HOST] [--master-port PORT] [--grace S] -- CMD...\n"
     "\n"
     "Starts N processes running CMD with WORLD_SIZE, RANK, LOCAL_RANK, LOCAL_WORLD_SIZE, MASTER_ADDR\n"
@@ -52,4 +52,4 @@ int run_launch(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-CEC_COMMAND("launch", "run a command as the N local ranks of a data-parallel job", kHelp, run_launch);
+CEC_COMMAND("launch", "run a command as the N local ranks of a data-parallel job", kLaunchHelp, run_launch);

@@ -211,7 +211,7 @@ struct QuickstartConfig {
   }
 };
 
-const char* kHelp =
+const char* kQuickstartHelp =
     "cec quickstart [CONFIG] [key.sub=value ...]\n"
     "\n"
     "Runs the whole pipeline on the goal maze at CPU scale (docs/quickstart.md), with the embedded\n"
@@ -754,5 +754,5 @@ int run_quickstart(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-CEC_COMMAND("quickstart", "the main job: a small end-to-end CEC experiment on the goal maze (CPU scale)", kHelp,
+CEC_COMMAND("quickstart", "the main job: a small end-to-end CEC experiment on the goal maze (CPU scale)", kQuickstartHelp,
             run_quickstart);

@@ -13,7 +13,7 @@
 
 namespace {
 
-const char* kHelp =
+const char* kReportHelp =
     "cec report RUN_DIRS... [--paper TABLE] [--out DIR] [--rename 'OLD=NEW' ...]\n"
     "\n"
     "Merges evaluation summaries into one table (docs/evaluation.md, \"Tables: cec report\").\n"
@@ -71,4 +71,4 @@ int run_report(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-CEC_COMMAND("report", "merge evaluation summaries into the paper's tables (markdown + PNG)", kHelp, run_report);
+CEC_COMMAND("report", "merge evaluation summaries into the paper's tables (markdown + PNG)", kReportHelp, run_report);

@@ -13,7 +13,7 @@
 
 namespace {
 
-const char* kHelp =
+const char* kTrainHelp =
     "cec train CONFIG [key.sub=value ...] [--resume]\n"
     "\n"
     "Trains a CEC policy on curricular sequences (docs/training.md), or with `method: dt|at|bc_rnn|bcq|cql`\n"
@@ -71,4 +71,4 @@ int run_train(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-CEC_COMMAND("train", "train a CEC policy or a baseline (DT, AT, BC-RNN, BCQ, CQL)", kHelp, run_train);
+CEC_COMMAND("train", "train a CEC policy or a baseline (DT, AT, BC-RNN, BCQ, CQL)", kTrainHelp, run_train);

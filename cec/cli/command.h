@@ -28,4 +28,4 @@ struct Registrar {
 #define CEC_CLI_CONCAT(a, b) CEC_CLI_CONCAT2(a, b)
 // CEC_COMMAND("bench txl", "one-line summary", "usage text", [](const std::vector<std::string>& a) {...});
 #define CEC_COMMAND(name, summary, help, fn) \
-  static ::cec::cli::Registrar CEC_CLI_CONCAT(cec_cmd_registrar_, __LINE__)(name, summary, help, fn)
+  static ::cec::cli::Registrar CEC_CLI_CONCAT(cec_cmd_registrar_, __COUNTER__)(name, summary, help, fn)

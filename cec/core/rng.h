@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace cec::core {
 
@@ -28,5 +30,12 @@ class Rng {
  private:
   std::mt19937_64 engine_;
 };
+
+// Fisher-Yates shuffle drawing uniform_int(0, i) for i = n-1 .. 1 (the stream the maze generators'
+// layouts and palettes are fixed to).
+template <class T>
+void shuffle(std::vector<T>& v, Rng& rng) {
+  for (int64_t i = static_cast<int64_t>(v.size()) - 1; i > 0; --i) std::swap(v[i], v[rng.uniform_int(0, i)]);
+}
 
 }  // namespace cec::core

@@ -32,4 +32,13 @@ std::string shape_str(const std::vector<int64_t>& shape) {
   return s + "]";
 }
 
+bool is_float(torch::ScalarType dtype) {
+  return dtype == torch::kFloat32 || dtype == torch::kFloat64 || dtype == torch::kFloat16;
+}
+
+std::string tensor_desc(const torch::Tensor& t) {
+  if (!t.defined()) return "nothing";
+  return dtype_name(t.scalar_type()) + " " + shape_str(t.sizes().vec());
+}
+
 }  // namespace cec::io

@@ -24,5 +24,9 @@ struct ArraySpec {
 std::string dtype_name(torch::ScalarType dtype);
 // "[T,72,96,3]"-style text for a full tensor shape.
 std::string shape_str(const std::vector<int64_t>& shape);
+// float16, float32 or float64.
+bool is_float(torch::ScalarType dtype);
+// "float32 [T,9]" of a tensor, "nothing" when undefined (the "found" part of input errors).
+std::string tensor_desc(const torch::Tensor& t);
 
 }  // namespace cec::io

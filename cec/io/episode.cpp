@@ -12,8 +12,6 @@ namespace cec::io {
 
 namespace {
 
-bool is_float(torch::ScalarType t) { return t == torch::kFloat32 || t == torch::kFloat64 || t == torch::kFloat16; }
-
 bool storable(torch::ScalarType t) {
   switch (t) {
     case torch::kUInt8: case torch::kInt8: case torch::kInt16: case torch::kInt32:
@@ -22,11 +20,6 @@ bool storable(torch::ScalarType t) {
     default:
       return false;
   }
-}
-
-std::string tensor_desc(const torch::Tensor& t) {
-  if (!t.defined()) return "nothing";
-  return dtype_name(t.scalar_type()) + " " + shape_str(t.sizes().vec());
 }
 
 }  // namespace

@@ -22,14 +22,7 @@ namespace cec::io {
 
 namespace {
 
-bool is_float(torch::ScalarType t) { return t == torch::kFloat32 || t == torch::kFloat64 || t == torch::kFloat16; }
-
 bool is_image(const ArraySpec& s) { return s.dtype == torch::kUInt8 && s.shape.size() == 3; }
-
-std::string tensor_desc(const torch::Tensor& t) {
-  if (!t.defined()) return "nothing";
-  return dtype_name(t.scalar_type()) + " " + shape_str(t.sizes().vec());
-}
 
 // Demo number of "demo_N", or -1.
 int64_t demo_number(const std::string& name) {

@@ -5,13 +5,12 @@
 
 namespace cec::train {
 
-namespace {
 std::string sources_text(const data::Batch& batch) {
   std::string s;
-  for (const auto& src : batch.sources) s += (s.empty() ? "" : "; ") + src;
+  for (size_t i = 0; i < batch.sources.size(); ++i)
+    s += (i ? "; " : "") + std::string("[") + std::to_string(i) + "] " + batch.sources[i];
   return s.empty() ? "(no sources recorded)" : s;
 }
-}  // namespace
 
 void check_batch(const data::Batch& batch) {
   auto fail = [&](const std::string& what) {

@@ -17,6 +17,9 @@ namespace cec::train {
 // earlier episode reaches the policy.
 std::pair<torch::Tensor, torch::Tensor> isolate_episodes(const data::Batch& batch);
 
+// "[0] src; [1] src; ...": the batch's sources, for error messages.
+std::string sources_text(const data::Batch& batch);
+
 // Fails (cec::Error naming the batch's sources) unless every field has the shapes of the Batch
 // contract and the steps are a whole number of chunks.
 void check_batch(const data::Batch& batch);

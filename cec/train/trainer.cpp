@@ -18,13 +18,6 @@
 namespace cec::train {
 
 namespace {
-std::string sources_text(const data::Batch& batch) {
-  std::string s;
-  for (size_t i = 0; i < batch.sources.size(); ++i)
-    s += (i ? "; " : "") + std::string("[") + std::to_string(i) + "] " + batch.sources[i];
-  return s.empty() ? "(no sources recorded)" : s;
-}
-
 void set_lr(torch::optim::Optimizer& opt, double lr) {
   for (auto& group : opt.param_groups()) group.options().set_lr(lr);
 }

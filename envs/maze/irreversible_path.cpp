@@ -13,8 +13,6 @@ namespace cec::envs::maze {
 
 namespace {
 
-constexpr std::array<std::array<int, 2>, 4> kDirs{{{1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
-
 struct Layout {
   int n;
   std::vector<int> parent;  // -2: no platform; -1: root (start)

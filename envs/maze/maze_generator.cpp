@@ -13,8 +13,6 @@ namespace cec::envs::maze {
 
 namespace {
 
-constexpr std::array<std::array<int, 2>, 4> kDirs{{{1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
-
 struct UnionFind {
   std::vector<int> parent;
   explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
@@ -26,11 +24,6 @@ struct UnionFind {
     return true;
   }
 };
-
-template <class T>
-void shuffle(std::vector<T>& v, core::Rng& rng) {
-  for (int64_t i = static_cast<int64_t>(v.size()) - 1; i > 0; --i) std::swap(v[i], v[rng.uniform_int(0, i)]);
-}
 
 bool place_rooms(int side, int n, int size, core::Rng& rng, std::vector<Room>& rooms) {
   rooms.clear();
@@ -222,7 +215,7 @@ GeneratedMaze generate_maze(const MazeGenOptions& o, core::Rng& rng) {
         if (a != b) connectors.push_back({x, y, a, b});
       }
     }
-  shuffle(connectors, rng);
+  core::shuffle(connectors, rng);
   UnionFind uf(ncomp);
   for (const auto& c : connectors) {
     if (uf.unite(c.a, c.b) || rng.bernoulli(o.extra_connection_probability)) g.at(c.x, c.y) = kFloor;
@@ -271,7 +264,7 @@ GeneratedMaze generate_maze(const MazeGenOptions& o, core::Rng& rng) {
   for (const auto& r : rooms) {
     std::vector<int> cells(static_cast<size_t>(r.w) * r.h);
     std::iota(cells.begin(), cells.end(), 0);
-    shuffle(cells, rng);
+    core::shuffle(cells, rng);
     for (int y = r.y; y < r.y + r.h; ++y)
       for (int x = r.x; x < r.x + r.w; ++x) g.var(x, y) = r.region;
     g.at(r.x + cells[0] % r.w, r.y + cells[0] / r.w) = kGoal;

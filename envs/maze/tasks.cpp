@@ -22,15 +22,10 @@ std::string fmt(double v) {
   return s.str();
 }
 
-template <class T>
-void shuffle(std::vector<T>& v, core::Rng& rng) {
-  for (int64_t i = static_cast<int64_t>(v.size()) - 1; i > 0; --i) std::swap(v[i], v[rng.uniform_int(0, i)]);
-}
-
 std::array<Rgb, 64> shuffled_palette(core::Rng& rng) {
   const auto base = base_palette();
   std::vector<Rgb> v(base.begin(), base.end());
-  shuffle(v, rng);
+  core::shuffle(v, rng);
   std::array<Rgb, 64> out;
   std::copy(v.begin(), v.end(), out.begin());
   return out;

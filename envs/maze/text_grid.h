@@ -2,6 +2,7 @@
 // (walls, floor, doors, spawn/goal candidates) and a variation layer (region letters or platform
 // heights). Generators write it, the world, renderers and oracle read it, tests print it.
 #pragma once
+#include <array>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,8 @@ inline constexpr char kClosedDoor = 'X';  // closed door: solid like a wall
 // Variation layer: '.' none; 'A'..'Z','a'..'z' region of a floor cell (rooms, corridor segments);
 // '0'..'9' platform height (irreversible path).
 inline constexpr char kNoVariation = '.';
+// The four grid neighbours (dx, dy): +x, -x, +y, -y.
+inline constexpr std::array<std::array<int, 2>, 4> kDirs{{{1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
 
 struct TextGrid {
   int width = 0, height = 0;

@@ -18,11 +18,10 @@ namespace {
 using cec::test::kToyKey;
 using cec::test::make_traj;
 using cec::test::toy_obs;
-const char* const kKey = kToyKey;
 
 AtOptions tiny_at() {
   AtOptions o;
-  o.model.observations = {cec::models::ObsKeySpec{kKey, {3, 3, 3}, "uint8"}};
+  o.model.observations = {cec::models::ObsKeySpec{kToyKey, {3, 3, 3}, "uint8"}};
   o.model.encoder = "symbolic";
   o.model.symbolic.view("raw").channels({4});
   o.model.n_actions = 3;
@@ -50,12 +49,12 @@ TEST_CASE("at chain: sorted by return, R* - reward so far, d at the ends, chain 
   // Returns 2, 0, 1 with lengths 2, 3, 1.
   std::vector<Trajectory> data{make_traj({1, 1}, rng), make_traj({0, 0, 0}, rng), make_traj({1}, rng)};
   ChainOptions chain;
-  const auto b = at_batch(data, {{0, 1, 2}, {1, 2}}, kKey, chain);
+  const auto b = at_batch(data, {{0, 1, 2}, {1, 2}}, kToyKey, chain);
   const auto& s = b.steps;
   REQUIRE(s.actions.sizes() == torch::IntArrayRef({2, 6}));
   // Chain 0 is trajectory 1 (G 0), 2 (G 1), 0 (G 2); R* = 2.
   REQUIRE(torch::equal(s.actions[0], torch::cat({data[1].actions, data[2].actions, data[0].actions})));
-  REQUIRE(torch::equal(s.obs.at(kKey)[0], torch::cat({data[1].obs.at(kKey), data[2].obs.at(kKey), data[0].obs.at(kKey)})));
+  REQUIRE(torch::equal(s.obs.at(kToyKey)[0], torch::cat({data[1].obs.at(kToyKey), data[2].obs.at(kToyKey), data[0].obs.at(kToyKey)})));
   REQUIRE(torch::equal(s.rewards[0], floats({0, 0, 0, 1, 1, 1})));
   REQUIRE(torch::equal(s.returns[0], floats({2, 2, 2, 2, 2, 1})));
   REQUIRE(torch::equal(s.dones[0], longs({0, 0, 0, 0, 0, 1})));
@@ -69,12 +68,12 @@ TEST_CASE("at chain: sorted by return, R* - reward so far, d at the ends, chain 
   REQUIRE(torch::equal(b.loss_mask[1], torch::tensor({false, false, false, true, false, false})));
 
   chain.timesteps = "episode";
-  const auto e = at_batch(data, {{0, 1, 2}}, kKey, chain);
+  const auto e = at_batch(data, {{0, 1, 2}}, kToyKey, chain);
   REQUIRE(torch::equal(e.steps.timesteps[0], longs({0, 1, 2, 0, 0, 1})));
 
   // Ties keep data order (stable) and every trajectory at R* is marked complete.
   std::vector<Trajectory> tied{make_traj({1, 0}, rng), make_traj({0.5f, 0.5f, 0}, rng), make_traj({0}, rng)};
-  const auto t = at_batch(tied, {{0, 1, 2}}, kKey, ChainOptions{});
+  const auto t = at_batch(tied, {{0, 1, 2}}, kToyKey, ChainOptions{});
   REQUIRE(torch::equal(t.steps.actions[0], torch::cat({tied[2].actions, tied[0].actions, tied[1].actions})));
   REQUIRE(torch::equal(t.steps.dones[0], longs({0, 0, 1, 0, 0, 1})));
   REQUIRE(torch::equal(t.steps.returns[0], floats({1, 1, 0, 1, 0.5f, 0})));
@@ -114,8 +113,8 @@ TEST_CASE("at chain sampling: n consecutive trajectories of one level, n clamped
   REQUIRE(seen_n0 == std::set<int64_t>{1, 2, 3, 4});
   o.episodes_min = o.episodes_max = 2;
   cec::core::Rng r1(4), r2(4);
-  const auto x = sample_at_batch(data, 3, kKey, o, r1);
-  const auto y = sample_at_batch(data, 3, kKey, o, r2);
+  const auto x = sample_at_batch(data, 3, kToyKey, o, r1);
+  const auto y = sample_at_batch(data, 3, kToyKey, o, r2);
   REQUIRE(torch::equal(x.steps.actions, y.steps.actions));
 
   data.push_back(make_traj({0}, rng, 10));  // level 10 again after 11 and 12
@@ -132,7 +131,7 @@ TEST_CASE("at layout: 5 tokens per step, logits_t see R_t, s_t and (a, r, d)_{<t
   auto model = as_at(algo).model();
   model->eval();
   torch::NoGradGuard no_grad;
-  const auto steps = at_batch(data, {{0, 1}}, kKey, ChainOptions{}).steps;
+  const auto steps = at_batch(data, {{0, 1}}, kToyKey, ChainOptions{}).steps;
   const auto logits = model->forward(steps);
   const auto [tokens, mask] = model->step_tokens(steps);
   const auto& t = steps.timesteps;
@@ -165,7 +164,7 @@ TEST_CASE("at layout: 5 tokens per step, logits_t see R_t, s_t and (a, r, d)_{<t
   REQUIRE(changed(g, 2));
 
   // The loss counts the last trajectory's steps only.
-  const auto batch = at_batch(data, {{0, 1}}, kKey, ChainOptions{});
+  const auto batch = at_batch(data, {{0, 1}}, kToyKey, ChainOptions{});
   const double loss = masked_action_loss(logits, batch.steps.actions, batch.loss_mask).item<double>();
   double sum = 0;
   int n = 0;
@@ -208,7 +207,7 @@ TEST_CASE("at eval original: constant R, d = 1[return so far >= R], final triple
     int64_t prev_d = 0;
     for (int64_t t = 0; t < T; ++t) {
       const auto obs = torch::randint(0, 3, {1, 3, 3, 3}, torch::kByte);
-      const auto a = policy->act({{kKey, obs}}, torch::full({1}, t == 0, torch::kBool)).item<int64_t>();
+      const auto a = policy->act({{kToyKey, obs}}, torch::full({1}, t == 0, torch::kBool)).item<int64_t>();
       REQUIRE(at.last_return_token(0) == Approx(target));
       REQUIRE(at.last_timestep(0) == t);
       if (e < 2) {  // no episode has left the context yet: the stream is exactly what was fed
@@ -218,7 +217,7 @@ TEST_CASE("at eval original: constant R, d = 1[return so far >= R], final triple
           stream.push_back(model->embed_dones(torch::full({1, 1}, prev_d, torch::kLong), t11(t - 1)));
         }
         stream.push_back(model->embed_returns(torch::full({1, 1}, static_cast<float>(target)), t11(t)));
-        stream.push_back(model->embed_states(model->state_features({{kKey, obs.unsqueeze(1)}}), t11(t)));
+        stream.push_back(model->embed_states(model->state_features({{kToyKey, obs.unsqueeze(1)}}), t11(t)));
         const auto tokens = torch::cat(stream, 1);
         REQUIRE(at.cache_length(0) == tokens.size(1));
         const auto h = model->transform(tokens, torch::ones({1, tokens.size(1)}, torch::kBool)).hidden_blw;
@@ -235,7 +234,7 @@ TEST_CASE("at eval original: constant R, d = 1[return so far >= R], final triple
     const std::vector<std::vector<int64_t>> kept{{12}, {12, 7}, {7, 17}, {17, 2}};
     REQUIRE(at.context_episode_tokens(0) == kept[e]);
   }
-  policy->act({{kKey, torch::zeros({1, 3, 3, 3}, torch::kByte)}}, torch::ones({1}, torch::kBool));
+  policy->act({{kToyKey, torch::zeros({1, 3, 3, 3}, torch::kByte)}}, torch::ones({1}, torch::kBool));
   REQUIRE(at.cache_length(0) == 17 + 2 + 2);
 }
 
@@ -277,7 +276,7 @@ TEST_CASE("at eval fixed: R* - reward so far, final triples kept, chain timestep
       double got = 0;
       for (int64_t t = 0; t < T; ++t) {
         const auto obs = torch::randint(0, 3, {1, 3, 3, 3}, torch::kByte);
-        const auto a = policy->act({{kKey, obs}}, torch::full({1}, t == 0, torch::kBool)).item<int64_t>();
+        const auto a = policy->act({{kToyKey, obs}}, torch::full({1}, t == 0, torch::kBool)).item<int64_t>();
         const int64_t ts = timesteps == "chain" ? offset + t : t;
         REQUIRE(at.last_return_token(0) == Approx(target - got));
         REQUIRE(at.last_timestep(0) == ts);
@@ -297,7 +296,7 @@ TEST_CASE("at eval fixed: R* - reward so far, final triples kept, chain timestep
           done.push_back(st.done);
           tss.push_back(st.timestep);
         }
-        s.obs[kKey] = torch::stack(obs_all).unsqueeze(0);
+        s.obs[kToyKey] = torch::stack(obs_all).unsqueeze(0);
         s.returns = floats(ret).unsqueeze(0);
         s.rewards = floats(rew).unsqueeze(0);
         s.actions = longs(act).unsqueeze(0);
@@ -371,7 +370,7 @@ TEST_CASE("at learns a toy task: the loss falls and the greedy policy takes the 
     for (int64_t t = 0; t < 4; ++t) {
       auto want = torch::empty({2}, torch::kLong);
       for (int64_t r = 0; r < 2; ++r) want[r] = rng.uniform_int(0, 2);
-      const auto a = policy->act({{kKey, toy_obs(want, rng)}}, torch::full({2}, t == 0, torch::kBool));
+      const auto a = policy->act({{kToyKey, toy_obs(want, rng)}}, torch::full({2}, t == 0, torch::kBool));
       right += (a == want).sum().item<int>();
       total += 2;
       policy->observe(torch::full({2}, t == 3 ? 1.0f : 0.0f), torch::full({2}, t == 3, torch::kBool));

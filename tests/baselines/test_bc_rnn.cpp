@@ -16,7 +16,7 @@ namespace {
 
 // One mode and a zero evaluation scale: the low-noise action is exactly the mode's mean, so two
 // policies can be compared action for action whatever their generators drew.
-BcRnnOptions tiny() {
+BcRnnOptions tiny_bc_rnn() {
   BcRnnOptions o;
   o.observations = {{"x", {3}, "float32"}};
   o.action_dim = 2;
@@ -39,7 +39,7 @@ torch::Tensor act1(cec::eval::EvalPolicy& p, const torch::Tensor& obs, bool star
 }  // namespace
 
 TEST_CASE("bc_rnn evaluation resets the LSTM state at episode start and every seq_len steps", "[robomimic][bc_rnn]") {
-  BcRnn algo(tiny(), 1);
+  BcRnn algo(tiny_bc_rnn(), 1);
   const auto obs = random_obs(16, 3, 2);
   auto run = algo.make_eval_policy({});
   run->begin(1, 0);
@@ -64,7 +64,7 @@ TEST_CASE("bc_rnn evaluation resets the LSTM state at episode start and every se
 }
 
 TEST_CASE("bc_rnn runs of a batch keep their own episode step counters", "[robomimic][bc_rnn]") {
-  BcRnn algo(tiny(), 3);
+  BcRnn algo(tiny_bc_rnn(), 3);
   const auto obs0 = random_obs(12, 3, 4), obs1 = random_obs(12, 3, 5);
   auto batched = algo.make_eval_policy({});
   batched->begin(2, 0);
@@ -87,7 +87,7 @@ TEST_CASE("bc_rnn runs of a batch keep their own episode step counters", "[robom
 }
 
 TEST_CASE("a training window from a zero state is the evaluation's first seq_len steps", "[robomimic][bc_rnn]") {
-  BcRnn algo(tiny(), 5);
+  BcRnn algo(tiny_bc_rnn(), 5);
   const auto obs = random_obs(10, 3, 6);
   algo.net()->eval();
   torch::NoGradGuard no_grad;
@@ -110,7 +110,7 @@ TEST_CASE("bc_rnn imitates a deterministic demonstrator", "[robomimic][bc_rnn]")
     t.actions = demonstrator(t.obs["x"]);
     data.push_back(t);
   }
-  auto o = tiny();
+  auto o = tiny_bc_rnn();
   o.rnn_hidden = 32;
   o.gmm_modes = 5;
   o.eval_scale = 1e-4;
@@ -141,7 +141,7 @@ TEST_CASE("bc_rnn checkpoints restore the network and fail naming a missing or m
   std::vector<Trajectory> data(1);
   data[0].obs["x"] = random_obs(12, 3, 1);
   data[0].actions = torch::zeros({12, 2});
-  BcRnn a(tiny(), 1), b(tiny(), 2);
+  BcRnn a(tiny_bc_rnn(), 1), b(tiny_bc_rnn(), 2);
   cec::core::Rng rng(1);
   a.update(data, rng);
   torch::serialize::OutputArchive out;
@@ -164,7 +164,7 @@ TEST_CASE("bc_rnn checkpoints restore the network and fail naming a missing or m
   ein.load_from(es);
   CHECK_THROWS_WITH(b.load(ein), Catch::Contains("'net'"));
 
-  auto wide = tiny();
+  auto wide = tiny_bc_rnn();
   wide.rnn_hidden = 24;
   BcRnn c(wide, 1);
   std::stringstream again;
@@ -173,13 +173,13 @@ TEST_CASE("bc_rnn checkpoints restore the network and fail naming a missing or m
   in2.load_from(again);
   CHECK_THROWS_AS(c.load(in2), cec::Error);
 
-  auto bad = tiny();
+  auto bad = tiny_bc_rnn();
   bad.rnn_hidden = 0;
   CHECK_THROWS_WITH(make_bc_rnn(bad, 0), Catch::Contains("rnn_hidden"));
 }
 
 TEST_CASE("bc_rnn gmm_mode acts with the most likely mode's mean, without noise", "[robomimic][bc_rnn]") {
-  BcRnnOptions o = tiny();
+  BcRnnOptions o = tiny_bc_rnn();
   o.gmm_modes = 3;
   o.eval_scale = 0.5;  // low-noise sampling would be visibly noisy; the mode's mean is not
   BcRnn algo(o, 7);

@@ -16,7 +16,7 @@ using namespace cec::baselines::robomimic;
 
 namespace {
 
-BcqOptions tiny() {
+BcqOptions tiny_bcq() {
   BcqOptions o;
   o.observations = {{"x", {1}, "float32"}};
   o.action_dim = 1;
@@ -38,7 +38,7 @@ void set_linear(ObsMlp& q, double w_x, double w_a, double b) {
 
 TEST_CASE("bcq critic target mixes min and max over the ensemble, then takes the max over proposals",
           "[robomimic][bcq]") {
-  Bcq algo(tiny(), 1);
+  Bcq algo(tiny_bcq(), 1);
   auto& targets = algo.target_critics();
   set_linear(targets[0], 0.0, 2.0, 0.0);   // Q'_1 = 2a
   set_linear(targets[1], 1.0, -1.0, 0.5);  // Q'_2 = x - a + 0.5
@@ -54,7 +54,7 @@ TEST_CASE("bcq critic target mixes min and max over the ensemble, then takes the
 }
 
 TEST_CASE("bcq update regresses the critics on that target", "[robomimic][bcq]") {
-  auto o = tiny();
+  auto o = tiny_bcq();
   o.lr_vae = 1e-12;  // the VAE step must not move the proposals below
   Bcq algo(o, 2);
   // A decoder whose output ignores its inputs: every proposal is tanh(atanh(0.4)) = 0.4.
@@ -85,7 +85,7 @@ TEST_CASE("bcq update regresses the critics on that target", "[robomimic][bcq]")
 
 TEST_CASE("bcq acts with the proposal Q_1 scores highest, the latents drawn from each run's generator",
           "[robomimic][bcq]") {
-  auto o = tiny();
+  auto o = tiny_bcq();
   o.eval_samples = 20;
   Bcq algo(o, 4);
   set_linear(algo.critics()[0], 0.0, 1.0, 0.0);   // Q_1 = a: the largest proposal wins
@@ -123,7 +123,7 @@ TEST_CASE("bcq acts with the proposal Q_1 scores highest, the latents drawn from
 
 TEST_CASE("bcq learns the rewarded action of a one-step task", "[robomimic][bcq]") {
   const auto data = cec::test::one_step_bandit(6);
-  auto o = tiny();
+  auto o = tiny_bcq();
   o.critic_layers = {32, 32};
   o.vae_layers = {32, 32};
   o.lr_critic = 3e-3;
@@ -153,7 +153,7 @@ TEST_CASE("bcq learns the rewarded action of a one-step task", "[robomimic][bcq]
 
 TEST_CASE("bcq checkpoints restore every network; bad options name their key", "[robomimic][bcq]") {
   const auto data = cec::test::one_step_bandit(1);
-  Bcq a(tiny(), 1), b(tiny(), 2);
+  Bcq a(tiny_bcq(), 1), b(tiny_bcq(), 2);
   cec::core::Rng rng(1);
   a.update(data, rng);
   torch::serialize::OutputArchive out;
@@ -173,7 +173,7 @@ TEST_CASE("bcq checkpoints restore every network; bad options name their key", "
   qb->begin(1, 0);
   CHECK(torch::equal(qa->act(obs, torch::tensor({true})), qb->act(obs, torch::tensor({true}))));
 
-  auto wide = tiny();
+  auto wide = tiny_bcq();
   wide.vae_layers = {9};
   Bcq c(wide, 1);
   std::stringstream again;
@@ -193,7 +193,7 @@ TEST_CASE("bcq checkpoints restore every network; bad options name their key", "
   CHECK_THROWS_WITH(b.update_on(nan_batch, rng), Catch::Contains("non-finite critic0 loss"));
   CHECK(torch::equal(b.critics()[0]->parameters()[0], w_before));
 
-  auto bad = tiny();
+  auto bad = tiny_bcq();
   bad.ensemble_lambda = 1.5;
   CHECK_THROWS_WITH(make_bcq(bad, 0), Catch::Contains("ensemble_lambda"));
   auto no_next = data;

@@ -16,7 +16,7 @@ using namespace cec::baselines::robomimic;
 
 namespace {
 
-CqlOptions tiny() {
+CqlOptions tiny_cql() {
   CqlOptions o;
   o.observations = {{"x", {2}, "float32"}};
   o.action_dim = 2;
@@ -49,7 +49,7 @@ std::pair<torch::Tensor, double> tanh_gaussian(const torch::Tensor& mean, const 
 
 TEST_CASE("cql update matches the actor, entropy, TD and conservative formulas computed by hand",
           "[robomimic][cql]") {
-  const auto o = tiny();
+  const auto o = tiny_cql();
   Cql algo(o, 1), before(o, 1);  // same seed: `before` keeps the pre-update networks
   {
     torch::NoGradGuard no_grad;
@@ -141,7 +141,7 @@ TEST_CASE("cql update matches the actor, entropy, TD and conservative formulas c
 
 TEST_CASE("cql greedy action moves to the rewarded action of a one-step task", "[robomimic][cql]") {
   const auto data = cec::test::one_step_bandit(6);
-  auto o = tiny();
+  auto o = tiny_cql();
   o.observations = {{"x", {1}, "float32"}};
   o.action_dim = 1;
   o.actor_layers = {32, 32};
@@ -175,7 +175,7 @@ TEST_CASE("cql greedy action moves to the rewarded action of a one-step task", "
 }
 
 TEST_CASE("cql checkpoints restore the networks and temperatures; bad options name their key", "[robomimic][cql]") {
-  auto o = tiny();
+  auto o = tiny_cql();
   o.observations = {{"x", {1}, "float32"}};
   o.action_dim = 1;
   const auto data = cec::test::one_step_bandit(1);
@@ -205,7 +205,7 @@ TEST_CASE("cql checkpoints restore the networks and temperatures; bad options na
   pin.load_from(ps);
   CHECK_THROWS_WITH(b.load(pin), Catch::Contains("critic0"));
 
-  auto bad = tiny();
+  auto bad = tiny_cql();
   bad.target_q_gap = -1;
   CHECK_THROWS_WITH(make_cql(bad, 0), Catch::Contains("target_q_gap"));
 }

@@ -17,12 +17,11 @@ namespace {
 using cec::test::kToyKey;
 using cec::test::make_traj;
 using cec::test::toy_obs;
-const char* const kKey = kToyKey;
 
 // A tiny DT over a [3, 3, 3] symbolic view (raw planes), 3 actions.
 DtOptions tiny_dt() {
   DtOptions o;
-  o.model.observations = {cec::models::ObsKeySpec{kKey, {3, 3, 3}, "uint8"}};
+  o.model.observations = {cec::models::ObsKeySpec{kToyKey, {3, 3, 3}, "uint8"}};
   o.model.encoder = "symbolic";
   o.model.symbolic.view("raw").channels({4});
   o.model.n_actions = 3;
@@ -57,7 +56,7 @@ RcSteps prefix(const RcSteps& s, int64_t T) {
 TEST_CASE("dt samples: returns-to-go, timesteps 0..T-1, right zero-padding, mask = loss mask", "[rc][dt]") {
   cec::core::Rng rng(1);
   std::vector<Trajectory> data{make_traj({1, 0, 2}, rng), make_traj({0, 0, 1, 0, 3}, rng)};
-  const auto b = dt_batch(data, {0, 1, 0}, kKey);
+  const auto b = dt_batch(data, {0, 1, 0}, kToyKey);
   const auto& s = b.steps;
   REQUIRE(s.returns.sizes() == torch::IntArrayRef({3, 5}));
   REQUIRE(torch::equal(s.returns[0], torch::tensor({3.f, 2.f, 2.f, 0.f, 0.f})));
@@ -69,13 +68,13 @@ TEST_CASE("dt samples: returns-to-go, timesteps 0..T-1, right zero-padding, mask
   REQUIRE(torch::equal(s.actions[1], data[1].actions));
   REQUIRE(torch::equal(s.actions[0].slice(0, 0, 3), data[0].actions));
   REQUIRE((s.actions[0].slice(0, 3) == 0).all().item<bool>());
-  REQUIRE(torch::equal(s.obs.at(kKey)[2].slice(0, 0, 3), data[0].obs.at(kKey)));
-  REQUIRE((s.obs.at(kKey)[0].slice(0, 3) == 0).all().item<bool>());
+  REQUIRE(torch::equal(s.obs.at(kToyKey)[2].slice(0, 0, 3), data[0].obs.at(kToyKey)));
+  REQUIRE((s.obs.at(kToyKey)[0].slice(0, 3) == 0).all().item<bool>());
   REQUIRE(torch::equal(returns_to_go(torch::tensor({0.5f, -1.f, 2.f})), torch::tensor({1.5f, 1.f, 2.f})));
 
   cec::core::Rng r1(7), r2(7);
-  const auto x = sample_dt_batch(data, 16, kKey, r1);
-  const auto y = sample_dt_batch(data, 16, kKey, r2);
+  const auto x = sample_dt_batch(data, 16, kToyKey, r1);
+  const auto y = sample_dt_batch(data, 16, kToyKey, r2);
   REQUIRE(torch::equal(x.steps.returns, y.steps.returns));
   const auto lengths = x.steps.mask.sum(1);
   REQUIRE(((lengths == 3) | (lengths == 5)).all().item<bool>());
@@ -85,7 +84,7 @@ TEST_CASE("dt samples: returns-to-go, timesteps 0..T-1, right zero-padding, mask
   Trajectory bad = data[0];
   bad.obs.clear();
   data.push_back(bad);
-  REQUIRE_THROWS_AS(dt_batch(data, {2}, kKey), cec::InputError);
+  REQUIRE_THROWS_AS(dt_batch(data, {2}, kToyKey), cec::InputError);
 }
 
 TEST_CASE("dt layout: state token of step t at 3t+1; logits_t see R_t, s_t and earlier, not a_t", "[rc][dt]") {
@@ -95,7 +94,7 @@ TEST_CASE("dt layout: state token of step t at 3t+1; logits_t see R_t, s_t and e
   auto model = as_dt(algo).model();
   model->eval();
   torch::NoGradGuard no_grad;
-  const auto steps = dt_batch(data, {0}, kKey).steps;
+  const auto steps = dt_batch(data, {0}, kToyKey).steps;
   const auto logits = model->forward(steps);
 
   // Tokens interleave (R_t, s_t, a_t), each with the timestep embedding of t.
@@ -125,8 +124,8 @@ TEST_CASE("dt layout: state token of step t at 3t+1; logits_t see R_t, s_t and e
   for (int64_t s = 0; s <= 1; ++s) REQUIRE_FALSE(changed(r, s));
   REQUIRE(changed(r, 2));
   RcSteps o = steps;
-  o.obs[kKey] = steps.obs.at(kKey).clone();
-  o.obs[kKey][0][2].fill_(1);
+  o.obs[kToyKey] = steps.obs.at(kToyKey).clone();
+  o.obs[kToyKey][0][2].fill_(1);
   for (int64_t s = 0; s <= 1; ++s) REQUIRE_FALSE(changed(o, s));
   REQUIRE(changed(o, 2));
 }
@@ -138,7 +137,7 @@ TEST_CASE("dt loss: the masked mean cross-entropy; padded steps change nothing",
   auto model = as_dt(algo).model();
   model->eval();
   torch::NoGradGuard no_grad;
-  const auto batch = dt_batch(data, {0, 1}, kKey);
+  const auto batch = dt_batch(data, {0, 1}, kToyKey);
   const auto logits = model->forward(batch.steps);
   const auto loss = masked_action_loss(logits, batch.steps.actions, batch.loss_mask).item<double>();
   double sum = 0;
@@ -155,8 +154,8 @@ TEST_CASE("dt loss: the masked mean cross-entropy; padded steps change nothing",
   // Whatever the padded steps hold, the real steps' logits and the loss stay the same, and match
   // the short trajectory run alone.
   RcBatch noisy = batch;
-  noisy.steps.obs[kKey] = batch.steps.obs.at(kKey).clone();
-  noisy.steps.obs[kKey][0].slice(0, 2).fill_(2);
+  noisy.steps.obs[kToyKey] = batch.steps.obs.at(kToyKey).clone();
+  noisy.steps.obs[kToyKey][0].slice(0, 2).fill_(2);
   noisy.steps.actions = batch.steps.actions.clone();
   noisy.steps.actions[0].slice(0, 2).fill_(2);
   noisy.steps.returns = batch.steps.returns.clone();
@@ -165,7 +164,7 @@ TEST_CASE("dt loss: the masked mean cross-entropy; padded steps change nothing",
   REQUIRE(torch::allclose(noisy_logits[0].slice(0, 0, 2), logits[0].slice(0, 0, 2), 1e-6, 1e-6));
   REQUIRE(masked_action_loss(noisy_logits, noisy.steps.actions, noisy.loss_mask).item<double>() ==
           Approx(loss).margin(1e-6));
-  const auto alone = model->forward(dt_batch(data, {0}, kKey).steps);
+  const auto alone = model->forward(dt_batch(data, {0}, kToyKey).steps);
   REQUIRE(torch::allclose(alone[0], logits[0].slice(0, 0, 2), 1e-5, 1e-5));
   REQUIRE(masked_action_loss(logits, batch.steps.actions, torch::zeros({2, 4}, torch::kBool)).item<double>() == 0.0);
 }
@@ -192,14 +191,14 @@ TEST_CASE("dt options and inputs: errors name the key", "[rc][dt]") {
   auto algo = make_dt(tiny_dt(), 0);
   auto model = as_dt(algo).model();
   std::vector<Trajectory> data{make_traj(std::vector<float>(40, 0.f), rng)};
-  const auto steps = dt_batch(data, {0}, kKey).steps;
+  const auto steps = dt_batch(data, {0}, kToyKey).steps;
   REQUIRE_THROWS_WITH(model->forward(steps), Catch::Contains("n_positions"));  // 120 tokens > 96
-  auto late = dt_batch(data, {0}, kKey).steps;
+  auto late = dt_batch(data, {0}, kToyKey).steps;
   late = prefix(late, 4);
   late.timesteps = late.timesteps + 62;
   REQUIRE_THROWS_WITH(model->forward(late), Catch::Contains("max_ep_len"));
-  auto wrong = prefix(dt_batch(data, {0}, kKey).steps, 4);
-  wrong.obs[kKey] = wrong.obs[kKey].to(torch::kFloat);
+  auto wrong = prefix(dt_batch(data, {0}, kToyKey).steps, 4);
+  wrong.obs[kToyKey] = wrong.obs[kToyKey].to(torch::kFloat);
   REQUIRE_THROWS_AS(model->forward(wrong), cec::InputError);
 }
 
@@ -286,13 +285,13 @@ TEST_CASE("dt eval policy: original keeps R constant, fixed decrements it; equal
     auto taken = torch::zeros({R, T}, torch::kLong);
     dt.begin(R, 0);
     for (int64_t t = 0; t < T; ++t) {
-      const auto a = dt.act({{kKey, obs.select(1, t)}}, torch::full({R}, t == 0, torch::kBool));
+      const auto a = dt.act({{kToyKey, obs.select(1, t)}}, torch::full({R}, t == 0, torch::kBool));
       taken.select(1, t).copy_(a);
       REQUIRE(dt.cache_length(0) == (t == 0 ? 2 : 3 * t + 2));
       // The same steps as a training sequence: R constant (original) or target minus the reward
       // received so far (fixed); a_t itself does not reach logits_t.
       RcSteps s;
-      s.obs[kKey] = obs.slice(1, 0, t + 1);
+      s.obs[kToyKey] = obs.slice(1, 0, t + 1);
       double got = 0;
       std::vector<float> ret;
       for (int64_t k = 0; k <= t; ++k) {
@@ -309,7 +308,7 @@ TEST_CASE("dt eval policy: original keeps R constant, fixed decrements it; equal
       dt.observe(torch::full({R}, rewards[t]), torch::full({R}, t == T - 1, torch::kBool));
     }
     // A new episode starts with an empty cache (and, fixed, the full target again).
-    dt.act({{kKey, obs.select(1, 0)}}, torch::ones({R}, torch::kBool));
+    dt.act({{kToyKey, obs.select(1, 0)}}, torch::ones({R}, torch::kBool));
     REQUIRE(dt.cache_length(1) == 2);
     REQUIRE(dt.last_return_token(1) == Approx(target));
     REQUIRE_THROWS_AS(dt.act({{"rgb", obs.select(1, 0)}}, torch::zeros({R}, torch::kBool)), cec::InputError);
@@ -332,7 +331,7 @@ TEST_CASE("dt eval policy: seeded sampling per run; dropping the oldest tokens p
   for (int64_t t = 0; t < 6; ++t) {
     const auto obs = torch::randint(0, 3, {3, 3, 3, 3}, torch::kByte);
     const auto start = torch::full({3}, t == 0, torch::kBool);
-    REQUIRE(torch::equal(p1->act({{kKey, obs}}, start), p2->act({{kKey, obs}}, start)));
+    REQUIRE(torch::equal(p1->act({{kToyKey, obs}}, start), p2->act({{kToyKey, obs}}, start)));
     REQUIRE(d1.cache_length(0) == std::min<int64_t>(10, t == 0 ? 2 : 3 * t + 2));
     p1->observe(torch::zeros({3}), torch::zeros({3}, torch::kBool));
     p2->observe(torch::zeros({3}), torch::zeros({3}, torch::kBool));
@@ -367,7 +366,7 @@ TEST_CASE("dt learns a toy task: the loss falls and the greedy policy takes the 
     auto want = torch::empty({4}, torch::kLong);
     for (int64_t r = 0; r < 4; ++r) want[r] = rng.uniform_int(0, 2);
     auto obs = toy_obs(want, rng);
-    const auto a = policy->act({{kKey, obs}}, torch::full({4}, t == 0, torch::kBool));
+    const auto a = policy->act({{kToyKey, obs}}, torch::full({4}, t == 0, torch::kBool));
     right += (a == want).sum().item<int>();
     total += 4;
     policy->observe(torch::zeros({4}), torch::zeros({4}, torch::kBool));

@@ -13,7 +13,7 @@
 using namespace cec::baselines::rc;
 
 namespace {
-GptOptions tiny(int64_t layers = 2) {
+GptOptions tiny_gpt(int64_t layers = 2) {
   GptOptions o;
   o.width = 16;
   o.layers = layers;
@@ -33,7 +33,7 @@ torch::Tensor layer_norm(const torch::Tensor& x, const torch::Tensor& w, const t
 
 TEST_CASE("gpt: one block equals a reference written out per query and head", "[rc][gpt]") {
   torch::manual_seed(3);
-  Gpt g(tiny(1));
+  Gpt g(tiny_gpt(1));
   g->eval();
   torch::NoGradGuard no_grad;
   const int64_t L = 5, W = 16, H = 4, D = 4;
@@ -75,7 +75,7 @@ TEST_CASE("gpt: one block equals a reference written out per query and head", "[
 
 TEST_CASE("gpt: feeding tokens a few at a time with the KV cache equals one full forward", "[rc][gpt]") {
   torch::manual_seed(5);
-  Gpt g(tiny(3));
+  Gpt g(tiny_gpt(3));
   g->eval();
   torch::NoGradGuard no_grad;
   const int64_t B = 2, L = 11;
@@ -109,7 +109,7 @@ TEST_CASE("gpt: feeding tokens a few at a time with the KV cache equals one full
 
 TEST_CASE("gpt: causal, and padded keys change nothing", "[rc][gpt]") {
   torch::manual_seed(6);
-  Gpt g(tiny());
+  Gpt g(tiny_gpt());
   g->eval();
   torch::NoGradGuard no_grad;
   const auto x = torch::randn({1, 8, 16});
@@ -157,7 +157,7 @@ TEST_CASE("gpt: HF GPT-2 initialisation", "[rc][gpt]") {
 
 TEST_CASE("gpt: dropout masks come from the given generator; n_positions bounds cache + new", "[rc][gpt]") {
   torch::manual_seed(8);
-  auto o = tiny();
+  auto o = tiny_gpt();
   o.n_positions = 6;
   Gpt g(o);
   torch::NoGradGuard no_grad;

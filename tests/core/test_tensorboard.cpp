@@ -13,6 +13,7 @@
 
 #include "cec/core/fs.h"
 #include "cec/core/tensorboard.h"
+#include "scratch.h"
 #include "test_paths.h"
 #include "tfevents_reader.h"
 
@@ -20,13 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using cec::core::TensorboardWriter;
-
-std::string fresh_dir(const std::string& name) {
-  const std::string dir = std::string(CEC_BINARY_DIR) + "/test_tmp/core/" + name;
-  fs::remove_all(dir);
-  cec::core::ensure_dir(dir);
-  return dir;
-}
 
 struct Written {
   int64_t step;
@@ -121,7 +115,7 @@ TEST_CASE("tensorboard: CRC-32C of the standard test vector, and the table again
 }
 
 TEST_CASE("tensorboard: an events file read back by hand: framing, CRCs, Event and Summary fields", "[tensorboard]") {
-  const std::string dir = fresh_dir("tensorboard_by_hand");
+  const std::string dir = cec::test::fresh_dir("test_tmp/core", "tensorboard_by_hand");
   const double before = TensorboardWriter::now();
   const std::string path = write_sample(dir);
   char host[256] = {};
@@ -166,7 +160,7 @@ TEST_CASE("tensorboard: an events file read back by hand: framing, CRCs, Event a
 }
 
 TEST_CASE("tensorboard: a second writer in the same folder and second gets its own file", "[tensorboard]") {
-  const std::string dir = fresh_dir("tensorboard_two_files");
+  const std::string dir = cec::test::fresh_dir("test_tmp/core", "tensorboard_two_files");
   TensorboardWriter a(dir), b(dir);
   a.scalar("x", 1, 1.0);
   b.scalar("x", 2, 2.0);
@@ -179,7 +173,7 @@ TEST_CASE("tensorboard: a second writer in the same folder and second gets its o
 }
 
 TEST_CASE("tensorboard: an unwritable folder fails naming the path", "[tensorboard]") {
-  const std::string dir = fresh_dir("tensorboard_unwritable");
+  const std::string dir = cec::test::fresh_dir("test_tmp/core", "tensorboard_unwritable");
   cec::core::atomic_write_text(dir + "/file", "x");
   CHECK_THROWS_WITH(TensorboardWriter(dir + "/file/sub"), Catch::Contains(dir + "/file"));
 }
@@ -190,7 +184,7 @@ TEST_CASE("tensorboard: Python's protobuf decodes the file to the same scalars",
     WARN("skipped: no python3 with google.protobuf (Debian: apt-get install python3-protobuf)");
     return;
   }
-  const std::string dir = fresh_dir("tensorboard_python");
+  const std::string dir = cec::test::fresh_dir("test_tmp/core", "tensorboard_python");
   const std::string path = write_sample(dir);
   cec::core::atomic_write_text(dir + "/reader.py", kPythonReader);
   const std::string cmd = python + " " + dir + "/reader.py " + path + " 2>&1";

@@ -13,7 +13,19 @@
 #include "envs/vector_env.h"
 #include "envs/video.h"
 
-using namespace cec::envs;
+namespace manip = cec::envs::manip;
+namespace maze = cec::envs::maze;
+using cec::envs::DType;
+using cec::envs::EpisodeConfig;
+using cec::envs::FinishedEpisode;
+using cec::envs::Frame;
+using cec::envs::Observation;
+using cec::envs::Spec;
+using cec::envs::StepResult;
+using cec::envs::VectorBatch;
+using cec::envs::VectorEnv;
+using cec::envs::VectorEnvOptions;
+using cec::envs::render_frame;
 using Catch::Matchers::Contains;
 
 namespace {

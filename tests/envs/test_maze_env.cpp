@@ -8,21 +8,16 @@
 #include "cec/core/error.h"
 #include "cec/core/rng.h"
 #include "envs/maze/maze_env.h"
+#include "maze_options.h"
 #include "envs/maze/oracle.h"
 #include "envs/wrappers.h"
 
 using namespace cec::envs;
 using namespace cec::envs::maze;
 
-namespace {
+using cec::envs::maze::test::maze_options;
 
-MazeEnvOptions opts(const std::string& task, double d, const std::string& obs = "symbolic") {
-  MazeEnvOptions o;
-  o.task = task;
-  o.difficulty = d;
-  o.observation = obs;
-  return o;
-}
+namespace {
 
 // Independent BFS from (x0, y0) to (x1, y1) where only '*' and 'X' block.
 bool reachable(const TextGrid& g, int x0, int y0, int x1, int y1) {
@@ -51,7 +46,7 @@ int cell(double v) { return static_cast<int>(std::floor(v)); }
 
 TEST_CASE("goal maze: the spawn reaches the goal, in another room") {
   for (int rooms : {5, 10, 15, 20}) {
-    MazeEnv env(opts("goal_maze", rooms), "test");
+    MazeEnv env(maze_options("goal_maze", rooms), "test");
     for (uint64_t seed = 0; seed < 5; ++seed) {
       env.reset({seed});
       const World& w = env.world();
@@ -69,7 +64,7 @@ TEST_CASE("goal maze: the spawn reaches the goal, in another room") {
 TEST_CASE("obstructed goal maze: closed doors never cut the last path") {
   int with_closed = 0, total = 0;
   for (int rooms : {5, 10, 15, 20}) {
-    MazeEnv env(opts("obstructed_goal_maze", rooms), "test");
+    MazeEnv env(maze_options("obstructed_goal_maze", rooms), "test");
     for (uint64_t seed = 0; seed < 10; ++seed) {
       env.reset({seed});
       const World& w = env.world();
@@ -84,7 +79,7 @@ TEST_CASE("obstructed goal maze: closed doors never cut the last path") {
 }
 
 TEST_CASE("irreversible path: the agent never climbs back nor falls, whatever it does") {
-  MazeEnv env(opts("irreversible_path", 0.5), "test");
+  MazeEnv env(maze_options("irreversible_path", 0.5), "test");
   cec::core::Rng rng(3);
   for (uint64_t seed = 0; seed < 4; ++seed) {
     env.reset({seed});
@@ -105,7 +100,7 @@ TEST_CASE("irreversible path: the agent never climbs back nor falls, whatever it
 }
 
 TEST_CASE("irreversible path: after stepping down, walking back is blocked") {
-  MazeEnv env(opts("irreversible_path", 0.3), "test");
+  MazeEnv env(maze_options("irreversible_path", 0.3), "test");
   Oracle oracle;
   env.reset({11});
   const int sx = cell(env.pose().x), sy = cell(env.pose().y);
@@ -124,7 +119,7 @@ TEST_CASE("irreversible path: after stepping down, walking back is blocked") {
 
 TEST_CASE("watermaze: platform within the spawn radius, spawn near the wall facing the centre") {
   for (double radius : {150.0, 300.0, 450.0, 580.0}) {
-    MazeEnv env(opts("watermaze", radius), "test");
+    MazeEnv env(maze_options("watermaze", radius), "test");
     for (uint64_t seed = 0; seed < 10; ++seed) {
       env.reset({seed});
       const World& w = env.world();
@@ -141,7 +136,7 @@ TEST_CASE("watermaze: platform within the spawn radius, spawn near the wall faci
 TEST_CASE("oracle reaches the goal on every task and paper difficulty within the horizon") {
   for (const auto& task : task_names()) {
     for (double d : paper_difficulties(task)) {
-      MazeEnv env(opts(task, d), "test");
+      MazeEnv env(maze_options(task, d), "test");
       Oracle oracle;
       int worst = 0;
       for (uint64_t seed = 0; seed < 3; ++seed) {
@@ -160,7 +155,7 @@ TEST_CASE("oracle reaches the goal on every task and paper difficulty within the
 
 TEST_CASE("the same seed gives the same episode; another seed another layout") {
   for (const auto& task : task_names()) {
-    MazeEnv a(opts(task, -1, "rgb+symbolic"), "test"), b(opts(task, -1, "rgb+symbolic"), "test");
+    MazeEnv a(maze_options(task, -1, "rgb+symbolic"), "test"), b(maze_options(task, -1, "rgb+symbolic"), "test");
     a.reset({42});
     b.reset({42});
     REQUIRE(a.observation() == b.observation());
@@ -179,7 +174,7 @@ TEST_CASE("the same seed gives the same episode; another seed another layout") {
 }
 
 TEST_CASE("episodes end at the horizon with a timeout and no success") {
-  MazeEnvOptions o = opts("goal_maze", 20);
+  MazeEnvOptions o = maze_options("goal_maze", 20);
   o.horizon = 25;
   MazeEnv env(o, "test");
   env.reset({1});
@@ -201,15 +196,15 @@ TEST_CASE("bad input: unknown task, difficulty out of range, action out of range
     }
     return std::string("no InputError");
   };
-  const std::string t = message([] { MazeEnv(opts("goal_mazes", 5), "cfg.yaml"); });
+  const std::string t = message([] { MazeEnv(maze_options("goal_mazes", 5), "cfg.yaml"); });
   CHECK_THAT(t, Catch::Contains("cfg.yaml") && Catch::Contains("goal_maze") && Catch::Contains("irreversible_path") &&
                     Catch::Contains("goal_mazes"));
-  CHECK_THAT(message([] { MazeEnv(opts("goal_maze", 21), "cfg"); }), Catch::Contains("difficulty") && Catch::Contains("[1, 20]"));
-  CHECK_THAT(message([] { MazeEnv(opts("goal_maze", 2.5), "cfg"); }), Catch::Contains("integer"));
-  CHECK_THAT(message([] { MazeEnv(opts("watermaze", 700), "cfg"); }), Catch::Contains("spawn radius"));
-  CHECK_THAT(message([] { MazeEnv(opts("irreversible_path", 1.5), "cfg"); }), Catch::Contains("[0, 1]"));
-  CHECK_THAT(message([] { MazeEnv(opts("goal_maze", 5, "depth"), "cfg"); }), Catch::Contains("rgb, symbolic"));
-  MazeEnv env(opts("goal_maze", 5), "cfg");
+  CHECK_THAT(message([] { MazeEnv(maze_options("goal_maze", 21), "cfg"); }), Catch::Contains("difficulty") && Catch::Contains("[1, 20]"));
+  CHECK_THAT(message([] { MazeEnv(maze_options("goal_maze", 2.5), "cfg"); }), Catch::Contains("integer"));
+  CHECK_THAT(message([] { MazeEnv(maze_options("watermaze", 700), "cfg"); }), Catch::Contains("spawn radius"));
+  CHECK_THAT(message([] { MazeEnv(maze_options("irreversible_path", 1.5), "cfg"); }), Catch::Contains("[0, 1]"));
+  CHECK_THAT(message([] { MazeEnv(maze_options("goal_maze", 5, "depth"), "cfg"); }), Catch::Contains("rgb, symbolic"));
+  MazeEnv env(maze_options("goal_maze", 5), "cfg");
   env.reset({0});
   const std::string a = message([&] { env.step(7); });
   CHECK_THAT(a, Catch::Contains("action") && Catch::Contains("[0, 7)") && Catch::Contains("6=forward_look_right") &&
@@ -225,7 +220,7 @@ TEST_CASE("wrappers: reward shaping and action repeat") {
   CHECK(shape_reward(0.0) == 0.0);
 
   // Action repeat 2 moves as far in one step as two plain steps, and keeps the agent-step horizon.
-  MazeEnvOptions o = opts("watermaze", 150);
+  MazeEnvOptions o = maze_options("watermaze", 150);
   MazeEnv plain(o, "test");
   o.action_repeat = 2;
   o.reward_shaping = true;

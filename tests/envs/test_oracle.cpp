@@ -11,9 +11,12 @@
 
 #include "cec/core/rng.h"
 #include "envs/maze/maze_env.h"
+#include "maze_options.h"
 #include "envs/maze/oracle.h"
 
 using namespace cec::envs::maze;
+
+using cec::envs::maze::test::maze_options;
 
 namespace {
 
@@ -47,14 +50,6 @@ int forward_steps(const World& w, int x0, int y0) {
     }
   }
   return -1;
-}
-
-MazeEnvOptions opts(const std::string& task, double d) {
-  MazeEnvOptions o;
-  o.task = task;
-  o.difficulty = d;
-  o.observation = "symbolic";
-  return o;
 }
 
 }  // namespace
@@ -129,7 +124,7 @@ TEST_CASE("oracle: act turns towards, or walks to, a neighbour one BFS step clos
   const double small = kLookSmallDeg, large = kLookLargeDeg;
   cec::core::Rng rng(4);
   for (const std::string task : {"goal_maze", "obstructed_goal_maze", "irreversible_path", "watermaze"}) {
-    MazeEnv env(opts(task, -1), "test");
+    MazeEnv env(maze_options(task, -1), "test");
     const auto& names = action_set(env.task().kind).names;
     Oracle oracle;  // one oracle across episodes: its cached distance field must follow the resets
     for (uint64_t seed = 0; seed < 3; ++seed) {
@@ -178,7 +173,7 @@ TEST_CASE("oracle: act turns towards, or walks to, a neighbour one BFS step clos
 }
 
 TEST_CASE("oracle: facing the next cell it walks forward; facing away it turns in place", "[oracle]") {
-  MazeEnv env(opts("goal_maze", 1), "test");
+  MazeEnv env(maze_options("goal_maze", 1), "test");
   env.reset({3});
   const World& w = env.world();
   // A cell two steps from the goal with exactly one neighbour one step away.

@@ -11,6 +11,7 @@
 #include "cec/io/episode_store.h"
 #include "cec/io/robomimic.h"
 #include "raw_h5.h"
+#include "scratch.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;
@@ -21,13 +22,6 @@ using cec::io::EpisodeWriter;
 using cec::io::RoboMimicReader;
 
 namespace {
-
-std::string temp_path(const std::string& name) {
-  const fs::path p = fs::path(CEC_BINARY_DIR) / "tmp_io" / "bad" / name;
-  fs::create_directories(p.parent_path());
-  fs::remove_all(p);
-  return p.string();
-}
 
 // The message of the InputError `fn` throws (fails the test when it throws nothing or another type).
 template <class Fn>
@@ -73,7 +67,7 @@ void random_bytes(const std::string& file, size_t n) {
 }  // namespace
 
 TEST_CASE("episode store rejects bad episodes on append, naming the key", "[io][bad]") {
-  const std::string dir = temp_path("append");
+  const std::string dir = cec::test::fresh_path("tmp_io/bad", "append");
   EpisodeWriter w(dir);
   auto msg = [&](const Episode& ep) { return input_error([&] { w.append(ep); }); };
 
@@ -115,7 +109,7 @@ TEST_CASE("episode store rejects bad episodes on append, naming the key", "[io][
 
 TEST_CASE("episode store reader reports missing keys, wrong types, NaN and damaged files", "[io][bad]") {
   SECTION("missing observation key") {
-    const std::string dir = temp_path("missing_key");
+    const std::string dir = cec::test::fresh_path("tmp_io/bad", "missing_key");
     one_episode_store(dir);
     EpisodeReader r(dir);
     CHECK_THAT(input_error([&] { r.read_obs(0, "depth"); }),
@@ -123,7 +117,7 @@ TEST_CASE("episode store reader reports missing keys, wrong types, NaN and damag
                    Catch::Contains("missing"));
   }
   SECTION("dataset of the wrong dtype") {
-    const std::string dir = temp_path("wrong_dtype");
+    const std::string dir = cec::test::fresh_path("tmp_io/bad", "wrong_dtype");
     const std::string seg = one_episode_store(dir);
     hid_t f = H5Fopen(seg.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     H5Ldelete(f, "/episodes/00000000/rewards", H5P_DEFAULT);
@@ -134,7 +128,7 @@ TEST_CASE("episode store reader reports missing keys, wrong types, NaN and damag
                    Catch::Contains("float32 [4]") && Catch::Contains("int32 [4]"));
   }
   SECTION("dataset of the wrong shape") {
-    const std::string dir = temp_path("wrong_shape");
+    const std::string dir = cec::test::fresh_path("tmp_io/bad", "wrong_shape");
     const std::string seg = one_episode_store(dir);
     hid_t f = H5Fopen(seg.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     H5Ldelete(f, "/episodes/00000000/obs/pos", H5P_DEFAULT);
@@ -145,7 +139,7 @@ TEST_CASE("episode store reader reports missing keys, wrong types, NaN and damag
                    Catch::Contains("float32 [3,3]"));
   }
   SECTION("NaN stored in low-dim data and actions") {
-    const std::string dir = temp_path("nan");
+    const std::string dir = cec::test::fresh_path("tmp_io/bad", "nan");
     const std::string seg = one_episode_store(dir);
     hid_t f = H5Fopen(seg.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     std::vector<float> pos(12, 0.f);
@@ -167,7 +161,7 @@ TEST_CASE("episode store reader reports missing keys, wrong types, NaN and damag
                Catch::Contains("/episodes/00000000/actions") && Catch::Contains("step 2"));
   }
   SECTION("episode of length 0") {
-    const std::string dir = temp_path("length0");
+    const std::string dir = cec::test::fresh_path("tmp_io/bad", "length0");
     const std::string seg = one_episode_store(dir);
     hid_t f = H5Fopen(seg.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     hid_t g = H5Gopen2(f, "/episodes/00000000", H5P_DEFAULT);
@@ -179,7 +173,7 @@ TEST_CASE("episode store reader reports missing keys, wrong types, NaN and damag
                Catch::Contains("/episodes/00000000") && Catch::Contains("length > 0") && Catch::Contains("length 0"));
   }
   SECTION("missing attribute") {
-    const std::string dir = temp_path("noattr");
+    const std::string dir = cec::test::fresh_path("tmp_io/bad", "noattr");
     const std::string seg = one_episode_store(dir);
     hid_t f = H5Fopen(seg.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     hid_t g = H5Gopen2(f, "/episodes/00000000", H5P_DEFAULT);
@@ -190,20 +184,20 @@ TEST_CASE("episode store reader reports missing keys, wrong types, NaN and damag
                Catch::Contains("/episodes/00000000 attribute task") && Catch::Contains("missing"));
   }
   SECTION("file cut in half") {
-    const std::string dir = temp_path("truncated");
+    const std::string dir = cec::test::fresh_path("tmp_io/bad", "truncated");
     const std::string seg = one_episode_store(dir);
     truncate_half(seg);
     CHECK_THAT(input_error([&] { EpisodeReader r(dir); }),
                Catch::Contains(seg) && Catch::Contains("readable HDF5 file") && Catch::Contains("truncated"));
   }
   SECTION("random bytes") {
-    const std::string dir = temp_path("random");
+    const std::string dir = cec::test::fresh_path("tmp_io/bad", "random");
     const std::string seg = one_episode_store(dir);
     random_bytes(seg, 5000);
     CHECK_THAT(input_error([&] { EpisodeReader r(dir); }), Catch::Contains(seg) && Catch::Contains("HDF5"));
   }
   SECTION("corrupt image chunk is caught by the checksum") {
-    const std::string dir = temp_path("bitflip");
+    const std::string dir = cec::test::fresh_path("tmp_io/bad", "bitflip");
     std::string seg;
     {
       EpisodeWriter w(dir);
@@ -235,7 +229,7 @@ TEST_CASE("episode store reader reports missing keys, wrong types, NaN and damag
                Catch::Contains(seg) && Catch::Contains("/episodes/00000000/obs/rgb") && Catch::Contains("damaged"));
   }
   SECTION("not a store") {
-    const std::string dir = temp_path("nostore");
+    const std::string dir = cec::test::fresh_path("tmp_io/bad", "nostore");
     fs::create_directories(dir);
     CHECK_THAT(input_error([&] { EpisodeReader r(dir); }), Catch::Contains(dir) && Catch::Contains("episode store"));
   }
@@ -290,7 +284,7 @@ std::string write_foreign(const std::string& path, const Foreign& o) {
 }  // namespace
 
 TEST_CASE("RoboMimic reader reports every kind of bad input with file and key", "[io][bad][robomimic]") {
-  const std::string path = temp_path("rm.hdf5");
+  const std::string path = cec::test::fresh_path("tmp_io/bad", "rm.hdf5");
   SECTION("a valid foreign file loads") {
     RoboMimicReader r(write_foreign(path, {}));
     CHECK(r.read_actions("demo_0")[1][2].item<double>() == 0.25);
@@ -384,7 +378,7 @@ TEST_CASE("RoboMimic reader reports every kind of bad input with file and key", 
 }
 
 TEST_CASE("RoboMimic writer refuses bad demos and filter keys", "[io][bad][robomimic]") {
-  const std::string path = temp_path("w.hdf5");
+  const std::string path = cec::test::fresh_path("tmp_io/bad", "w.hdf5");
   cec::io::RoboMimicWriter w(path, R"({"env_name": "Lift", "type": 1, "env_kwargs": {}})");
   cec::io::RoboMimicDemo d;
   d.actions = torch::zeros({3, 7}, torch::kFloat64);

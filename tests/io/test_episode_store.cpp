@@ -12,6 +12,7 @@
 
 #include "cec/io/episode_store.h"
 #include "raw_h5.h"
+#include "scratch.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;
@@ -21,13 +22,6 @@ using cec::io::EpisodeReader;
 using cec::io::EpisodeWriter;
 
 namespace {
-
-std::string temp_dir(const std::string& name) {
-  const fs::path p = fs::path(CEC_BINARY_DIR) / "tmp_io" / name;
-  fs::remove_all(p);
-  fs::create_directories(p.parent_path());
-  return p.string();
-}
 
 // A deterministic episode: every value follows from (index, step), so a reader can check it
 // without the writer's copy.
@@ -95,7 +89,7 @@ void require_same(const Episode& want, const Episode& got) {
 }  // namespace
 
 TEST_CASE("episode store round trip keeps every dtype, shape and attribute", "[io][store]") {
-  const std::string dir = temp_dir("roundtrip");
+  const std::string dir = cec::test::fresh_path("tmp_io", "roundtrip");
   std::vector<Episode> written;
   {
     cec::io::EpisodeWriterOptions o;
@@ -153,7 +147,7 @@ TEST_CASE("episode store round trip keeps every dtype, shape and attribute", "[i
 }
 
 TEST_CASE("episode store files have the documented HDF5 layout", "[io][store]") {
-  const std::string dir = temp_dir("layout");
+  const std::string dir = cec::test::fresh_path("tmp_io", "layout");
   {
     EpisodeWriter w(dir);
     w.append(make_episode(0, true, 40));
@@ -222,7 +216,7 @@ namespace {
 }  // namespace
 
 TEST_CASE("a writer killed with SIGKILL leaves every completed episode readable and appendable", "[io][store][crash]") {
-  const std::string dir = temp_dir("crash");
+  const std::string dir = cec::test::fresh_path("tmp_io", "crash");
   std::mt19937 rng(1234);
   int64_t reported = -1;  // last index a child reported as committed
   int killed_mid_write = 0;  // rounds whose kill left a half-written file behind
@@ -290,7 +284,7 @@ TEST_CASE("a writer killed with SIGKILL leaves every completed episode readable 
 }
 
 TEST_CASE("a second writer on the same store is refused", "[io][store]") {
-  const std::string dir = temp_dir("twowriters");
+  const std::string dir = cec::test::fresh_path("tmp_io", "twowriters");
   EpisodeWriter a(dir);
   CHECK_THROWS_WITH(EpisodeWriter(dir), Catch::Contains("another writer"));
 }

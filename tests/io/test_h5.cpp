@@ -13,19 +13,13 @@
 #include "cec/core/error.h"
 #include "cec/io/h5.h"
 #include "raw_h5.h"
+#include "scratch.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;
 namespace h5 = cec::io::h5;
 
 namespace {
-
-std::string temp_path(const std::string& name) {
-  const fs::path p = fs::path(CEC_BINARY_DIR) / "tmp_io" / "h5" / name;
-  fs::create_directories(p.parent_path());
-  fs::remove_all(p);
-  return p.string();
-}
 
 template <class Fn>
 std::string error_of(Fn&& fn) {
@@ -73,7 +67,7 @@ bool same(const torch::Tensor& a, const torch::Tensor& b) {
 }  // namespace
 
 TEST_CASE("h5: every dtype round-trips, whole and by rows, in every storage layout", "[h5]") {
-  const std::string path = temp_path("dtypes.h5");
+  const std::string path = cec::test::fresh_path("tmp_io/h5", "dtypes.h5");
   const std::vector<torch::ScalarType> dtypes{torch::kUInt8,   torch::kInt8,    torch::kInt16, torch::kInt32,
                                               torch::kInt64,   torch::kFloat32, torch::kFloat64, torch::kBool};
   std::vector<h5::WriteOptions> layouts(4);
@@ -113,7 +107,7 @@ TEST_CASE("h5: every dtype round-trips, whole and by rows, in every storage layo
 }
 
 TEST_CASE("h5: what is stored, seen through the bare C API", "[h5]") {
-  const std::string path = temp_path("stored.h5");
+  const std::string path = cec::test::fresh_path("tmp_io/h5", "stored.h5");
   {
     h5::File f = h5::create_file(path, false);
     h5::write_dataset(f, "/g/u8", sample(torch::kUInt8));
@@ -149,7 +143,7 @@ TEST_CASE("h5: what is stored, seen through the bare C API", "[h5]") {
 }
 
 TEST_CASE("h5: hand-made datasets of the wrong shape or type are errors naming file and dataset", "[h5]") {
-  const std::string path = temp_path("wrong.h5");
+  const std::string path = cec::test::fresh_path("tmp_io/h5", "wrong.h5");
   {
     const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     // A scalar where a per-step array is expected.
@@ -213,7 +207,7 @@ TEST_CASE("h5: hand-made datasets of the wrong shape or type are errors naming f
 }
 
 TEST_CASE("h5: attributes by kind, with errors naming the object and attribute", "[h5]") {
-  const std::string path = temp_path("attrs.h5");
+  const std::string path = cec::test::fresh_path("tmp_io/h5", "attrs.h5");
   {
     h5::File f = h5::create_file(path, true);
     const h5::Handle g = h5::create_group(f, "/episodes/ep_0");
@@ -278,7 +272,7 @@ TEST_CASE("h5: attributes by kind, with errors naming the object and attribute",
 }
 
 TEST_CASE("h5: string datasets, paths and children", "[h5]") {
-  const std::string path = temp_path("strings.h5");
+  const std::string path = cec::test::fresh_path("tmp_io/h5", "strings.h5");
   {
     h5::File f = h5::create_file(path, false);
     h5::write_fixed_strings(f, "/mask/train", {"demo_0", "demo_10", ""});
@@ -327,12 +321,12 @@ TEST_CASE("h5: string datasets, paths and children", "[h5]") {
 }
 
 TEST_CASE("h5: files that are not readable HDF5 are errors naming the file", "[h5]") {
-  const std::string missing = temp_path("missing.h5");
+  const std::string missing = cec::test::fresh_path("tmp_io/h5", "missing.h5");
   CHECK_THAT(error_of([&] { h5::open_file(missing); }), Catch::Contains(missing) && Catch::Contains("no such file"));
-  const std::string dir = temp_path("a_directory.h5");
+  const std::string dir = cec::test::fresh_path("tmp_io/h5", "a_directory.h5");
   fs::create_directories(dir);
   CHECK_THAT(error_of([&] { h5::open_file(dir); }), Catch::Contains("not a regular file"));
-  const std::string text = temp_path("text.h5");
+  const std::string text = cec::test::fresh_path("tmp_io/h5", "text.h5");
   std::ofstream(text) << "this is not HDF5\n";
   CHECK_THAT(error_of([&] { h5::open_file(text); }),
              Catch::Contains(text) && Catch::Contains("a truncated, corrupt or non-HDF5 file"));
@@ -340,7 +334,7 @@ TEST_CASE("h5: files that are not readable HDF5 are errors naming the file", "[h
 }
 
 TEST_CASE("h5: a shape beyond what one read may allocate is an error naming the dataset, not an allocation", "[h5]") {
-  const std::string path = temp_path("huge.h5");
+  const std::string path = cec::test::fresh_path("tmp_io/h5", "huge.h5");
   {
     // A chunked dataset declares its extent without storing it: 2^31 x 2^10 float64 = 16 TiB.
     const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);

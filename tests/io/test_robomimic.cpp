@@ -8,6 +8,7 @@
 
 #include "cec/io/robomimic.h"
 #include "raw_h5.h"
+#include "scratch.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;
@@ -16,13 +17,6 @@ using cec::io::RoboMimicReader;
 using cec::io::RoboMimicWriter;
 
 namespace {
-
-std::string temp_path(const std::string& name) {
-  const fs::path p = fs::path(CEC_BINARY_DIR) / "tmp_io" / name;
-  fs::create_directories(p.parent_path());
-  fs::remove_all(p);
-  return p.string();
-}
 
 const char* const kEnvArgs = R"({"env_name": "Lift", "env_version": "1.4.1", "type": 1, "env_kwargs": {"control_freq": 20}})";
 
@@ -49,7 +43,7 @@ RoboMimicDemo make_demo(int64_t k, bool images) {
 }  // namespace
 
 TEST_CASE("a RoboMimic file the project writes has exactly the documented layout", "[io][robomimic]") {
-  const std::string path = temp_path("layout.hdf5");
+  const std::string path = cec::test::fresh_path("tmp_io", "layout.hdf5");
   std::vector<RoboMimicDemo> demos;
   {
     RoboMimicWriter w(path, kEnvArgs);
@@ -177,7 +171,7 @@ TEST_CASE("a RoboMimic file the project writes has exactly the documented layout
 }
 
 TEST_CASE("a RoboMimic file written with the bare HDF5 API loads, demos in integer order", "[io][robomimic]") {
-  const std::string path = temp_path("foreign.hdf5");
+  const std::string path = cec::test::fresh_path("tmp_io", "foreign.hdf5");
   hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   hid_t l = raw_h5::lcpl();
   hid_t data = H5Gcreate2(f, "/data", l, H5P_DEFAULT, H5P_DEFAULT);
@@ -233,7 +227,7 @@ TEST_CASE("a RoboMimic file written by h5py loads", "[io][robomimic][h5py]") {
     WARN("python3-h5py is not installed: skipping the h5py cross-check");
     return;
   }
-  const std::string dir = temp_path("h5py");
+  const std::string dir = cec::test::fresh_path("tmp_io", "h5py");
   fs::create_directories(dir);
   const std::string path = dir + "/mh.hdf5";
   const std::string script = dir + "/write.py";

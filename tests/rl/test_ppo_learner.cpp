@@ -21,38 +21,14 @@
 #include "cec/rl/learning_curve.h"
 #include "cec/rl/ppo_learner.h"
 #include "envs/maze/maze_env.h"
+#include "rl_fixtures.h"
+#include "scratch.h"
 #include "test_paths.h"
 
 using namespace cec::rl;
 namespace fs = std::filesystem;
 
 namespace {
-
-PpoOptions tiny_options() {
-  PpoOptions o;
-  o.env.task = "goal_maze";
-  o.env.difficulty = 2;
-  o.env.observation = "symbolic";
-  o.env.horizon = 25;
-  o.num_envs = 4;
-  o.rollout = 16;
-  o.bptt = 8;
-  o.epochs = 2;
-  o.minibatches = 2;
-  o.hidden = 32;
-  o.symbolic.channels({8, 8}).out_dim(32);
-  o.total_frames = 4 * 16 * 8;
-  o.checkpoint_every = 2;
-  o.seed = 11;
-  return o;
-}
-
-std::string fresh_dir(const std::string& name) {
-  const std::string d = std::string(CEC_BINARY_DIR) + "/tests/rl_scratch/" + name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 int64_t extra_int(const cec::io::EpisodeInfo& info, const std::string& key) {
   return std::get<int64_t>(info.extra.at(key));
@@ -61,8 +37,8 @@ int64_t extra_int(const cec::io::EpisodeInfo& info, const std::string& key) {
 }  // namespace
 
 TEST_CASE("PPO records every finished episode, complete, with monotone stages", "[rl][ppo]") {
-  const auto o = tiny_options();
-  const std::string dir = fresh_dir("record");
+  const auto o = cec::test::tiny_ppo_options();
+  const std::string dir = cec::test::fresh_dir("tests/rl_scratch", "record");
   PpoLearner learner(o, dir, "test");
   learner.run(false);
   cec::io::EpisodeReader store(dir + "/episodes");
@@ -118,10 +94,10 @@ TEST_CASE("PPO records every finished episode, complete, with monotone stages", 
 }
 
 TEST_CASE("Curriculum PPO adapts level by level and keeps each level's agent", "[rl][ppo]") {
-  auto o = tiny_options();
+  auto o = cec::test::tiny_ppo_options();
   o.levels = {1, 2, 3};
   o.frames_per_level = {128, 128, 192};
-  const std::string dir = fresh_dir("curriculum");
+  const std::string dir = cec::test::fresh_dir("tests/rl_scratch", "curriculum");
   PpoLearner learner(o, dir, "test");
   learner.run(false);
   cec::io::EpisodeReader store(dir + "/episodes");
@@ -148,8 +124,8 @@ TEST_CASE("Curriculum PPO adapts level by level and keeps each level's agent", "
 }
 
 TEST_CASE("PpoPolicy file round trip acts identically; bad files are input errors", "[rl][ppo]") {
-  const auto o = tiny_options();
-  const std::string dir = fresh_dir("policy");
+  const auto o = cec::test::tiny_ppo_options();
+  const std::string dir = cec::test::fresh_dir("tests/rl_scratch", "policy");
   PpoLearner learner(o, dir, "test");
   const std::string path = dir + "/p.pt";
   learner.policy().save(path);
@@ -180,17 +156,17 @@ TEST_CASE("PpoPolicy file round trip acts identically; bad files are input error
 }
 
 TEST_CASE("Bad PPO options are input errors naming the key", "[rl][ppo]") {
-  auto o = tiny_options();
+  auto o = cec::test::tiny_ppo_options();
   o.bptt = 5;
   CHECK_THROWS_WITH(validate(o, "cfg.yaml"), Catch::Contains("bptt"));
-  o = tiny_options();
+  o = cec::test::tiny_ppo_options();
   o.levels = {1, 2};
   o.frames_per_level = {100};
   CHECK_THROWS_WITH(validate(o, "cfg.yaml"), Catch::Contains("frames_per_level"));
-  o = tiny_options();
+  o = cec::test::tiny_ppo_options();
   o.env.observation = "rgb+symbolic";
   CHECK_THROWS_WITH(validate(o, "cfg.yaml"), Catch::Contains("env.observation"));
-  o = tiny_options();
+  o = cec::test::tiny_ppo_options();
   o.levels = {2, 99};
   o.frames_per_level = {10, 10};
   CHECK_THROWS_AS(validate(o, "cfg.yaml"), cec::InputError);
@@ -200,7 +176,7 @@ TEST_CASE("Bad PPO options are input errors naming the key", "[rl][ppo]") {
 TEST_CASE("ppo child run", "[.ppo_child]") {
   const char* dir = std::getenv("CEC_PPO_CHILD_DIR");
   REQUIRE(dir != nullptr);
-  auto o = tiny_options();
+  auto o = cec::test::tiny_ppo_options();
   o.total_frames = 64 * 30;
   o.checkpoint_every = 3;
   PpoLearner learner(o, dir, "test");
@@ -241,7 +217,7 @@ std::vector<Key> keys(const std::string& dir) {
 }  // namespace
 
 TEST_CASE("A PPO run killed with SIGKILL and resumed records no episode missing or twice", "[rl][ppo][resume]") {
-  const std::string ref = fresh_dir("resume_ref"), run = fresh_dir("resume_kill");
+  const std::string ref = cec::test::fresh_dir("tests/rl_scratch", "resume_ref"), run = cec::test::fresh_dir("tests/rl_scratch", "resume_kill");
   REQUIRE(wait_child(spawn_child(ref, false)) == 0);
   const auto expected = keys(ref);
   REQUIRE(expected.size() > 20);
@@ -284,7 +260,7 @@ TEST_CASE("PPO learners built on two threads at once get their seeds' weights", 
     for (const auto& p : l.policy().net()->parameters()) ps.push_back(p.detach().flatten());
     return torch::cat(ps);
   };
-  PpoOptions a = tiny_options(), b = tiny_options();
+  PpoOptions a = cec::test::tiny_ppo_options(), b = cec::test::tiny_ppo_options();
   a.record = b.record = false;
   b.seed = a.seed + 1;
   const std::string dir = std::string(CEC_BINARY_DIR) + "/tests/rl_scratch/threads";

@@ -7,6 +7,8 @@
 #include <map>
 
 #include "cec/rl/ppo_learner.h"
+#include "rl_fixtures.h"
+#include "scratch.h"
 #include "test_paths.h"
 #include "tfevents_reader.h"
 
@@ -15,31 +17,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-PpoOptions tiny_options() {
-  PpoOptions o;
-  o.env.task = "goal_maze";
-  o.env.difficulty = 2;
-  o.env.observation = "symbolic";
-  o.env.horizon = 25;
-  o.num_envs = 4;
-  o.rollout = 16;
-  o.bptt = 8;
-  o.epochs = 1;
-  o.minibatches = 2;
-  o.hidden = 16;
-  o.symbolic.channels({8}).out_dim(16);
+// 6 updates, not recording episodes: only the scalars are looked at.
+PpoOptions tb_options() {
+  auto o = cec::test::tiny_ppo_options();
   o.total_frames = 4 * 16 * 6;
-  o.checkpoint_every = 3;
   o.record = false;
-  o.seed = 5;
   return o;
-}
-
-std::string fresh_dir(const std::string& name) {
-  const std::string d = std::string(CEC_BINARY_DIR) + "/tests/rl_scratch/" + name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
 }
 
 std::map<int64_t, float> by_step(const std::vector<std::pair<int64_t, float>>& v) {
@@ -51,8 +34,8 @@ std::map<int64_t, float> by_step(const std::vector<std::pair<int64_t, float>>& v
 }  // namespace
 
 TEST_CASE("PPO writes ppo/* TensorBoard scalars of every update at its frames", "[rl][ppo][tensorboard]") {
-  const std::string dir = fresh_dir("tensorboard");
-  PpoLearner learner(tiny_options(), dir, "test");
+  const std::string dir = cec::test::fresh_dir("tests/rl_scratch", "tensorboard");
+  PpoLearner learner(tb_options(), dir, "test");
   learner.run(false);
   const auto files = cec::test::tfevents_files(dir);
   REQUIRE(files.size() == 1);
@@ -93,8 +76,8 @@ TEST_CASE("PPO writes ppo/* TensorBoard scalars of every update at its frames", 
 }
 
 TEST_CASE("PPO with tensorboard: false writes no events file", "[rl][ppo][tensorboard]") {
-  const std::string dir = fresh_dir("tensorboard_off");
-  auto o = tiny_options();
+  const std::string dir = cec::test::fresh_dir("tests/rl_scratch", "tensorboard_off");
+  auto o = tb_options();
   o.total_frames = 4 * 16 * 2;
   o.tensorboard = false;
   PpoLearner learner(o, dir, "test");

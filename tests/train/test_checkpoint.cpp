@@ -9,6 +9,7 @@
 #include "cec/core/fs.h"
 #include "cec/train/checkpoint.h"
 #include "cec/train/torch_rng.h"
+#include "scratch.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;
@@ -33,16 +34,10 @@ void adam_step(Net& net, torch::optim::AdamW& opt, const torch::Tensor& x) {
   opt.step();
 }
 
-std::string fresh_dir(const std::string& name) {
-  const std::string dir = std::string(CEC_BINARY_DIR) + "/test_tmp/train/" + name;
-  fs::remove_all(dir);
-  cec::core::ensure_dir(dir);
-  return dir;
-}
 }  // namespace
 
 TEST_CASE("a checkpoint restores parameters, buffers, AdamW moments and metadata exactly") {
-  const std::string dir = fresh_dir("checkpoint_roundtrip");
+  const std::string dir = cec::test::fresh_dir("test_tmp/train", "checkpoint_roundtrip");
   torch::manual_seed(1);
   Net net(5);
   torch::optim::AdamW opt(net->parameters(), torch::optim::AdamWOptions(1e-2).weight_decay(0.1));
@@ -80,7 +75,7 @@ TEST_CASE("a checkpoint restores parameters, buffers, AdamW moments and metadata
 }
 
 TEST_CASE("checkpoints are listed by step and temporaries are ignored") {
-  const std::string dir = fresh_dir("checkpoint_list");
+  const std::string dir = cec::test::fresh_dir("test_tmp/train", "checkpoint_list");
   Net net(2);
   torch::optim::AdamW opt(net->parameters());
   for (int64_t s : {20, 5, 100}) save_checkpoint(checkpoint_path(dir, s), *net, opt, CheckpointMeta{s, s});
@@ -95,7 +90,7 @@ TEST_CASE("checkpoints are listed by step and temporaries are ignored") {
 }
 
 TEST_CASE("loading a checkpoint into another architecture or from a non-checkpoint fails clearly") {
-  const std::string dir = fresh_dir("checkpoint_errors");
+  const std::string dir = cec::test::fresh_dir("test_tmp/train", "checkpoint_errors");
   Net net(4);
   torch::optim::AdamW opt(net->parameters());
   const std::string path = checkpoint_path(dir, 1);
@@ -111,7 +106,7 @@ TEST_CASE("loading a checkpoint into another architecture or from a non-checkpoi
 
 TEST_CASE("a checkpoint of the pre-release block is refused naming the block") {
   // A file as the format-1 writer left it: the format tag, then the model's tensors.
-  const std::string dir = fresh_dir("pre_release");
+  const std::string dir = cec::test::fresh_dir("test_tmp/train", "pre_release");
   const std::string path = dir + "/step_00000001.pt";
   Net net(4);
   {
@@ -128,7 +123,7 @@ TEST_CASE("a checkpoint of the pre-release block is refused naming the block") {
 TEST_CASE("a checkpoint with one damaged byte in a tensor is refused, not loaded with a wrong weight") {
   // LibTorch's reader skips the zip's CRC-32s: before core::read_verified_archive this loaded with
   // the flipped weight (found by fuzz_checkpoint, docs/reliability.md).
-  const std::string dir = fresh_dir("checkpoint_damage");
+  const std::string dir = cec::test::fresh_dir("test_tmp/train", "checkpoint_damage");
   Net net(4);
   torch::NoGradGuard no_grad;
   net->a->weight.fill_(1234.5678f);  // a byte pattern to find in the file

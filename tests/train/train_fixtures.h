@@ -9,6 +9,7 @@
 #include "cec/core/fs.h"
 #include "cec/train/synthetic_source.h"
 #include "models/cec_policy.h"
+#include "scratch.h"
 #include "test_paths.h"
 
 namespace train_test {
@@ -38,12 +39,7 @@ inline cec::train::SyntheticSourceOptions tiny_source(int64_t seed = 0) {
   return o;
 }
 
-inline std::string fresh_dir(const std::string& name) {
-  const std::string dir = std::string(CEC_BINARY_DIR) + "/test_tmp/train/" + name;
-  std::filesystem::remove_all(dir);
-  cec::core::ensure_dir(dir);
-  return dir;
-}
+inline std::string fresh_dir(const std::string& name) { return cec::test::fresh_dir("test_tmp/train", name); }
 
 inline bool same_parameters(const torch::nn::Module& a, const torch::nn::Module& b) {
   const auto pa = a.named_parameters(), pb = b.named_parameters();

@@ -11,7 +11,7 @@
 namespace cec::baselines::rc {
 
 namespace {
-const char* kWhere = "rc data";
+const char* kRcDataWhere = "rc data";
 
 // One training sequence before padding: its trajectories in order, and the per-step tokens the
 // sampler computed for the concatenation.
@@ -21,7 +21,7 @@ struct Sequence {
 };
 
 void check_trajectory(const Trajectory& traj, const std::string& obs_key) {
-  const std::string where = std::string(kWhere) + " (" + traj.source + ")";
+  const std::string where = std::string(kRcDataWhere) + " (" + traj.source + ")";
   if (!traj.actions.defined() || traj.actions.dim() != 1 || traj.actions.scalar_type() != torch::kLong)
     fail_input(where, "actions", "[T] int64 (discrete actions)",
                traj.actions.defined() ? c10::str(traj.actions.sizes()) + " " + c10::toString(traj.actions.scalar_type())
@@ -66,7 +66,7 @@ RcBatch collate(const std::vector<Sequence>& seqs, const std::string& obs_key) {
     for (const auto* p : s.parts) {
       const auto& x = p->obs.at(obs_key);
       if (x.sizes().slice(1) != torch::IntArrayRef(step_shape))
-        fail_input(std::string(kWhere) + " (" + p->source + ")", "obs['" + obs_key + "']",
+        fail_input(std::string(kRcDataWhere) + " (" + p->source + ")", "obs['" + obs_key + "']",
                    "per-step shape " + c10::str(torch::IntArrayRef(step_shape)) + " as the batch's first trajectory",
                    c10::str(x.sizes().slice(1)));
       obs.push_back(x);
@@ -120,7 +120,7 @@ RcBatch dt_batch(const std::vector<Trajectory>& data, const std::vector<int64_t>
 
 RcBatch sample_dt_batch(const std::vector<Trajectory>& data, int64_t batch_size, const std::string& obs_key,
                         core::Rng& rng) {
-  if (data.empty()) fail_input(kWhere, "data", "at least one trajectory", "none");
+  if (data.empty()) fail_input(kRcDataWhere, "data", "at least one trajectory", "none");
   check(batch_size >= 1, "sample_dt_batch: batch_size must be >= 1");
   std::vector<int64_t> indices;
   for (int64_t b = 0; b < batch_size; ++b) indices.push_back(rng.uniform_int(0, static_cast<int64_t>(data.size()) - 1));
@@ -146,7 +146,7 @@ std::vector<LevelRange> level_ranges(const std::vector<Trajectory>& data) {
       continue;
     }
     if (seen.count(level))
-      fail_input(std::string(kWhere) + " (" + data[i].source + ")", "level",
+      fail_input(std::string(kRcDataWhere) + " (" + data[i].source + ")", "level",
                  "the trajectories of level " + std::to_string(level) + " contiguous in the data",
                  "level " + std::to_string(level) + " again at trajectory " + std::to_string(i) + " after level " +
                      std::to_string(out.back().level));
@@ -157,7 +157,7 @@ std::vector<LevelRange> level_ranges(const std::vector<Trajectory>& data) {
 }
 
 std::vector<int64_t> sample_chain(const std::vector<LevelRange>& levels, const ChainOptions& o, core::Rng& rng) {
-  if (levels.empty()) fail_input(kWhere, "data", "at least one trajectory", "none");
+  if (levels.empty()) fail_input(kRcDataWhere, "data", "at least one trajectory", "none");
   int64_t n = rng.uniform_int(o.episodes_min, o.episodes_max);
   const auto& lv = levels[static_cast<size_t>(rng.uniform_int(0, static_cast<int64_t>(levels.size()) - 1))];
   n = std::min(n, lv.size());

@@ -7,7 +7,7 @@
 namespace cec::baselines::rc {
 
 namespace {
-const char* kWhere = "RcModel";
+const char* kRcModelWhere = "RcModel";
 
 std::string sizes_or_undefined(const torch::Tensor& t) {
   return t.defined() ? c10::str(t.sizes()) + " " + c10::toString(t.scalar_type()) : "undefined";
@@ -16,7 +16,7 @@ std::string sizes_or_undefined(const torch::Tensor& t) {
 void check_bt(const torch::Tensor& t, const char* key, int64_t B, int64_t T, torch::ScalarType type,
               const char* type_name) {
   if (!t.defined() || t.sizes() != torch::IntArrayRef({B, T}) || t.scalar_type() != type)
-    fail_input(kWhere, key, "[" + std::to_string(B) + ", " + std::to_string(T) + "] " + type_name,
+    fail_input(kRcModelWhere, key, "[" + std::to_string(B) + ", " + std::to_string(T) + "] " + type_name,
                sizes_or_undefined(t));
 }
 }  // namespace
@@ -68,7 +68,7 @@ void validate(const RcModelOptions& o, const std::string& where, const std::stri
 }
 
 RcModelImpl::RcModelImpl(const RcModelOptions& options) : options_(options) {
-  validate(options_, kWhere, "");
+  validate(options_, kRcModelWhere, "");
   const int64_t w = options_.width;
   const auto& shape = options_.observations.front().shape;
   if (options_.encoder == "impala") {
@@ -160,7 +160,7 @@ torch::Tensor RcModelImpl::action_logits(const torch::Tensor& hidden_bnw) { retu
 
 void RcModelImpl::check_steps(const RcSteps& steps) const {
   if (!steps.actions.defined() || steps.actions.dim() != 2)
-    fail_input(kWhere, "actions", "[B, T] int64", sizes_or_undefined(steps.actions));
+    fail_input(kRcModelWhere, "actions", "[B, T] int64", sizes_or_undefined(steps.actions));
   const int64_t B = steps.batch(), T = steps.steps(), K = options_.tokens_per_step();
   check_bt(steps.actions, "actions", B, T, torch::kLong, "int64");
   check_bt(steps.mask, "mask", B, T, torch::kBool, "bool");
@@ -170,23 +170,23 @@ void RcModelImpl::check_steps(const RcSteps& steps) const {
     check_bt(steps.rewards, "rewards", B, T, torch::kFloat, "float32");
     check_bt(steps.dones, "dones", B, T, torch::kLong, "int64");
     if (steps.dones.numel() > 0 && (steps.dones.min().item<int64_t>() < 0 || steps.dones.max().item<int64_t>() > 1))
-      fail_input(kWhere, "dones", "0 or 1", "values in [" + std::to_string(steps.dones.min().item<int64_t>()) + ", " +
+      fail_input(kRcModelWhere, "dones", "0 or 1", "values in [" + std::to_string(steps.dones.min().item<int64_t>()) + ", " +
                                               std::to_string(steps.dones.max().item<int64_t>()) + "]");
   }
   if (K * T > options_.n_positions)
-    fail_input(kWhere, "n_positions", "at least the sequence's " + std::to_string(K * T) + " tokens (" +
+    fail_input(kRcModelWhere, "n_positions", "at least the sequence's " + std::to_string(K * T) + " tokens (" +
                                           std::to_string(T) + " steps x " + std::to_string(K) + ")",
                std::to_string(options_.n_positions));
   if (steps.timesteps.numel() > 0) {
     const int64_t lo = steps.timesteps.min().item<int64_t>(), hi = steps.timesteps.max().item<int64_t>();
     if (lo < 0 || hi >= options_.max_ep_len)
-      fail_input(kWhere, "max_ep_len", "more than the largest timestep (" + std::to_string(hi) + ")",
+      fail_input(kRcModelWhere, "max_ep_len", "more than the largest timestep (" + std::to_string(hi) + ")",
                  std::to_string(options_.max_ep_len) + (lo < 0 ? " (and a negative timestep)" : ""));
   }
   if (steps.actions.numel() > 0) {
     const int64_t lo = steps.actions.min().item<int64_t>(), hi = steps.actions.max().item<int64_t>();
     if (lo < 0 || hi >= options_.n_actions)
-      fail_input(kWhere, "actions", "values in [0, " + std::to_string(options_.n_actions) + ")",
+      fail_input(kRcModelWhere, "actions", "values in [0, " + std::to_string(options_.n_actions) + ")",
                  "values in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
   const auto& spec = options_.observations.front();
@@ -194,9 +194,9 @@ void RcModelImpl::check_steps(const RcSteps& steps) const {
   std::vector<int64_t> want{B, T};
   want.insert(want.end(), spec.shape.begin(), spec.shape.end());
   const std::string okey = "obs['" + spec.key + "']";
-  if (it == steps.obs.end()) fail_input(kWhere, okey, c10::str(torch::IntArrayRef(want)) + " uint8", "no such key");
+  if (it == steps.obs.end()) fail_input(kRcModelWhere, okey, c10::str(torch::IntArrayRef(want)) + " uint8", "no such key");
   if (!it->second.defined() || it->second.sizes() != torch::IntArrayRef(want) || it->second.scalar_type() != torch::kByte)
-    fail_input(kWhere, okey, c10::str(torch::IntArrayRef(want)) + " uint8", sizes_or_undefined(it->second));
+    fail_input(kRcModelWhere, okey, c10::str(torch::IntArrayRef(want)) + " uint8", sizes_or_undefined(it->second));
 }
 
 torch::Tensor RcModelImpl::forward(const RcSteps& steps, at::Generator* gen) {
