@@ -8,7 +8,7 @@ PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config
   libtorch-dev libopenblas0-pthread libgloo-dev
   libeigen3-dev libopencv-dev libhdf5-dev hdf5-tools libyaml-cpp-dev libspdlog-dev catch2
-  libmujoco-dev libosmesa6-dev gnuplot-nox libprotobuf-dev protobuf-compiler zlib1g-dev
+  libmujoco-dev libosmesa6-dev gnuplot-nox libprotobuf-dev protobuf-compiler zlib1g-dev nlohmann-json3-dev
   # Independent cross-checks used by tests only (they skip where these are absent).
   python3-h5py python3-torch python3-protobuf
 )

@@ -136,6 +136,7 @@ void BaselineTrainer::run(const std::vector<Trajectory>& data,
         }
         header += ",samples_per_s,elapsed_s";
         metrics = std::make_unique<train::MetricsLog>(metrics_path(), resumed_ ? step_ - window_steps : -1, header);
+        if (options_.tensorboard) metrics->add_tensorboard(run_dir_);
       }
       const double now = elapsed_s();
       std::vector<double> values;

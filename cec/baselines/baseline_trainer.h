@@ -20,6 +20,7 @@ struct BaselineTrainOptions {
   int64_t log_every = 50;          // metrics.csv row every this many steps (and at the end)
   int64_t checkpoint_every = 1000;  // checkpoint every this many steps (and at the end)
   int64_t keep_checkpoints = 0;    // keep only the newest N checkpoints; 0 keeps all
+  bool tensorboard = true;         // train/<metrics.csv column> scalars in an events file beside metrics.csv
 
   template <class V>
   void fields(V& v) {
@@ -28,6 +29,7 @@ struct BaselineTrainOptions {
     v("log_every", log_every);
     v("checkpoint_every", checkpoint_every);
     v("keep_checkpoints", keep_checkpoints);
+    v("tensorboard", tensorboard);
   }
 };
 void validate(const BaselineTrainOptions& o, const std::string& where);

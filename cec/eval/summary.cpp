@@ -9,6 +9,8 @@
 #include <functional>
 #include <set>
 
+#include <nlohmann/json.hpp>
+
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 
@@ -28,242 +30,55 @@ std::string task_display_name(const std::string& task) {
 
 namespace {
 
-// A recursive-descent reader of one flat JSON object.
-class FlatJsonParser {
- public:
-  FlatJsonParser(const std::string& text, const std::string& where) : s_(text), where_(where) {}
-
-  std::map<std::string, JsonValue> object() {
-    std::map<std::string, JsonValue> out;
-    skip_ws();
-    expect('{', "'{' (a JSON object)");
-    skip_ws();
-    if (peek() == '}') {
-      ++i_;
-    } else {
-      for (;;) {
-        skip_ws();
-        if (peek() != '"') fail("a key (a string in double quotes)");
-        const size_t key_at = i_;
-        const std::string key = string();
-        if (out.count(key)) fail_at(key_at, "each key once", "a second '" + key + "'");
-        skip_ws();
-        expect(':', "':' after the key");
-        skip_ws();
-        out[key] = value(false);
-        skip_ws();
-        if (peek() == ',') {
-          ++i_;
-          continue;
-        }
-        expect('}', "',' or '}'");
-        break;
-      }
-    }
-    skip_ws();
-    if (i_ < s_.size()) fail("nothing after the object");
-    return out;
-  }
-
- private:
-  char peek() const { return i_ < s_.size() ? s_[i_] : '\0'; }
-
-  std::string found_at(size_t at) const {
-    if (at >= s_.size()) return "the end of the file";
-    return "'" + s_.substr(at, 12) + "'";
-  }
-  [[noreturn]] void fail_at(size_t at, const std::string& expected, const std::string& found) const {
-    fail_input(where_, "JSON at byte " + std::to_string(at), expected, found);
-  }
-  [[noreturn]] void fail(const std::string& expected) const { fail_at(i_, expected, found_at(i_)); }
-
-  void expect(char c, const std::string& what) {
-    if (peek() != c) fail(what);
-    ++i_;
-  }
-
-  void skip_ws() {
-    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r')) ++i_;
-  }
-
-  static void append_utf8(std::string& out, unsigned cp) {
-    if (cp < 0x80) {
-      out += static_cast<char>(cp);
-    } else if (cp < 0x800) {
-      out += static_cast<char>(0xC0 | (cp >> 6));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
-    } else if (cp < 0x10000) {
-      out += static_cast<char>(0xE0 | (cp >> 12));
-      out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
-    } else {
-      out += static_cast<char>(0xF0 | (cp >> 18));
-      out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
-      out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
-    }
-  }
-
-  unsigned hex4() {
-    unsigned v = 0;
-    for (int k = 0; k < 4; ++k) {
-      const char c = peek();
-      int d = -1;
-      if (c >= '0' && c <= '9')
-        d = c - '0';
-      else if (c >= 'a' && c <= 'f')
-        d = c - 'a' + 10;
-      else if (c >= 'A' && c <= 'F')
-        d = c - 'A' + 10;
-      if (d < 0) fail("4 hex digits after \\u");
-      v = v * 16 + static_cast<unsigned>(d);
-      ++i_;
-    }
-    return v;
-  }
-
-  std::string string() {
-    expect('"', "'\"'");
-    std::string out;
-    for (;;) {
-      if (i_ >= s_.size()) fail("a closing '\"'");
-      const char c = s_[i_];
-      if (c == '"') {
-        ++i_;
-        return out;
-      }
-      if (static_cast<unsigned char>(c) < 0x20) fail("no control characters inside a string (escape them)");
-      if (c != '\\') {
-        out += c;
-        ++i_;
-        continue;
-      }
-      ++i_;
-      const char e = peek();
-      ++i_;
-      switch (e) {
-        case '"':
-          out += '"';
-          break;
-        case '\\':
-          out += '\\';
-          break;
-        case '/':
-          out += '/';
-          break;
-        case 'b':
-          out += '\b';
-          break;
-        case 'f':
-          out += '\f';
-          break;
-        case 'n':
-          out += '\n';
-          break;
-        case 'r':
-          out += '\r';
-          break;
-        case 't':
-          out += '\t';
-          break;
-        case 'u': {
-          unsigned cp = hex4();
-          if (cp >= 0xD800 && cp < 0xDC00 && peek() == '\\' && i_ + 1 < s_.size() && s_[i_ + 1] == 'u') {
-            i_ += 2;
-            const unsigned low = hex4();
-            if (low < 0xDC00 || low >= 0xE000) fail("a low surrogate after a high one");
-            cp = 0x10000 + ((cp - 0xD800) << 10) + (low - 0xDC00);
-          }
-          append_utf8(out, cp);
-          break;
-        }
-        default:
-          --i_;
-          fail("an escape: \\\" \\\\ \\/ \\b \\f \\n \\r \\t or \\uXXXX");
-      }
-    }
-  }
-
-  double number() {
-    const size_t start = i_;
-    auto digits = [&] {
-      const size_t d = i_;
-      while (std::isdigit(static_cast<unsigned char>(peek()))) ++i_;
-      return i_ - d;
-    };
-    if (peek() == '-') ++i_;
-    if (peek() == '0') {
-      ++i_;
-    } else if (digits() == 0) {
-      fail_at(start, "a JSON value (string, number, true, false, null or array)", found_at(start));
-    }
-    if (peek() == '.') {
-      ++i_;
-      if (digits() == 0) fail("digits after '.'");
-    }
-    if (peek() == 'e' || peek() == 'E') {
-      ++i_;
-      if (peek() == '+' || peek() == '-') ++i_;
-      if (digits() == 0) fail("digits in the exponent");
-    }
-    return std::strtod(s_.substr(start, i_ - start).c_str(), nullptr);
-  }
-
-  bool literal(const char* word) {
-    const std::string w(word);
-    if (s_.compare(i_, w.size(), w) != 0) return false;
-    i_ += w.size();
-    return true;
-  }
-
-  JsonValue value(bool in_array) {
-    JsonValue v;
-    const size_t start = i_;
-    const char c = peek();
-    if (c == '"') {
+// One value of the object as JsonValue; nested objects and arrays inside arrays are refused.
+JsonValue flat_value(const nlohmann::json& j, bool in_array, const std::string& where, const std::string& key) {
+  JsonValue v;
+  v.raw = j.dump();
+  switch (j.type()) {
+    case nlohmann::json::value_t::string:
       v.kind = JsonValue::Kind::String;
-      v.text = string();
-    } else if (c == '[') {
-      if (in_array) fail("a scalar (nested arrays are not part of a summary)");
-      v.kind = JsonValue::Kind::Array;
-      ++i_;
-      skip_ws();
-      if (peek() == ']') {
-        ++i_;
-      } else {
-        for (;;) {
-          skip_ws();
-          value(true);
-          skip_ws();
-          if (peek() == ',') {
-            ++i_;
-            continue;
-          }
-          expect(']', "',' or ']'");
-          break;
-        }
-      }
-    } else if (c == '{') {
-      fail("a scalar or an array (nested objects are not part of a summary)");
-    } else if (literal("true")) {
+      v.text = j.get<std::string>();
+      break;
+    case nlohmann::json::value_t::boolean:
       v.kind = JsonValue::Kind::Bool;
-      v.boolean = true;
-    } else if (literal("false")) {
-      v.kind = JsonValue::Kind::Bool;
-    } else if (literal("null")) {
+      v.boolean = j.get<bool>();
+      break;
+    case nlohmann::json::value_t::null:
       v.kind = JsonValue::Kind::Null;
-    } else {
+      break;
+    case nlohmann::json::value_t::number_integer:
+    case nlohmann::json::value_t::number_unsigned:
+    case nlohmann::json::value_t::number_float:
       v.kind = JsonValue::Kind::Number;
-      v.number = number();
-    }
-    v.raw = s_.substr(start, i_ - start);
-    return v;
+      v.number = j.get<double>();
+      break;
+    case nlohmann::json::value_t::array:
+      if (in_array) fail_input(where, key, "a scalar (nested arrays are not part of a summary)", "an array in the array");
+      v.kind = JsonValue::Kind::Array;
+      for (const auto& e : j) flat_value(e, true, where, key);
+      break;
+    default:
+      fail_input(where, key, "a scalar or an array (nested objects are not part of a summary)",
+                 j.is_object() ? "an object" : "binary data");
   }
+  return v;
+}
 
-  const std::string& s_;
-  std::string where_;
-  size_t i_ = 0;
-};
+// "JSON at byte N: expected E, found F" from nlohmann's "parse error at line L, column C: syntax
+// error while parsing X - unexpected F; expected E" (other messages: expected RFC 8259 JSON).
+[[noreturn]] void fail_syntax(const std::string& where, const nlohmann::json::parse_error& e, size_t size) {
+  std::string why = e.what();
+  if (const size_t tag = why.find("] "); tag != std::string::npos) why = why.substr(tag + 2);
+  const std::string key = "JSON at byte " + std::to_string(e.byte == 0 ? 0 : e.byte - 1);
+  if (size == 0 || e.byte > size) fail_input(where, key, "'{' (a JSON object) and its end", "the end of the file");
+  const size_t body = why.find(": "), dash = why.find(" - "), semi = why.rfind("; expected ");
+  if (body != std::string::npos && dash != std::string::npos && semi != std::string::npos && dash < semi) {
+    std::string found = why.substr(dash + 3, semi - dash - 3);
+    if (found.rfind("unexpected ", 0) == 0) found = found.substr(11);
+    fail_input(where, key, why.substr(semi + 11), found + " (" + why.substr(body + 2, dash - body - 2) + ")");
+  }
+  fail_input(where, key, "RFC 8259 JSON", why);
+}
 
 std::string describe(const JsonValue& v) {
   std::string raw = v.raw.size() > 40 ? v.raw.substr(0, 37) + "..." : v.raw;
@@ -320,7 +135,25 @@ struct Fields {
 }  // namespace
 
 std::map<std::string, JsonValue> parse_flat_json_object(const std::string& text, const std::string& where) {
-  return FlatJsonParser(text, where).object();
+  // nlohmann/json (RFC 8259, UTF-8 checked); its callback sees every key, which is how a key
+  // written twice is refused instead of the last one silently winning.
+  std::set<std::string> keys;
+  const auto on_event = [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    if (event == nlohmann::json::parse_event_t::key && depth == 1 && !keys.insert(parsed.get<std::string>()).second)
+      fail_input(where, parsed.get<std::string>(), "each key once", "a second '" + parsed.get<std::string>() + "'");
+    return true;
+  };
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text, on_event);
+  } catch (const nlohmann::json::parse_error& e) {
+    fail_syntax(where, e, text.size());
+  }
+  if (!j.is_object())
+    fail_input(where, "JSON", "'{' (a JSON object)", std::string("a JSON ") + j.type_name());
+  std::map<std::string, JsonValue> out;
+  for (const auto& [key, value] : j.items()) out[key] = flat_value(value, false, where, key);
+  return out;
 }
 
 Summary read_summary(const std::string& path) {

@@ -76,6 +76,17 @@ void MetricsLog::append_values(int64_t step, const std::vector<double>& values) 
     line += std::string(",") + buf;
   }
   write_line(line + "\n");
+  if (!tensorboard_) return;
+  // train/<column> for every column after "step" (the header's names), NaN fields left out.
+  std::vector<std::pair<std::string, double>> scalars;
+  size_t from = header_.find(',');
+  for (const double v : values) {
+    const size_t to = header_.find(',', from + 1);
+    const std::string column = header_.substr(from + 1, to == std::string::npos ? std::string::npos : to - from - 1);
+    if (!std::isnan(v)) scalars.emplace_back("train/" + column, v);
+    from = to;
+  }
+  tensorboard_->scalars(step, scalars);
 }
 
 }  // namespace cec::train

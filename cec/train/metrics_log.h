@@ -41,7 +41,7 @@ class MetricsLog {
   void add_tensorboard(const std::string& dir);
   void append(const MetricsRow& row);
   // One row of a log with a custom header: step, then one value per further column (%.9g; NaN
-  // leaves the field empty).
+  // leaves the field empty); with add_tensorboard, also the scalars train/<column> (NaN left out).
   void append_values(int64_t step, const std::vector<double>& values);
   const std::string& path() const { return path_; }
 

@@ -21,6 +21,7 @@
 #include "cec/io/robomimic.h"
 #include "cec/train/checkpoint.h"
 #include "cli_run.h"
+#include "tfevents_reader.h"
 
 using namespace cec;
 namespace fs = std::filesystem;
@@ -211,6 +212,41 @@ int same_contents(const baselines::Algorithm& x, const baselines::Algorithm& y) 
 
 // Trains `config` whole (name a) and in two parts (name b: steps/2, then --resume), and checks
 // that both runs end with identical checkpoints contents and metrics.
+// What TensorBoard shows of a baseline run equals its metrics.csv: for every column but step, the
+// scalar train/<column> at each row's step (empty fields: no point), across a resume's files.
+void check_tensorboard_equals_metrics(const std::string& run_dir) {
+  std::istringstream in(core::read_text(run_dir + "/metrics.csv"));
+  const auto split = [](const std::string& line) {
+    std::vector<std::string> out(1);
+    for (const char c : line) {
+      if (c == ',')
+        out.emplace_back();
+      else
+        out.back().push_back(c);
+    }
+    return out;
+  };
+  std::string line;
+  std::getline(in, line);
+  const auto columns = split(line);
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(in, line)) rows.push_back(split(line));
+  const auto files = test::tfevents_files(run_dir);
+  REQUIRE(!files.empty());
+  for (size_t c = 1; c < columns.size(); ++c) {
+    INFO(run_dir << ": train/" << columns[c]);
+    const auto view = test::tfevents_view(files, "train/" + columns[c]);
+    std::vector<std::pair<int64_t, double>> want;
+    for (const auto& row : rows)
+      if (!row.at(c).empty()) want.emplace_back(std::stoll(row[0]), std::stod(row[c]));
+    REQUIRE(view.size() == want.size());
+    for (size_t i = 0; i < want.size(); ++i) {
+      CHECK(view[i].first == want[i].first);
+      CHECK(view[i].second == Approx(want[i].second).epsilon(1e-6));
+    }
+  }
+}
+
 void check_resume(const std::string& root, const std::string& file, int64_t steps) {
   auto a = test::cec_cli("train " + file + " runs_dir=" + root + " name=a");
   INFO(a.output);
@@ -236,6 +272,14 @@ void check_resume(const std::string& root, const std::string& file, int64_t step
   const auto rows_a = metric_rows(root + "/a"), rows_b = metric_rows(root + "/b");
   CHECK(rows_a.size() == static_cast<size_t>(steps + 1));
   CHECK(rows_a == rows_b);
+  check_tensorboard_equals_metrics(root + "/a");
+  check_tensorboard_equals_metrics(root + "/b");
+  // train.tensorboard: false writes metrics.csv only.
+  auto off = test::cec_cli("train " + file + " runs_dir=" + root + " name=off train.steps=1 train.tensorboard=false");
+  INFO(off.output);
+  REQUIRE(off.code == 0);
+  CHECK(fs::exists(root + "/off/metrics.csv"));
+  CHECK(test::tfevents_files(root + "/off").empty());
 }
 
 }  // namespace

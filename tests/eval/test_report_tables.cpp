@@ -322,8 +322,12 @@ TEST_CASE("report: older summaries without setting or paper_rule, and bad fields
   CHECK_THAT(bad("{\"method\": \"M\", \"task\": \"goal_maze\", \"runs\": 2, \"paper_rule\": \"best\"}"),
              Catch::Contains("paper_rule: expected one of: window, plain, found the string \"best\""));
   CHECK_THAT(bad("{\"method\": \"M\", \"method\": \"N\"}"), Catch::Contains("each key once"));
-  CHECK_THAT(bad("{\"method\": \"M\" \"task\": 1}"), Catch::Contains("JSON at byte 15: expected ',' or '}'"));
-  CHECK_THAT(bad("{\"method\": \"M\"} x"), Catch::Contains("nothing after the object"));
+  // Syntax errors as nlohmann/json finds them: the byte it stopped at, what it expected there.
+  CHECK_THAT(bad("{\"method\": \"M\" \"task\": 1}"),
+             Catch::Contains(file + ": JSON at byte 20: expected '}', found string literal (syntax error while parsing object)"));
+  CHECK_THAT(bad("{\"method\": \"M\"} x"), Catch::Contains("JSON at byte 16: expected end of input"));
+  CHECK_THAT(bad("{\"method\": \"M\xff\"}"), Catch::Contains("JSON at byte") && Catch::Contains("UTF-8"));
+  CHECK_THAT(bad("[1, 2]"), Catch::Contains("expected '{' (a JSON object), found a JSON array"));
   CHECK_THAT(bad("{\"method\": {\"a\": 1}}"), Catch::Contains("nested objects"));
   CHECK_THAT(bad(""), Catch::Contains("'{' (a JSON object)") && Catch::Contains("the end of the file"));
   // Escapes are decoded.
