@@ -5,19 +5,14 @@
 #include <string>
 #include <vector>
 
+#include "cec/io/episode_source.h"
+
 namespace cec::curricula {
 
-struct EpisodeRef {
-  int source = 0;       // index into the resolved curriculum's source files
-  int64_t index = 0;    // episode position in its source (reader order; RoboMimic: integer demo order)
-  std::string name;     // how errors and Batch::sources name it ("episode 12", "demo_7")
-  std::string task;
-  double difficulty = 0.0;
-  int64_t stage = 0;    // learning stage: PPO update index (-1 unknown); RoboMimic: the demo number
-  int64_t frames = -1;  // learning stage in environment frames (-1 unknown); breaks ties of stage
-  double ret = 0.0;
-  bool success = false;
-  int64_t length = 0;   // number of steps (= actions); a terminal observation is not a step
+// The file's own metadata (io::SourceEpisode: index, name, task, difficulty, stage, frames, ret,
+// success, length) and which file of the curriculum it is in.
+struct EpisodeRef : io::SourceEpisode {
+  int source = 0;  // index into the resolved curriculum's source files
 };
 
 // One level of a curriculum: its episodes in curriculum order.

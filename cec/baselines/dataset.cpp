@@ -11,44 +11,35 @@ namespace cec::baselines {
 
 namespace {
 
-Trajectory load_robomimic(const curricula::SourceFile& file, const curricula::EpisodeRef& ref,
-                          const data::ObsPreprocessing& prep, bool next_obs) {
-  io::RoboMimicReadOptions options;
-  options.image_chw = true;
-  options.lowdim_float32 = true;
-  options.next_obs = next_obs;
-  io::RoboMimicDemo demo;
-  {
-    const std::lock_guard<std::mutex> lock(file.robomimic_mutex());
-    demo = file.robomimic()->read_demo(ref.name, prep.keys, options);
+// One episode's (s, a, r, done[, s']) as the loader preprocesses observations and actions.
+Trajectory load_trajectory(const curricula::SourceFile& file, const curricula::EpisodeRef& ref,
+                           const data::ObsPreprocessing& prep, bool next_obs) {
+  if (ref.length <= 0) fail_input(file.path(), ref.name, "an episode with at least one step", "length 0");
+  io::EpisodeParts parts;
+  parts.rewards = true;
+  parts.next_obs = next_obs;
+  io::EpisodeArrays stored = file.source().read(ref.index, prep.keys, parts);
+  const std::string where = file.path() + " " + ref.name;
+  Trajectory t;
+  for (const auto& key : prep.keys) {
+    t.obs[key] = data::preprocess_obs(std::move(stored.obs.at(key)), file, prep, key, ref.name + " obs/" + key, ref.length);
+    if (next_obs)
+      t.next_obs[key] = data::preprocess_obs(std::move(stored.next_obs.at(key)), file, prep, key,
+                                             ref.name + " next_obs/" + key, ref.length);
   }
-  const std::string where = file.path() + " " + ref.name;
-  const torch::Tensor bad = (demo.dones != 0).logical_and(demo.dones != 1);
-  if (bad.any().item<bool>())
-    fail_input(where, "dones", "0 or 1 at every step (robomimic's done_mode 2)",
-               "the value " + std::to_string(demo.dones.masked_select(bad)[0].item<int64_t>()));
-  Trajectory t;
-  t.obs = std::move(demo.obs);
-  t.next_obs = std::move(demo.next_obs);
-  t.actions = demo.actions.to(torch::kFloat32);
-  t.rewards = demo.rewards.to(torch::kFloat32);
-  t.dones = demo.dones.to(torch::kFloat32);
-  return t;
-}
-
-Trajectory load_store(const curricula::SourceFile& file, const curricula::EpisodeRef& ref,
-                      const data::ObsPreprocessing& prep) {
-  data::EpisodeSteps steps = data::load_episode_steps(file, ref, prep);
-  Trajectory t;
-  t.obs = std::move(steps.obs);
-  t.actions = steps.actions;
-  t.rewards = file.store()->read_rewards(ref.index).to(torch::kFloat32);
-  const std::string where = file.path() + " " + ref.name;
-  if (t.rewards.dim() != 1 || t.rewards.size(0) != steps.length)
-    fail_input(where, "rewards", "[" + std::to_string(steps.length) + "] (one per action)",
+  t.actions = data::preprocess_actions(std::move(stored.actions), file.path(), ref.name + " actions", ref.length);
+  t.rewards = stored.rewards.to(torch::kFloat32);
+  if (t.rewards.dim() != 1 || t.rewards.size(0) != ref.length)
+    fail_input(where, "rewards", "[" + std::to_string(ref.length) + "] (one per action)",
                "[" + std::to_string(t.rewards.numel()) + "]");
   if (!torch::isfinite(t.rewards).all().item<bool>()) fail_input(where, "rewards", "finite values", "NaN or inf");
-  t.dones = file.store()->read_dones(ref.index).to(torch::kFloat32);
+  if (file.is_robomimic()) {
+    const torch::Tensor bad = (stored.dones != 0).logical_and(stored.dones != 1);
+    if (bad.any().item<bool>())
+      fail_input(where, "dones", "0 or 1 at every step (robomimic's done_mode 2)",
+                 "the value " + std::to_string(stored.dones.masked_select(bad)[0].item<int64_t>()));
+  }
+  t.dones = stored.dones.to(torch::kFloat32);
   return t;
 }
 
@@ -64,7 +55,7 @@ std::vector<Trajectory> load_trajectories(const curricula::ResolvedCurriculum& c
         fail_input(file.path(), "next_obs",
                    "a RoboMimic file (BCQ and CQL train on (s, a, r, s') transitions from next_obs/<key>)",
                    "an episode store");
-      Trajectory t = file.is_robomimic() ? load_robomimic(file, ref, prep, next_obs) : load_store(file, ref, prep);
+      Trajectory t = load_trajectory(file, ref, prep, next_obs);
       t.source = curriculum.describe(ref);
       t.level = static_cast<int64_t>(l);
       out.push_back(std::move(t));

@@ -38,50 +38,42 @@ io::ArraySpec preprocessed_spec(const io::ArraySpec& stored, bool robomimic, boo
   return out;
 }
 
+torch::Tensor preprocess_obs(torch::Tensor t, const curricula::SourceFile& file, const ObsPreprocessing& prep,
+                             const std::string& key, const std::string& what, int64_t length) {
+  const std::string& path = file.path();
+  if (t.scalar_type() == torch::kFloat64) t = t.to(torch::kFloat32);
+  if (file.is_robomimic()) {
+    // RoboMimic images are [T,H,W,C] uint8 by the format.
+    if (t.scalar_type() == torch::kUInt8 && t.dim() == 4) t = t.permute({0, 3, 1, 2}).contiguous();
+  } else if (contains(prep.hwc_keys, key)) {
+    if (t.dim() != 4) fail_input(path, what, "[T,H,W,C] (listed in hwc_keys)", io::shape_str(t.sizes().vec()));
+    t = t.permute({0, 3, 1, 2}).contiguous();
+  }
+  check_steps(path, what, t, length);
+  return t;
+}
+
+torch::Tensor preprocess_actions(torch::Tensor a, const std::string& path, const std::string& what, int64_t length) {
+  if (a.is_floating_point()) {
+    a = a.to(torch::kFloat32);
+    if (a.dim() == 1) a = a.unsqueeze(1);
+  } else {
+    a = a.to(torch::kInt64);
+    if (a.dim() == 2 && a.size(1) == 1) a = a.squeeze(1);
+  }
+  check_steps(path, what, a, length);
+  return a;
+}
+
 EpisodeSteps load_episode_steps(const curricula::SourceFile& file, const curricula::EpisodeRef& ref,
                                 const ObsPreprocessing& prep) {
+  if (ref.length <= 0) fail_input(file.path(), ref.name, "an episode with at least one step", "length 0");
+  io::EpisodeArrays stored = file.source().read(ref.index, prep.keys);
   EpisodeSteps out;
   out.length = ref.length;
-  const std::string& path = file.path();
-  if (ref.length <= 0) fail_input(path, ref.name, "an episode with at least one step", "length 0");
-  if (const io::EpisodeReader* r = file.store()) {
-    for (const auto& key : prep.keys) {
-      torch::Tensor t = r->read_obs(ref.index, key);
-      if (t.scalar_type() == torch::kFloat64) t = t.to(torch::kFloat32);
-      if (contains(prep.hwc_keys, key)) {
-        if (t.dim() != 4)
-          fail_input(path, ref.name + " obs/" + key, "[T,H,W,C] (listed in hwc_keys)", io::shape_str(t.sizes().vec()));
-        t = t.permute({0, 3, 1, 2}).contiguous();
-      }
-      check_steps(path, ref.name + " obs/" + key, t, ref.length);
-      out.obs[key] = std::move(t);
-    }
-    torch::Tensor a = r->read_actions(ref.index);
-    if (a.is_floating_point()) {
-      a = a.to(torch::kFloat32);
-      if (a.dim() == 1) a = a.unsqueeze(1);
-    } else {
-      a = a.to(torch::kInt64);
-      if (a.dim() == 2 && a.size(1) == 1) a = a.squeeze(1);
-    }
-    check_steps(path, ref.name + " actions", a, ref.length);
-    out.actions = std::move(a);
-  } else {
-    const io::RoboMimicReader* rm = file.robomimic();
-    io::RoboMimicReadOptions o;
-    o.image_chw = true;
-    o.lowdim_float32 = false;  // converted here, so that float32 overflow is caught as inf
-    std::lock_guard<std::mutex> lock(file.robomimic_mutex());
-    for (const auto& key : prep.keys) {
-      torch::Tensor t = rm->read_obs(ref.name, key, 0, -1, o);
-      if (t.scalar_type() == torch::kFloat64) t = t.to(torch::kFloat32);
-      check_steps(path, ref.name + " obs/" + key, t, ref.length);
-      out.obs[key] = std::move(t);
-    }
-    torch::Tensor a = rm->read_actions(ref.name).to(torch::kFloat32);
-    check_steps(path, ref.name + " actions", a, ref.length);
-    out.actions = std::move(a);
-  }
+  for (const auto& key : prep.keys)
+    out.obs[key] = preprocess_obs(std::move(stored.obs.at(key)), file, prep, key, ref.name + " obs/" + key, ref.length);
+  out.actions = preprocess_actions(std::move(stored.actions), file.path(), ref.name + " actions", ref.length);
   return out;
 }
 

@@ -30,6 +30,14 @@ struct ObsPreprocessing {
 // float32; RoboMimic uint8 [H,W,C] and store keys in hwc_keys -> [C,H,W]; anything else as stored.
 io::ArraySpec preprocessed_spec(const io::ArraySpec& stored, bool robomimic, bool hwc_key);
 
+// One stored observation array as the loader holds it: float64 -> float32; images of a RoboMimic
+// file and store keys in hwc_keys [T,H,W,C] -> [T,C,H,W]; then checked: `length` steps, finite.
+// `what` names the array in errors ("demo_3 obs/agentview_image").
+torch::Tensor preprocess_obs(torch::Tensor t, const curricula::SourceFile& file, const ObsPreprocessing& prep,
+                             const std::string& key, const std::string& what, int64_t length);
+// Stored actions as the loader holds them: floating -> float32 [T, A]; integer -> int64 [T]; checked.
+torch::Tensor preprocess_actions(torch::Tensor a, const std::string& path, const std::string& what, int64_t length);
+
 // Reads and preprocesses one episode. Steps are the T recorded (observation, action) pairs: an
 // episode store's terminal_obs and RoboMimic's next_obs are not read. InputErrors name the file,
 // the episode, the key, what was expected and what was found (missing key, wrong length,

@@ -213,6 +213,19 @@ torch::Tensor RoboMimicReader::read_actions(const std::string& demo_name) const 
   return a;
 }
 
+torch::Tensor RoboMimicReader::read_rewards(const std::string& demo_name) const {
+  demo(demo_name);
+  const std::string p = "/data/" + demo_name + "/rewards";
+  torch::Tensor r = h5::read_rows(impl_->file, p, 0, -1, torch::kFloat64);
+  require_finite(path_, p, r);
+  return r;
+}
+
+torch::Tensor RoboMimicReader::read_dones(const std::string& demo_name) const {
+  demo(demo_name);
+  return h5::read_rows(impl_->file, "/data/" + demo_name + "/dones", 0, -1, torch::kInt64);
+}
+
 RoboMimicDemo RoboMimicReader::read_demo(const std::string& demo_name, const std::vector<std::string>& keys,
                                          const RoboMimicReadOptions& options) const {
   const RoboMimicDemoInfo& info = demo(demo_name);
@@ -230,9 +243,8 @@ RoboMimicDemo RoboMimicReader::read_demo(const std::string& demo_name, const std
     for (const auto& k : wanted) d.next_obs[k] = read_obs(demo_name, k, 0, -1, obs_opts);
   }
   d.actions = read_actions(demo_name);
-  d.rewards = h5::read_rows(impl_->file, g + "/rewards", 0, -1, torch::kFloat64);
-  require_finite(path_, g + "/rewards", d.rewards);
-  d.dones = h5::read_rows(impl_->file, g + "/dones", 0, -1, torch::kInt64);
+  d.rewards = read_rewards(demo_name);
+  d.dones = read_dones(demo_name);
   if (h5::is_dataset(impl_->file.id, g + "/states")) {
     d.states = h5::read_rows(impl_->file, g + "/states", 0, -1, torch::kFloat64);
   }

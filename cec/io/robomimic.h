@@ -65,6 +65,9 @@ class RoboMimicReader {
                          int64_t end = -1, const RoboMimicReadOptions& options = {}) const;
   // actions [N, A] float64, checked finite and within [-1, 1].
   torch::Tensor read_actions(const std::string& demo) const;
+  // rewards [N] float64 (checked finite) and dones [N] int64, as stored.
+  torch::Tensor read_rewards(const std::string& demo) const;
+  torch::Tensor read_dones(const std::string& demo) const;
   // The demo with the chosen obs keys (all when empty); states read when present.
   RoboMimicDemo read_demo(const std::string& demo, const std::vector<std::string>& keys = {},
                           const RoboMimicReadOptions& options = {}) const;
