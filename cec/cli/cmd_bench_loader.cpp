@@ -1,13 +1,16 @@
 // `cec bench loader`: sequences/s and peak RSS of the prefetching loader on a synthetic episode
 // store larger than its cache (72x96x3 uint8 images), with 1 and 2 worker threads; JSON lines.
 #include <sys/resource.h>
+#include <unistd.h>
 #include <torch/torch.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <cstring>
 
 #include "cec/cli/command.h"
 #include "cec/core/error.h"
@@ -21,7 +24,7 @@
 namespace {
 
 const char* kBenchLoaderHelp = R"(cec bench loader [--gb 0.5] [--dir /tmp] [--cache-fraction 0.25] [--batches 12]
-                 [--threads 1,2] [--chunk-len 500] [--batch-size 4] [--levels 9] [--keep]
+                 [--threads 1,2] [--chunk-len 500] [--batch-size 4] [--levels 9] [--keep] [--cold]
 
 Writes a synthetic episode store of --gb gigabytes of 72x96x3 uint8 observations (episodes of 60-160
 steps, images with flat regions and noise so that they compress like rendered frames) under --dir,
@@ -30,6 +33,8 @@ then, for each thread count, builds a learning-progress-like loader (one stage-o
 --cache-fraction of the data, and times --batches batches of --batch-size sequences. Prints one JSON
 line for the store and one per thread count: sequences/s, steps/s, steps per CPU-second (the figure
 that holds on a shared machine), cache statistics and peak RSS.
+--cold empties the kernel's page cache (sync, /proc/sys/vm/drop_caches: root) before each thread
+count, so that every read comes from the disk, as on a first epoch over a store larger than memory.
 The store is deleted afterwards unless --keep. The paper-scale figure is --gb 2 (a few minutes).
 The trainer's need on the maze preset is about 2,000 steps/s (4 sequences of 1000 steps per 2 s).)";
 
@@ -56,10 +61,22 @@ std::vector<int64_t> parse_list(const std::string& s) {
   return out;
 }
 
+// Writes back dirty pages and empties the page cache; an error naming the file when not permitted.
+void drop_page_cache() {
+  ::sync();
+  std::FILE* f = std::fopen("/proc/sys/vm/drop_caches", "w");
+  bool ok = f != nullptr && std::fputs("3\n", f) >= 0;
+  if (f != nullptr) ok = std::fclose(f) == 0 && ok;
+  if (!ok)
+    cec::fail_input("cec bench loader --cold", "/proc/sys/vm/drop_caches", "writable (run as root)",
+                    std::string("not writable: ") + std::strerror(errno));
+}
+
 int run_bench_loader(const std::vector<std::string>& argv) {
-  cec::core::Args args(argv, {"--keep"});
+  cec::core::Args args(argv, {"--keep", "--cold"});
   args.allow_only({"--gb", "--dir", "--cache-fraction", "--batches", "--threads", "--chunk-len", "--batch-size",
-                   "--levels", "--keep"});
+                   "--levels", "--keep", "--cold"});
+  const bool cold = args.has("--cold");
   const double gb = args.get_double("--gb", 0.5);
   const std::string base = args.get("--dir", "/tmp");
   const double cache_fraction = args.get_double("--cache-fraction", 0.25);
@@ -140,6 +157,7 @@ int run_bench_loader(const std::vector<std::string>& argv) {
   std::fflush(stdout);
 
   for (int64_t threads : thread_counts) {
+    if (cold) drop_page_cache();
     const bool rss_reset = reset_peak_rss();
     cec::data::DataOptions o;
     o.curriculum.name = "bench_lp";
@@ -169,7 +187,7 @@ int run_bench_loader(const std::vector<std::string>& argv) {
     const double cpu_s = cpu_seconds() - cpu0;
     const auto& c = loader->cache();
     std::ostringstream config;
-    config << "{\"gb\":" << gb << ",\"threads\":" << threads << ",\"batch_size\":" << batch_size
+    config << "{\"gb\":" << gb << ",\"cold\":" << (cold ? "true" : "false") << ",\"threads\":" << threads << ",\"batch_size\":" << batch_size
            << ",\"chunk_len\":" << chunk_len << ",\"levels\":" << lp.split << ",\"c\":1,\"prefetch\":"
            << o.loader.prefetch << ",\"cache_bytes\":" << o.loader.cache_bytes << ",\"batches\":" << batches
            << ",\"torch_threads\":" << torch::get_num_threads() << "}";
