@@ -7,12 +7,12 @@
 # the number of sanitizer reports; exits non-zero on any report or test failure. Without --targets
 # every test binary is built and run (address,undefined: the whole suite; thread: the threaded
 # units: thread pool, loader, evaluator, vector env, PPO recorder, Transformer-XL steps).
-# --no-cli: do not build the sanitized `cec` binary (it needs every library) and skip the test
+# --no-cli: do not build the sanitized `cec` and `cec-run-policy` binaries (cec needs every library) and skip the test
 # cases tagged [cli] (those that run it): a quicker partial check of the libraries' units.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 
-SANITIZE="" TARGETS="" JOBS=2 CLI=cec FILTER=""
+SANITIZE="" TARGETS="" JOBS=2 CLI="cec cec-run-policy" FILTER=""
 while (($#)); do
   case "$1" in
     --sanitize) SANITIZE=$2; shift 2 ;;
