@@ -120,6 +120,8 @@ int run_gnuplot(const std::string& binary, const std::string& script, std::strin
   posix_spawn_file_actions_adddup2(&actions, pipe_fd[1], 2);
   posix_spawn_file_actions_addclose(&actions, pipe_fd[0]);
   posix_spawn_file_actions_addclose(&actions, pipe_fd[1]);
+  // Nothing else of this process reaches gnuplot: no open data file, and no lock on one.
+  posix_spawn_file_actions_addclosefrom_np(&actions, 3);
   std::vector<char*> argv{const_cast<char*>(binary.c_str()), const_cast<char*>(script.c_str()), nullptr};
   pid_t pid = 0;
   const int rc = ::posix_spawnp(&pid, binary.c_str(), &actions, nullptr, argv.data(), environ);

@@ -116,12 +116,25 @@ std::string kind_of(hid_t loc, const std::string& path) {
 
 }  // namespace
 
+// File access without HDF5's own per-file flock (HDF5 >= 1.10 takes one on every open). The
+// project's files are written to PATH.tmp and renamed into place, readers open committed files
+// only, and the episode store has its own writer lock; HDF5's lock added nothing but a failure: a
+// child process (gnuplot, spawned by another thread) inherits the descriptor of a file being
+// written together with its lock, and the file cannot be opened again until the child exits
+// ("unable to lock file, errno = 11").
+Handle file_access() {
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
+  H5Pset_file_locking(fapl, false, true);
+  return fapl;
+}
+
 File open_file(const std::string& path, bool writable) {
   init();
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) fail_input(path, "", "an HDF5 file", "no such file");
   if (!S_ISREG(st.st_mode)) fail_input(path, "", "an HDF5 file", "not a regular file");
-  const hid_t id = H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
+  const Handle fapl = file_access();
+  const hid_t id = H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl);
   if (id < 0) {
     fail_input(path, "/", "a readable HDF5 file",
                "a truncated, corrupt or non-HDF5 file (" + error_text() + ")");
@@ -131,7 +144,7 @@ File open_file(const std::string& path, bool writable) {
 
 File create_file(const std::string& path, bool latest_format) {
   init();
-  Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
+  Handle fapl = file_access();
   if (latest_format) {
     H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
   } else {

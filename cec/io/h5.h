@@ -58,6 +58,9 @@ struct File {
 };
 
 // Opens an existing file; an InputError naming the file when it is not a readable HDF5 file.
+// The file-access property list of every file the project opens: HDF5's own file locking off
+// (h5.cpp says why).
+Handle file_access();
 File open_file(const std::string& path, bool writable = false);
 // Creates (truncates) a file. latest_format: checksummed v1.10 metadata (our own store);
 // otherwise the 1.8 format every HDF5 reader understands (RoboMimic files).

@@ -417,7 +417,7 @@ bool is_robomimic_file(const std::string& path) {
     H5Eclear2(H5E_DEFAULT);
     return false;
   }
-  h5::Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  h5::Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, h5::file_access()));
   if (!f.valid()) {
     H5Eclear2(H5E_DEFAULT);
     return false;

@@ -6,6 +6,10 @@
 // test_bad_input.cpp.
 #include <catch2/catch.hpp>
 
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -361,4 +365,30 @@ TEST_CASE("h5: the linked library is thread-safe, as the readers' open requires"
   REQUIRE(H5is_library_threadsafe(&threadsafe) >= 0);
   CHECK(threadsafe);
   CHECK_NOTHROW(h5::require_threadsafe("some/store"));
+}
+
+TEST_CASE("h5: a file written while another thread spawns a child stays openable once closed", "[h5]") {
+  // A child process spawned while a file is open for writing inherits its descriptor (HDF5 opens
+  // without O_CLOEXEC) and, with HDF5's file locking, its lock: the file could not be opened again
+  // until the child exited ("unable to lock file, errno = 11"; seen in the reproduction smoke test
+  // when one PPO run drew its curve with gnuplot while the other wrote an episode).
+  const std::string path = cec::test::fresh_path("tmp_io/h5", "inherited.h5");
+  cec::io::h5::File f = cec::io::h5::create_file(path + ".tmp", true);
+  cec::io::h5::write_dataset(f, "/x", torch::arange(6, torch::kFloat32));
+  pid_t child = -1;
+  char arg0[] = "sleep", arg1[] = "20";
+  char* argv[] = {arg0, arg1, nullptr};
+  REQUIRE(::posix_spawnp(&child, "sleep", nullptr, nullptr, argv, environ) == 0);
+  cec::io::h5::close_file(f);
+  fs::rename(path + ".tmp", path);
+  std::string error;
+  try {
+    cec::io::h5::File r = cec::io::h5::open_file(path);
+    CHECK(torch::equal(cec::io::h5::read_rows(r, "/x", 0, -1), torch::arange(6, torch::kFloat32)));
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  ::kill(child, SIGKILL);
+  ::waitpid(child, nullptr, 0);
+  CHECK(error == "");
 }
