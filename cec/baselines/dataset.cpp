@@ -14,20 +14,19 @@ namespace {
 // One episode's (s, a, r, done[, s']) as the loader preprocesses observations and actions.
 Trajectory load_trajectory(const curricula::SourceFile& file, const curricula::EpisodeRef& ref,
                            const data::ObsPreprocessing& prep, bool next_obs) {
-  if (ref.length <= 0) fail_input(file.path(), ref.name, "an episode with at least one step", "length 0");
   io::EpisodeParts parts;
   parts.rewards = true;
   parts.next_obs = next_obs;
-  io::EpisodeArrays stored = file.source().read(ref.index, prep.keys, parts);
+  io::EpisodeArrays stored = data::read_episode(file, ref, prep.keys, parts);
   const std::string where = file.path() + " " + ref.name;
+  data::EpisodeSteps steps = data::preprocess_steps(file, ref, prep, stored);
   Trajectory t;
-  for (const auto& key : prep.keys) {
-    t.obs[key] = data::preprocess_obs(std::move(stored.obs.at(key)), file, prep, key, ref.name + " obs/" + key, ref.length);
-    if (next_obs)
+  t.obs = std::move(steps.obs);
+  t.actions = std::move(steps.actions);
+  if (next_obs)
+    for (const auto& key : prep.keys)
       t.next_obs[key] = data::preprocess_obs(std::move(stored.next_obs.at(key)), file, prep, key,
                                              ref.name + " next_obs/" + key, ref.length);
-  }
-  t.actions = data::preprocess_actions(std::move(stored.actions), file.path(), ref.name + " actions", ref.length);
   t.rewards = stored.rewards.to(torch::kFloat32);
   if (t.rewards.dim() != 1 || t.rewards.size(0) != ref.length)
     fail_input(where, "rewards", "[" + std::to_string(ref.length) + "] (one per action)",

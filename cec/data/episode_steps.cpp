@@ -67,8 +67,18 @@ torch::Tensor preprocess_actions(torch::Tensor a, const std::string& path, const
 
 EpisodeSteps load_episode_steps(const curricula::SourceFile& file, const curricula::EpisodeRef& ref,
                                 const ObsPreprocessing& prep) {
+  io::EpisodeArrays stored = read_episode(file, ref, prep.keys);
+  return preprocess_steps(file, ref, prep, stored);
+}
+
+io::EpisodeArrays read_episode(const curricula::SourceFile& file, const curricula::EpisodeRef& ref,
+                               const std::vector<std::string>& keys, io::EpisodeParts parts) {
   if (ref.length <= 0) fail_input(file.path(), ref.name, "an episode with at least one step", "length 0");
-  io::EpisodeArrays stored = file.source().read(ref.index, prep.keys);
+  return file.source().read(ref.index, keys, parts);
+}
+
+EpisodeSteps preprocess_steps(const curricula::SourceFile& file, const curricula::EpisodeRef& ref,
+                              const ObsPreprocessing& prep, io::EpisodeArrays& stored) {
   EpisodeSteps out;
   out.length = ref.length;
   for (const auto& key : prep.keys)

@@ -44,5 +44,12 @@ torch::Tensor preprocess_actions(torch::Tensor a, const std::string& path, const
 // non-finite value, including float64 values that overflow float32).
 EpisodeSteps load_episode_steps(const curricula::SourceFile& file, const curricula::EpisodeRef& ref,
                                 const ObsPreprocessing& prep);
+// Its two halves, for readers that want more of the episode (the baselines' rewards, next_obs):
+// the stored arrays of `keys` and `parts` (an InputError for an episode of length 0), and the
+// observations and actions of `stored` preprocessed and checked as above (moved out of `stored`).
+io::EpisodeArrays read_episode(const curricula::SourceFile& file, const curricula::EpisodeRef& ref,
+                               const std::vector<std::string>& keys, io::EpisodeParts parts = {});
+EpisodeSteps preprocess_steps(const curricula::SourceFile& file, const curricula::EpisodeRef& ref,
+                              const ObsPreprocessing& prep, io::EpisodeArrays& stored);
 
 }  // namespace cec::data
