@@ -8,25 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "cec/core/array_spec.h"
+
 namespace cec::envs {
-
-enum class DType { kUInt8, kFloat32 };
-
-inline size_t dtype_size(DType d) { return d == DType::kUInt8 ? 1 : 4; }
-inline const char* dtype_name(DType d) { return d == DType::kUInt8 ? "uint8" : "float32"; }
-
-// One named observation field, e.g. {"rgb", {3, 72, 96}, kUInt8} (images are CHW).
-struct ObsSpec {
-  std::string name;
-  std::vector<int64_t> shape;
-  DType dtype = DType::kUInt8;
-  int64_t numel() const {
-    int64_t n = 1;
-    for (auto s : shape) n *= s;
-    return n;
-  }
-  size_t bytes() const { return static_cast<size_t>(numel()) * dtype_size(dtype); }
-};
 
 // The actions an env takes: either `num_actions` discrete actions (integers in [0, num_actions),
 // with names) or continuous vectors of `dim` floats within [low[i], high[i]] per dimension.
@@ -61,14 +45,14 @@ struct Action {
 // What stays constant over the life of an env (MuJoCo's "model" side).
 struct Spec {
   std::string task;                   // e.g. "goal_maze", "lift"
-  std::vector<ObsSpec> observations;  // fields of every observation, in this order
+  std::vector<core::ObsSpec> observations;  // fields of every observation, in this order
   ActionSpec action;
   int horizon = 0;                    // episode length limit in agent steps
 
   // Index of the field called `name`, or -1.
   int field(const std::string& name) const {
     for (size_t i = 0; i < observations.size(); ++i)
-      if (observations[i].name == name) return static_cast<int>(i);
+      if (observations[i].key == name) return static_cast<int>(i);
     return -1;
   }
 };

@@ -7,12 +7,11 @@
 
 #include "cec/core/error.h"
 #include "cec/core/rng.h"
+#include "cec/core/torch_dtype.h"
 
 namespace cec::envs {
 
 namespace {
-torch::ScalarType torch_dtype(DType d) { return d == DType::kUInt8 ? torch::kUInt8 : torch::kFloat32; }
-
 // Adds one step to the running episode's tallies.
 void tally(FinishedEpisode& e, const StepResult& r) {
   e.ret += r.reward;
@@ -27,7 +26,7 @@ bool same_spec(const Spec& a, const Spec& b) {
     return false;
   for (size_t f = 0; f < a.observations.size(); ++f)
     if (a.observations[f].shape != b.observations[f].shape || a.observations[f].dtype != b.observations[f].dtype ||
-        a.observations[f].name != b.observations[f].name)
+        a.observations[f].key != b.observations[f].key)
       return false;
   return true;
 }
@@ -53,8 +52,8 @@ VectorEnv::VectorEnv(const Factory& make_env, const VectorEnvOptions& o) : optio
   for (const auto& f : spec().observations) {
     std::vector<int64_t> shape{n};
     shape.insert(shape.end(), f.shape.begin(), f.shape.end());
-    obs_buffers_.push_back(torch::zeros(shape, torch::TensorOptions().dtype(torch_dtype(f.dtype))));
-    batch_.obs[f.name] = obs_buffers_.back();
+    obs_buffers_.push_back(torch::zeros(shape, torch::TensorOptions().dtype(core::to_torch(f.dtype))));
+    batch_.obs[f.key] = obs_buffers_.back();
   }
   batch_.reward = torch::zeros({n}, torch::kFloat32);
   batch_.raw_reward = torch::zeros({n}, torch::kFloat32);

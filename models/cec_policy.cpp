@@ -6,6 +6,7 @@
 #include <set>
 
 #include "cec/core/error.h"
+#include "cec/core/torch_dtype.h"
 #include "models/fan_in_init.h"
 #include "models/image_encoder_script.h"
 #include "models/script_writer.h"
@@ -21,8 +22,8 @@ std::string shape_str(const std::vector<int64_t>& lead, const std::vector<int64_
   return c10::str(torch::IntArrayRef(all));
 }
 
-torch::ScalarType dtype_of(const ObsKeySpec& k) {
-  return k.dtype == "uint8" ? torch::kUInt8 : torch::kFloat32;
+torch::ScalarType dtype_of(const core::ObsSpec& k) {
+  return core::to_torch(k.dtype);
 }
 }  // namespace
 
@@ -30,58 +31,54 @@ CecPolicyOptions CecPolicyOptions::maze() { return CecPolicyOptions{}; }
 
 CecPolicyOptions CecPolicyOptions::manip() {
   CecPolicyOptions o;
-  o.observations({{"agentview_image", {3, 84, 84}, "uint8"},
-                  {"robot0_eye_in_hand_image", {3, 84, 84}, "uint8"},
-                  {"robot0_eef_pos", {3}, "float32"},
-                  {"robot0_eef_quat", {4}, "float32"},
-                  {"robot0_gripper_qpos", {2}, "float32"}});
-  o.encoder("manip");
+  o.observations({{"agentview_image", {3, 84, 84}, core::DType::kUInt8},
+                  {"robot0_eye_in_hand_image", {3, 84, 84}, core::DType::kUInt8},
+                  {"robot0_eef_pos", {3}, core::DType::kFloat32},
+                  {"robot0_eef_quat", {4}, core::DType::kFloat32},
+                  {"robot0_gripper_qpos", {2}, core::DType::kFloat32}});
+  o.encoder(EncoderKind::kManip);
   o.use_prev_action(false);
   o.txl().hidden(400).layers(2).heads(8).pointwise_ratio(4).context_len(200).memory_size(400);
-  o.head("gmm");
+  o.head(HeadKind::kGmm);
   return o;
 }
 
 ActionSpec CecPolicyOptions::action_spec() const {
   ActionSpec a;
-  a.discrete = head_ == "categorical";
+  a.discrete = head_ == HeadKind::kCategorical;
   if (a.discrete) a.n_actions = categorical_.n_actions();
   else a.action_dim = gmm_.action_dim();
   return a;
 }
 
 CecPolicyImpl::CecPolicyImpl(CecPolicyOptions options) : options_(std::move(options)) {
-  const auto& enc = options_.encoder();
-  if (enc != "impala" && enc != "symbolic" && enc != "manip")
-    fail_input(kWhere, "encoder", "one of: impala, symbolic, manip", "\"" + enc + "\"");
-  const auto& head = options_.head();
-  if (head != "categorical" && head != "gmm") fail_input(kWhere, "head", "one of: categorical, gmm", "\"" + head + "\"");
   if (options_.observations().empty()) fail_input(kWhere, "observations", "at least one key", "an empty list");
 
   std::set<std::string> seen;
-  std::vector<ObsKeySpec> low_dim, images;
+  std::vector<core::ObsSpec> low_dim, images;
   for (const auto& k : options_.observations()) {
     const std::string key = "observations['" + k.key + "']";
     if (k.key.empty()) fail_input(kWhere, "observations", "non-empty key names", "an empty key");
     if (!seen.insert(k.key).second) fail_input(kWhere, key, "each key once", "a duplicate");
-    if (k.dtype != "uint8" && k.dtype != "float32") fail_input(kWhere, key + ".dtype", "uint8 or float32", "\"" + k.dtype + "\"");
+    if (k.dtype != core::DType::kUInt8 && k.dtype != core::DType::kFloat32)
+      fail_input(kWhere, key + ".dtype", "uint8 or float32", core::dtype_name(k.dtype));
     if (!k.is_image() && !k.is_low_dim())
       fail_input(kWhere, key + ".shape", "[C, H, W] (image) or [D] (low-dim)", c10::str(torch::IntArrayRef(k.shape)));
     for (auto s : k.shape)
       if (s < 1) fail_input(kWhere, key + ".shape", "positive sizes", c10::str(torch::IntArrayRef(k.shape)));
     (k.is_image() ? images : low_dim).push_back(k);
   }
-  std::sort(images.begin(), images.end(), [](const ObsKeySpec& a, const ObsKeySpec& b) { return a.key < b.key; });
+  std::sort(images.begin(), images.end(), [](const core::ObsSpec& a, const core::ObsSpec& b) { return a.key < b.key; });
 
   for (const auto& k : images) {
     image_keys_.push_back(k.key);
     const std::string name = "encoder_" + k.key;
-    if (enc == "impala") {
+    if (options_.encoder() == EncoderKind::kImpala) {
       auto o = options_.impala();
       o.in_shape(k.shape);
       impalas_.push_back(register_module(name, ImpalaCnn(o)));
       feature_dim_ += o.out_dim();
-    } else if (enc == "symbolic") {
+    } else if (options_.encoder() == EncoderKind::kSymbolic) {
       auto o = options_.symbolic();
       o.in_shape(k.shape);
       symbolics_.push_back(register_module(name, SymbolicEncoder(o)));
@@ -98,7 +95,7 @@ CecPolicyImpl::CecPolicyImpl(CecPolicyOptions options) : options_(std::move(opti
     feature_dim_ += low_dim_->out_dim();
   }
   if (options_.use_prev_action()) {
-    if (head != "categorical")
+    if (options_.head() != HeadKind::kCategorical)
       fail_input(kWhere, "use_prev_action", "false with the gmm head (the previous action is a discrete embedding)",
                  "true");
     auto o = options_.prev_action();
@@ -116,7 +113,7 @@ CecPolicyImpl::CecPolicyImpl(CecPolicyOptions options) : options_(std::move(opti
   post_linear_ = register_module("post_linear", torch::nn::Linear(torch::nn::LinearOptions(d, d).bias(false)));
   fan_in_init(post_linear_, 1.0);
   post_ln1_ = register_module("post_ln1", torch::nn::LayerNorm(torch::nn::LayerNormOptions({d})));
-  if (head == "categorical") categorical_ = register_module("head", CategoricalHead(d, options_.categorical()));
+  if (options_.head() == HeadKind::kCategorical) categorical_ = register_module("head", CategoricalHead(d, options_.categorical()));
   else gmm_ = register_module("head", GmmHead(d, options_.gmm()));
 }
 
@@ -135,14 +132,14 @@ void CecPolicyImpl::check_inputs(const ObsMap& obs, const torch::Tensor& prev, c
   for (const auto& k : options_.observations()) {
     const auto it = obs.find(k.key);
     const std::string key = "obs['" + k.key + "']";
-    if (it == obs.end()) fail_input(where, key, "a " + shape_str(lead, k.shape) + " " + k.dtype + " tensor", "no such key");
+    if (it == obs.end()) fail_input(where, key, "a " + shape_str(lead, k.shape) + " " + core::dtype_name(k.dtype) + " tensor", "no such key");
     const auto& x = it->second;
     std::vector<int64_t> want = lead;
     want.insert(want.end(), k.shape.begin(), k.shape.end());
     if (!x.defined() || x.sizes() != torch::IntArrayRef(want))
       fail_input(where, key, "shape " + shape_str(lead, k.shape), x.defined() ? c10::str(x.sizes()) : "undefined");
     if (x.scalar_type() != dtype_of(k))
-      fail_input(where, key, "dtype " + k.dtype, std::string(c10::toString(x.scalar_type())));
+      fail_input(where, key, "dtype " + std::string(core::dtype_name(k.dtype)), std::string(c10::toString(x.scalar_type())));
   }
   if (options_.use_prev_action()) {
     if (!prev.defined() || prev.sizes() != first.sizes() || prev.scalar_type() != torch::kLong)
@@ -227,9 +224,9 @@ torch::Tensor CecPolicyImpl::sample(const HeadParams& params, bool deterministic
 void cec_policy_script(script::Writer& W, const CecPolicyOptions& o) {
   using script::layer_norm;
   using script::linear;
-  std::vector<ObsKeySpec> images, low_dim;
+  std::vector<core::ObsSpec> images, low_dim;
   for (const auto& k : o.observations()) (k.is_image() ? images : low_dim).push_back(k);
-  std::sort(images.begin(), images.end(), [](const ObsKeySpec& a, const ObsKeySpec& b) { return a.key < b.key; });
+  std::sort(images.begin(), images.end(), [](const core::ObsSpec& a, const core::ObsSpec& b) { return a.key < b.key; });
   ImageEncoderSpec e;
   e.kind = o.encoder();
   e.impala = o.impala();
@@ -257,7 +254,7 @@ void cec_policy_script(script::Writer& W, const CecPolicyOptions& o) {
   transformer_xl_script(W, o.txl(), "_transformer", "transformer");
 
   const int64_t D = o.txl().hidden();
-  const bool categorical = o.head() == "categorical";
+  const bool categorical = o.head() == HeadKind::kCategorical;
   W.line(0, "def _head(self, y: Tensor) -> Dict[str, Tensor]:");
   W.line(1, "# Post-block of the release (ReLU, LN, Linear, ReLU, LN), then the action head.");
   W.line(1, "h = " + layer_norm(W, "torch.relu(y)", "post_ln0", D));

@@ -15,6 +15,7 @@
 #include "models/impala_cnn.h"
 #include "models/low_dim.h"
 #include "models/obs_spec.h"
+#include "models/policy_kinds.h"
 #include "models/prev_action.h"
 #include "models/resnet_spatial_softmax.h"
 #include "models/symbolic_encoder.h"
@@ -30,11 +31,11 @@ class Writer;
 // gets its own encoder of type `encoder`; every 1-D key is concatenated raw (sorted by key).
 // Image features come first (sorted by key), then low-dim, then the previous-action embedding.
 struct CecPolicyOptions {
-  TORCH_ARG(std::vector<ObsKeySpec>, observations) =
-      std::vector<ObsKeySpec>{ObsKeySpec{"rgb", {3, 72, 96}, "uint8"}};
+  TORCH_ARG(std::vector<core::ObsSpec>, observations) =
+      std::vector<core::ObsSpec>{core::ObsSpec{"rgb", {3, 72, 96}, core::DType::kUInt8}};
   // "impala" (maze RGB), "symbolic" (maze symbolic view) or "manip" (ResNet-18 + spatial softmax
   // per camera).
-  TORCH_ARG(std::string, encoder) = "impala";
+  TORCH_ARG(EncoderKind, encoder) = EncoderKind::kImpala;
   TORCH_ARG(ImpalaCnnOptions, impala) = ImpalaCnnOptions{};
   TORCH_ARG(SymbolicEncoderOptions, symbolic) = SymbolicEncoderOptions{};
   TORCH_ARG(ResNetSpatialSoftmaxOptions, camera) = ResNetSpatialSoftmaxOptions{};
@@ -43,7 +44,7 @@ struct CecPolicyOptions {
   TORCH_ARG(PrevActionOptions, prev_action) = PrevActionOptions{};
   TORCH_ARG(TransformerXLOptions, txl) = TransformerXLOptions{};
   // "categorical" (discrete actions) or "gmm" (continuous actions in [-1, 1]).
-  TORCH_ARG(std::string, head) = "categorical";
+  TORCH_ARG(HeadKind, head) = HeadKind::kCategorical;
   TORCH_ARG(CategoricalHeadOptions, categorical) = CategoricalHeadOptions{};
   TORCH_ARG(GmmHeadOptions, gmm) = GmmHeadOptions{};
 
@@ -130,7 +131,7 @@ class CecPolicyImpl : public torch::nn::Module {
   HeadParams step(const ObsMap& obs_b, const torch::Tensor& prev_action_b, const torch::Tensor& first_b,
                   PolicyState& state, core::Rng* rng = nullptr);
 
-  const std::vector<ObsKeySpec>& observation_spec() const { return options_.observations(); }
+  const std::vector<core::ObsSpec>& observation_spec() const { return options_.observations(); }
   ActionSpec action_spec() const { return options_.action_spec(); }
   // Width of the concatenated encoder (+ previous-action) features before the input projection.
   int64_t feature_dim() const { return feature_dim_; }

@@ -7,6 +7,7 @@
 #include "models/impala_cnn.h"
 #include "models/obs_spec.h"
 #include "models/resnet_spatial_softmax.h"
+#include "models/policy_kinds.h"
 #include "models/script_writer.h"
 #include "models/symbolic_encoder.h"
 
@@ -14,9 +15,9 @@ namespace cec::models {
 
 // Which encoder and its options (the in_shape of each is taken from the observation key).
 struct ImageEncoderSpec {
-  // "impala" (models/impala_cnn), "symbolic" (models/symbolic_encoder) or anything else
+  // kImpala (models/impala_cnn), kSymbolic (models/symbolic_encoder) or kManip
   // (models/resnet_spatial_softmax, from `camera`).
-  std::string kind;
+  EncoderKind kind = EncoderKind::kImpala;
   ImpalaCnnOptions impala;
   SymbolicEncoderOptions symbolic;
   ResNetSpatialSoftmaxOptions camera;
@@ -25,7 +26,7 @@ struct ImageEncoderSpec {
 // `def <name>(self, x: Tensor) -> Tensor`: obs[key] [B, C, H, W] (uint8 or float, as the key's
 // dtype) -> features [B, F] in eval mode (centre crop, BatchNorm running statistics); the
 // encoder's weights under `path`.
-void image_encoder_script(script::Writer& W, const std::string& name, const std::string& path, const ObsKeySpec& key,
+void image_encoder_script(script::Writer& W, const std::string& name, const std::string& path, const core::ObsSpec& key,
                           const ImageEncoderSpec& encoder);
 
 }  // namespace cec::models

@@ -9,12 +9,12 @@
 namespace cec::models {
 
 namespace {
-void sort_by_key(std::vector<ObsKeySpec>& keys) {
-  std::sort(keys.begin(), keys.end(), [](const ObsKeySpec& a, const ObsKeySpec& b) { return a.key < b.key; });
+void sort_by_key(std::vector<core::ObsSpec>& keys) {
+  std::sort(keys.begin(), keys.end(), [](const core::ObsSpec& a, const core::ObsSpec& b) { return a.key < b.key; });
 }
 }  // namespace
 
-LowDimConcatImpl::LowDimConcatImpl(std::vector<ObsKeySpec> keys) : keys_(std::move(keys)) {
+LowDimConcatImpl::LowDimConcatImpl(std::vector<core::ObsSpec> keys) : keys_(std::move(keys)) {
   sort_by_key(keys_);
   for (const auto& k : keys_) {
     check(k.is_low_dim(), "LowDimConcat: key '" + k.key + "' is not 1-D");
@@ -37,7 +37,7 @@ torch::Tensor LowDimConcatImpl::forward(const std::map<std::string, torch::Tenso
   return torch::cat(parts, -1);
 }
 
-void low_dim_script(script::Writer& W, int indent, std::vector<ObsKeySpec> keys, const std::string& dict,
+void low_dim_script(script::Writer& W, int indent, std::vector<core::ObsSpec> keys, const std::string& dict,
                     const std::string& list) {
   sort_by_key(keys);
   for (const auto& k : keys)

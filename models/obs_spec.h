@@ -5,26 +5,12 @@
 #include <string>
 #include <vector>
 
+#include "cec/core/array_spec.h"
+
 namespace cec::models {
 
-// One observation key as the policy reads it: per-step shape (images CHW) and dtype ("uint8" or
-// "float32"). 3-D keys are images for the configured image encoder; 1-D keys are low-dim vectors.
-struct ObsKeySpec {
-  std::string key;
-  std::vector<int64_t> shape;
-  std::string dtype = "uint8";
-
-  bool is_image() const { return shape.size() == 3; }
-  bool is_low_dim() const { return shape.size() == 1; }
-
-  template <class V>
-  void fields(V& v) {
-    v("key", key);
-    v("shape", shape);
-    v("dtype", dtype);
-  }
-};
-
+// The observation keys a policy reads are core::ObsSpec (cec/core/array_spec.h), the type the envs
+// emit and the stores describe.
 struct ActionSpec {
   bool discrete = true;
   int64_t n_actions = 0;   // discrete: actions are int64 in [0, n_actions)

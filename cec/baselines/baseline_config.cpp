@@ -45,7 +45,7 @@ void validate(const BaselineConfig& config, const std::string& where) {
   if (config.method == "cql") robomimic::validate(config.cql, where);
 }
 
-std::vector<models::ObsKeySpec> observation_spec(const BaselineConfig& config) {
+std::vector<core::ObsSpec> observation_spec(const BaselineConfig& config) {
   if (config.method == "dt") return config.dt.model.observations;
   if (config.method == "at") return config.at.model.observations;
   if (config.method == "bc_rnn") return config.bc_rnn.observations;
@@ -77,7 +77,7 @@ std::string shape_text(torch::IntArrayRef s) {
 // The trajectories against the method's specs: every observation key with its per-step shape
 // and dtype, actions of the method's kind.
 // n_actions > 0: discrete actions in [0, n_actions); otherwise continuous.
-void check_data(const std::vector<Trajectory>& data, const std::vector<models::ObsKeySpec>& spec, int64_t n_actions,
+void check_data(const std::vector<Trajectory>& data, const std::vector<core::ObsSpec>& spec, int64_t n_actions,
                 const std::string& where) {
   const bool discrete = n_actions > 0;
   for (const auto& t : data) {
@@ -86,9 +86,9 @@ void check_data(const std::vector<Trajectory>& data, const std::vector<models::O
       if (it == t.obs.end()) fail_input(t.source, "obs/" + k.key, "the key " + where + " reads", "no such key");
       const torch::Tensor& x = it->second;
       const std::vector<int64_t> step_shape(x.sizes().begin() + 1, x.sizes().end());
-      const auto dtype = k.dtype == "uint8" ? torch::kUInt8 : torch::kFloat32;
+      const auto dtype = core::to_torch(k.dtype);
       if (step_shape != k.shape || x.scalar_type() != dtype)
-        fail_input(t.source, "obs/" + k.key, k.dtype + " " + shape_text(k.shape) + " per step (" + where + ")",
+        fail_input(t.source, "obs/" + k.key, core::dtype_name(k.dtype) + (" " + shape_text(k.shape)) + " per step (" + where + ")",
                    std::string(c10::toString(x.scalar_type())) + " " + shape_text(step_shape));
     }
     const bool is_int = !t.actions.is_floating_point();

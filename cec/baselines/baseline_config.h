@@ -61,7 +61,7 @@ struct BaselineConfig {
 void validate(const BaselineConfig& config, const std::string& where);
 
 // The observation keys the configured method reads (per-step shape and dtype).
-std::vector<models::ObsKeySpec> observation_spec(const BaselineConfig& config);
+std::vector<core::ObsSpec> observation_spec(const BaselineConfig& config);
 // True for methods trained on (s, a, r, s') transitions (BCQ, CQL): RoboMimic next_obs is loaded.
 bool needs_next_obs(const std::string& method);
 

@@ -85,7 +85,7 @@ double first_step_check(Algorithm& algorithm, torch::jit::Module& module) {
   for (const auto& k : script.observations) {
     std::vector<int64_t> shape{1};
     shape.insert(shape.end(), k.shape.begin(), k.shape.end());
-    obs[k.key] = torch::zeros(shape, k.dtype == "uint8" ? torch::kUInt8 : torch::kFloat32);
+    obs[k.key] = torch::zeros(shape, core::to_torch(k.dtype));
   }
   const auto start = torch::ones({1}, torch::kBool);
   const auto reward = torch::zeros({1}, torch::kFloat32);

@@ -7,7 +7,7 @@ namespace cec::baselines {
 
 using namespace exporting::script;
 
-void step_input_check_method(Writer& W, const std::vector<models::ObsKeySpec>& spec) {
+void step_input_check_method(Writer& W, const std::vector<core::ObsSpec>& spec) {
   dtype_name_method(W);
   W.line(0, "def _check_inputs(self, obs: Dict[str, Tensor], reward: Tensor, episode_start: Tensor, first: Tensor) -> int:");
   W.line(1, "# Every input is checked before any work, so an error names the key, the spec and the value.");

@@ -26,7 +26,7 @@ inline constexpr const char* kStepArgs =
 
 // `def _check_inputs(self, obs, reward, episode_start, first) -> int`: first, episode_start
 // [B] bool, reward [B] float32 and every observation key; returns B. Also emits _dtype_name.
-void step_input_check_method(exporting::script::Writer& W, const std::vector<models::ObsKeySpec>& spec);
+void step_input_check_method(exporting::script::Writer& W, const std::vector<core::ObsSpec>& spec);
 
 // A method's export before packaging.
 struct BaselineScript {
@@ -34,7 +34,7 @@ struct BaselineScript {
   std::string source;  // TorchScript source of every method
   // The networks whose weights the source reads, each under its prefix (Writer::add_weights).
   std::vector<std::pair<std::string, const torch::nn::Module*>> weights;
-  std::vector<models::ObsKeySpec> observations;
+  std::vector<core::ObsSpec> observations;
   models::ActionSpec action;
   std::string default_preset;   // "maze" or "manip"
   std::string options_json;     // the method's options (fields_json)

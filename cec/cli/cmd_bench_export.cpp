@@ -66,7 +66,7 @@ int run_bench_export(const std::vector<std::string>& argv) {
   for (const auto& k : policy->observation_spec()) {
     std::vector<int64_t> shape{1};
     shape.insert(shape.end(), k.shape.begin(), k.shape.end());
-    obs[k.key] = k.dtype == "uint8" ? torch::randint(0, 256, shape, torch::kUInt8) : torch::randn(shape);
+    obs[k.key] = k.dtype == cec::core::DType::kUInt8 ? torch::randint(0, 256, shape, torch::kUInt8) : torch::randn(shape);
     obs_dict.insert(k.key, obs[k.key]);
   }
   const bool prev_on = policy->options().use_prev_action();

@@ -164,7 +164,7 @@ void robomimic_info(const std::string& path, bool check_values) {
               by_key);
   std::printf("observation keys (per step):\n");
   for (const auto& [key, spec] : reader.obs_specs()) {
-    const bool image = spec.dtype == torch::kUInt8 && spec.shape.size() == 3;
+    const bool image = spec.dtype == cec::core::DType::kUInt8 && spec.shape.size() == 3;
     std::printf("  %-28s %s%s\n", key.c_str(), spec.str().c_str(), image ? " (image, HWC)" : "");
   }
 }

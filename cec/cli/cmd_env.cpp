@@ -122,7 +122,7 @@ int run_show(const std::vector<std::string>& argv) {
   for (const auto& f : s.observations) {
     std::string shape;
     for (auto d : f.shape) shape += (shape.empty() ? "" : "x") + std::to_string(d);
-    std::printf("observation %s: %s %s\n", f.name.c_str(), shape.c_str(), dtype_name(f.dtype));
+    std::printf("observation %s: %s %s\n", f.key.c_str(), shape.c_str(), cec::core::dtype_name(f.dtype));
   }
   for (int i = 0; i < s.action.num_actions; ++i) std::printf("action %d: %s\n", i, s.action.names[i].c_str());
   std::printf("spawn (%.2f, %.2f) heading %.1f deg\n%s", env.pose().x, env.pose().y, env.pose().heading * 180 / M_PI,

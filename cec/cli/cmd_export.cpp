@@ -29,7 +29,7 @@ double self_check(const std::string& path, cec::models::CecPolicyImpl& policy) {
   for (const auto& k : policy.observation_spec()) {
     std::vector<int64_t> shape{1};
     shape.insert(shape.end(), k.shape.begin(), k.shape.end());
-    const auto x = torch::zeros(shape, k.dtype == "uint8" ? torch::kUInt8 : torch::kFloat32);
+    const auto x = torch::zeros(shape, cec::core::to_torch(k.dtype));
     obs.insert(k.key, x);
     obs_bt[k.key] = x.unsqueeze(1);
   }

@@ -155,8 +155,8 @@ struct QuickstartConfig {
     ppo.entropy_coef = 0.03;
     ppo.checkpoint_every = 20;
     policy = models::CecPolicyOptions::maze();
-    policy.encoder("symbolic");
-    policy.observations({models::ObsKeySpec{"symbolic", {4, 9, 9}, "uint8"}});
+    policy.encoder(models::EncoderKind::kSymbolic);
+    policy.observations({core::ObsSpec{"symbolic", {4, 9, 9}, core::DType::kUInt8}});
     policy.txl().hidden(64).layers(2).heads(4).context_len(200).memory_size(400);
     policy.symbolic().channels({16, 32}).out_dim(128);
     policy.categorical().hidden(64);

@@ -15,6 +15,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "cec/core/enum_names.h"
 #include "cec/core/error.h"
 
 namespace cec::config {
@@ -40,6 +41,7 @@ std::string type_name() {
   else if constexpr (std::is_integral_v<T>) return "an integer";
   else if constexpr (std::is_floating_point_v<T>) return "a number";
   else if constexpr (std::is_same_v<T, std::string>) return "a string";
+  else if constexpr (std::is_enum_v<T>) return "one of: " + core::enum_choices<T>();
   else if constexpr (is_vector<T>::value) return "a list of " + type_name<typename T::value_type>();
   else return "a mapping";
 }
@@ -64,6 +66,11 @@ void scalar_from_yaml(const YAML::Node& node, T& out, const std::string& path, c
       const long long v = std::stoll(s, &pos, 0);
       if (pos != s.size()) bad();
       out = static_cast<T>(v);
+    } else if constexpr (std::is_enum_v<T>) {
+      // An enumeration by name (core::EnumNames<T>), e.g. dtype: uint8.
+      const auto v = core::enum_from_name<T>(node.Scalar());
+      if (!v) bad();
+      out = *v;
     } else if constexpr (std::is_floating_point_v<T>) {
       const std::string s = node.Scalar();
       // YAML 1.2's special floats, as yaml-cpp writes them (e.g. an unset target return, NaN).
@@ -154,6 +161,8 @@ YAML::Node to_yaml(const T& value) {
     YAML::Node n(YAML::NodeType::Sequence);
     for (const auto& item : value) n.push_back(to_yaml(item));
     return n;
+  } else if constexpr (std::is_enum_v<T>) {
+    return YAML::Node(std::string(core::enum_name(value)));
   } else {
     return YAML::Node(value);
   }

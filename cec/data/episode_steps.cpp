@@ -30,10 +30,10 @@ int64_t EpisodeSteps::bytes() const {
   return b;
 }
 
-io::ArraySpec preprocessed_spec(const io::ArraySpec& stored, bool robomimic, bool hwc_key) {
-  io::ArraySpec out = stored;
-  if (out.dtype == torch::kFloat64) out.dtype = torch::kFloat32;
-  const bool image = stored.dtype == torch::kUInt8 && stored.shape.size() == 3;
+core::ArraySpec preprocessed_spec(const core::ArraySpec& stored, bool robomimic, bool hwc_key) {
+  core::ArraySpec out = stored;
+  if (out.dtype == core::DType::kFloat64) out.dtype = core::DType::kFloat32;
+  const bool image = stored.dtype == core::DType::kUInt8 && stored.shape.size() == 3;
   if (image && (robomimic || hwc_key)) out.shape = {stored.shape[2], stored.shape[0], stored.shape[1]};
   return out;
 }
@@ -46,7 +46,7 @@ torch::Tensor preprocess_obs(torch::Tensor t, const curricula::SourceFile& file,
     // RoboMimic images are [T,H,W,C] uint8 by the format.
     if (t.scalar_type() == torch::kUInt8 && t.dim() == 4) t = t.permute({0, 3, 1, 2}).contiguous();
   } else if (contains(prep.hwc_keys, key)) {
-    if (t.dim() != 4) fail_input(path, what, "[T,H,W,C] (listed in hwc_keys)", io::shape_str(t.sizes().vec()));
+    if (t.dim() != 4) fail_input(path, what, "[T,H,W,C] (listed in hwc_keys)", core::shape_str(t.sizes().vec()));
     t = t.permute({0, 3, 1, 2}).contiguous();
   }
   check_steps(path, what, t, length);

@@ -28,7 +28,7 @@ struct ObsPreprocessing {
 
 // Per-step type an observation key has after preprocessing, from its stored type: float64 ->
 // float32; RoboMimic uint8 [H,W,C] and store keys in hwc_keys -> [C,H,W]; anything else as stored.
-io::ArraySpec preprocessed_spec(const io::ArraySpec& stored, bool robomimic, bool hwc_key);
+core::ArraySpec preprocessed_spec(const core::ArraySpec& stored, bool robomimic, bool hwc_key);
 
 // One stored observation array as the loader holds it: float64 -> float32; images of a RoboMimic
 // file and store keys in hwc_keys [T,H,W,C] -> [T,C,H,W]; then checked: `length` steps, finite.

@@ -4,7 +4,7 @@
 #include <algorithm>
 
 #include "cec/core/error.h"
-#include "cec/io/array_spec.h"
+#include "cec/core/torch_dtype.h"
 
 namespace cec::data {
 
@@ -17,7 +17,7 @@ std::vector<int64_t> step_shape(const torch::Tensor& t) {
 }
 
 std::string type_str(const torch::Tensor& t) {
-  return io::dtype_name(t.scalar_type()) + " " + io::shape_str(step_shape(t));
+  return core::dtype_name(t.scalar_type()) + " " + core::shape_str(step_shape(t));
 }
 
 }  // namespace

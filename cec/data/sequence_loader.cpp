@@ -30,19 +30,18 @@ const LoaderOptions& checked(const LoaderOptions& o, const std::string& where) {
 }
 
 // Actions as the loader hands them out: int64 [] (discrete) or float32 [A] (continuous).
-io::ArraySpec loader_action_spec(io::ArraySpec s) {
-  const bool discrete = !(s.dtype == torch::kFloat32 || s.dtype == torch::kFloat64 || s.dtype == torch::kFloat16);
-  if (discrete) {
-    s.dtype = torch::kInt64;
+core::ArraySpec loader_action_spec(core::ArraySpec s) {
+  if (!core::is_float(s.dtype)) {
+    s.dtype = core::DType::kInt64;
     if (s.shape == std::vector<int64_t>{1}) s.shape.clear();
   } else {
-    s.dtype = torch::kFloat32;
+    s.dtype = core::DType::kFloat32;
     if (s.shape.empty()) s.shape = {1};
   }
   return s;
 }
 
-std::string key_list(const std::map<std::string, io::ArraySpec>& specs) {
+std::string key_list(const std::map<std::string, core::ArraySpec>& specs) {
   std::string s;
   for (const auto& [k, v] : specs) s += (s.empty() ? "" : ", ") + k;
   return s.empty() ? "none" : s;
@@ -68,25 +67,25 @@ SequenceLoader::SequenceLoader(curricula::ResolvedCurriculum curriculum, LoaderO
       fail_input(where_, "loader.hwc_keys", "keys among the loaded obs_keys", "'" + k + "'");
 
   // Metadata checks over every episode, so bad files fail here rather than hours into training.
-  std::map<std::string, io::ArraySpec> want;
-  io::ArraySpec want_action;
+  std::map<std::string, core::ArraySpec> want;
+  core::ArraySpec want_action;
   std::string want_from;
   for (const auto& level : curriculum_.levels)
     for (const auto& e : level.episodes) {
       const auto& file = *curriculum_.files[e.source];
       const auto specs = file.obs_specs(e);
       const std::string at = e.name;
-      std::map<std::string, io::ArraySpec> got;
+      std::map<std::string, core::ArraySpec> got;
       for (const auto& k : prep_.keys) {
         auto it = specs.find(k);
         if (it == specs.end())
           fail_input(file.path(), at + " obs/" + k, "the observation key (present: " + key_list(specs) + ")", "missing");
         const bool hwc = std::find(prep_.hwc_keys.begin(), prep_.hwc_keys.end(), k) != prep_.hwc_keys.end();
-        if (hwc && !(it->second.dtype == torch::kUInt8 && it->second.shape.size() == 3))
+        if (hwc && !(it->second.dtype == core::DType::kUInt8 && it->second.shape.size() == 3))
           fail_input(file.path(), at + " obs/" + k, "uint8 [H,W,C] (listed in hwc_keys)", it->second.str());
         got[k] = preprocessed_spec(it->second, file.is_robomimic(), hwc);
       }
-      const io::ArraySpec act = loader_action_spec(file.action_spec(e));
+      const core::ArraySpec act = loader_action_spec(file.action_spec(e));
       if (want_from.empty()) {
         want = got;
         want_action = act;

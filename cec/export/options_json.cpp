@@ -5,7 +5,7 @@ namespace cec::exporting {
 
 std::string options_json(const models::CecPolicyOptions& options) { return fields_json(options); }
 
-std::string observation_spec_json(const std::vector<models::ObsKeySpec>& spec) { return fields_json(spec); }
+std::string observation_spec_json(const std::vector<core::ObsSpec>& spec) { return fields_json(spec); }
 
 std::string action_spec_json(const models::ActionSpec& spec) {
   core::JsonLine j;

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "cec/core/enum_names.h"
 #include "cec/core/json.h"
 #include "models/cec_policy.h"
 
@@ -58,6 +59,8 @@ std::string to_json(const T& value) {
     return number(static_cast<double>(value));
   } else if constexpr (std::is_same_v<T, std::string>) {
     return core::json_escape(value);
+  } else if constexpr (std::is_enum_v<T>) {
+    return core::json_escape(core::enum_name(value));
   } else if constexpr (is_vector<T>::value) {
     std::string out = "[";
     for (size_t i = 0; i < value.size(); ++i) out += (i ? ", " : "") + to_json(value[i]);
@@ -83,7 +86,7 @@ std::string fields_json(const T& options) {
 // {"observations": [...], "encoder": "impala", ...}: every field of CecPolicyOptions, nested.
 std::string options_json(const models::CecPolicyOptions& options);
 // [{"key": "rgb", "shape": [3, 72, 96], "dtype": "uint8"}, ...] in the policy's spec order.
-std::string observation_spec_json(const std::vector<models::ObsKeySpec>& spec);
+std::string observation_spec_json(const std::vector<core::ObsSpec>& spec);
 // {"discrete": true, "n_actions": 7} or {"discrete": false, "action_dim": 7, "low": -1, "high": 1}.
 std::string action_spec_json(const models::ActionSpec& spec);
 

@@ -109,7 +109,7 @@ void public_methods(Writer& W, const CecPolicyOptions& o) {
   W.blank();
 }
 
-std::string default_preset(const CecPolicyOptions& o) { return o.head() == "categorical" ? "maze" : "manip"; }
+std::string default_preset(const CecPolicyOptions& o) { return o.head() == models::HeadKind::kCategorical ? "maze" : "manip"; }
 
 }  // namespace
 

@@ -37,14 +37,14 @@ std::string fail(const std::string& key, const std::string& expected, const std:
   return "assert False, " + msg + " + \", found \" + " + found_expr;
 }
 
-void check_obs(Writer& W, int ind, const std::vector<models::ObsKeySpec>& spec, const std::string& dict) {
+void check_obs(Writer& W, int ind, const std::vector<core::ObsSpec>& spec, const std::string& dict) {
   for (const auto& k : spec) {
     const std::string key = dict + "['" + k.key + "']";
     const std::string want = lead_shape(k.shape);
-    const std::string expected = "a " + want + " " + k.dtype + " tensor";
+    const std::string expected = "a " + want + " " + core::dtype_name(k.dtype) + " tensor";
     W.line(ind, "if " + py_str(k.key) + " not in " + dict + ":");
     W.line(ind + 1, fail(key, expected, "\"no such key (keys: \" + str(" + dict + ".keys()) + \")\""));
-    const int dtype = k.dtype == "uint8" ? kUInt8 : kFloat32;
+    const int dtype = k.dtype == core::DType::kUInt8 ? kUInt8 : kFloat32;
     W.line(ind, "x = " + dict + "[" + py_str(k.key) + "]");
     W.line(ind, "if x.shape != " + want + " or x.dtype != " + code(dtype) + ":");
     W.line(ind + 1, fail(key, expected, "\"shape \" + str(x.shape) + \" dtype \" + self._dtype_name(x)", true));
@@ -75,13 +75,13 @@ void check_state_key(Writer& W, int ind, const std::string& key, const std::stri
 }
 
 void register_common_attributes(torch::jit::Module& m, int64_t format_version, const std::string& preset,
-                                const std::string& source, const std::vector<models::ObsKeySpec>& spec,
+                                const std::string& source, const std::vector<core::ObsSpec>& spec,
                                 const models::ActionSpec& action) {
   c10::List<std::string> keys, dtypes;
   c10::List<c10::List<int64_t>> shapes;
   for (const auto& k : spec) {
     keys.push_back(k.key);
-    dtypes.push_back(k.dtype);
+    dtypes.push_back(core::dtype_name(k.dtype));
     shapes.push_back(c10::List<int64_t>(k.shape));
   }
   m.register_attribute("cec_format_version", c10::IntType::get(), format_version);

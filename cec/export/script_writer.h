@@ -59,7 +59,7 @@ void linears(Writer& W, int indent, const std::string& out, const std::string& i
              size_t count);
 // An image encoder of models/ as `def <name>(self, x: Tensor) -> Tensor` (models/image_encoder_script.h).
 inline void image_encoder_method(Writer& W, const std::string& name, const std::string& path,
-                                 const models::ObsKeySpec& key, const ImageEncoderSpec& encoder) {
+                                 const core::ObsSpec& key, const ImageEncoderSpec& encoder) {
   models::image_encoder_script(W, name, path, key, encoder);
 }
 
@@ -72,7 +72,7 @@ std::string fail(const std::string& key, const std::string& expected, const std:
                  bool with_batch = false);
 // Lines checking that `dict` (a Dict[str, Tensor] variable, e.g. "obs") holds every key of the
 // spec as [B, ...shape] in the key's dtype (B a variable of the emitted code).
-void check_obs(Writer& W, int indent, const std::vector<models::ObsKeySpec>& spec, const std::string& dict = "obs");
+void check_obs(Writer& W, int indent, const std::vector<core::ObsSpec>& spec, const std::string& dict = "obs");
 // Lines checking that variable `name` is a [B] tensor of dtype code `dtype` (described as `spec`);
 // with define_batch, B is taken from it first (it must then be 1-D).
 void check_vector(Writer& W, int indent, const std::string& name, int dtype, const std::string& spec,
@@ -86,7 +86,7 @@ void check_state_key(Writer& W, int indent, const std::string& key, const std::s
 // source, obs_keys, obs_shapes, obs_dtypes, action_discrete, n_actions, action_dim,
 // observation_spec_json, action_spec_json.
 void register_common_attributes(torch::jit::Module& m, int64_t format_version, const std::string& preset,
-                                const std::string& source, const std::vector<models::ObsKeySpec>& spec,
+                                const std::string& source, const std::vector<core::ObsSpec>& spec,
                                 const models::ActionSpec& action);
 
 }  // namespace cec::exporting::script

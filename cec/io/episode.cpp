@@ -40,8 +40,8 @@ Episode validated_episode(const std::string& where, int64_t index, const Episode
   const std::string ep = "episode " + std::to_string(index);
   Episode out;
   out.info = in.info;
-  if (!in.rewards.defined() || in.rewards.dim() != 1 || !is_float(in.rewards.scalar_type())) {
-    fail_input(where, ep + "/rewards", "float32 [T]", tensor_desc(in.rewards));
+  if (!in.rewards.defined() || in.rewards.dim() != 1 || !core::is_float(in.rewards.scalar_type())) {
+    fail_input(where, ep + "/rewards", "float32 [T]", core::tensor_desc(in.rewards));
   }
   const int64_t T = in.rewards.size(0);
   if (T == 0) fail_input(where, ep, "an episode of length > 0", "length 0");
@@ -49,18 +49,18 @@ Episode validated_episode(const std::string& where, int64_t index, const Episode
   require_finite_steps(where, ep + "/rewards", out.rewards);
 
   const bool dones_ok = in.dones.defined() && in.dones.dim() == 1 && in.dones.size(0) == T &&
-                        !is_float(in.dones.scalar_type());
-  if (!dones_ok) fail_input(where, ep + "/dones", "bool [" + std::to_string(T) + "]", tensor_desc(in.dones));
+                        !core::is_float(in.dones.scalar_type());
+  if (!dones_ok) fail_input(where, ep + "/dones", "bool [" + std::to_string(T) + "]", core::tensor_desc(in.dones));
   out.dones = in.dones.to(torch::kBool).contiguous();
 
   const torch::Tensor& a = in.actions;
-  const bool discrete = a.defined() && a.dim() == 1 && a.size(0) == T && !is_float(a.scalar_type()) &&
+  const bool discrete = a.defined() && a.dim() == 1 && a.size(0) == T && !core::is_float(a.scalar_type()) &&
                         a.scalar_type() != torch::kBool;
   const bool continuous = a.defined() && a.dim() == 2 && a.size(0) == T && a.size(1) > 0 &&
-                          is_float(a.scalar_type());
+                          core::is_float(a.scalar_type());
   if (!discrete && !continuous) {
     fail_input(where, ep + "/actions",
-               "int64 [" + std::to_string(T) + "] or float32 [" + std::to_string(T) + ",A]", tensor_desc(a));
+               "int64 [" + std::to_string(T) + "] or float32 [" + std::to_string(T) + ",A]", core::tensor_desc(a));
   }
   out.actions = (discrete ? a.to(torch::kInt64) : a.to(torch::kFloat32)).contiguous();
   require_finite_steps(where, ep + "/actions", out.actions);
@@ -72,7 +72,7 @@ Episode validated_episode(const std::string& where, int64_t index, const Episode
       fail_input(where, k, "a key name without '/'", "'" + key + "'");
     }
     if (!t.defined() || t.dim() < 1 || t.size(0) != T || !storable(t.scalar_type())) {
-      fail_input(where, k, "[" + std::to_string(T) + ",...] of uint8/int/float/bool", tensor_desc(t));
+      fail_input(where, k, "[" + std::to_string(T) + ",...] of uint8/int/float/bool", core::tensor_desc(t));
     }
     require_finite_steps(where, k, t);
     out.obs[key] = t.contiguous().cpu();
@@ -84,7 +84,7 @@ Episode validated_episode(const std::string& where, int64_t index, const Episode
     std::vector<int64_t> want = it->second.sizes().vec();
     want[0] = 1;
     if (!t.defined() || t.sizes().vec() != want || t.scalar_type() != it->second.scalar_type()) {
-      fail_input(where, k, dtype_name(it->second.scalar_type()) + " " + shape_str(want), tensor_desc(t));
+      fail_input(where, k, core::dtype_name(it->second.scalar_type()) + " " + core::shape_str(want), core::tensor_desc(t));
     }
     require_finite_steps(where, k, t);
     out.terminal_obs[key] = t.contiguous().cpu();

@@ -8,7 +8,7 @@
 #include <string>
 #include <variant>
 
-#include "cec/io/array_spec.h"
+#include "cec/core/torch_dtype.h"
 
 namespace cec::io {
 
@@ -29,8 +29,8 @@ struct EpisodeInfo {
   std::map<std::string, AttrValue> extra;  // free-form attributes (names must not clash above)
 
   // Filled by the reader: per-step types of every observation key and of the actions.
-  std::map<std::string, ArraySpec> obs_specs;
-  ArraySpec action_spec;
+  std::map<std::string, core::ArraySpec> obs_specs;
+  core::ArraySpec action_spec;
   bool has_terminal_obs = false;
 };
 

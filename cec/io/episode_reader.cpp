@@ -51,7 +51,7 @@ EpisodeInfo read_info(const h5::File& f, const std::string& g, int64_t index) {
   };
   auto require_rows = [&](const std::string& path, const h5::DatasetDesc& d, const std::string& expected) {
     if (d.dims.empty() || d.dims[0] != i.length || !d.dtype) {
-      fail_input(f.path, path, expected, d.type_name + " " + shape_str(d.dims));
+      fail_input(f.path, path, expected, d.type_name + " " + core::shape_str(d.dims));
     }
   };
   const auto children = h5::children(f, g + "/obs");
@@ -66,16 +66,16 @@ EpisodeInfo read_info(const h5::File& f, const std::string& g, int64_t index) {
   const bool discrete = a.dtype == torch::kInt64 && a.dims.size() == 1;
   const bool continuous = a.dtype == torch::kFloat32 && a.dims.size() == 2;
   if (!(discrete || continuous) || a.dims[0] != i.length) {
-    fail_input(f.path, g + "/actions", "int64 [" + T + "] or float32 [" + T + ",A]", a.type_name + " " + shape_str(a.dims));
+    fail_input(f.path, g + "/actions", "int64 [" + T + "] or float32 [" + T + ",A]", a.type_name + " " + core::shape_str(a.dims));
   }
   i.action_spec = a.per_step();
   const h5::DatasetDesc r = desc(g + "/rewards");
   if (r.dtype != torch::kFloat32 || r.dims != std::vector<int64_t>{i.length}) {
-    fail_input(f.path, g + "/rewards", "float32 [" + T + "]", r.type_name + " " + shape_str(r.dims));
+    fail_input(f.path, g + "/rewards", "float32 [" + T + "]", r.type_name + " " + core::shape_str(r.dims));
   }
   const h5::DatasetDesc dn = desc(g + "/dones");
   if (dn.dtype != torch::kBool || dn.dims != std::vector<int64_t>{i.length}) {
-    fail_input(f.path, g + "/dones", "bool [" + T + "]", dn.type_name + " " + shape_str(dn.dims));
+    fail_input(f.path, g + "/dones", "bool [" + T + "]", dn.type_name + " " + core::shape_str(dn.dims));
   }
   i.has_terminal_obs = h5::is_group(f.id, g + "/terminal_obs");
   return i;

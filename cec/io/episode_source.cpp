@@ -41,8 +41,8 @@ class StoreSource final : public EpisodeSource {
   std::vector<int64_t> filter(const std::string& key) const override {
     fail_input(path(), "filter key '" + key + "'", "a RoboMimic file (filter keys live under mask/)", "an episode store");
   }
-  std::map<std::string, ArraySpec> obs_specs(int64_t index) const override { return reader_.info(index).obs_specs; }
-  ArraySpec action_spec(int64_t index) const override { return reader_.info(index).action_spec; }
+  std::map<std::string, core::ArraySpec> obs_specs(int64_t index) const override { return reader_.info(index).obs_specs; }
+  core::ArraySpec action_spec(int64_t index) const override { return reader_.info(index).action_spec; }
   EpisodeArrays read(int64_t index, const std::vector<std::string>& keys, EpisodeParts parts) const override {
     if (parts.next_obs)
       fail_input(path(), "next_obs", "a RoboMimic file (transitions (s, a, r, s') from next_obs/<key>)", "an episode store");
@@ -96,10 +96,10 @@ class RoboMimicSource final : public EpisodeSource {
     std::sort(out.begin(), out.end());
     return out;
   }
-  std::map<std::string, ArraySpec> obs_specs(int64_t) const override { return reader_.obs_specs(); }
-  ArraySpec action_spec(int64_t) const override {
-    ArraySpec s;
-    s.dtype = torch::kFloat64;
+  std::map<std::string, core::ArraySpec> obs_specs(int64_t) const override { return reader_.obs_specs(); }
+  core::ArraySpec action_spec(int64_t) const override {
+    core::ArraySpec s;
+    s.dtype = core::DType::kFloat64;
     s.shape = {reader_.action_dim()};
     return s;
   }

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "cec/io/array_spec.h"
+#include "cec/core/torch_dtype.h"
 
 namespace cec::io {
 
@@ -58,8 +58,8 @@ class EpisodeSource {
   // the file has no such key, the list is empty, or the format has no filter keys (a store).
   virtual std::vector<int64_t> filter(const std::string& key) const = 0;
   // Per-step types of the observation keys and of the actions of one episode.
-  virtual std::map<std::string, ArraySpec> obs_specs(int64_t index) const = 0;
-  virtual ArraySpec action_spec(int64_t index) const = 0;
+  virtual std::map<std::string, core::ArraySpec> obs_specs(int64_t index) const = 0;
+  virtual core::ArraySpec action_spec(int64_t index) const = 0;
   // The observation `keys` and the actions of one episode, and the parts asked for; InputErrors
   // name the file, the episode and the key.
   virtual EpisodeArrays read(int64_t index, const std::vector<std::string>& keys, EpisodeParts parts = {}) const = 0;

@@ -399,9 +399,9 @@ Handle memory_type(torch::ScalarType dtype) {
   }
 }
 
-ArraySpec DatasetDesc::per_step() const {
-  ArraySpec s;
-  s.dtype = dtype.value_or(torch::kFloat32);
+core::ArraySpec DatasetDesc::per_step() const {
+  core::ArraySpec s;
+  s.dtype = core::from_torch(dtype.value_or(torch::kFloat32)).value_or(core::DType::kFloat32);
   if (!dims.empty()) s.shape.assign(dims.begin() + 1, dims.end());
   return s;
 }
@@ -424,12 +424,12 @@ DatasetDesc describe(const File& f, hid_t dset, const std::string& path) {
     if (sign && size == 4) d.dtype = torch::kInt32;
     if (sign && size == 8) d.dtype = torch::kInt64;
     if (!sign && size == 1) d.dtype = torch::kUInt8;
-    d.type_name = d.dtype ? dtype_name(*d.dtype) : std::string(sign ? "int" : "uint") + std::to_string(8 * size);
+    d.type_name = d.dtype ? core::dtype_name(*d.dtype) : std::string(sign ? "int" : "uint") + std::to_string(8 * size);
   } else if (cls == H5T_FLOAT) {
     if (size == 2) d.dtype = torch::kFloat16;
     if (size == 4) d.dtype = torch::kFloat32;
     if (size == 8) d.dtype = torch::kFloat64;
-    d.type_name = d.dtype ? dtype_name(*d.dtype) : "float" + std::to_string(8 * size);
+    d.type_name = d.dtype ? core::dtype_name(*d.dtype) : "float" + std::to_string(8 * size);
   } else if (cls == H5T_ENUM && size == 1 && H5Tget_nmembers(type) == 2) {
     d.dtype = torch::kBool;
     d.type_name = "bool";
@@ -492,7 +492,7 @@ torch::Tensor read_rows(const File& f, const std::string& path, int64_t begin, i
   for (int64_t n : out_shape) {
     if (n < 0 || (n > 0 && bytes > kMaxReadBytes / n))
       fail_input(f.path, path, "a dataset of at most " + std::to_string(kMaxReadBytes >> 30) + " GiB per read",
-                 "dims " + c10::str(torch::IntArrayRef(d.dims)) + " of " + dtype_name(dtype));
+                 "dims " + c10::str(torch::IntArrayRef(d.dims)) + " of " + core::dtype_name(dtype));
     bytes *= n;
   }
   torch::Tensor out = torch::empty(out_shape, torch::TensorOptions().dtype(dtype));
@@ -505,7 +505,7 @@ torch::Tensor read_rows(const File& f, const std::string& path, int64_t begin, i
   Handle mspace(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
   Handle mtype = memory_type(dtype);
   if (H5Dread(dset, mtype, mspace, fspace, H5P_DEFAULT, out.data_ptr()) < 0) {
-    fail_input(f.path, path, std::string("readable ") + dtype_name(dtype) + " data",
+    fail_input(f.path, path, std::string("readable ") + core::dtype_name(dtype) + " data",
                "a read failure, the file is damaged (" + error_text() + ")");
   }
   return out;

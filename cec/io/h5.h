@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "cec/io/array_spec.h"
+#include "cec/core/torch_dtype.h"
 
 namespace cec::io::h5 {
 
@@ -98,7 +98,7 @@ struct DatasetDesc {
   std::vector<int64_t> dims;
   std::optional<torch::ScalarType> dtype;
   std::string type_name;
-  ArraySpec per_step() const;  // dims without the leading axis
+  core::ArraySpec per_step() const;  // dims without the leading axis
 };
 DatasetDesc describe(const File& f, hid_t dset, const std::string& path);
 

@@ -22,7 +22,7 @@ namespace cec::io {
 
 namespace {
 
-bool is_image(const ArraySpec& s) { return s.dtype == torch::kUInt8 && s.shape.size() == 3; }
+bool is_image(const core::ArraySpec& s) { return s.dtype == core::DType::kUInt8 && s.shape.size() == 3; }
 
 // Demo number of "demo_N", or -1.
 int64_t demo_number(const std::string& name) {
@@ -101,23 +101,23 @@ RoboMimicReader::RoboMimicReader(const std::string& path) : path_(path), impl_(s
       return h5::describe(f, dset, p);
     };
     const h5::DatasetDesc a = desc(g + "/actions");
-    if (!a.dtype || !is_float(*a.dtype) || a.dims.size() != 2 || a.dims[0] != info.num_samples ||
+    if (!a.dtype || !core::is_float(*a.dtype) || a.dims.size() != 2 || a.dims[0] != info.num_samples ||
         (action_dim_ > 0 && a.dims[1] != action_dim_)) {
       fail_input(path, g + "/actions",
                  "float64 [" + N + "," + (action_dim_ > 0 ? std::to_string(action_dim_) : std::string("7")) + "]",
-                 a.type_name + " " + shape_str(a.dims));
+                 a.type_name + " " + core::shape_str(a.dims));
     }
     action_dim_ = a.dims[1];
     for (const std::string name : {"rewards", "dones"}) {
       const h5::DatasetDesc r = desc(g + "/" + name);
       if (!r.dtype || r.dims != std::vector<int64_t>{info.num_samples}) {
-        fail_input(path, g + "/" + name, "numbers [" + N + "]", r.type_name + " " + shape_str(r.dims));
+        fail_input(path, g + "/" + name, "numbers [" + N + "]", r.type_name + " " + core::shape_str(r.dims));
       }
     }
     if (h5::exists(f.id, g + "/states")) {
       const h5::DatasetDesc s = desc(g + "/states");
-      if (!s.dtype || !is_float(*s.dtype) || s.dims.size() != 2 || s.dims[0] != info.num_samples) {
-        fail_input(path, g + "/states", "float64 [" + N + ",D]", s.type_name + " " + shape_str(s.dims));
+      if (!s.dtype || !core::is_float(*s.dtype) || s.dims.size() != 2 || s.dims[0] != info.num_samples) {
+        fail_input(path, g + "/states", "float64 [" + N + ",D]", s.type_name + " " + core::shape_str(s.dims));
       }
     }
     for (const std::string group_name : {"obs", "next_obs"}) {
@@ -126,17 +126,17 @@ RoboMimicReader::RoboMimicReader(const std::string& path) : path_(path), impl_(s
       for (const auto& key : h5::children(f, og)) {
         const std::string p = og + "/" + key;
         const h5::DatasetDesc o = desc(p);
-        const ArraySpec spec = o.per_step();
+        const core::ArraySpec spec = o.per_step();
         const bool image = o.dtype == torch::kUInt8 && o.dims.size() == 4;
-        const bool lowdim = o.dtype && is_float(*o.dtype) && !o.dims.empty();
+        const bool lowdim = o.dtype && core::is_float(*o.dtype) && !o.dims.empty();
         if ((!image && !lowdim) || o.dims[0] != info.num_samples) {
           fail_input(path, p, "float64 low-dim [" + N + ",D] or uint8 image [" + N + ",H,W,3]",
-                     o.type_name + " " + shape_str(o.dims));
+                     o.type_name + " " + core::shape_str(o.dims));
         }
         auto known = obs_specs_.find(key);
         if (known != obs_specs_.end() && known->second != spec) {
           fail_input(path, p, "[" + N + "] x " + known->second.str() + " as in the first demo",
-                     o.type_name + " " + shape_str(o.dims));
+                     o.type_name + " " + core::shape_str(o.dims));
         }
         if (d == 0 && group_name == "obs") obs_specs_[key] = spec;
       }
@@ -195,7 +195,7 @@ torch::Tensor RoboMimicReader::read_obs(const std::string& demo_name, const std:
   check(begin >= 0 && begin <= end && end <= info.num_samples,
         path_ + ": " + p + ": steps [" + std::to_string(begin) + ", " + std::to_string(end) + ") outside the demo");
   torch::Tensor t = h5::read_rows(impl_->file, p, begin, end);
-  if (is_float(t.scalar_type())) {
+  if (core::is_float(t.scalar_type())) {
     require_finite(path_, p, t, begin);
     if (options.lowdim_float32) t = t.to(torch::kFloat32);
   } else if (options.image_chw && t.dim() == 4) {
@@ -267,7 +267,7 @@ struct RoboMimicWriter::Impl {
   h5::File file;
   std::vector<std::string> names;
   std::set<std::string> name_set;
-  std::map<std::string, ArraySpec> obs_specs;
+  std::map<std::string, core::ArraySpec> obs_specs;
   int64_t total = 0, action_dim = 0;
   bool closed = false;
 };
@@ -301,9 +301,9 @@ std::string RoboMimicWriter::add_demo(const RoboMimicDemo& demo) {
   const std::string name = "demo_" + std::to_string(m.options.first_demo + num_demos());
   const std::string& where = m.path;
   const torch::Tensor& a = demo.actions;
-  if (!a.defined() || a.dim() != 2 || !is_float(a.scalar_type()) || (m.action_dim > 0 && a.size(1) != m.action_dim)) {
+  if (!a.defined() || a.dim() != 2 || !core::is_float(a.scalar_type()) || (m.action_dim > 0 && a.size(1) != m.action_dim)) {
     fail_input(where, name + "/actions", "float64 [N," + std::to_string(m.action_dim > 0 ? m.action_dim : 7) + "]",
-               tensor_desc(a));
+               core::tensor_desc(a));
   }
   const int64_t N = a.size(0);
   if (N == 0) fail_input(where, name, "an episode of length > 0", "length 0");
@@ -312,30 +312,30 @@ std::string RoboMimicWriter::add_demo(const RoboMimicDemo& demo) {
   require_finite(where, name + "/actions", actions);
   require_unit_range(where, name + "/actions", actions);
   if (!demo.rewards.defined() || demo.rewards.dim() != 1 || demo.rewards.size(0) != N) {
-    fail_input(where, name + "/rewards", "float64 [" + Ns + "]", tensor_desc(demo.rewards));
+    fail_input(where, name + "/rewards", "float64 [" + Ns + "]", core::tensor_desc(demo.rewards));
   }
   const torch::Tensor rewards = demo.rewards.to(torch::kFloat64).contiguous();
   require_finite(where, name + "/rewards", rewards);
   if (!demo.dones.defined() || demo.dones.dim() != 1 || demo.dones.size(0) != N) {
-    fail_input(where, name + "/dones", "int64 [" + Ns + "]", tensor_desc(demo.dones));
+    fail_input(where, name + "/dones", "int64 [" + Ns + "]", core::tensor_desc(demo.dones));
   }
-  if (demo.states.defined() && (demo.states.dim() != 2 || demo.states.size(0) != N || !is_float(demo.states.scalar_type()))) {
-    fail_input(where, name + "/states", "float64 [" + Ns + ",D]", tensor_desc(demo.states));
+  if (demo.states.defined() && (demo.states.dim() != 2 || demo.states.size(0) != N || !core::is_float(demo.states.scalar_type()))) {
+    fail_input(where, name + "/states", "float64 [" + Ns + ",D]", core::tensor_desc(demo.states));
   }
   if (demo.obs.empty()) fail_input(where, name + "/obs", "at least one observation key", "none");
   auto check_obs = [&](const std::string& group, const std::map<std::string, torch::Tensor>& obs) {
     for (const auto& [key, t] : obs) {
       const std::string k = name + "/" + group + "/" + key;
       const bool image = t.defined() && t.scalar_type() == torch::kUInt8 && t.dim() == 4;
-      const bool lowdim = t.defined() && is_float(t.scalar_type()) && t.dim() >= 1;
+      const bool lowdim = t.defined() && core::is_float(t.scalar_type()) && t.dim() >= 1;
       if (key.empty() || key.find('/') != std::string::npos || (!image && !lowdim) || t.size(0) != N) {
-        fail_input(where, k, "float low-dim [" + Ns + ",D] or uint8 image [" + Ns + ",H,W,3]", tensor_desc(t));
+        fail_input(where, k, "float low-dim [" + Ns + ",D] or uint8 image [" + Ns + ",H,W,3]", core::tensor_desc(t));
       }
       require_finite(where, k, t);
-      ArraySpec spec{image ? torch::kUInt8 : torch::kFloat64, std::vector<int64_t>(t.sizes().begin() + 1, t.sizes().end())};
+      core::ArraySpec spec{image ? core::DType::kUInt8 : core::DType::kFloat64, std::vector<int64_t>(t.sizes().begin() + 1, t.sizes().end())};
       auto [it, inserted] = m.obs_specs.emplace(key, spec);
       if (!inserted && it->second != spec) {
-        fail_input(where, k, "[" + Ns + "] x " + it->second.str() + " as in earlier demos", tensor_desc(t));
+        fail_input(where, k, "[" + Ns + "] x " + it->second.str() + " as in earlier demos", core::tensor_desc(t));
       }
     }
   };

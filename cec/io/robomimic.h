@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "cec/io/array_spec.h"
+#include "cec/core/torch_dtype.h"
 
 namespace cec::io {
 
@@ -52,7 +52,7 @@ class RoboMimicReader {
   const std::vector<RoboMimicDemoInfo>& demos() const { return demos_; }
   const RoboMimicDemoInfo& demo(const std::string& name) const;
   // Per-step types of obs/<key> (of the first demo; every read checks its own demo).
-  const std::map<std::string, ArraySpec>& obs_specs() const { return obs_specs_; }
+  const std::map<std::string, core::ArraySpec>& obs_specs() const { return obs_specs_; }
   int64_t action_dim() const { return action_dim_; }
 
   std::vector<std::string> filter_keys() const;  // names under mask/
@@ -79,7 +79,7 @@ class RoboMimicReader {
   std::string path_, env_args_;
   int64_t total_ = 0, action_dim_ = 0;
   std::vector<RoboMimicDemoInfo> demos_;
-  std::map<std::string, ArraySpec> obs_specs_;
+  std::map<std::string, core::ArraySpec> obs_specs_;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -11,7 +11,7 @@ RecordingEnvs::RecordingEnvs(const Factory& make_env, int num_envs, int threads,
     : envs_(make_env, envs::VectorEnvOptions{num_envs, threads, seed, 0}), field_(std::move(field)) {
   const int f = spec().field(field_);
   check(f >= 0, "RecordingEnvs: the envs have no observation field '" + field_ + "'");
-  check(spec().observations[f].dtype == envs::DType::kUInt8, "RecordingEnvs: field '" + field_ + "' must be uint8");
+  check(spec().observations[f].dtype == core::DType::kUInt8, "RecordingEnvs: field '" + field_ + "' must be uint8");
   check(!spec().action.continuous(), "RecordingEnvs: PPO needs discrete actions");
   slots_.resize(num_envs);
   difficulty_ = std::nan("");

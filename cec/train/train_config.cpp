@@ -56,10 +56,10 @@ void validate(const TrainConfig& c, const std::string& where) {
                std::to_string(s.action_dim));
   // Every policy key must be one the synthetic source produces, with its shape and dtype.
   for (const auto& k : c.policy.observations()) {
-    const bool low = k.key == s.obs_key && k.shape == std::vector<int64_t>{s.obs_dim} && k.dtype == "float32";
+    const bool low = k.key == s.obs_key && k.shape == std::vector<int64_t>{s.obs_dim} && k.dtype == core::DType::kFloat32;
     const bool img = !s.image_key.empty() && k.key == s.image_key &&
                      k.shape == std::vector<int64_t>{s.image_channels, s.image_height, s.image_width} &&
-                     k.dtype == "uint8";
+                     k.dtype == core::DType::kUInt8;
     if (!low && !img)
       fail_input(where, "policy.observations['" + k.key + "']",
                  "a key the synthetic source produces: '" + s.obs_key + "' [" + std::to_string(s.obs_dim) +

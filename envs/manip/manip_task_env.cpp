@@ -28,10 +28,10 @@ ManipTaskEnv::ManipTaskEnv(const ManipEnvOptions& options) : env_(std::make_uniq
   spec_.task = task_name(options.task);
   const ManipObs o = env_->observe();
   for (const auto& key : low_dim_keys())
-    spec_.observations.push_back({key, {static_cast<int64_t>(o.low_dim.at(key).size())}, DType::kFloat32});
+    spec_.observations.push_back({key, {static_cast<int64_t>(o.low_dim.at(key).size())}, core::DType::kFloat32});
   if (options.cameras)
     for (const auto& cam : kCameras)
-      spec_.observations.push_back({cam + "_image", {3, options.image_size, options.image_size}, DType::kUInt8});
+      spec_.observations.push_back({cam + "_image", {3, options.image_size, options.image_size}, core::DType::kUInt8});
   spec_.action = ActionSpec::box(7, -1.0f, 1.0f, {"dx", "dy", "dz", "ax", "ay", "az", "gripper"});
   spec_.horizon = options.horizon;
   obs_ = make_observation(spec_);
@@ -40,15 +40,15 @@ ManipTaskEnv::ManipTaskEnv(const ManipEnvOptions& options) : env_(std::make_uniq
 
 void ManipTaskEnv::write(const ManipObs& o) {
   for (size_t f = 0; f < spec_.observations.size(); ++f) {
-    const ObsSpec& s = spec_.observations[f];
-    if (s.dtype == DType::kFloat32) {
-      const std::vector<double>& v = o.low_dim.at(s.name);
+    const core::ObsSpec& s = spec_.observations[f];
+    if (s.dtype == core::DType::kFloat32) {
+      const std::vector<double>& v = o.low_dim.at(s.key);
       float* dst = reinterpret_cast<float*>(obs_.data(f));
       for (size_t i = 0; i < v.size(); ++i) dst[i] = static_cast<float>(v[i]);
       continue;
     }
     // HWC (as rendered and as RoboMimic stores it) -> CHW (as the policy reads it).
-    const std::vector<uint8_t>& hwc = o.images.at(s.name);
+    const std::vector<uint8_t>& hwc = o.images.at(s.key);
     const int64_t n = s.shape[1] * s.shape[2];
     uint8_t* dst = obs_.data(f);
     for (int64_t p = 0; p < n; ++p)

@@ -24,11 +24,11 @@ MazeEnv::MazeEnv(const MazeEnvOptions& o, const std::string& where)
   spec_.task = task_->name;
   if (rgb) {
     rgb_field_ = static_cast<int>(spec_.observations.size());
-    spec_.observations.push_back({"rgb", {3, o.height, o.width}, DType::kUInt8});
+    spec_.observations.push_back({"rgb", {3, o.height, o.width}, core::DType::kUInt8});
   }
   if (sym) {
     symbolic_field_ = static_cast<int>(spec_.observations.size());
-    spec_.observations.push_back({"symbolic", {kSymbolicChannels, o.symbolic_size, o.symbolic_size}, DType::kUInt8});
+    spec_.observations.push_back({"symbolic", {kSymbolicChannels, o.symbolic_size, o.symbolic_size}, core::DType::kUInt8});
   }
   spec_.action = ActionSpec::discrete(actions_->names);
   spec_.horizon = o.horizon > 0 ? o.horizon : task_->horizon;

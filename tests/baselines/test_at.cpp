@@ -21,8 +21,8 @@ using cec::test::toy_obs;
 
 AtOptions tiny_at() {
   AtOptions o;
-  o.model.observations = {cec::models::ObsKeySpec{kToyKey, {3, 3, 3}, "uint8"}};
-  o.model.encoder = "symbolic";
+  o.model.observations = {cec::core::ObsSpec{kToyKey, {3, 3, 3}, cec::core::DType::kUInt8}};
+  o.model.encoder = cec::models::EncoderKind::kSymbolic;
   o.model.symbolic.view("raw").channels({4});
   o.model.n_actions = 3;
   o.model.width = 16;

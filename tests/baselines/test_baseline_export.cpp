@@ -36,8 +36,8 @@ namespace {
 
 rc::RcModelOptions tiny_rc(const std::string& tokens) {
   rc::RcModelOptions o = tokens == "at" ? rc::RcModelOptions::at() : rc::RcModelOptions::dt();
-  o.observations = {models::ObsKeySpec{"sym", {3, 3, 3}, "uint8"}};
-  o.encoder = "symbolic";
+  o.observations = {cec::core::ObsSpec{"sym", {3, 3, 3}, cec::core::DType::kUInt8}};
+  o.encoder = cec::models::EncoderKind::kSymbolic;
   o.symbolic.view("raw").channels({4});
   o.n_actions = 4;
   o.width = 16;
@@ -74,17 +74,17 @@ void sharpen(rc::RcAlgorithm& a) {
     if (p.key().rfind("predict_action", 0) == 0) p.value().mul_(200.0);
 }
 
-std::vector<models::ObsKeySpec> low_dim_keys() {
-  return {{"a_pos", {3}, "float32"}, {"b_obj", {4}, "float32"}};
+std::vector<cec::core::ObsSpec> low_dim_keys() {
+  return {{"a_pos", {3}, cec::core::DType::kFloat32}, {"b_obj", {4}, cec::core::DType::kFloat32}};
 }
 
-std::map<std::string, torch::Tensor> random_obs(const std::vector<models::ObsKeySpec>& spec, int64_t B, core::Rng& rng) {
+std::map<std::string, torch::Tensor> random_obs(const std::vector<cec::core::ObsSpec>& spec, int64_t B, core::Rng& rng) {
   std::map<std::string, torch::Tensor> obs;
   auto gen = torch_generator(rng);
   for (const auto& k : spec) {
     std::vector<int64_t> shape{B};
     shape.insert(shape.end(), k.shape.begin(), k.shape.end());
-    obs[k.key] = k.dtype == "uint8" ? torch::randint(0, 3, shape, gen, torch::kUInt8) : torch::randn(shape, gen);
+    obs[k.key] = k.dtype == cec::core::DType::kUInt8 ? torch::randint(0, 3, shape, gen, torch::kUInt8) : torch::randn(shape, gen);
   }
   // An extra key the policies must ignore.
   obs["unused"] = torch::zeros({B, 2});
@@ -263,7 +263,7 @@ TEST_CASE("exported CQL reproduces tanh(mean)", "[export][baselines]") {
   CHECK(c.action_max > 0.05);
   SECTION("with a camera (ResNet-18 + spatial softmax, centre crop, BatchNorm statistics)") {
     robomimic::CqlOptions oc = o;
-    oc.observations.push_back({"agentview_image", {3, 20, 20}, "uint8"});
+    oc.observations.push_back({"agentview_image", {3, 20, 20}, cec::core::DType::kUInt8});
     oc.camera.crop_height(16).crop_width(16);
     robomimic::Cql cam(oc, 6);
     {
@@ -376,7 +376,7 @@ TEST_CASE("exported baselines: archive round trip, metadata and input errors", "
   ExportedBaselineRunner a(m), b(loaded);
   core::Rng rng(3);
   for (int64_t t = 0; t < 12; ++t) {
-    const auto obs = random_obs({{"sym", {3, 3, 3}, "uint8"}}, 2, rng);
+    const auto obs = random_obs({{"sym", {3, 3, 3}, cec::core::DType::kUInt8}}, 2, rng);
     const auto start = torch::full({2}, t % 5 == 0, torch::kBool), first = torch::full({2}, t == 0, torch::kBool);
     const auto reward = torch::full({2}, t % 2 ? 1.0f : 0.0f);
     CHECK(a.step(obs, reward, start, first).equal(b.step(obs, reward, start, first)));
@@ -384,7 +384,7 @@ TEST_CASE("exported baselines: archive round trip, metadata and input errors", "
   // A step does not modify its input state.
   std::map<std::string, torch::Tensor> copy;
   for (const auto& kv : a.state().toGenericDict()) copy[kv.key().toStringRef()] = kv.value().toTensor().clone();
-  const auto obs = random_obs({{"sym", {3, 3, 3}, "uint8"}}, 2, rng);
+  const auto obs = random_obs({{"sym", {3, 3, 3}, cec::core::DType::kUInt8}}, 2, rng);
   c10::Dict<std::string, torch::Tensor> obs_d;
   for (const auto& [k, v] : obs) obs_d.insert(k, v);
   const auto no = torch::zeros({2}, torch::kBool);
@@ -433,7 +433,7 @@ TEST_CASE("cec-run-policy runs exported baselines on their envs (DT on a maze, B
   };
   rc::DtOptions dt;
   dt.model = tiny_rc("dt");
-  dt.model.observations = {models::ObsKeySpec{"symbolic", {4, 9, 9}, "uint8"}};
+  dt.model.observations = {cec::core::ObsSpec{"symbolic", {4, 9, 9}, cec::core::DType::kUInt8}};
   dt.model.symbolic.view("maze");
   dt.model.n_actions = 7;
   dt.target_return = 10.0;

@@ -18,7 +18,7 @@ namespace {
 // policies can be compared action for action whatever their generators drew.
 BcRnnOptions tiny_bc_rnn() {
   BcRnnOptions o;
-  o.observations = {{"x", {3}, "float32"}};
+  o.observations = {{"x", {3}, cec::core::DType::kFloat32}};
   o.action_dim = 2;
   o.rnn_hidden = 16;
   o.gmm_modes = 1;

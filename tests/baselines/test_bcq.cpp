@@ -18,7 +18,7 @@ namespace {
 
 BcqOptions tiny_bcq() {
   BcqOptions o;
-  o.observations = {{"x", {1}, "float32"}};
+  o.observations = {{"x", {1}, cec::core::DType::kFloat32}};
   o.action_dim = 1;
   o.critic_layers = {};  // linear critics, Q(s, a) = w_x x + w_a a + b, set by hand below
   o.vae_layers = {8};

@@ -19,7 +19,7 @@ namespace {
 
 BcqOptions tiny_gmm() {
   BcqOptions o;
-  o.observations = {{"x", {1}, "float32"}};
+  o.observations = {{"x", {1}, cec::core::DType::kFloat32}};
   o.action_dim = 1;
   o.critic_layers = {8};
   o.vae_layers = {8};

@@ -18,7 +18,7 @@ namespace {
 
 CqlOptions tiny_cql() {
   CqlOptions o;
-  o.observations = {{"x", {2}, "float32"}};
+  o.observations = {{"x", {2}, cec::core::DType::kFloat32}};
   o.action_dim = 2;
   o.actor_layers = {8};
   o.critic_layers = {8};
@@ -142,7 +142,7 @@ TEST_CASE("cql update matches the actor, entropy, TD and conservative formulas c
 TEST_CASE("cql greedy action moves to the rewarded action of a one-step task", "[robomimic][cql]") {
   const auto data = cec::test::one_step_bandit(6);
   auto o = tiny_cql();
-  o.observations = {{"x", {1}, "float32"}};
+  o.observations = {{"x", {1}, cec::core::DType::kFloat32}};
   o.action_dim = 1;
   o.actor_layers = {32, 32};
   o.critic_layers = {32, 32};
@@ -176,7 +176,7 @@ TEST_CASE("cql greedy action moves to the rewarded action of a one-step task", "
 
 TEST_CASE("cql checkpoints restore the networks and temperatures; bad options name their key", "[robomimic][cql]") {
   auto o = tiny_cql();
-  o.observations = {{"x", {1}, "float32"}};
+  o.observations = {{"x", {1}, cec::core::DType::kFloat32}};
   o.action_dim = 1;
   const auto data = cec::test::one_step_bandit(1);
   Cql a(o, 1), b(o, 2);

@@ -21,8 +21,8 @@ using cec::test::toy_obs;
 // A tiny DT over a [3, 3, 3] symbolic view (raw planes), 3 actions.
 DtOptions tiny_dt() {
   DtOptions o;
-  o.model.observations = {cec::models::ObsKeySpec{kToyKey, {3, 3, 3}, "uint8"}};
-  o.model.encoder = "symbolic";
+  o.model.observations = {cec::core::ObsSpec{kToyKey, {3, 3, 3}, cec::core::DType::kUInt8}};
+  o.model.encoder = cec::models::EncoderKind::kSymbolic;
   o.model.symbolic.view("raw").channels({4});
   o.model.n_actions = 3;
   o.model.width = 16;
@@ -183,9 +183,9 @@ TEST_CASE("dt options and inputs: errors name the key", "[rc][dt]") {
                       Catch::Contains("target_return"));
   REQUIRE_THROWS_WITH(make_dt(bad([](DtOptions& o) { o.optim.total_steps = 0; }), 0),
                       Catch::Contains("optim.total_steps"));
-  REQUIRE_THROWS_WITH(make_dt(bad([](DtOptions& o) { o.model.observations.push_back({"rgb", {3, 8, 8}, "uint8"}); }), 0),
+  REQUIRE_THROWS_WITH(make_dt(bad([](DtOptions& o) { o.model.observations.push_back({"rgb", {3, 8, 8}, cec::core::DType::kUInt8}); }), 0),
                       Catch::Contains("model.observations"));
-  REQUIRE_THROWS_AS(make_dt(bad([](DtOptions& o) { o.model.encoder = "resnet"; }), 0), cec::InputError);
+  REQUIRE_THROWS_AS(make_dt(bad([](DtOptions& o) { o.model.encoder = cec::models::EncoderKind::kManip; }), 0), cec::InputError);
 
   cec::core::Rng rng(4);
   auto algo = make_dt(tiny_dt(), 0);

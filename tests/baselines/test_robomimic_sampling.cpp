@@ -120,17 +120,17 @@ TEST_CASE("empty data, missing next_obs and malformed demos are input errors", "
   CHECK_NOTHROW(sample_windows({no_next}, 4, 10, rng));  // windows do not need it
   CHECK_THROWS_AS(sample_windows({demo(0, 3)}, 0, 10, rng), cec::InputError);
 
-  const std::vector<cec::models::ObsKeySpec> spec{{"x", {2}, "float32"}};
+  const std::vector<cec::core::ObsSpec> spec{{"x", {2}, cec::core::DType::kFloat32}};
   CHECK_NOTHROW(check_data({demo(0, 3)}, spec, 1, true, "test"));
   CHECK_THROWS_WITH(check_data({demo(0, 3)}, spec, 7, false, "test"), Catch::Contains("demo0: actions"));
-  CHECK_THROWS_WITH(check_data({demo(0, 3)}, {{"y", {2}, "float32"}}, 1, false, "test"), Catch::Contains("obs['y']"));
+  CHECK_THROWS_WITH(check_data({demo(0, 3)}, {{"y", {2}, cec::core::DType::kFloat32}}, 1, false, "test"), Catch::Contains("obs['y']"));
   CHECK_THROWS_WITH(check_data({no_next}, spec, 1, true, "test"), Catch::Contains("next_obs"));
 }
 
 TEST_CASE("the encoder concatenates low-dim keys raw in sorted order over any leading dims",
           "[robomimic][robomimic_sampling]") {
   RoboObsEncoderOptions o;
-  o.observations = {{"b", {2}, "float32"}, {"a", {1}, "float32"}};
+  o.observations = {{"b", {2}, cec::core::DType::kFloat32}, {"a", {1}, cec::core::DType::kFloat32}};
   RoboObsEncoder enc(o);
   REQUIRE(enc->out_dim() == 3);
   ObsMap obs{{"a", torch::tensor({{1.0f}, {2.0f}})}, {"b", torch::tensor({{3.0f, 4.0f}, {5.0f, 6.0f}})},
@@ -145,7 +145,7 @@ TEST_CASE("the encoder concatenates low-dim keys raw in sorted order over any le
 TEST_CASE("the encoder puts camera features first, crops at random from rng in training and at the centre in eval",
           "[robomimic][robomimic_sampling]") {
   RoboObsEncoderOptions o;
-  o.observations = {{"q", {2}, "float32"}, {"cam", {3, 16, 16}, "uint8"}};
+  o.observations = {{"q", {2}, cec::core::DType::kFloat32}, {"cam", {3, 16, 16}, cec::core::DType::kUInt8}};
   o.camera.crop_height(12).crop_width(12).feature_dim(8);
   RoboObsEncoder enc(o);
   REQUIRE(enc->out_dim() == 10);

@@ -81,7 +81,7 @@ TEST_CASE("every shipped config parses and validates from outside the checkout",
         }
         // A maze policy acts in its task's action set (Watermaze 15, the others 7).
         const auto& levels = tc.data.curriculum.levels;
-        if (tc.policy.head() == "categorical" && !levels.empty() && !levels[0].task.empty()) {
+        if (tc.policy.head() == cec::models::HeadKind::kCategorical && !levels.empty() && !levels[0].task.empty()) {
           envs::maze::MazeEnvOptions env;
           env.task = levels[0].task;
           if (!levels[0].difficulties.empty()) env.difficulty = levels[0].difficulties[0];

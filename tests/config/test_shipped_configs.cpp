@@ -51,7 +51,7 @@ TEST_CASE("Lift/Can train and eval configs agree with each other and with the en
         INFO(k.key);
         REQUIRE(f >= 0);
         CHECK(env->spec().observations[f].shape == k.shape);
-        CHECK(envs::dtype_name(env->spec().observations[f].dtype) == k.dtype);
+        CHECK(env->spec().observations[f].dtype == k.dtype);
       }
       CHECK(env->spec().action.dim == tc.policy.action_spec().action_dim);
     }
@@ -95,7 +95,7 @@ TEST_CASE("baseline train configs load, validate, and read what their eval env g
       const int f = env->spec().field(k.key);
       REQUIRE(f >= 0);
       CHECK(env->spec().observations[f].shape == k.shape);
-      CHECK(envs::dtype_name(env->spec().observations[f].dtype) == k.dtype);
+      CHECK(env->spec().observations[f].dtype == k.dtype);
     }
     if (config.method == "dt") CHECK(env->spec().action.num_actions == config.dt.model.n_actions);
     if (config.method == "at") CHECK(env->spec().action.num_actions == config.at.model.n_actions);

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "cec/config/yaml_bind.h"
+#include "models/cec_policy.h"
 
 namespace {
 struct Inner {
@@ -87,4 +88,30 @@ TEST_CASE("non-finite floats survive a dump and a read (an unset target return i
   REQUIRE(parse(cec::config::dump(cec::config::to_yaml(o))).model.lr == -std::numeric_limits<double>::infinity());
   REQUIRE(parse("model: {lr: .inf}").model.lr == std::numeric_limits<double>::infinity());
   REQUIRE_THROWS_WITH(parse("model: {lr: .nano}"), Catch::Contains("model.lr"));
+}
+
+TEST_CASE("enumerations are parsed by name where the config is read, the error lists every name") {
+  auto policy = [](const std::string& yaml) {
+    cec::models::CecPolicyOptions o;
+    cec::config::from_yaml(YAML::Load(yaml), o, "policy", "test.yaml");
+    return o;
+  };
+  const auto o = policy("encoder: symbolic\nhead: gmm\nobservations: [{key: x, shape: [3], dtype: float32}]\n");
+  REQUIRE(o.encoder() == cec::models::EncoderKind::kSymbolic);
+  REQUIRE(o.head() == cec::models::HeadKind::kGmm);
+  REQUIRE(o.observations().size() == 1);
+  REQUIRE(o.observations()[0] == cec::core::ObsSpec{"x", {3}, cec::core::DType::kFloat32});
+  REQUIRE_THROWS_WITH(policy("encoder: vit\n"), Catch::Contains("test.yaml") && Catch::Contains("policy.encoder") &&
+                                                    Catch::Contains("one of: impala, symbolic, manip") &&
+                                                    Catch::Contains("vit"));
+  REQUIRE_THROWS_WITH(policy("head: beta\n"),
+                      Catch::Contains("policy.head") && Catch::Contains("one of: categorical, gmm") && Catch::Contains("beta"));
+  REQUIRE_THROWS_WITH(policy("observations: [{key: x, shape: [3], dtype: float128}]\n"),
+                      Catch::Contains("policy.observations[0].dtype") &&
+                          Catch::Contains("one of: bool, uint8, int8, int16, int32, int64, float16, float32, float64") &&
+                          Catch::Contains("float128"));
+  // Written back by name: the run folder's config.yaml reads as it was given.
+  const std::string text = cec::config::dump(cec::config::to_yaml(o));
+  REQUIRE_THAT(text, Catch::Contains("encoder: symbolic") && Catch::Contains("head: gmm") && Catch::Contains("dtype: float32"));
+  REQUIRE((policy(text).observations() == o.observations()));
 }

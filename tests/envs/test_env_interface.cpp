@@ -15,7 +15,7 @@
 
 namespace manip = cec::envs::manip;
 namespace maze = cec::envs::maze;
-using cec::envs::DType;
+using cec::core::DType;
 using cec::envs::EpisodeConfig;
 using cec::envs::FinishedEpisode;
 using cec::envs::Frame;
@@ -73,7 +73,7 @@ TEST_CASE("env interface: specs of both suites", "[manip]") {
       {"robot0_eef_pos", {3}}, {"robot0_eef_quat", {4}}, {"robot0_gripper_qpos", {2}}, {"object", {14}},
       {"agentview_image", {3, 32, 32}}, {"robot0_eye_in_hand_image", {3, 32, 32}}};
   for (size_t i = 0; i < want.size(); ++i) {
-    CHECK(cs.observations[i].name == want[i].first);
+    CHECK(cs.observations[i].key == want[i].first);
     CHECK(cs.observations[i].shape == want[i].second);
     CHECK(cs.observations[i].dtype == (i < 4 ? DType::kFloat32 : DType::kUInt8));
   }

@@ -68,7 +68,7 @@ TEST_CASE("vector env equals stepping the envs one by one, for any thread count"
         resets += r.done;
         CHECK(b1.episode_index[i] == episode[i] - 1);
         for (size_t f = 0; f < o1.fields.size(); ++f) {
-          const auto& name = ref[i]->spec().observations[f].name;
+          const auto& name = ref[i]->spec().observations[f].key;
           REQUIRE(std::memcmp(b1.obs.at(name)[i].data_ptr(), o1.data(f), o1.fields[f].size()) == 0);
         }
       }

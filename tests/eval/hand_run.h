@@ -18,7 +18,7 @@ namespace cec::test {
 
 inline models::CecPolicyOptions tiny_maze_policy() {
   models::CecPolicyOptions o = models::CecPolicyOptions::maze();
-  o.observations({models::ObsKeySpec{"symbolic", {4, 9, 9}, "uint8"}}).encoder("symbolic");
+  o.observations({cec::core::ObsSpec{"symbolic", {4, 9, 9}, cec::core::DType::kUInt8}}).encoder(cec::models::EncoderKind::kSymbolic);
   o.symbolic().channels({4}).out_dim(16);
   o.txl().hidden(16).layers(1).heads(2).context_len(8).memory_size(16);
   o.categorical().hidden(16).last_layer_gain(1.0);

@@ -13,7 +13,7 @@ using namespace cec;
 namespace {
 models::CecPolicyOptions tiny() {
   models::CecPolicyOptions o = models::CecPolicyOptions::maze();
-  o.observations({models::ObsKeySpec{"symbolic", {4, 9, 9}, "uint8"}}).encoder("symbolic");
+  o.observations({cec::core::ObsSpec{"symbolic", {4, 9, 9}, cec::core::DType::kUInt8}}).encoder(cec::models::EncoderKind::kSymbolic);
   o.symbolic().channels({4}).out_dim(16);
   o.txl().hidden(16).layers(1).heads(2).context_len(8).memory_size(16);
   o.categorical().hidden(16);
@@ -92,7 +92,7 @@ class Recorder : public eval::EvalPolicy {
 
 models::CecPolicyOptions tiny_gmm() {
   models::CecPolicyOptions o = models::CecPolicyOptions::manip();
-  o.observations({{"robot0_eef_pos", {3}, "float32"}, {"object", {10}, "float32"}});
+  o.observations({{"robot0_eef_pos", {3}, cec::core::DType::kFloat32}, {"object", {10}, cec::core::DType::kFloat32}});
   o.txl().hidden(16).layers(1).heads(2).context_len(8).memory_size(16);
   o.gmm().hidden(16).modes(3).mean_last_layer_gain(1.0);
   return o;

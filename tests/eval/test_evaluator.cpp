@@ -14,7 +14,7 @@ class HiddenTargetEnv : public envs::Env {
  public:
   explicit HiddenTargetEnv(int target) : target_(target) {
     spec_.task = "hidden_target";
-    spec_.observations = {{"x", {1}, envs::DType::kFloat32}};
+    spec_.observations = {{"x", {1}, core::DType::kFloat32}};
     spec_.action = envs::ActionSpec::discrete({"a0", "a1", "a2", "a3"});
     spec_.horizon = 1;
     obs_ = envs::make_observation(spec_);

@@ -29,10 +29,10 @@ inline void small_txl(CecPolicyOptions& o) {
 inline CecPolicyOptions small_maze(const std::string& encoder) {
   CecPolicyOptions o;
   if (encoder == "symbolic") {
-    o.observations({{"symbolic", {4, 9, 9}, "uint8"}}).encoder("symbolic");
+    o.observations({{"symbolic", {4, 9, 9}, cec::core::DType::kUInt8}}).encoder(cec::models::EncoderKind::kSymbolic);
     o.symbolic().channels({8, 8}).out_dim(24);
   } else {
-    o.observations({{"rgb", {3, 20, 24}, "uint8"}}).encoder("impala");
+    o.observations({{"rgb", {3, 20, 24}, cec::core::DType::kUInt8}}).encoder(cec::models::EncoderKind::kImpala);
     o.impala().channels({4, 8}).out_dim(24);
   }
   small_txl(o);
@@ -43,12 +43,12 @@ inline CecPolicyOptions small_maze(const std::string& encoder) {
 // One small camera (crop 20 of 24), the robomimic low-dim keys, GMM head.
 inline CecPolicyOptions small_manip(const std::string& norm, int cameras = 1, int64_t side = 24, int64_t crop = 20) {
   CecPolicyOptions o = CecPolicyOptions::manip();
-  std::vector<cec::models::ObsKeySpec> obs;
-  if (cameras >= 1) obs.push_back({"agentview_image", {3, side, side}, "uint8"});
-  if (cameras >= 2) obs.push_back({"robot0_eye_in_hand_image", {3, side, side}, "uint8"});
-  obs.push_back({"robot0_eef_pos", {3}, "float32"});
-  obs.push_back({"robot0_eef_quat", {4}, "float32"});
-  obs.push_back({"robot0_gripper_qpos", {2}, "float32"});
+  std::vector<cec::core::ObsSpec> obs;
+  if (cameras >= 1) obs.push_back({"agentview_image", {3, side, side}, cec::core::DType::kUInt8});
+  if (cameras >= 2) obs.push_back({"robot0_eye_in_hand_image", {3, side, side}, cec::core::DType::kUInt8});
+  obs.push_back({"robot0_eef_pos", {3}, cec::core::DType::kFloat32});
+  obs.push_back({"robot0_eef_quat", {4}, cec::core::DType::kFloat32});
+  obs.push_back({"robot0_gripper_qpos", {2}, cec::core::DType::kFloat32});
   o.observations(obs);
   o.camera().crop_height(crop).crop_width(crop).feature_dim(16).spatial_softmax().keypoints(8);
   o.camera().resnet().norm(norm);
@@ -85,7 +85,7 @@ inline ObsMap random_obs(const CecPolicy& policy, int64_t B) {
   for (const auto& k : policy->observation_spec()) {
     std::vector<int64_t> shape{B};
     shape.insert(shape.end(), k.shape.begin(), k.shape.end());
-    obs[k.key] = k.dtype == "uint8" ? torch::randint(0, 256, shape, torch::kUInt8) : torch::randn(shape);
+    obs[k.key] = k.dtype == cec::core::DType::kUInt8 ? torch::randint(0, 256, shape, torch::kUInt8) : torch::randn(shape);
   }
   return obs;
 }

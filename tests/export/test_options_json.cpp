@@ -20,7 +20,7 @@ TEST_CASE("options_json: the manip preset with nested options and specs", "[expo
 }
 
 TEST_CASE("options_json: keys with quotes are escaped", "[export]") {
-  const std::string j = cec::exporting::observation_spec_json({{"a\"b", {3}, "float32"}});
+  const std::string j = cec::exporting::observation_spec_json({{"a\"b", {3}, cec::core::DType::kFloat32}});
   CHECK(j == "[{\"key\": \"a\\\"b\", \"shape\": [3], \"dtype\": \"float32\"}]");
   CHECK(cec::exporting::action_spec_json(CecPolicyOptions::maze().action_spec()) ==
         "{\"discrete\": true, \"n_actions\": 7}");

@@ -50,7 +50,7 @@ TEST_CASE("cec-run-policy drives a maze task", "[export][runner]") {
 
   // A policy whose observations the env cannot produce is refused, naming the key.
   CecPolicyOptions bad = small_maze("symbolic");
-  bad.observations({{"depth", {4, 9, 9}, "uint8"}});
+  bad.observations({{"depth", {4, 9, 9}, cec::core::DType::kUInt8}});
   CecPolicy bad_policy(bad);
   cec::exporting::save_exported(export_policy(*bad_policy), path);
   const int rc2 = std::system((runner.string() + " " + path + " --env goal_maze --episodes 1 > " + out.string() + " 2>&1").c_str());

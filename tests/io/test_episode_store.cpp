@@ -118,11 +118,11 @@ TEST_CASE("episode store round trip keeps every dtype, shape and attribute", "[i
     CHECK(torch::equal(got.terminal_obs.at("pos"), written[static_cast<size_t>(i)].terminal_obs.at("pos")));
     // Metadata alone (without data) carries specs.
     const EpisodeInfo& info = r.info(i);
-    CHECK(info.obs_specs.at("rgb").dtype == torch::kUInt8);
+    CHECK(info.obs_specs.at("rgb").dtype == cec::core::DType::kUInt8);
     CHECK(info.obs_specs.at("rgb").shape == std::vector<int64_t>{6, 6, 3});
     CHECK(info.obs_specs.at("wide").shape == std::vector<int64_t>{1, 3});
     CHECK(info.obs_specs.at("depth").shape.empty());
-    CHECK(info.action_spec.dtype == (i == 3 ? torch::kFloat32 : torch::kInt64));
+    CHECK(info.action_spec.dtype == (i == 3 ? cec::core::DType::kFloat32 : cec::core::DType::kInt64));
   }
   // Lazy step ranges equal slices of the whole.
   const Episode& e4 = written[4];

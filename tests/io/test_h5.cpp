@@ -83,14 +83,14 @@ TEST_CASE("h5: every dtype round-trips, whole and by rows, in every storage layo
     h5::File f = h5::create_file(path, true);
     for (auto dt : dtypes)
       for (size_t l = 0; l < layouts.size(); ++l)
-        h5::write_dataset(f, "/" + cec::io::dtype_name(dt) + "/layout" + std::to_string(l), sample(dt), layouts[l]);
+        h5::write_dataset(f, "/" + cec::core::dtype_name(dt) + "/layout" + std::to_string(l), sample(dt), layouts[l]);
     h5::write_dataset(f, "/empty", torch::zeros({0, 4}, torch::kFloat32));
     h5::close_file(f);
   }
   const h5::File f = h5::open_file(path);
   for (auto dt : dtypes)
     for (size_t l = 0; l < layouts.size(); ++l) {
-      const std::string key = "/" + cec::io::dtype_name(dt) + "/layout" + std::to_string(l);
+      const std::string key = "/" + cec::core::dtype_name(dt) + "/layout" + std::to_string(l);
       INFO(key);
       const torch::Tensor want = sample(dt);
       CHECK(same(h5::read_rows(f, key, 0, -1), want));
@@ -101,7 +101,7 @@ TEST_CASE("h5: every dtype round-trips, whole and by rows, in every storage layo
       CHECK(desc.dims == std::vector<int64_t>{5, 2, 3});
       REQUIRE(desc.dtype.has_value());
       CHECK(*desc.dtype == dt);
-      CHECK(desc.per_step() == cec::io::ArraySpec{dt, {2, 3}});
+      CHECK(desc.per_step() == cec::core::ArraySpec{*cec::core::from_torch(dt), {2, 3}});
     }
   // Converted on read by HDF5: integers to float64 and float64 to float32 equal torch's casts.
   CHECK(torch::equal(h5::read_rows(f, "/int32/layout0", 0, -1, torch::kFloat64), sample(torch::kInt32).to(torch::kFloat64)));

@@ -20,7 +20,7 @@ ObsMap random_obs(const CecPolicyOptions& o, int64_t B, int64_t T) {
   for (const auto& k : o.observations()) {
     std::vector<int64_t> shape{B, T};
     shape.insert(shape.end(), k.shape.begin(), k.shape.end());
-    obs[k.key] = k.dtype == "uint8" ? torch::randint(0, 256, shape, torch::kUInt8) : torch::randn(shape);
+    obs[k.key] = k.dtype == cec::core::DType::kUInt8 ? torch::randint(0, 256, shape, torch::kUInt8) : torch::randn(shape);
   }
   return obs;
 }
@@ -176,7 +176,7 @@ TEST_CASE("policy act runs one evaluation step per call for B runs") {
   for (const auto& k : m.observations()) {
     std::vector<int64_t> shape{1};
     shape.insert(shape.end(), k.shape.begin(), k.shape.end());
-    mobs[k.key] = k.dtype == "uint8" ? torch::zeros(shape, torch::kUInt8) : torch::zeros(shape);
+    mobs[k.key] = k.dtype == cec::core::DType::kUInt8 ? torch::zeros(shape, torch::kUInt8) : torch::zeros(shape);
   }
   REQUIRE_THROWS(manip->act(mobs, {}, torch::ones({1}, torch::kBool), ms, true, nullptr));
   const auto act = manip->act(mobs, {}, torch::ones({1}, torch::kBool), ms, true, &rng);
@@ -185,14 +185,12 @@ TEST_CASE("policy act runs one evaluation step per call for B runs") {
 }
 
 TEST_CASE("policy rejects bad options and bad inputs naming the key") {
-  auto o = CecPolicyOptions::maze();
-  o.encoder("vit");
-  REQUIRE_THROWS_WITH(CecPolicy(o), Catch::Contains("encoder") && Catch::Contains("impala"));
+  // Unknown encoder and head names are errors where the config is read (test_yaml_bind).
   auto g = CecPolicyOptions::manip();
   g.use_prev_action(true);
   REQUIRE_THROWS_WITH(CecPolicy(g), Catch::Contains("use_prev_action"));
   auto bad_dtype = CecPolicyOptions::maze();
-  bad_dtype.observations()[0].dtype = "int16";
+  bad_dtype.observations()[0].dtype = cec::core::DType::kInt16;
   REQUIRE_THROWS_WITH(CecPolicy(bad_dtype), Catch::Contains("observations['rgb'].dtype"));
 
   auto small = CecPolicyOptions::maze();
@@ -257,15 +255,15 @@ TEST_CASE("cec policy: the TorchScript twin equals step() and most_likely_action
     return o;
   };
   CecPolicyOptions impala = small(CecPolicyOptions::maze());
-  impala.observations({{"rgb", {3, 20, 24}, "uint8"}}).impala().channels({4, 8}).out_dim(24);
+  impala.observations({{"rgb", {3, 20, 24}, cec::core::DType::kUInt8}}).impala().channels({4, 8}).out_dim(24);
   CecPolicyOptions symbolic = small(CecPolicyOptions::maze());
-  symbolic.observations({{"symbolic", {4, 9, 9}, "uint8"}}).encoder("symbolic").use_prev_action(false);
+  symbolic.observations({{"symbolic", {4, 9, 9}, cec::core::DType::kUInt8}}).encoder(cec::models::EncoderKind::kSymbolic).use_prev_action(false);
   symbolic.symbolic().channels({8, 8}).out_dim(24);
   CecPolicyOptions manip = small(CecPolicyOptions::manip());
-  manip.observations({{"agentview_image", {3, 24, 24}, "uint8"},
-                      {"robot0_eye_in_hand_image", {3, 24, 24}, "uint8"},
-                      {"robot0_eef_pos", {3}, "float32"},
-                      {"robot0_gripper_qpos", {2}, "float32"}});
+  manip.observations({{"agentview_image", {3, 24, 24}, cec::core::DType::kUInt8},
+                      {"robot0_eye_in_hand_image", {3, 24, 24}, cec::core::DType::kUInt8},
+                      {"robot0_eef_pos", {3}, cec::core::DType::kFloat32},
+                      {"robot0_gripper_qpos", {2}, cec::core::DType::kFloat32}});
   manip.camera().crop_height(20).crop_width(20).feature_dim(16).spatial_softmax().keypoints(8);
   manip.camera().resnet().norm("group");
   const std::pair<const char*, CecPolicyOptions> cases[] = {{"impala", impala}, {"symbolic", symbolic}, {"manip", manip}};
@@ -279,7 +277,7 @@ TEST_CASE("cec policy: the TorchScript twin equals step() and most_likely_action
     W.line(1, "y, new_state = self._transformer(self._encode(obs, prev_action), first, state, False)");
     W.line(1, "return self._head(y), new_state");
     auto m = cec::models_test::compile_script(*policy, "", W.str());
-    const bool categorical = o.head() == "categorical";
+    const bool categorical = o.head() == cec::models::HeadKind::kCategorical;
     for (int64_t B : {1, 3}) {
       PolicyState native = policy->initial_state(B);
       c10::Dict<std::string, torch::Tensor> empty;
@@ -297,7 +295,7 @@ TEST_CASE("cec policy: the TorchScript twin equals step() and most_likely_action
         for (const auto& k : o.observations()) {
           std::vector<int64_t> shape{B};
           shape.insert(shape.end(), k.shape.begin(), k.shape.end());
-          obs[k.key] = k.dtype == "uint8" ? torch::randint(0, 256, shape, torch::kUInt8) : torch::randn(shape);
+          obs[k.key] = k.dtype == cec::core::DType::kUInt8 ? torch::randint(0, 256, shape, torch::kUInt8) : torch::randn(shape);
           obs_dict.insert(k.key, obs[k.key]);
         }
         const auto prev = torch::randint(-1, o.categorical().n_actions(), {B}, torch::kInt64);

@@ -12,9 +12,9 @@
 using namespace cec::models;
 
 TEST_CASE("low-dim keys are concatenated in sorted key order") {
-  LowDimConcat ld(std::vector<ObsKeySpec>{{"robot0_gripper_qpos", {2}, "float32"},
-                                         {"robot0_eef_pos", {3}, "float32"},
-                                         {"robot0_eef_quat", {4}, "float32"}});
+  LowDimConcat ld(std::vector<cec::core::ObsSpec>{{"robot0_gripper_qpos", {2}, cec::core::DType::kFloat32},
+                                         {"robot0_eef_pos", {3}, cec::core::DType::kFloat32},
+                                         {"robot0_eef_quat", {4}, cec::core::DType::kFloat32}});
   REQUIRE(ld->out_dim() == 9);
   std::map<std::string, torch::Tensor> obs{{"robot0_gripper_qpos", torch::randn({2, 3, 2})},
                                            {"robot0_eef_pos", torch::randn({2, 3, 3}, torch::kDouble)},
@@ -32,7 +32,7 @@ TEST_CASE("low-dim keys are concatenated in sorted key order") {
 }
 
 TEST_CASE("low-dim concat: the TorchScript twin equals forward", "[export]") {
-  const std::vector<ObsKeySpec> keys{{"robot0_gripper_qpos", {2}, "float32"}, {"b", {3}, "float32"}, {"a", {1}, "float32"}};
+  const std::vector<cec::core::ObsSpec> keys{{"robot0_gripper_qpos", {2}, cec::core::DType::kFloat32}, {"b", {3}, cec::core::DType::kFloat32}, {"a", {1}, cec::core::DType::kFloat32}};
   LowDimConcat ld(keys);
   script::Writer W;
   W.line(0, "def forward(self, obs: Dict[str, Tensor]) -> Tensor:");

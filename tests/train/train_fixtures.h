@@ -17,11 +17,11 @@ namespace train_test {
 // Tiny model: 2 layers of width 16, chunks of `context` steps attending to `max_len` keys.
 inline cec::models::CecPolicyOptions tiny_policy(int64_t context = 8, int64_t max_len = 8, bool continuous = false) {
   cec::models::CecPolicyOptions o;
-  o.observations({{"state", {4}, "float32"}});
+  o.observations({{"state", {4}, cec::core::DType::kFloat32}});
   o.txl().hidden(16).layers(2).heads(2).context_len(context).memory_size(context + max_len);
   if (continuous) {
     o.use_prev_action(false);
-    o.head("gmm");
+    o.head(cec::models::HeadKind::kGmm);
     o.gmm().action_dim(2).modes(3).hidden(16);
   } else {
     o.categorical().n_actions(4).hidden(16);

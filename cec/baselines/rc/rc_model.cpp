@@ -50,10 +50,10 @@ void validate(const RcModelOptions& o, const std::string& where, const std::stri
   if (!s.is_image()) fail_input(where, obs_key + ".shape", "[C, H, W]", c10::str(torch::IntArrayRef(s.shape)));
   for (auto d : s.shape)
     if (d < 1) fail_input(where, obs_key + ".shape", "positive sizes", c10::str(torch::IntArrayRef(s.shape)));
-  if (s.dtype != "uint8") fail_input(where, obs_key + ".dtype", "uint8", "\"" + s.dtype + "\"");
-  if (o.encoder != "impala" && o.encoder != "symbolic")
-    fail_input(where, key("encoder"), "one of: impala, symbolic", "\"" + o.encoder + "\"");
-  if (o.encoder == "symbolic") (void)models::symbolic_plane_norm(o.symbolic.view(), s.shape[0]);
+  if (s.dtype != core::DType::kUInt8) fail_input(where, obs_key + ".dtype", "uint8", core::dtype_name(s.dtype));
+  if (o.encoder == models::EncoderKind::kManip)
+    fail_input(where, key("encoder"), "one of: impala, symbolic", core::enum_name(o.encoder));
+  if (o.encoder == models::EncoderKind::kSymbolic) (void)models::symbolic_plane_norm(o.symbolic.view(), s.shape[0]);
   if (o.tokens != "dt" && o.tokens != "at") fail_input(where, key("tokens"), "one of: dt, at", "\"" + o.tokens + "\"");
   if (o.n_actions < 1) fail_input(where, key("n_actions"), "an integer >= 1", std::to_string(o.n_actions));
   if (o.width < 1) fail_input(where, key("width"), "an integer >= 1", std::to_string(o.width));
@@ -71,7 +71,7 @@ RcModelImpl::RcModelImpl(const RcModelOptions& options) : options_(options) {
   validate(options_, kRcModelWhere, "");
   const int64_t w = options_.width;
   const auto& shape = options_.observations.front().shape;
-  if (options_.encoder == "impala") {
+  if (options_.encoder == models::EncoderKind::kImpala) {
     auto o = options_.impala;
     o.in_shape(shape).out_dim(w);
     impala_ = register_module("encoder", models::ImpalaCnn(o));

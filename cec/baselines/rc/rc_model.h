@@ -10,6 +10,7 @@
 #include "cec/baselines/trajectory.h"
 #include "models/impala_cnn.h"
 #include "models/obs_spec.h"
+#include "models/policy_kinds.h"
 #include "models/symbolic_encoder.h"
 
 namespace cec::baselines::rc {
@@ -17,8 +18,8 @@ namespace cec::baselines::rc {
 struct RcModelOptions {
   // Exactly one observation key, the state s_t: an image ([3, H, W] uint8, encoder "impala") or a
   // symbolic view ([C, S, S] uint8, encoder "symbolic"). Taken from the data / env spec.
-  std::vector<models::ObsKeySpec> observations{models::ObsKeySpec{"rgb", {3, 72, 96}, "uint8"}};
-  std::string encoder = "impala";  // "impala" | "symbolic"
+  std::vector<core::ObsSpec> observations{core::ObsSpec{"rgb", {3, 72, 96}, core::DType::kUInt8}};
+  models::EncoderKind encoder = models::EncoderKind::kImpala;  // impala or symbolic
   // The encoder's own options; their out_dim is replaced by `width` (the state embedding).
   models::ImpalaCnnOptions impala;
   models::SymbolicEncoderOptions symbolic;

@@ -16,7 +16,7 @@
 namespace cec::baselines::robomimic {
 
 struct BcRnnOptions {
-  std::vector<models::ObsKeySpec> observations = lift_low_dim_observations();
+  std::vector<core::ObsSpec> observations = lift_low_dim_observations();
   models::ResNetSpatialSoftmaxOptions camera;  // for 3-D keys (image setting)
   int64_t action_dim = 7;
   int64_t rnn_hidden = 400;  // paper low-dim (image: 1000); CPU configs use 128

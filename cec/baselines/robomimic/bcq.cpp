@@ -147,7 +147,7 @@ namespace {
 ObsMlp make_critic(const BcqOptions& o) { return ObsMlp(o.encoder(), o.action_dim, o.critic_layers, 1); }
 
 // The configured keys of an evaluator observation (the env may provide more).
-ObsMap select_keys(const std::map<std::string, torch::Tensor>& obs_r, const std::vector<models::ObsKeySpec>& keys) {
+ObsMap select_keys(const std::map<std::string, torch::Tensor>& obs_r, const std::vector<core::ObsSpec>& keys) {
   ObsMap out;
   for (const auto& k : keys) {
     const auto it = obs_r.find(k.key);

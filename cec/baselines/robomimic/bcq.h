@@ -17,7 +17,7 @@
 namespace cec::baselines::robomimic {
 
 struct BcqOptions {
-  std::vector<models::ObsKeySpec> observations = lift_low_dim_observations();
+  std::vector<core::ObsSpec> observations = lift_low_dim_observations();
   models::ResNetSpatialSoftmaxOptions camera;  // for 3-D keys (image setting)
   int64_t action_dim = 7;
   // Critic MLP widths: MH low-dim and image (robomimic's default is (300, 400)); CPU configs use

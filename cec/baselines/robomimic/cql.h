@@ -20,7 +20,7 @@
 namespace cec::baselines::robomimic {
 
 struct CqlOptions {
-  std::vector<models::ObsKeySpec> observations = lift_low_dim_observations();
+  std::vector<core::ObsSpec> observations = lift_low_dim_observations();
   models::ResNetSpatialSoftmaxOptions camera;  // for 3-D keys (image setting)
   int64_t action_dim = 7;
   std::vector<int64_t> actor_layers = {300, 400};

@@ -9,11 +9,11 @@
 
 namespace cec::baselines::robomimic {
 
-std::vector<models::ObsKeySpec> lift_low_dim_observations() {
-  return {{"object", {10}, "float32"},
-          {"robot0_eef_pos", {3}, "float32"},
-          {"robot0_eef_quat", {4}, "float32"},
-          {"robot0_gripper_qpos", {2}, "float32"}};
+std::vector<core::ObsSpec> lift_low_dim_observations() {
+  return {{"object", {10}, core::DType::kFloat32},
+          {"robot0_eef_pos", {3}, core::DType::kFloat32},
+          {"robot0_eef_quat", {4}, core::DType::kFloat32},
+          {"robot0_gripper_qpos", {2}, core::DType::kFloat32}};
 }
 
 void validate(const RoboObsEncoderOptions& options, const std::string& where) {
@@ -23,7 +23,8 @@ void validate(const RoboObsEncoderOptions& options, const std::string& where) {
     const std::string key = "observations['" + k.key + "']";
     if (k.key.empty()) fail_input(where, "observations", "non-empty key names", "an empty key");
     if (!seen.insert(k.key).second) fail_input(where, key, "each key once", "a duplicate");
-    if (k.dtype != "uint8" && k.dtype != "float32") fail_input(where, key + ".dtype", "uint8 or float32", "\"" + k.dtype + "\"");
+    if (k.dtype != core::DType::kUInt8 && k.dtype != core::DType::kFloat32)
+      fail_input(where, key + ".dtype", "uint8 or float32", core::dtype_name(k.dtype));
     if (!k.is_image() && !k.is_low_dim())
       fail_input(where, key + ".shape", "[C, H, W] (camera) or [D] (low-dim)", c10::str(torch::IntArrayRef(k.shape)));
     for (auto s : k.shape)
@@ -50,7 +51,7 @@ void require_widths(const std::string& where, const std::string& key, const std:
 
 RoboObsEncoderImpl::RoboObsEncoderImpl(const RoboObsEncoderOptions& options) : options_(options) {
   validate(options_, "RoboObsEncoder");
-  std::vector<models::ObsKeySpec> low_dim, cameras;
+  std::vector<core::ObsSpec> low_dim, cameras;
   for (const auto& k : options_.observations) (k.is_image() ? cameras : low_dim).push_back(k);
   std::sort(cameras.begin(), cameras.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
   for (const auto& k : cameras) {
@@ -71,16 +72,16 @@ torch::Tensor RoboObsEncoderImpl::forward(const ObsMap& obs, core::Rng* rng) {
   std::vector<int64_t> lead;
   bool have_lead = false;
   // The key's tensor with its leading dims flattened to one: [N, per-key shape].
-  auto flat = [&](const models::ObsKeySpec& k) {
+  auto flat = [&](const core::ObsSpec& k) {
     const std::string key = "obs['" + k.key + "']";
     const auto it = obs.find(k.key);
-    const std::string want = "[N..., " + c10::str(torch::IntArrayRef(k.shape)) + "] " + k.dtype;
+    const std::string want = "[N..., " + c10::str(torch::IntArrayRef(k.shape)) + "] " + core::dtype_name(k.dtype);
     if (it == obs.end() || !it->second.defined()) fail_input(where, key, "a " + want + " tensor", "no such key");
     const auto& x = it->second;
     const int64_t n_lead = x.dim() - static_cast<int64_t>(k.shape.size());
     if (n_lead < 1 || x.sizes().slice(n_lead) != torch::IntArrayRef(k.shape))
       fail_input(where, key, "shape " + want, c10::str(x.sizes()));
-    if (k.is_image() && k.dtype == "uint8" && x.scalar_type() != torch::kUInt8)
+    if (k.is_image() && k.dtype == core::DType::kUInt8 && x.scalar_type() != torch::kUInt8)
       fail_input(where, key, "dtype uint8", std::string(c10::toString(x.scalar_type())));
     const auto x_lead = x.sizes().slice(0, n_lead).vec();
     if (have_lead && x_lead != lead)

@@ -17,13 +17,13 @@ namespace cec::baselines::robomimic {
 
 // Lift's low-dim observation keys (robomimic's low-dim setting): robot0_eef_pos (3),
 // robot0_eef_quat (4), robot0_gripper_qpos (2), object (10; Can's object state is 14-D).
-std::vector<models::ObsKeySpec> lift_low_dim_observations();
+std::vector<core::ObsSpec> lift_low_dim_observations();
 
 // Which observation goes where: every 3-D key (camera, uint8 CHW) gets its own ResNet-18 +
 // spatial-softmax core built from `camera` (its in_shape is the key's shape); every 1-D key is
 // concatenated raw. Features: cameras first (sorted by key), then the low-dim keys (sorted).
 struct RoboObsEncoderOptions {
-  std::vector<models::ObsKeySpec> observations = lift_low_dim_observations();
+  std::vector<core::ObsSpec> observations = lift_low_dim_observations();
   models::ResNetSpatialSoftmaxOptions camera;
 
   template <class V>

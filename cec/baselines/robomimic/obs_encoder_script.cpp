@@ -11,13 +11,13 @@ using namespace exporting::script;
 
 void obs_encoder_methods(Writer& W, const std::string& name, const std::string& path,
                          const RoboObsEncoderOptions& options) {
-  std::vector<models::ObsKeySpec> cameras, low_dim;
+  std::vector<core::ObsSpec> cameras, low_dim;
   for (const auto& k : options.observations) (k.is_image() ? cameras : low_dim).push_back(k);
-  auto by_key = [](const models::ObsKeySpec& a, const models::ObsKeySpec& b) { return a.key < b.key; };
+  auto by_key = [](const core::ObsSpec& a, const core::ObsSpec& b) { return a.key < b.key; };
   std::sort(cameras.begin(), cameras.end(), by_key);
   std::sort(low_dim.begin(), low_dim.end(), by_key);
   ImageEncoderSpec enc;
-  enc.kind = "camera";
+  enc.kind = models::EncoderKind::kManip;
   enc.camera = options.camera;
   for (size_t c = 0; c < cameras.size(); ++c)
     image_encoder_method(W, name + "_camera" + std::to_string(c), path + ".camera_" + cameras[c].key, cameras[c], enc);

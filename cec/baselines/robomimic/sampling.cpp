@@ -138,7 +138,7 @@ TransitionBatch sample_transitions(const std::vector<Trajectory>& data, int64_t 
   return out;
 }
 
-void check_data(const std::vector<Trajectory>& data, const std::vector<models::ObsKeySpec>& observations,
+void check_data(const std::vector<Trajectory>& data, const std::vector<core::ObsSpec>& observations,
                 int64_t action_dim, bool transitions, const std::string& where) {
   if (data.empty()) fail_input(where, "data", "at least one trajectory", "none");
   for (size_t i = 0; i < data.size(); ++i) {

@@ -27,7 +27,7 @@ TransitionBatch sample_transitions(const std::vector<Trajectory>& data, int64_t 
 // observation key with its per-step shape [T, shape...], actions [T, action_dim] float, and, when
 // `transitions`, next_obs with the same keys and shapes, rewards [T] and dones [T].
 // cec::InputError naming `where`, the trajectory's source and the key.
-void check_data(const std::vector<Trajectory>& data, const std::vector<models::ObsKeySpec>& observations,
+void check_data(const std::vector<Trajectory>& data, const std::vector<core::ObsSpec>& observations,
                 int64_t action_dim, bool transitions, const std::string& where);
 
 }  // namespace cec::baselines::robomimic

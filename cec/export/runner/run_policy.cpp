@@ -108,9 +108,9 @@ std::vector<EpisodeResult> run_episodes(torch::jit::Module& m, const PolicySpec&
     const int f = es.field(spec.keys[i]);
     if (f < 0) cec::fail_input(path, "obs['" + spec.keys[i] + "']", "a field of " + es.task, "no such field");
     const auto& os = es.observations[f];
-    if (os.shape != spec.shapes[i] || spec.dtypes[i] != cec::envs::dtype_name(os.dtype))
+    if (os.shape != spec.shapes[i] || spec.dtypes[i] != cec::core::dtype_name(os.dtype))
       cec::fail_input(path, "obs['" + spec.keys[i] + "']",
-                      "the env's " + shape_str(os.shape) + " " + cec::envs::dtype_name(os.dtype),
+                      "the env's " + shape_str(os.shape) + " " + cec::core::dtype_name(os.dtype),
                       shape_str(spec.shapes[i]) + " " + spec.dtypes[i]);
     fields.push_back(f);
   }
@@ -128,7 +128,7 @@ std::vector<EpisodeResult> run_episodes(torch::jit::Module& m, const PolicySpec&
         const auto& os = es.observations[fields[i]];
         std::vector<int64_t> shape{1};
         shape.insert(shape.end(), os.shape.begin(), os.shape.end());
-        const auto dt = os.dtype == cec::envs::DType::kUInt8 ? torch::kUInt8 : torch::kFloat32;
+        const auto dt = os.dtype == cec::core::DType::kUInt8 ? torch::kUInt8 : torch::kFloat32;
         d.insert(spec.keys[i], torch::from_blob(const_cast<uint8_t*>(obs->data(fields[i])), shape, dt).clone());
       }
       const torch::Tensor out = stepper.step(d);
