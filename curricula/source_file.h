@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "cec/io/array_spec.h"
+#include "cec/core/torch_dtype.h"
 #include "cec/io/episode_source.h"
 #include "curricula/episode_ref.h"
 
@@ -28,8 +28,8 @@ class SourceFile {
   // InputError when the file is not RoboMimic, or the key is missing or empty.
   std::vector<int64_t> filter(const std::string& key) const { return source_->filter(key); }
   // Per-step types of the observation keys of one episode, and of its actions.
-  std::map<std::string, io::ArraySpec> obs_specs(const EpisodeRef& e) const { return source_->obs_specs(e.index); }
-  io::ArraySpec action_spec(const EpisodeRef& e) const { return source_->action_spec(e.index); }
+  std::map<std::string, core::ArraySpec> obs_specs(const EpisodeRef& e) const { return source_->obs_specs(e.index); }
+  core::ArraySpec action_spec(const EpisodeRef& e) const { return source_->action_spec(e.index); }
   const io::EpisodeSource& source() const { return *source_; }
 
  private:

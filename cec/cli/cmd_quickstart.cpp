@@ -30,6 +30,7 @@
 #include "cec/core/progress.h"
 #include "cec/core/runtime.h"
 #include "cec/eval/eval_run.h"
+#include "cec/eval/summary.h"
 #include "cec/rl/ppo_learner.h"
 #include "cec/train/checkpoint.h"
 #include "cec/train/train_run.h"
@@ -397,6 +398,20 @@ std::string run_baseline(const baselines::BaselineConfig& bc) {
   return dir;
 }
 
+// What makes an evaluation the same as an earlier one: its resolved config and the policy file it
+// read (path, size, modification time), as YAML text.
+std::string evaluation_key(const eval::EvalConfig& ec, const std::string& policy_file) {
+  YAML::Node n;
+  n["eval"] = config::to_yaml(ec);
+  n["policy_file"] = policy_file;
+  std::error_code error;
+  const auto size = std::filesystem::file_size(policy_file, error);
+  n["policy_bytes"] = error ? int64_t{-1} : static_cast<int64_t>(size);
+  const auto time = std::filesystem::last_write_time(policy_file, error);
+  n["policy_mtime_ns"] = error ? int64_t{-1} : static_cast<int64_t>(time.time_since_epoch().count());
+  return config::dump(n);
+}
+
 // "Context 100" -> "context_100": a run-folder name.
 std::string slug(const std::string& text) {
   std::string out;
@@ -685,7 +700,20 @@ int run_quickstart(const std::vector<std::string>& argv) {
     ec.eval.sequencing.test_difficulty = test_difficulty;
     std::string resolved;
     auto policy = cli::load_eval_policy(m.kind, m.path, m.reset_each_episode, m.label, &resolved, ec.greedy, ec.eval.seed);
-    auto row = eval::run_evaluation(ec, *policy, m.path, qs.out + "/" + ec.name);
+    // Evaluations resume like the other stages: a folder whose summary.json came from this very
+    // evaluation (evaluated.yaml: the resolved config and the policy file with its size and time)
+    // is reused; anything else is evaluated again (docs/quickstart.md).
+    const std::string dir = qs.out + "/" + ec.name;
+    const std::string key = evaluation_key(ec, resolved.empty() ? m.path : resolved);
+    eval::MethodResult row;
+    if (core::file_exists(dir + "/summary.json") && core::file_exists(dir + "/evaluated.yaml") &&
+        core::read_text(dir + "/evaluated.yaml") == key) {
+      spdlog::info("quickstart: reusing {}", dir);
+      row = eval::read_summary(dir + "/summary.json").result();
+    } else {
+      row = eval::run_evaluation(ec, *policy, m.path, dir);
+      core::atomic_write_text(dir + "/evaluated.yaml", key);
+    }
     spdlog::info("quickstart: {}{}: {:.1f} +- {:.1f}", m.label, setting.empty() ? "" : " on " + setting,
                  100 * row.paper_score().mean, 100 * row.paper_score().std);
     return row;

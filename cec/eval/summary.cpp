@@ -195,7 +195,21 @@ Summary read_summary(const std::string& path) {
   } else {
     s.score = f.mean_std("success", " (the sliding-window score: the paper's rule for this summary)");
   }
+  s.source = f.find("source") ? f.str("source", false) : "";
+  s.window = f.find("success_mean") ? f.mean_std("success", "") : s.score;
+  if (f.find("plain_success_mean")) s.plain = f.mean_std("plain_success", "");
   return s;
+}
+
+MethodResult Summary::result() const {
+  MethodResult r;
+  r.method = method;
+  r.score = window;
+  r.runs = runs;
+  r.source = source;
+  r.plain = plain;
+  r.scored_by_window = rule == "window";
+  return r;
 }
 
 std::vector<std::string> find_summaries(const std::vector<std::string>& roots) {

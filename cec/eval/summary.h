@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cec/eval/metrics.h"
+#include "cec/eval/report.h"
 
 namespace cec::eval {
 
@@ -41,6 +42,13 @@ struct Summary {
   std::string rule;
   MeanStd score;  // the score under `rule`, fractions in [0, 1]
   int runs = 0;
+  std::string source;  // "source": the run folder or checkpoint evaluated
+  // Both scores as stored ("success_*" and "plain_success_*"); plain.mean < 0 when an older
+  // summary has no plain success.
+  MeanStd window, plain{-1, 0};
+
+  // The table row run_evaluation returned when it wrote this summary (a reused evaluation).
+  MethodResult result() const;
 };
 
 // Reads and checks one summary.json. A missing or ill-typed field is an input error naming the

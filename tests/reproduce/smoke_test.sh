@@ -45,9 +45,18 @@ done
 "$HERE/scripts/reproduce/robomimic_mh.sh" --scale smoke --out "$OUT" --cec "$CEC" > "$OUT/again.log" 2>&1 ||
   { tail -30 "$OUT/again.log" >&2; fail "the second robomimic_mh.sh run exited non-zero"; }
 expect "$OUT/again.log" "reusing $OUT/robomimic/data/lift/mh/low_dim.hdf5" "steps 2 -> 2"
+# Evaluations are reused too, unless what they read changed: a newer RL oracle file is evaluated again.
+touch "$OUT/maze/goal_maze/ppo_lp/policy_final.pt"
+cp "$OUT/report_main/report.md" "$OUT/report_main.first.md"
 "$HERE/scripts/reproduce/main_results.sh" --scale smoke --out "$OUT" --cec "$CEC" > "$OUT/again2.log" 2>&1 ||
   { tail -30 "$OUT/again2.log" >&2; fail "the second main_results.sh run exited non-zero"; }
-expect "$OUT/again2.log" "quickstart: reusing $OUT/maze/goal_maze/ppo_lp" "quickstart: reusing $OUT/maze/irreversible_path/at_sd"
+expect "$OUT/again2.log" "quickstart: reusing $OUT/maze/goal_maze/ppo_lp" "quickstart: reusing $OUT/maze/irreversible_path/at_sd" \
+  "quickstart: reusing $OUT/maze/goal_maze/eval_td_auto" "quickstart: reusing $OUT/maze/irreversible_path/eval_at_sd"
+if grep -qF "quickstart: reusing $OUT/maze/goal_maze/eval_rl_oracle" "$OUT/again2.log"; then
+  fail "eval_rl_oracle reused although its policy file changed"
+fi
+expect "$OUT/again2.log" "eval RL oracle"
+cmp -s "$OUT/report_main/report.md" "$OUT/report_main.first.md" || fail "report_main differs after reusing the evaluations"
 # A bad scale is a clear error.
 if "$HERE/scripts/reproduce/main_results.sh" --scale huge --cec "$CEC" > "$OUT/bad.log" 2>&1; then fail "--scale huge accepted"; fi
 expect "$OUT/bad.log" "expected smoke, cpu or paper, found 'huge'"
