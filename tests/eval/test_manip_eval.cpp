@@ -186,6 +186,15 @@ TEST_CASE("manip evaluation: summary.json has the setting and the paper's rule i
   CHECK(read.setting == "Lift");
   CHECK(read.rule == "plain");
   CHECK(read.runs == 1);
+  // The row a reused evaluation gives (the maze runner's resume) is the row the evaluation returned.
+  const auto again = read.result();
+  CHECK(again.method == row.method);
+  CHECK(again.source == row.source);
+  CHECK(again.runs == row.runs);
+  CHECK(again.scored_by_window == row.scored_by_window);
+  CHECK(again.score.mean == Approx(row.score.mean).margin(1e-6));
+  CHECK(again.plain.mean == Approx(row.plain.mean).margin(1e-6));
+  CHECK(again.paper_score().std == Approx(row.paper_score().std).margin(1e-6));
   c.setting = "Lift (custom)";
   eval::run_evaluation(c, idle, "constant", dir);
   CHECK(eval::read_summary(dir + "/summary.json").setting == "Lift (custom)");

@@ -95,6 +95,24 @@ TEST_CASE("report: rows and columns in the order first seen, cells and Average h
   CHECK(eval::build_table(read_all({root + "/1"}), "").columns == std::vector<std::string>{"Goal Maze"});
 }
 
+TEST_CASE("a summary read back gives the evaluation's row: both scores, the rule, runs, source") {
+  const std::string root = temp_root("summary_row");
+  const auto w = eval::read_summary(write_summary(root + "/w", Fake{"Ours (TD, auto)", "Goal Maze", 0.5, 0.1}));
+  const auto rw = w.result();
+  CHECK(rw.method == "Ours (TD, auto)");
+  CHECK(rw.source == "runs/x");
+  CHECK(rw.runs == 20);
+  CHECK(rw.scored_by_window);
+  CHECK(rw.score.mean == Approx(0.5));   // success_mean
+  CHECK(rw.plain.mean == Approx(0.25));  // plain_success_mean
+  CHECK(rw.plain.std == Approx(0.02));
+  CHECK(rw.paper_score().mean == Approx(0.5));
+  const auto rp = eval::read_summary(write_summary(root + "/p", Fake{"RL oracle", "Goal Maze", 0.4, 0.1, "plain"})).result();
+  CHECK_FALSE(rp.scored_by_window);
+  CHECK(rp.score.mean == Approx(0.65));  // the window score as stored
+  CHECK(rp.paper_score().mean == Approx(0.4));
+}
+
 TEST_CASE("report --paper main: the paper's rows, columns and averages, ours beside them, extras marked") {
   const std::string root = temp_root("main");
   write_summary(root + "/gm", {"Ours (TD, auto)", "Goal Maze", 0.6, 0.05});
