@@ -74,10 +74,11 @@ cec_library(cec_export   cec/export  cec_models)
 cec_library(cec_baselines cec/baselines cec_models cec_data cec_train cec_eval cec_export)
 cec_library(cec_config   cec/config  yaml-cpp cec_train cec_rl cec_eval cec_export cec_envs cec_curricula
             cec_baselines)
+cec_library(cec_experiment cec/experiment cec_config)
 
 file(GLOB CEC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cec/cli/*.cpp)
 add_executable(cec ${CEC_CLI_SOURCES})
-target_link_libraries(cec PRIVATE cec_config)
+target_link_libraries(cec PRIVATE cec_experiment)
 target_precompile_headers(cec REUSE_FROM cec_pch)
 
 file(GLOB CEC_RUNNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cec/export/runner/*.cpp)

@@ -18,6 +18,7 @@ cec_test(eval      cec_eval)
 cec_test(export    cec_export cec_eval)
 cec_test(baselines cec_baselines cec_config)
 cec_test(dist      cec_config)
+cec_test(experiment cec_experiment)
 cec_test(fuzz      cec_fuzz_readers)
 
 # The reproduction scripts end to end at --scale smoke (tests/reproduce/smoke_test.sh).

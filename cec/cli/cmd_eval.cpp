@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "cec/cli/command.h"
-#include "cec/cli/policy_loading.h"
+#include "cec/experiment/policy_loading.h"
 #include "cec/config/yaml_bind.h"
 #include "cec/core/error.h"
 #include "cec/dist/group.h"
@@ -62,7 +62,7 @@ int run_eval(const std::vector<std::string>& argv) {
 
   if (config.checkpoints == "newest") {
     std::string resolved;
-    auto policy = cec::cli::load_eval_policy(config.policy, checkpoint, config.reset_each_episode, config.label,
+    auto policy = cec::experiment::load_eval_policy(config.policy, checkpoint, config.reset_each_episode, config.label,
                                              &resolved, config.greedy, config.eval.seed, config.gmm_eval == "mode");
     const auto row = cec::eval::run_evaluation(config, *policy, resolved, out_dir);
     if (lead) std::printf("%s", cec::eval::markdown_table({row}).c_str());
@@ -83,7 +83,7 @@ int run_eval(const std::vector<std::string>& argv) {
     auto c = config;
     c.label = label;
     c.video = with_suffix(config.video, "_step" + std::to_string(step));
-    auto policy = cec::cli::load_eval_policy(c.policy, path, c.reset_each_episode, c.label, nullptr, c.greedy,
+    auto policy = cec::experiment::load_eval_policy(c.policy, path, c.reset_each_episode, c.label, nullptr, c.greedy,
                                              c.eval.seed, c.gmm_eval == "mode");
     rows.push_back(cec::eval::run_evaluation(c, *policy, path, out_dir + "/step_" + std::to_string(step)));
     rows.back().method = label + " @ step " + std::to_string(step);

@@ -10,7 +10,7 @@
 
 #include "cec/baselines/baseline_export.h"
 #include "cec/cli/command.h"
-#include "cec/cli/policy_loading.h"
+#include "cec/experiment/policy_loading.h"
 #include "cec/core/args.h"
 #include "cec/core/error.h"
 #include "cec/core/json.h"
@@ -55,7 +55,7 @@ double self_check(const std::string& path, cec::models::CecPolicyImpl& policy) {
 // (logits for DT / AT, actions for the continuous methods; BCQ with the native latents).
 int export_baseline_run(const std::string& source, const std::string& out, const std::string& preset) {
   std::string checkpoint;
-  auto algorithm = cec::cli::load_baseline_algorithm(source, &checkpoint);
+  auto algorithm = cec::experiment::load_baseline_algorithm(source, &checkpoint);
   auto module = cec::baselines::export_baseline(*algorithm, {preset, checkpoint});
   cec::exporting::save_exported(module, out);
   auto loaded = cec::exporting::load_exported(out);
@@ -88,9 +88,9 @@ int run_export(const std::vector<std::string>& argv) {
   const std::string source = args.positional(0, "RUN_OR_CHECKPOINT (a CEC or baseline run folder or checkpoint file)");
   if (!args.has("--out")) cec::fail_input("cec export", "--out", "the path of the file to write (policy.pt)", "none");
   const std::string out = args.get("--out");
-  if (cec::cli::is_baseline_run(source)) return export_baseline_run(source, out, args.get("--preset", ""));
+  if (cec::experiment::is_baseline_run(source)) return export_baseline_run(source, out, args.get("--preset", ""));
   std::string checkpoint;
-  auto policy = cec::cli::load_cec_policy(source, &checkpoint);
+  auto policy = cec::experiment::load_cec_policy(source, &checkpoint);
   policy->eval();
   auto module = cec::exporting::export_policy(*policy, {args.get("--preset", ""), checkpoint});
   cec::exporting::save_exported(module, out);

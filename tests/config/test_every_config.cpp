@@ -114,7 +114,10 @@ TEST_CASE("the reproduction scripts' experiment configs pass the runner's --chec
     // From the checkout's parent folder: the dt/at configs they name are relative to the file.
     const auto r = test::cec_cli("quickstart " + path.string() + " --check");
     CHECK(r.code == 0);
-    CHECK_THAT(r.output, Catch::Contains("valid.") && Catch::Contains("dt_md") && Catch::Contains("at_sd"));
+    CHECK_THAT(r.output, Catch::Contains("valid.") && Catch::Contains("dt_md"));
+    // Every method, but AT on Irreversible Path at the cpu scale (its cost, the config says why).
+    if (path.filename() == "irreversible_path_cpu.yaml") CHECK_THAT(r.output, !Catch::Contains("at_sd"));
+    else CHECK_THAT(r.output, Catch::Contains("at_sd"));
   }
   CHECK(counted == 6);  // three tasks x cpu, paper
   // DT's and AT's sequence capacity follows the task's horizon (Watermaze 100 steps: DT 3 x 100
@@ -122,7 +125,7 @@ TEST_CASE("the reproduction scripts' experiment configs pass the runner's --chec
   // before, Watermaze's DT stopped after an hour of source agents and CEC training.
   const auto water = test::cec_cli("quickstart scripts/reproduce/maze/watermaze_cpu.yaml --check");
   CHECK_THAT(water.output, Catch::Contains("dt_md: n_positions 256 -> 300, max_ep_len 64 -> 100"));
-  const auto ip = test::cec_cli("quickstart scripts/reproduce/maze/irreversible_path_cpu.yaml --check");
+  const auto ip = test::cec_cli("quickstart scripts/reproduce/maze/irreversible_path_cpu.yaml --check methods=[at_md]");
   CHECK_THAT(ip.output, Catch::Contains("at_md: n_positions 1280 -> 4000, max_ep_len 256 -> 800"));
   // The embedded defaults are the main job's seven rows.
   const auto r = test::cec_cli("quickstart --check");

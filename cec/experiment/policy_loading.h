@@ -8,7 +8,7 @@
 #include "cec/eval/eval_policy.h"
 #include "models/cec_policy.h"
 
-namespace cec::cli {
+namespace cec::experiment {
 
 // A CEC run folder -> its newest checkpoint; a checkpoint file -> itself. The policy options come
 // from <run>/config.yaml. Errors name the path.
@@ -35,4 +35,4 @@ std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, cons
                                                    std::string* resolved_path = nullptr, bool greedy = true,
                                                    uint64_t seed = 0, bool gmm_mode = false);
 
-}  // namespace cec::cli
+}  // namespace cec::experiment

@@ -1,5 +1,5 @@
 // Loads a trained policy for evaluation.
-#include "cec/cli/policy_loading.h"
+#include "cec/experiment/policy_loading.h"
 
 #include <filesystem>
 
@@ -13,7 +13,7 @@
 
 namespace fs = std::filesystem;
 
-namespace cec::cli {
+namespace cec::experiment {
 
 namespace {
 
@@ -133,4 +133,4 @@ std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, cons
   fail_input("eval config", "policy", "one of: cec, ppo", "'" + kind + "'");
 }
 
-}  // namespace cec::cli
+}  // namespace cec::experiment

@@ -1,0 +1,643 @@
+// The maze experiment runner (maze_experiment.h): the config's defaults, the plan and the stages.
+#include "cec/experiment/maze_experiment.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <future>
+#include <map>
+#include <mutex>
+
+#include "cec/baselines/baseline_config.h"
+#include "cec/config/train_config_file.h"
+#include "cec/config/yaml_bind.h"
+#include "cec/core/error.h"
+#include "cec/core/fs.h"
+#include "cec/core/progress.h"
+#include "cec/core/runtime.h"
+#include "cec/eval/eval_run.h"
+#include "cec/eval/summary.h"
+#include "cec/experiment/policy_loading.h"
+#include "cec/train/checkpoint.h"
+#include "cec/train/train_run.h"
+#include "curricula/curriculum_resolver.h"
+
+namespace cec::experiment {
+
+const std::vector<MethodInfo>& method_infos() {
+  static const std::vector<MethodInfo> infos{
+      {"td_auto", "Ours (TD, auto)"},
+      {"td_fixed", "Ours (TD, fixed)"},
+      {"lp", "Ours (LP)"},
+      {"dt_md", "DT (MD)"},
+      {"dt_sd", "DT (SD)"},
+      {"at_md", "AT (MD)"},
+      {"at_sd", "AT (SD)"},
+      {"bc_expert", "BC w/ expert data"},
+      {"rl_oracle", "RL oracle"},
+      {"curriculum_rl_oracle", "Curriculum RL oracle"},
+      {"td_no_cross", "Ours (TD) w/o cross-episodic attention"},
+      {"lp_no_cross", "Ours (LP) w/o cross-episodic attention"},
+  };
+  return infos;
+}
+
+MazeExperimentConfig::MazeExperimentConfig() {
+    env.task = "goal_maze";
+    env.observation = "symbolic";
+    env.horizon = 60;
+    // One decision per 3 steps of 0.3 cells / 15 degrees: the oracle needs a median 28 decisions
+    // on 2 rooms instead of 57 (docs/quickstart.md), so a 60-decision horizon fits the levels.
+    env.action_repeat = 3;
+    ppo = rl::PpoOptions::cpu_small();  // learns one room (tests/rl/test_ppo_learns.cpp)
+    // Longer credit assignment and more exploration: at 0.97 / 0.01 entropy collapsed on 4+ rooms.
+    ppo.gamma = 0.99;
+    ppo.entropy_coef = 0.03;
+    ppo.checkpoint_every = 20;
+    policy = models::CecPolicyOptions::maze();
+    policy.encoder(models::EncoderKind::kSymbolic);
+    policy.observations({core::ObsSpec{"symbolic", {4, 9, 9}, core::DType::kUInt8}});
+    policy.txl().hidden(64).layers(2).heads(4).context_len(200).memory_size(400);
+    policy.symbolic().channels({16, 32}).out_dim(128);
+    policy.categorical().hidden(64);
+    loader.chunk_len = 200;
+    loader.max_chunks = 4;
+    loader.batch_size = 8;
+    loader.threads = 1;
+    loader.holdout = 0.1;  // every 10th episode of each level scores the validation loss
+    train = train::TrainerOptions::maze();
+    train.lr = 1e-3;
+    // 400 steps: the held-out loss of every model has flattened by then (docs/quickstart.md);
+    // 1-2.5 min per model, two side by side.
+    train.warmup_steps = 40;
+    train.total_steps = 400;
+    train.steps = 400;
+    train.checkpoint_every = 200;
+    train.log_every = 20;
+    eval.runs = 20;
+    eval.batch = 20;
+    eval.threads = 2;
+    eval.sequencing.test_episodes = 20;
+}
+
+namespace {
+
+void run_ppo(const rl::PpoOptions& options, const std::string& dir) {
+  if (core::file_exists(dir + "/policy_final.pt")) {
+    spdlog::info("quickstart: reusing {}", dir);
+    return;
+  }
+  spdlog::info("quickstart: collecting PPO data into {}", dir);
+  core::ensure_dir(dir);
+  core::atomic_write_text(dir + "/config.yaml", config::dump(config::to_yaml(options)));
+  rl::PpoLearner learner(options, dir, "quickstart");
+  const auto plan = rl::plan_levels(options, "quickstart");
+  int64_t total = 0;
+  for (auto f : plan.frames) total += f;
+  core::Progress progress("ppo " + std::filesystem::path(dir).filename().string(), total, "frames");
+  learner.run(/*resume=*/true, [&](const rl::UpdateStats& s) {
+    char extra[96];
+    std::snprintf(extra, sizeof extra, "d=%g success %.2f", s.difficulty, s.success_rate);
+    progress.update(s.frames, extra);
+  });
+  progress.finish();
+}
+
+curricula::LevelSpec level(const std::string& name, const std::string& source, double difficulty) {
+  curricula::LevelSpec l;
+  l.name = name;
+  l.sources = {source};
+  l.difficulties = {difficulty};
+  l.order = "stage";
+  return l;
+}
+
+std::vector<std::string> obs_keys_of(const models::CecPolicyOptions& policy) {
+  std::vector<std::string> keys;
+  for (const auto& o : policy.observations()) keys.push_back(o.key);
+  return keys;
+}
+
+// The CEC run `name` of the experiment. context_len > 0 replaces the policy's context (memory twice
+// as long, training chunks as long).
+train::TrainConfig cec_config(const MazeExperimentConfig& qs, const std::string& name,
+                              const curricula::CurriculumSpec& curriculum, int64_t c_max, bool cross_episodic,
+                              int64_t context_len) {
+  train::TrainConfig tc;
+  tc.name = name;
+  tc.runs_dir = qs.out;
+  tc.policy = qs.policy;
+  tc.data.curriculum = curriculum;
+  tc.data.loader = qs.loader;
+  tc.data.loader.c_max = c_max;
+  tc.data.loader.obs_keys = obs_keys_of(qs.policy);
+  if (context_len > 0) {
+    tc.policy.txl().context_len(context_len).memory_size(2 * context_len);
+    tc.data.loader.chunk_len = context_len;
+  }
+  tc.train = qs.train;
+  tc.train.cross_episodic = cross_episodic;
+  train::validate(tc, "quickstart " + name);
+  return tc;
+}
+
+std::string run_cec(const train::TrainConfig& tc) {
+  const std::string dir = tc.run_dir();
+  const auto done = train::list_checkpoints(dir + "/checkpoints");
+  if (!done.empty() && done.back().first >= tc.train.steps_to_train()) {
+    spdlog::info("quickstart: reusing {}", dir);
+    return dir;
+  }
+  spdlog::info("quickstart: training {}", dir);
+  train::run_training(tc, /*resume=*/true, config::dump(config::to_yaml(tc)), "quickstart " + tc.name);
+  return dir;
+}
+
+// "BC w/ expert data": the last bc_episodes episodes at the test level of whichever RL oracle
+// succeeds more often there (the paper's "best performing RL oracle"). Reads the recorded stores.
+curricula::CurriculumSpec expert_curriculum(const MazeExperimentConfig& qs) {
+  curricula::CurriculumSpec bc;
+  bc.name = "quickstart expert data";
+  bc.data_dir = qs.out;
+  std::string expert_store;
+  double expert_success = -1;
+  for (const char* store : {"ppo_lp/episodes", "ppo_td/episodes"}) {
+    auto l = level("expert", store, qs.test_difficulty);
+    l.pick = "last";
+    l.count = qs.bc_episodes;
+    curricula::CurriculumSpec probe = bc;
+    probe.levels = {l};
+    const auto resolved = curricula::resolve_curriculum(probe, "quickstart");
+    double wins = 0;
+    for (const auto& e : resolved.levels[0].episodes) wins += e.success;
+    const double rate = wins / std::max<size_t>(1, resolved.levels[0].episodes.size());
+    spdlog::info("quickstart: {} last {} episodes at the test level: success {:.3f}", store, qs.bc_episodes, rate);
+    if (rate > expert_success) {
+      expert_success = rate;
+      expert_store = store;
+      bc.levels = {l};
+    }
+  }
+  spdlog::info("quickstart: BC w/ expert data trains on {}", expert_store);
+  return bc;
+}
+
+// DT or AT (key dt_md, dt_sd, at_md, at_sd) from the experiment's baseline config, on `curriculum`.
+baselines::BaselineConfig baseline_config(const MazeExperimentConfig& qs, const std::string& key,
+                                          const curricula::CurriculumSpec& curriculum,
+                                          const std::vector<std::string>& obs_keys, int64_t n_actions,
+                                          int64_t horizon) {
+  const bool dt = key.rfind("dt", 0) == 0;
+  const std::string& file = dt ? qs.dt_config : qs.at_config;
+  const std::string field = dt ? "dt_config" : "at_config";
+  if (file.empty())
+    fail_input("quickstart", field, "a `cec train` baseline config (method " + key.substr(0, 2) + ") for method " + key,
+               "nothing");
+  baselines::BaselineConfig bc = config::load_baseline_config(file, {});
+  if (bc.method != key.substr(0, 2))
+    fail_input(file, "method", key.substr(0, 2) + " (it is the quickstart's " + field + ")", "'" + bc.method + "'");
+  bc.name = key;
+  bc.runs_dir = qs.out;
+  bc.data_file.clear();
+  bc.data.curriculum = curriculum;
+  bc.data.loader.obs_keys = obs_keys;
+  auto& model = dt ? bc.dt.model : bc.at.model;
+  auto& optim = dt ? bc.dt.optim : bc.at.optim;
+  model.observations = qs.policy.observations();
+  model.encoder = qs.policy.encoder();  // the baseline config's own encoder widths stay
+  model.n_actions = n_actions;
+  // The sequence capacity follows the task, as the observation shapes do: DT reads one episode of
+  // up to `horizon` steps (3 tokens each), AT a chain of up to episodes_max of them (5 tokens each;
+  // timesteps counted over the chain in the release's scheme). A smaller config value is raised.
+  if (horizon > 0) {
+    const int64_t episodes = dt ? 1 : bc.at.chain.episodes_max;
+    const int64_t tokens = (dt ? 3 : 5) * horizon * episodes;
+    const int64_t steps = (!dt && bc.at.chain.timesteps == "chain") ? horizon * episodes : horizon;
+    if (model.n_positions < tokens || model.max_ep_len < steps)
+      spdlog::info("quickstart: {}: n_positions {} -> {}, max_ep_len {} -> {} (horizon {} of the task)", key,
+                   model.n_positions, std::max(model.n_positions, tokens), model.max_ep_len,
+                   std::max(model.max_ep_len, steps), horizon);
+    model.n_positions = std::max(model.n_positions, tokens);
+    model.max_ep_len = std::max(model.max_ep_len, steps);
+  }
+  if (qs.baseline_steps > 0) {
+    bc.train.steps = qs.baseline_steps;
+    optim.total_steps = qs.baseline_steps;
+    optim.warmup_steps = std::min(optim.warmup_steps, std::max<int64_t>(1, qs.baseline_steps / 10));
+    bc.train.checkpoint_every = std::min(bc.train.checkpoint_every, qs.baseline_steps);
+    bc.train.log_every = std::min(bc.train.log_every, qs.baseline_steps);
+  }
+  baselines::validate(bc, "quickstart " + key + " (from " + file + ")");
+  return bc;
+}
+
+std::string run_baseline(const baselines::BaselineConfig& bc) {
+  const std::string dir = bc.run_dir();
+  const auto done = train::list_checkpoints(dir + "/checkpoints");
+  if (!done.empty() && done.back().first >= bc.train.steps) {
+    spdlog::info("quickstart: reusing {}", dir);
+    return dir;
+  }
+  spdlog::info("quickstart: training {}", dir);
+  baselines::run_baseline_training(bc, /*resume=*/true, config::dump(config::to_yaml(bc)), "quickstart " + bc.name);
+  return dir;
+}
+
+// What makes an evaluation the same as an earlier one: its resolved config and the policy file it
+// read (path, size, modification time), as YAML text.
+std::string evaluation_key(const eval::EvalConfig& ec, const std::string& policy_file) {
+  YAML::Node n;
+  n["eval"] = config::to_yaml(ec);
+  n["policy_file"] = policy_file;
+  std::error_code error;
+  const auto size = std::filesystem::file_size(policy_file, error);
+  n["policy_bytes"] = error ? int64_t{-1} : static_cast<int64_t>(size);
+  const auto time = std::filesystem::last_write_time(policy_file, error);
+  n["policy_mtime_ns"] = error ? int64_t{-1} : static_cast<int64_t>(time.time_since_epoch().count());
+  return config::dump(n);
+}
+
+// "Context 100" -> "context_100": a run-folder name.
+std::string slug(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (std::isalnum(static_cast<unsigned char>(c))) out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    else if (!out.empty() && out.back() != '_') out += '_';
+  }
+  while (!out.empty() && out.back() == '_') out.pop_back();
+  return out.empty() ? "variant" : out;
+}
+
+std::string format_level(double d) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", d);
+  return buf;
+}
+
+std::string label_of(const std::string& key) {
+  for (const auto& m : method_infos())
+    if (key == m.key) return m.label;
+  return key;
+}
+
+}  // namespace
+
+ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& where) {
+  // The methods, checked and expanded ("all": every one, in table order).
+  std::vector<std::string> methods;
+  {
+    std::string allowed = "all";
+    for (const auto& m : method_infos()) allowed += std::string(", ") + m.key;
+    for (const auto& key : qs.methods) {
+      if (key == "all") {
+        for (const auto& m : method_infos()) methods.push_back(m.key);
+        continue;
+      }
+      if (label_of(key) == key) fail_input(where, "methods", "a list of: " + allowed, "'" + key + "'");
+      methods.push_back(key);
+    }
+    std::vector<std::string> unique;
+    for (const auto& k : methods)
+      if (std::find(unique.begin(), unique.end(), k) == unique.end()) unique.push_back(k);
+    methods = unique;
+    if (methods.empty() && qs.td_variants.empty() && qs.generalisation.empty())
+      fail_input(where, "methods", "at least one method (or a td_variant / generalisation probe)", "none");
+  }
+  auto wants = [&](const std::string& key) { return std::find(methods.begin(), methods.end(), key) != methods.end(); };
+  for (size_t i = 0; i < qs.td_variants.size(); ++i) {
+    const auto& v = qs.td_variants[i];
+    const std::string at = "td_variants[" + std::to_string(i) + "]";
+    if (v.row.empty()) fail_input(where, at + ".row", "the variant's table row, e.g. Medium", "nothing");
+    for (double d : v.levels)
+      if (std::find(qs.train_levels.begin(), qs.train_levels.end(), d) == qs.train_levels.end())
+        fail_input(where, at + ".levels", "a subset of train_levels", format_level(d));
+    if (v.sequencing != "fixed" && v.sequencing != "auto")
+      fail_input(where, at + ".sequencing", "fixed or auto", "'" + v.sequencing + "'");
+  }
+  for (size_t i = 0; i < qs.generalisation.size(); ++i)
+    if (qs.generalisation[i].setting.empty())
+      fail_input(where, "generalisation[" + std::to_string(i) + "].setting", "the probe's table column", "nothing");
+
+  // The policy's observation shapes and action count follow the env (e.g. Watermaze: 15 actions).
+  int64_t n_actions = 0, horizon = 0;
+  {
+    envs::maze::MazeEnvOptions env = qs.env;
+    env.difficulty = qs.test_difficulty;
+    const auto probe = envs::maze::make_env(env, where + " env");
+    const auto& spec = probe->spec();
+    check(!spec.action.continuous(), where + ": maze actions are discrete");
+    n_actions = spec.action.num_actions;
+    horizon = spec.horizon;
+    auto observations = qs.policy.observations();
+    for (auto& o : observations) {
+      const int f = spec.field(o.key);
+      if (f < 0) fail_input(where, "policy.observations", "keys the env gives (" + qs.env.observation + " view)", "'" + o.key + "'");
+      o.shape = spec.observations[f].shape;
+    }
+    qs.policy.observations(observations);
+    qs.policy.categorical().n_actions(n_actions);
+  }
+  const std::vector<std::string> obs_keys = obs_keys_of(qs.policy);
+
+  // 1. Source agents.
+  rl::PpoOptions lp = qs.ppo;
+  lp.env = qs.env;
+  lp.env.difficulty = qs.test_difficulty;
+  lp.levels.clear();
+  lp.frames_per_level.clear();
+  lp.total_frames = qs.lp_frames;
+  rl::PpoOptions td = lp;
+  td.levels = qs.train_levels;
+  td.levels.push_back(qs.test_difficulty);
+  td.frames_per_level.assign(td.levels.size(), qs.td_frames_per_level);
+  td.seed = lp.seed + 1;
+  rl::validate(lp, where + " (ppo_lp)");
+  rl::validate(td, where + " (ppo_td)");
+  qs.eval.validate(where);
+
+  // 2. CEC and the baselines (their configs are built and checked before anything runs).
+  curricula::CurriculumSpec lp_curriculum;
+  lp_curriculum.name = "quickstart learning progress";
+  lp_curriculum.data_dir = qs.out;
+  auto lp_level = level("learning progress", "ppo_lp/episodes", qs.test_difficulty);
+  lp_level.pick = "even";
+  lp_level.count = qs.lp_episodes;
+  lp_level.split = qs.lp_levels;
+  lp_curriculum.levels = {lp_level};
+  // Single-difficulty data (DT/AT SD): the same episodes as one level (AT's chains stay in a level).
+  curricula::CurriculumSpec sd_curriculum = lp_curriculum;
+  sd_curriculum.name = "quickstart single difficulty";
+  sd_curriculum.levels[0].split = 1;
+
+  auto td_curriculum_of = [&](const std::vector<double>& levels, int64_t per_level) {
+    curricula::CurriculumSpec c;
+    c.name = "quickstart task difficulty";
+    c.data_dir = qs.out;
+    for (double d : levels) {
+      auto l = level("difficulty " + std::to_string(d), "ppo_td/episodes", d);
+      l.pick = "last";
+      l.count = per_level;
+      c.levels.push_back(l);
+    }
+    return c;
+  };
+  const curricula::CurriculumSpec td_curriculum = td_curriculum_of(qs.train_levels, qs.td_episodes_per_level);
+
+  // The training jobs, run side by side (one LibTorch thread each: small models are faster so).
+  std::vector<TrainingJob> jobs;
+  auto cec_job = [&](const std::string& name, const curricula::CurriculumSpec& curriculum, int64_t c_max,
+                     bool cross_episodic, int64_t context_len) {
+    const train::TrainConfig tc = cec_config(qs, name, curriculum, c_max, cross_episodic, context_len);
+    jobs.push_back({name, [tc] { return run_cec(tc); }});
+  };
+  const bool td_needed = wants("td_auto") || wants("td_fixed");
+  if (td_needed) cec_job("cec_td", td_curriculum, qs.td_c_max, true, 0);
+  if (wants("lp")) cec_job("cec_lp", lp_curriculum, 1, true, 0);
+  if (wants("td_no_cross")) cec_job("cec_td_no_cross_episodic", td_curriculum, qs.td_c_max, false, 0);
+  if (wants("lp_no_cross")) cec_job("cec_lp_no_cross_episodic", lp_curriculum, 1, false, 0);
+  if (wants("bc_expert")) {
+    cec_config(qs, "bc_expert", lp_curriculum, qs.td_c_max, false, 0);  // checks the options now
+    jobs.push_back({"bc_expert", [qs] { return run_cec(cec_config(qs, "bc_expert", expert_curriculum(qs), qs.td_c_max, false, 0)); }});
+  }
+  std::vector<std::string> variant_runs;  // run name of each td_variant
+  for (const auto& v : qs.td_variants) {
+    const bool same = (v.levels.empty() || v.levels == qs.train_levels) &&
+                      (v.episodes_per_level == 0 || v.episodes_per_level == qs.td_episodes_per_level) &&
+                      (v.context_len == 0 || v.context_len == qs.policy.txl().context_len());
+    if (same) {
+      if (!td_needed && std::none_of(jobs.begin(), jobs.end(), [](const TrainingJob& j) { return j.name == "cec_td"; }))
+        cec_job("cec_td", td_curriculum, qs.td_c_max, true, 0);
+      variant_runs.push_back("cec_td");
+      continue;
+    }
+    const std::string name = "cec_td_" + slug(v.row);
+    cec_job(name,
+            td_curriculum_of(v.levels.empty() ? qs.train_levels : v.levels,
+                             v.episodes_per_level > 0 ? v.episodes_per_level : qs.td_episodes_per_level),
+            qs.td_c_max, true, v.context_len);
+    variant_runs.push_back(name);
+  }
+  for (const char* key : {"dt_md", "dt_sd", "at_md", "at_sd"}) {
+    if (!wants(key)) continue;
+    const std::string k = key;
+    const auto& curriculum = k.substr(3) == "md" ? td_curriculum : sd_curriculum;
+    const baselines::BaselineConfig bc = baseline_config(qs, k, curriculum, obs_keys, n_actions, horizon);
+    jobs.push_back({k, [bc] { return run_baseline(bc); }});
+  }
+  ExperimentPlan plan;
+  plan.config = qs;
+  plan.where = where;
+  plan.methods = methods;
+  plan.n_actions = n_actions;
+  plan.horizon = horizon;
+  plan.lp = lp;
+  plan.td = td;
+  plan.jobs = std::move(jobs);
+  plan.variant_runs = variant_runs;
+  return plan;
+}
+
+std::string describe_plan(const ExperimentPlan& p) {
+  std::string s = p.where + ": valid. Source agents: ppo_lp (" + std::to_string(p.lp.total_frames) + " frames at " +
+                  format_level(p.config.test_difficulty) + "), ppo_td (levels";
+  for (double d : p.td.levels) s += " " + format_level(d);
+  s += "). Training runs:";
+  for (const auto& j : p.jobs) s += " " + j.name;
+  s += ". Evaluations: " + std::to_string(p.config.main_evaluation ? p.methods.size() : 0) + " main rows, " +
+       std::to_string(p.config.generalisation.size()) + " probes, " + std::to_string(p.config.td_variants.size()) +
+       " variants.";
+  return s;
+}
+
+void run_maze_experiment(const ExperimentPlan& plan) {
+  const MazeExperimentConfig& qs = plan.config;
+  const auto& methods = plan.methods;
+  const auto& jobs = plan.jobs;
+  const auto& variant_runs = plan.variant_runs;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto stage_done = [&, last = t0](const char* stage) mutable {
+    const auto now = std::chrono::steady_clock::now();
+    spdlog::info("quickstart: {} done in {:.1f} min ({:.1f} min in all)", stage,
+                 std::chrono::duration<double>(now - last).count() / 60.0,
+                 std::chrono::duration<double>(now - t0).count() / 60.0);
+    last = now;
+  };
+  core::ensure_dir(qs.out);
+  core::atomic_write_text(qs.out + "/config.yaml", config::dump(config::to_yaml(qs)));
+
+  // The two source agents are small networks: one LibTorch thread each, side by side on the two
+  // cores, is faster than both threads for one agent after the other.
+  {
+    const int threads = core::compute_threads();
+    core::set_compute_threads(1);
+    auto td_run = std::async(std::launch::async, [&] { run_ppo(plan.td, qs.out + "/ppo_td"); });
+    std::exception_ptr lp_error;
+    try {
+      run_ppo(plan.lp, qs.out + "/ppo_lp");
+    } catch (...) {
+      lp_error = std::current_exception();
+    }
+    td_run.wait();
+    core::set_compute_threads(threads);
+    if (lp_error) std::rethrow_exception(lp_error);
+    td_run.get();  // rethrows the curriculum agent's error, if any
+  }
+  stage_done("1. source agents");
+
+
+  std::map<std::string, std::string> dirs;  // job name -> run folder
+  {
+    const int threads = core::compute_threads();
+    core::set_compute_threads(std::max(1, threads / std::max(1, qs.imitation_parallel)));
+    std::atomic<size_t> next{0};
+    std::mutex mutex;
+    auto worker = [&] {
+      for (size_t i; (i = next++) < jobs.size();) {
+        try {
+          const std::string dir = jobs[i].run();
+          std::lock_guard<std::mutex> lock(mutex);
+          dirs[jobs[i].name] = dir;
+        } catch (...) {
+          next = jobs.size();  // the other worker starts no new run
+          throw;
+        }
+      }
+    };
+    std::vector<std::future<void>> workers;
+    for (int w = 0; w < std::max(1, qs.imitation_parallel); ++w) workers.push_back(std::async(std::launch::async, worker));
+    std::exception_ptr error;
+    for (auto& w : workers) {
+      try {
+        w.get();
+      } catch (...) {
+        if (!error) error = std::current_exception();
+      }
+    }
+    core::set_compute_threads(threads);
+    if (error) std::rethrow_exception(error);
+  }
+  stage_done("2. imitation training");
+
+  // 3. Evaluation. The main rows, then each generalisation probe, then the task-difficulty variants.
+  struct Method {
+    std::string key, label, kind, path;
+    bool reset_each_episode;
+    std::string sequencing;
+    std::vector<double> levels;
+  };
+  auto method_of = [&](const std::string& key) -> Method {
+    const std::string label = label_of(key);
+    if (key == "td_auto") return {key, label, "cec", dirs.at("cec_td"), false, "auto", qs.train_levels};
+    if (key == "td_fixed") return {key, label, "cec", dirs.at("cec_td"), false, "fixed", qs.train_levels};
+    if (key == "lp") return {key, label, "cec", dirs.at("cec_lp"), false, "none", {}};
+    if (key == "td_no_cross")
+      return {key, label, "cec", dirs.at("cec_td_no_cross_episodic"), true, "fixed", qs.train_levels};
+    if (key == "lp_no_cross") return {key, label, "cec", dirs.at("cec_lp_no_cross_episodic"), true, "none", {}};
+    if (key == "bc_expert") return {key, label, "cec", dirs.at("bc_expert"), true, "none", {}};
+    if (key == "rl_oracle") return {key, label, "ppo", qs.out + "/ppo_lp", false, "none", {}};
+    if (key == "curriculum_rl_oracle") return {key, label, "ppo", qs.out + "/ppo_td", false, "none", {}};
+    return {key, label, "cec", dirs.at(key), false, "none", {}};  // DT, AT
+  };
+  auto evaluate = [&](const Method& m, const std::string& eval_name, const envs::maze::MazeEnvOptions& env,
+                      double test_difficulty, const std::string& setting) {
+    eval::EvalConfig ec;
+    ec.name = eval_name;
+    ec.runs_dir = qs.out;
+    ec.policy = m.kind;
+    ec.reset_each_episode = m.reset_each_episode;
+    ec.label = m.label;
+    ec.setting = setting;
+    ec.env = env;
+    ec.env.difficulty = test_difficulty;
+    ec.eval = qs.eval;
+    ec.eval.sequencing.mode = m.sequencing;
+    ec.eval.sequencing.levels = m.sequencing == "none" ? std::vector<double>{} : m.levels;
+    ec.eval.sequencing.test_difficulty = test_difficulty;
+    std::string resolved;
+    auto policy = load_eval_policy(m.kind, m.path, m.reset_each_episode, m.label, &resolved, ec.greedy, ec.eval.seed);
+    // Evaluations resume like the other stages: a folder whose summary.json came from this very
+    // evaluation (evaluated.yaml: the resolved config and the policy file with its size and time)
+    // is reused; anything else is evaluated again (docs/quickstart.md).
+    const std::string dir = qs.out + "/" + ec.name;
+    const std::string key = evaluation_key(ec, resolved.empty() ? m.path : resolved);
+    eval::MethodResult row;
+    if (core::file_exists(dir + "/summary.json") && core::file_exists(dir + "/evaluated.yaml") &&
+        core::read_text(dir + "/evaluated.yaml") == key) {
+      spdlog::info("quickstart: reusing {}", dir);
+      row = eval::read_summary(dir + "/summary.json").result();
+    } else {
+      row = eval::run_evaluation(ec, *policy, m.path, dir);
+      core::atomic_write_text(dir + "/evaluated.yaml", key);
+    }
+    spdlog::info("quickstart: {}{}: {:.1f} +- {:.1f}", m.label, setting.empty() ? "" : " on " + setting,
+                 100 * row.paper_score().mean, 100 * row.paper_score().std);
+    return row;
+  };
+  std::vector<eval::MethodResult> rows;
+  if (qs.main_evaluation)
+    for (const auto& key : methods)
+      rows.push_back(evaluate(method_of(key), "eval_" + key, qs.env, qs.test_difficulty, qs.setting));
+  std::vector<std::pair<std::string, std::vector<eval::MethodResult>>> extra_tables;
+  for (size_t p = 0; p < qs.generalisation.size(); ++p) {
+    const Probe& probe = qs.generalisation[p];
+    envs::maze::MazeEnvOptions env = qs.env;
+    if (!probe.task.empty()) env.task = probe.task;
+    if (probe.action_repeat > 0) env.action_repeat = probe.action_repeat;
+    const double d = probe.test_difficulty >= 0 ? probe.test_difficulty : qs.test_difficulty;
+    std::vector<eval::MethodResult> probe_rows;
+    // The paper's generalisation rows: one task-difficulty agent (fixed sequencing), no ablations.
+    for (const auto& key : methods) {
+      if (key == "td_auto" || key == "td_no_cross" || key == "lp_no_cross") continue;
+      Method m = method_of(key);
+      if (key == "td_fixed") m.label = "Ours (TD)";
+      probe_rows.push_back(evaluate(m, "eval_" + slug(probe.setting) + "_" + key, env, d, probe.setting));
+    }
+    extra_tables.emplace_back(probe.setting, probe_rows);
+  }
+  if (!qs.td_variants.empty()) {
+    std::vector<eval::MethodResult> variant_rows;
+    for (size_t i = 0; i < qs.td_variants.size(); ++i) {
+      const TdVariant& v = qs.td_variants[i];
+      const Method m{"variant", v.row, "cec", dirs.at(variant_runs[i]), false, v.sequencing,
+                     v.levels.empty() ? qs.train_levels : v.levels};
+      variant_rows.push_back(evaluate(m, "eval_" + variant_runs[i] + "_" + v.sequencing, qs.env, qs.test_difficulty,
+                                      qs.setting));
+    }
+    extra_tables.emplace_back("Task-difficulty variants", variant_rows);
+  }
+  stage_done("3. evaluation");
+
+  // 4. Report.
+  const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60.0;
+  std::string table = rows.empty() ? "" : eval::markdown_table(rows);
+  for (const auto& [title, t] : extra_tables) table += "\n### " + title + "\n\n" + eval::markdown_table(t);
+  char header[512];
+  std::snprintf(header, sizeof header,
+                "# %s on the re-created %s (CPU scale)\n\n"
+                "Task: %s, %s view, test level %g, train levels",
+                qs.title.c_str(), qs.env.task.c_str(), qs.env.task.c_str(), qs.env.observation.c_str(),
+                qs.test_difficulty);
+  std::string report = header;
+  for (double d : qs.train_levels) report += " " + format_level(d);
+  char tail[640];
+  std::snprintf(tail, sizeof tail,
+                ". Success rate %% over %d runs of %d test episodes, mean ± std over runs: the paper's rule per "
+                "row (max over sliding windows of a quarter of the episodes for the in-context methods, plain "
+                "success for oracles and baselines; both are shown). This is the project's own re-creation of "
+                "the DeepMind Lab task at CPU scale, not DeepMind Lab: compare the ordering of methods with the "
+                "paper's results, not the numbers. Took %.1f minutes (this run, including reused stages).\n\n",
+                qs.eval.runs, qs.eval.sequencing.test_episodes, minutes);
+  report += tail + table + "\n![success](success.png)\n";
+  core::atomic_write_text(qs.out + "/report.md", report);
+  if (!rows.empty()) eval::write_bar_chart(rows, qs.title + " (" + qs.env.task + ", re-created, CPU scale): success %", qs.out + "/success.png");
+  std::printf("\n%s\nreport: %s/report.md, chart: %s/success.png (%.1f min)\n", table.c_str(), qs.out.c_str(),
+              qs.out.c_str(), minutes);
+}
+
+}  // namespace cec::experiment

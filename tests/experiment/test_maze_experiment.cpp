@@ -1,0 +1,124 @@
+// The maze experiment runner's plan (cec/experiment/maze_experiment.h): what a config trains and
+// evaluates, checked before anything runs. The stages themselves run end to end in
+// reproduce:smoke (tests/reproduce/smoke_test.sh).
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+
+#include "cec/core/error.h"
+#include "cec/experiment/maze_experiment.h"
+#include "test_paths.h"
+
+using namespace cec;
+using experiment::MazeExperimentConfig;
+using experiment::plan_maze_experiment;
+
+namespace {
+std::vector<std::string> job_names(const experiment::ExperimentPlan& p) {
+  std::vector<std::string> names;
+  for (const auto& j : p.jobs) names.push_back(j.name);
+  return names;
+}
+MazeExperimentConfig with_baselines() {
+  MazeExperimentConfig c;
+  c.dt_config = std::string(CEC_SOURCE_DIR) + "/scripts/configs/train_dt_goal_maze_md.yaml";
+  c.at_config = std::string(CEC_SOURCE_DIR) + "/scripts/configs/train_at_goal_maze_md.yaml";
+  return c;
+}
+}  // namespace
+
+TEST_CASE("the default plan: the main job's seven rows, five trainings, the env's shapes and actions") {
+  const auto p = plan_maze_experiment(MazeExperimentConfig{}, "test");
+  CHECK(p.methods == std::vector<std::string>{"td_fixed", "lp", "td_no_cross", "lp_no_cross", "bc_expert", "rl_oracle",
+                                              "curriculum_rl_oracle"});
+  CHECK(job_names(p) ==
+        std::vector<std::string>{"cec_td", "cec_lp", "cec_td_no_cross_episodic", "cec_lp_no_cross_episodic", "bc_expert"});
+  // The policy reads what the env at the test level emits (a second, independent env here).
+  envs::maze::MazeEnvOptions env = p.config.env;
+  env.difficulty = p.config.test_difficulty;
+  const auto probe = envs::maze::make_env(env, "test env");
+  REQUIRE(p.config.policy.observations().size() == 1);
+  CHECK(p.config.policy.observations()[0].shape == probe->spec().observations[probe->spec().field("symbolic")].shape);
+  CHECK(p.n_actions == probe->spec().action.num_actions);
+  CHECK(p.config.policy.categorical().n_actions() == p.n_actions);
+  CHECK(p.horizon == 60);
+  // Source agents: PPO at the test level, curriculum PPO over the train levels then the test level.
+  CHECK(p.lp.levels.empty());
+  CHECK(p.lp.total_frames == 300000);
+  CHECK(p.td.levels == std::vector<double>{2, 3, 4});
+  CHECK(p.td.frames_per_level == std::vector<int64_t>{120000, 120000, 120000});
+  CHECK(p.td.seed == p.lp.seed + 1);
+  CHECK_THAT(experiment::describe_plan(p),
+             Catch::Contains("test: valid.") && Catch::Contains("ppo_td (levels 2 3 4)") &&
+                 Catch::Contains("Training runs: cec_td cec_lp cec_td_no_cross_episodic") &&
+                 Catch::Contains("7 main rows, 0 probes, 0 variants"));
+}
+
+TEST_CASE("methods: [all] is every method once in table order; unknown names list the allowed ones") {
+  auto c = with_baselines();
+  c.methods = {"lp", "all", "lp"};
+  const auto p = plan_maze_experiment(c, "test");
+  std::vector<std::string> all;
+  for (const auto& m : experiment::method_infos()) all.push_back(m.key);
+  REQUIRE(all.size() == 12);
+  std::vector<std::string> want{"lp"};
+  for (const auto& k : all)
+    if (k != "lp") want.push_back(k);
+  CHECK(p.methods == want);
+  // DT and AT on the mixed- and single-difficulty data, after the CEC runs and BC.
+  const auto names = job_names(p);
+  CHECK(std::find(names.begin(), names.end(), "dt_md") != names.end());
+  CHECK(std::find(names.begin(), names.end(), "at_sd") != names.end());
+  CHECK(names.back() == "at_sd");
+
+  c.methods = {"td_fixed", "ours"};
+  REQUIRE_THROWS_WITH(plan_maze_experiment(c, "exp.yaml"), Catch::Contains("exp.yaml") && Catch::Contains("methods") &&
+                                                               Catch::Contains("'ours'") && Catch::Contains("td_auto"));
+  MazeExperimentConfig no_dt;
+  no_dt.methods = {"dt_md"};
+  REQUIRE_THROWS_WITH(plan_maze_experiment(no_dt, "exp.yaml"), Catch::Contains("dt_config"));
+  MazeExperimentConfig none;
+  none.methods = {};
+  REQUIRE_THROWS_WITH(plan_maze_experiment(none, "exp.yaml"), Catch::Contains("at least one method"));
+}
+
+TEST_CASE("task-difficulty variants: the main model itself, or one more run on a subset of the levels") {
+  MazeExperimentConfig c;
+  c.methods = {};
+  experiment::TdVariant fine;
+  fine.row = "Fine";
+  experiment::TdVariant medium;
+  medium.row = "Medium";
+  medium.levels = {2};
+  medium.episodes_per_level = 600;
+  experiment::TdVariant context;
+  context.row = "Context 100";
+  context.context_len = 100;
+  c.td_variants = {fine, medium, context};
+  const auto p = plan_maze_experiment(c, "test");
+  CHECK(p.variant_runs == std::vector<std::string>{"cec_td", "cec_td_medium", "cec_td_context_100"});
+  CHECK(job_names(p) == std::vector<std::string>{"cec_td", "cec_td_medium", "cec_td_context_100"});
+  CHECK_THAT(experiment::describe_plan(p), Catch::Contains("0 main rows, 0 probes, 3 variants"));
+
+  auto bad_level = c;
+  bad_level.td_variants[1].levels = {5};
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad_level, "exp.yaml"),
+                      Catch::Contains("td_variants[1].levels") && Catch::Contains("a subset of train_levels") &&
+                          Catch::Contains("5"));
+  auto bad_sequencing = c;
+  bad_sequencing.td_variants[0].sequencing = "sometimes";
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad_sequencing, "exp.yaml"),
+                      Catch::Contains("td_variants[0].sequencing") && Catch::Contains("fixed or auto"));
+  auto no_row = c;
+  no_row.td_variants[2].row.clear();
+  REQUIRE_THROWS_WITH(plan_maze_experiment(no_row, "exp.yaml"), Catch::Contains("td_variants[2].row"));
+}
+
+TEST_CASE("a policy key the env does not emit is an input error naming the key") {
+  MazeExperimentConfig c;
+  auto obs = c.policy.observations();
+  obs[0].key = "rgb";
+  c.policy.observations(obs);
+  REQUIRE_THROWS_WITH(plan_maze_experiment(c, "exp.yaml"),
+                      Catch::Contains("exp.yaml") && Catch::Contains("policy.observations") && Catch::Contains("'rgb'"));
+}
