@@ -5,6 +5,7 @@
 
 #include "cec/core/error.h"
 #include "cec/core/non_finite.h"
+#include "cec/core/torch_dtype.h"
 
 namespace cec::data {
 
@@ -41,13 +42,15 @@ core::ArraySpec preprocessed_spec(const core::ArraySpec& stored, bool robomimic,
 torch::Tensor preprocess_obs(torch::Tensor t, const curricula::SourceFile& file, const ObsPreprocessing& prep,
                              const std::string& key, const std::string& what, int64_t length) {
   const std::string& path = file.path();
-  if (t.scalar_type() == torch::kFloat64) t = t.to(torch::kFloat32);
-  if (file.is_robomimic()) {
-    // RoboMimic images are [T,H,W,C] uint8 by the format.
-    if (t.scalar_type() == torch::kUInt8 && t.dim() == 4) t = t.permute({0, 3, 1, 2}).contiguous();
-  } else if (contains(prep.hwc_keys, key)) {
-    if (t.dim() != 4) fail_input(path, what, "[T,H,W,C] (listed in hwc_keys)", core::shape_str(t.sizes().vec()));
-    t = t.permute({0, 3, 1, 2}).contiguous();
+  const bool hwc = contains(prep.hwc_keys, key);
+  if (hwc && !(t.defined() && t.dim() == 4 && t.scalar_type() == torch::kUInt8))
+    fail_input(path, what, "uint8 [T,H,W,C] (listed in hwc_keys)", core::tensor_desc(t));
+  if (t.defined() && t.dim() >= 1) {
+    // The one rule, stated by preprocessed_spec: what the stored type becomes.
+    const core::ArraySpec stored{core::dtype_of(t, path + " " + what), std::vector<int64_t>(t.sizes().begin() + 1, t.sizes().end())};
+    const core::ArraySpec want = preprocessed_spec(stored, file.is_robomimic(), hwc);
+    if (want.dtype != stored.dtype) t = t.to(core::to_torch(want.dtype));
+    if (want.shape != stored.shape) t = t.permute({0, 3, 1, 2}).contiguous();  // [T,H,W,C] -> [T,C,H,W]
   }
   check_steps(path, what, t, length);
   return t;

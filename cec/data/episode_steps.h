@@ -28,6 +28,7 @@ struct ObsPreprocessing {
 
 // Per-step type an observation key has after preprocessing, from its stored type: float64 ->
 // float32; RoboMimic uint8 [H,W,C] and store keys in hwc_keys -> [C,H,W]; anything else as stored.
+// The one statement of the rule: preprocess_obs applies it to the arrays.
 core::ArraySpec preprocessed_spec(const core::ArraySpec& stored, bool robomimic, bool hwc_key);
 
 // One stored observation array as the loader holds it: float64 -> float32; images of a RoboMimic
