@@ -42,13 +42,7 @@ void save_baseline_checkpoint(const std::string& path, const Algorithm& algorith
 
 BaselineCheckpoint load_baseline_checkpoint(const std::string& path, Algorithm& algorithm) {
   if (!core::file_exists(path)) fail_input(path, "", "a baseline checkpoint file", "no such file");
-  const std::string bytes = core::read_verified_archive(path, "a checkpoint written by `cec train`");
-  torch::serialize::InputArchive ar;
-  try {
-    ar.load_from(bytes.data(), bytes.size(), torch::kCPU);
-  } catch (const std::exception& e) {
-    fail_input(path, "", "a checkpoint written by `cec train`", std::string("an unreadable file (") + e.what() + ")");
-  }
+  torch::serialize::InputArchive ar = core::load_verified_archive(path, "a checkpoint written by `cec train`");
   c10::IValue v;
   if (!ar.try_read("format", v) || !v.isString() || v.toStringRef() != kFormat)
     fail_input(path, "format", kFormat,

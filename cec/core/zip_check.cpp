@@ -185,4 +185,16 @@ std::string read_verified_archive(const std::string& path, const std::string& wh
   return bytes;
 }
 
+torch::serialize::InputArchive load_verified_archive(const std::string& path, const std::string& what,
+                                                     torch::Device device) {
+  const std::string bytes = read_verified_archive(path, what);
+  torch::serialize::InputArchive ar;
+  try {
+    ar.load_from(bytes.data(), bytes.size(), device);
+  } catch (const std::exception& e) {
+    fail_input(path, "", what, std::string("an unreadable file (") + e.what() + ")");
+  }
+  return ar;
+}
+
 }  // namespace cec::core

@@ -5,6 +5,8 @@
 // The check walks the central directory (zip64 included), bounds every offset and size by the
 // file, and recomputes each entry's CRC-32 (stored entries directly, deflated ones inflated).
 #pragma once
+#include <torch/torch.h>
+
 #include <string>
 
 namespace cec::core {
@@ -15,5 +17,9 @@ void verify_zip_bytes(const std::string& bytes, const std::string& path, const s
 // The file's bytes, verified: what a reader hands to LibTorch (read once, so the bytes checked are
 // the bytes loaded).
 std::string read_verified_archive(const std::string& path, const std::string& what);
+// The verified bytes loaded as a torch archive (checkpoints, PPO policies): a damaged or
+// unreadable file is an InputError naming `path` and `what`.
+torch::serialize::InputArchive load_verified_archive(const std::string& path, const std::string& what,
+                                                     torch::Device device = torch::kCPU);
 
 }  // namespace cec::core

@@ -321,13 +321,7 @@ void PpoLearner::save_checkpoint() {
 
 void PpoLearner::load_checkpoint() {
   const std::string& path = paths_.checkpoint();
-  const std::string bytes = core::read_verified_archive(path, "a cec PPO checkpoint (torch archive)");
-  torch::serialize::InputArchive ar;
-  try {
-    ar.load_from(bytes.data(), bytes.size());
-  } catch (const c10::Error&) {
-    fail_input(path, "checkpoint", "a cec PPO checkpoint (torch archive)", "an unreadable file");
-  }
+  torch::serialize::InputArchive ar = core::load_verified_archive(path, "a cec PPO checkpoint (torch archive)");
   const PolicyArch arch = read_arch(ar, path);
   const auto& cur = policy_->arch();
   if (arch.field != cur.field || arch.obs_shape != cur.obs_shape || arch.num_actions != cur.num_actions ||

@@ -94,13 +94,7 @@ PpoPolicy::PpoPolicy(PolicyArch arch, ActorCritic net) : arch_(std::move(arch)),
 
 PpoPolicy PpoPolicy::load(const std::string& path, torch::Device device) {
   if (!core::file_exists(path)) fail_input(path, "policy file", "an existing file", "no such file");
-  const std::string bytes = core::read_verified_archive(path, "a cec PPO policy (torch archive)");
-  torch::serialize::InputArchive ar;
-  try {
-    ar.load_from(bytes.data(), bytes.size(), device);
-  } catch (const c10::Error& e) {
-    fail_input(path, "policy file", "a cec PPO policy (torch archive)", "an unreadable file");
-  }
+  torch::serialize::InputArchive ar = core::load_verified_archive(path, "a cec PPO policy (torch archive)", device);
   PolicyArch arch = read_arch(ar, path);
   ActorCritic net = build_actor_critic(arch);
   torch::serialize::InputArchive model;

@@ -66,13 +66,7 @@ void read_named(torch::serialize::InputArchive& ar, const std::string& path, con
 
 torch::serialize::InputArchive open_archive(const std::string& path) {
   if (!core::file_exists(path)) fail_input(path, "", "a checkpoint file", "no such file");
-  const std::string bytes = core::read_verified_archive(path, "a checkpoint written by `cec train`");
-  torch::serialize::InputArchive ar;
-  try {
-    ar.load_from(bytes.data(), bytes.size(), torch::kCPU);
-  } catch (const std::exception& e) {
-    fail_input(path, "", "a checkpoint written by `cec train`", std::string("an unreadable file (") + e.what() + ")");
-  }
+  torch::serialize::InputArchive ar = core::load_verified_archive(path, "a checkpoint written by `cec train`");
   c10::IValue format;
   const bool tagged = ar.try_read("format", format) && format.isString();
   if (tagged && format.toStringRef() == kFormatPreRelease)
