@@ -6,12 +6,30 @@
 
 #include <vector>
 
+#include "cec/baselines/rc/rc_model.h"
 #include "cec/baselines/trajectory.h"
 #include "cec/core/rng.h"
 
 namespace cec::test {
 
 inline const char* kToyKey = "sym";
+
+// `m` (DT's or AT's model, whose tokens it keeps) made tiny: the toy [3, 3, 3] view (raw planes),
+// 3 actions, 16 wide, 2 layers, no dropout; the sequence capacity is the caller's.
+inline baselines::rc::RcModelOptions tiny_rc_model(baselines::rc::RcModelOptions m, int64_t max_ep_len,
+                                                   int64_t n_positions) {
+  m.observations = {core::ObsSpec{kToyKey, {3, 3, 3}, core::DType::kUInt8}};
+  m.encoder = models::EncoderKind::kSymbolic;
+  m.symbolic.view("raw").channels({4});
+  m.n_actions = 3;
+  m.width = 16;
+  m.layers = 2;
+  m.heads = 2;
+  m.dropout = 0.0;
+  m.max_ep_len = max_ep_len;
+  m.n_positions = n_positions;
+  return m;
+}
 
 inline torch::Tensor toy_obs(const torch::Tensor& actions_t, core::Rng& rng) {
   const int64_t T = actions_t.size(0);

@@ -21,16 +21,7 @@ using cec::test::toy_obs;
 // A tiny DT over a [3, 3, 3] symbolic view (raw planes), 3 actions.
 DtOptions tiny_dt() {
   DtOptions o;
-  o.model.observations = {cec::core::ObsSpec{kToyKey, {3, 3, 3}, cec::core::DType::kUInt8}};
-  o.model.encoder = cec::models::EncoderKind::kSymbolic;
-  o.model.symbolic.view("raw").channels({4});
-  o.model.n_actions = 3;
-  o.model.width = 16;
-  o.model.layers = 2;
-  o.model.heads = 2;
-  o.model.dropout = 0.0;
-  o.model.max_ep_len = 64;
-  o.model.n_positions = 96;
+  o.model = cec::test::tiny_rc_model(o.model, 64, 96);
   o.batch_size = 4;
   o.optim.warmup_steps = 0;
   o.optim.lr = 3e-3;
