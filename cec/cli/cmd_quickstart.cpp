@@ -29,6 +29,8 @@ const char* kQuickstartHelp =
     "sets the task (env.task, test_difficulty, train_levels) and chooses\n"
     "  methods: [td_auto, td_fixed, lp, dt_md, dt_sd, at_md, at_sd, bc_expert, rl_oracle,\n"
     "            curriculum_rl_oracle, td_no_cross, lp_no_cross] or [all] (default: the seven above);\n"
+    "            diagnostics, not in [all]: td_fixed_wiped, lp_wiped (the trained agent with its\n"
+    "            memory wiped at every episode start)\n"
     "            DT/AT read their model from dt_config / at_config (a `cec train` baseline config)\n"
     "  generalisation: [{setting: COLUMN, task:, test_difficulty:, action_repeat:}]  probes\n"
     "  td_variants: [{row: ROW, levels:, episodes_per_level:, context_len:, sequencing:}]\n"

@@ -44,46 +44,48 @@ const std::vector<MethodInfo>& method_infos() {
       {"curriculum_rl_oracle", "Curriculum RL oracle"},
       {"td_no_cross", "Ours (TD) w/o cross-episodic attention"},
       {"lp_no_cross", "Ours (LP) w/o cross-episodic attention"},
+      {"td_fixed_wiped", "Ours (TD, fixed), memory wiped at every episode start (diagnostic)", false},
+      {"lp_wiped", "Ours (LP), memory wiped at every episode start (diagnostic)", false},
   };
   return infos;
 }
 
 MazeExperimentConfig::MazeExperimentConfig() {
-    env.task = "goal_maze";
-    env.observation = "symbolic";
-    env.horizon = 60;
-    // One decision per 3 steps of 0.3 cells / 15 degrees: the oracle needs a median 28 decisions
-    // on 2 rooms instead of 57 (docs/quickstart.md), so a 60-decision horizon fits the levels.
-    env.action_repeat = 3;
-    ppo = rl::PpoOptions::cpu_small();  // learns one room (tests/rl/test_ppo_learns.cpp)
-    // Longer credit assignment and more exploration: at 0.97 / 0.01 entropy collapsed on 4+ rooms.
-    ppo.gamma = 0.99;
-    ppo.entropy_coef = 0.03;
-    ppo.checkpoint_every = 20;
-    policy = models::CecPolicyOptions::maze();
-    policy.encoder(models::EncoderKind::kSymbolic);
-    policy.observations({core::ObsSpec{"symbolic", {4, 9, 9}, core::DType::kUInt8}});
-    policy.txl().hidden(64).layers(2).heads(4).context_len(200).memory_size(400);
-    policy.symbolic().channels({16, 32}).out_dim(128);
-    policy.categorical().hidden(64);
-    loader.chunk_len = 200;
-    loader.max_chunks = 4;
-    loader.batch_size = 8;
-    loader.threads = 1;
-    loader.holdout = 0.1;  // every 10th episode of each level scores the validation loss
-    train = train::TrainerOptions::maze();
-    train.lr = 1e-3;
-    // 400 steps: the held-out loss of every model has flattened by then (docs/quickstart.md);
-    // 1-2.5 min per model, two side by side.
-    train.warmup_steps = 40;
-    train.total_steps = 400;
-    train.steps = 400;
-    train.checkpoint_every = 200;
-    train.log_every = 20;
-    eval.runs = 20;
-    eval.batch = 20;
-    eval.threads = 2;
-    eval.sequencing.test_episodes = 20;
+  env.task = "goal_maze";
+  env.observation = "symbolic";
+  env.horizon = 60;
+  // One decision per 3 steps of 0.3 cells / 15 degrees: the oracle needs a median 28 decisions
+  // on 2 rooms instead of 57 (docs/quickstart.md), so a 60-decision horizon fits the levels.
+  env.action_repeat = 3;
+  ppo = rl::PpoOptions::cpu_small();  // learns one room (tests/rl/test_ppo_learns.cpp)
+  // Longer credit assignment and more exploration: at 0.97 / 0.01 entropy collapsed on 4+ rooms.
+  ppo.gamma = 0.99;
+  ppo.entropy_coef = 0.03;
+  ppo.checkpoint_every = 20;
+  policy = models::CecPolicyOptions::maze();
+  policy.encoder(models::EncoderKind::kSymbolic);
+  policy.observations({core::ObsSpec{"symbolic", {4, 9, 9}, core::DType::kUInt8}});
+  policy.txl().hidden(64).layers(2).heads(4).context_len(200).memory_size(400);
+  policy.symbolic().channels({16, 32}).out_dim(128);
+  policy.categorical().hidden(64);
+  loader.chunk_len = 200;
+  loader.max_chunks = 4;
+  loader.batch_size = 8;
+  loader.threads = 1;
+  loader.holdout = 0.1;  // every 10th episode of each level scores the validation loss
+  train = train::TrainerOptions::maze();
+  train.lr = 1e-3;
+  // 400 steps: the held-out loss of every model has flattened by then (docs/quickstart.md);
+  // 1-2.5 min per model, two side by side.
+  train.warmup_steps = 40;
+  train.total_steps = 400;
+  train.steps = 400;
+  train.checkpoint_every = 200;
+  train.log_every = 20;
+  eval.runs = 20;
+  eval.batch = 20;
+  eval.threads = 2;
+  eval.sequencing.test_episodes = 20;
 }
 
 namespace {
@@ -296,7 +298,8 @@ ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& 
     for (const auto& m : method_infos()) allowed += std::string(", ") + m.key;
     for (const auto& key : qs.methods) {
       if (key == "all") {
-        for (const auto& m : method_infos()) methods.push_back(m.key);
+        for (const auto& m : method_infos())
+          if (m.in_all) methods.push_back(m.key);
         continue;
       }
       if (label_of(key) == key) fail_input(where, "methods", "a list of: " + allowed, "'" + key + "'");
@@ -396,9 +399,9 @@ ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& 
     const train::TrainConfig tc = cec_config(qs, name, curriculum, c_max, cross_episodic, context_len);
     jobs.push_back({name, [tc] { return run_cec(tc); }});
   };
-  const bool td_needed = wants("td_auto") || wants("td_fixed");
+  const bool td_needed = wants("td_auto") || wants("td_fixed") || wants("td_fixed_wiped");
   if (td_needed) cec_job("cec_td", td_curriculum, qs.td_c_max, true, 0);
-  if (wants("lp")) cec_job("cec_lp", lp_curriculum, 1, true, 0);
+  if (wants("lp") || wants("lp_wiped")) cec_job("cec_lp", lp_curriculum, 1, true, 0);
   if (wants("td_no_cross")) cec_job("cec_td_no_cross_episodic", td_curriculum, qs.td_c_max, false, 0);
   if (wants("lp_no_cross")) cec_job("cec_lp_no_cross_episodic", lp_curriculum, 1, false, 0);
   if (wants("bc_expert")) {
@@ -539,6 +542,8 @@ void run_maze_experiment(const ExperimentPlan& plan) {
     if (key == "td_no_cross")
       return {key, label, "cec", dirs.at("cec_td_no_cross_episodic"), true, "fixed", qs.train_levels};
     if (key == "lp_no_cross") return {key, label, "cec", dirs.at("cec_lp_no_cross_episodic"), true, "none", {}};
+    if (key == "td_fixed_wiped") return {key, label, "cec", dirs.at("cec_td"), true, "fixed", qs.train_levels};
+    if (key == "lp_wiped") return {key, label, "cec", dirs.at("cec_lp"), true, "none", {}};
     if (key == "bc_expert") return {key, label, "cec", dirs.at("bc_expert"), true, "none", {}};
     if (key == "rl_oracle") return {key, label, "ppo", qs.out + "/ppo_lp", false, "none", {}};
     if (key == "curriculum_rl_oracle") return {key, label, "ppo", qs.out + "/ppo_td", false, "none", {}};
@@ -593,7 +598,9 @@ void run_maze_experiment(const ExperimentPlan& plan) {
     std::vector<eval::MethodResult> probe_rows;
     // The paper's generalisation rows: one task-difficulty agent (fixed sequencing), no ablations.
     for (const auto& key : methods) {
-      if (key == "td_auto" || key == "td_no_cross" || key == "lp_no_cross") continue;
+      if (key == "td_auto" || key == "td_no_cross" || key == "lp_no_cross" || key == "td_fixed_wiped" ||
+          key == "lp_wiped")
+        continue;
       Method m = method_of(key);
       if (key == "td_fixed") m.label = "Ours (TD)";
       probe_rows.push_back(evaluate(m, "eval_" + slug(probe.setting) + "_" + key, env, d, probe.setting));

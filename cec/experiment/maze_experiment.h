@@ -58,10 +58,14 @@ struct TdVariant {
   }
 };
 
-// The methods the runner knows, as the paper's tables name them (cec report's row labels).
+// The methods the runner knows, as the paper's tables name them (cec report's row labels), and two
+// diagnostics that are no method of the paper: a trained CEC agent evaluated with its memory wiped
+// at every episode start (does its memory of earlier episodes help it?). `all` is the paper's
+// methods, not the diagnostics.
 struct MethodInfo {
   const char* key;
   const char* label;
+  bool in_all = true;
 };
 const std::vector<MethodInfo>& method_infos();
 

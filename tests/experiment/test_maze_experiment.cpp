@@ -59,8 +59,10 @@ TEST_CASE("methods: [all] is every method once in table order; unknown names lis
   c.methods = {"lp", "all", "lp"};
   const auto p = plan_maze_experiment(c, "test");
   std::vector<std::string> all;
-  for (const auto& m : experiment::method_infos()) all.push_back(m.key);
-  REQUIRE(all.size() == 12);
+  for (const auto& m : experiment::method_infos())
+    if (m.in_all) all.push_back(m.key);
+  REQUIRE(all.size() == 12);  // the paper's ten and the two ablations; not the diagnostics
+  REQUIRE(experiment::method_infos().size() == 14);
   std::vector<std::string> want{"lp"};
   for (const auto& k : all)
     if (k != "lp") want.push_back(k);
@@ -74,6 +76,10 @@ TEST_CASE("methods: [all] is every method once in table order; unknown names lis
   c.methods = {"td_fixed", "ours"};
   REQUIRE_THROWS_WITH(plan_maze_experiment(c, "exp.yaml"), Catch::Contains("exp.yaml") && Catch::Contains("methods") &&
                                                                Catch::Contains("'ours'") && Catch::Contains("td_auto"));
+  // The memory-wiped diagnostics evaluate the trained agents again: no training of their own.
+  MazeExperimentConfig diag;
+  diag.methods = {"td_fixed_wiped", "lp_wiped"};
+  CHECK(job_names(plan_maze_experiment(diag, "test")) == std::vector<std::string>{"cec_td", "cec_lp"});
   MazeExperimentConfig no_dt;
   no_dt.methods = {"dt_md"};
   REQUIRE_THROWS_WITH(plan_maze_experiment(no_dt, "exp.yaml"), Catch::Contains("dt_config"));
