@@ -17,7 +17,7 @@ struct MazeEnvOptions {
   std::string task = "goal_maze";
   // The paper's difficulty knob in the task's own unit; < 0 selects the task's test value.
   //   goal_maze, obstructed_goal_maze: room count, an integer in [1, 20] (paper 5/10/15 train, 20 test)
-  //   watermaze: spawn radius in units, in [0, 700] (paper 150/300/450 train, 580 test)
+  //   watermaze: spawn radius in units, in [0, 600] (paper 150/300/450 train, 580 test)
   //   irreversible_path: built-in difficulty in [0, 1] (paper .1/.3/.5/.7 train, .9 test, 1.0 OOD)
   double difficulty = -1.0;
   // rgb: "rgb" [3, height, width] uint8; symbolic: "symbolic" [C, S, S] uint8 (docs/maze.md);
