@@ -31,7 +31,7 @@ if [ -z "$TARGETS" ]; then
   if [ "$SANITIZE" = thread ]; then
     TARGETS="test_core test_data test_eval test_envs test_rl test_models"
   else
-    TARGETS="test_core test_io test_models test_envs test_curricula test_data test_train test_rl test_eval test_export test_baselines test_config test_dist"
+    TARGETS="test_core test_io test_models test_envs test_curricula test_data test_train test_rl test_eval test_export test_baselines test_config test_dist test_experiment test_fuzz"
   fi
 fi
 
