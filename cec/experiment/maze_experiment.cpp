@@ -32,7 +32,7 @@ namespace cec::experiment {
 
 const std::vector<MethodInfo>& method_infos() {
   static const std::vector<MethodInfo> infos{
-      {"td_auto", "Ours (TD, auto)"},
+      {"td_auto", "Ours (TD, auto)", true, false},
       {"td_fixed", "Ours (TD, fixed)"},
       {"lp", "Ours (LP)"},
       {"dt_md", "DT (MD)"},
@@ -42,10 +42,10 @@ const std::vector<MethodInfo>& method_infos() {
       {"bc_expert", "BC w/ expert data"},
       {"rl_oracle", "RL oracle"},
       {"curriculum_rl_oracle", "Curriculum RL oracle"},
-      {"td_no_cross", "Ours (TD) w/o cross-episodic attention"},
-      {"lp_no_cross", "Ours (LP) w/o cross-episodic attention"},
-      {"td_fixed_wiped", "Ours (TD, fixed), memory wiped at every episode start (diagnostic)", false},
-      {"lp_wiped", "Ours (LP), memory wiped at every episode start (diagnostic)", false},
+      {"td_no_cross", "Ours (TD) w/o cross-episodic attention", true, false},
+      {"lp_no_cross", "Ours (LP) w/o cross-episodic attention", true, false},
+      {"td_fixed_wiped", "Ours (TD, fixed), memory wiped at every episode start (diagnostic)", false, false},
+      {"lp_wiped", "Ours (LP), memory wiped at every episode start (diagnostic)", false, false},
   };
   return infos;
 }
@@ -282,10 +282,16 @@ std::string format_level(double d) {
   return buf;
 }
 
-std::string label_of(const std::string& key) {
+// The method of `key`; nullptr for a key the runner does not know.
+const MethodInfo* find_method(const std::string& key) {
   for (const auto& m : method_infos())
-    if (key == m.key) return m.label;
-  return key;
+    if (key == m.key) return &m;
+  return nullptr;
+}
+
+std::string label_of(const std::string& key) {
+  const MethodInfo* m = find_method(key);
+  return m ? m->label : key;
 }
 
 }  // namespace
@@ -564,19 +570,18 @@ void run_maze_experiment(const ExperimentPlan& plan) {
     ec.eval.sequencing.mode = m.sequencing;
     ec.eval.sequencing.levels = m.sequencing == "none" ? std::vector<double>{} : m.levels;
     ec.eval.sequencing.test_difficulty = test_difficulty;
-    std::string resolved;
-    auto policy = load_eval_policy(m.kind, m.path, m.reset_each_episode, m.label, &resolved, ec.greedy, ec.eval.seed);
     // Evaluations resume like the other stages: a folder whose summary.json came from this very
     // evaluation (evaluated.yaml: the resolved config and the policy file with its size and time)
-    // is reused; anything else is evaluated again (docs/quickstart.md).
+    // is reused, without loading the policy; anything else is evaluated again (docs/quickstart.md).
     const std::string dir = qs.out + "/" + ec.name;
-    const std::string key = evaluation_key(ec, resolved.empty() ? m.path : resolved);
+    const std::string key = evaluation_key(ec, resolve_policy_file(m.kind, m.path));
     eval::MethodResult row;
     if (core::file_exists(dir + "/summary.json") && core::file_exists(dir + "/evaluated.yaml") &&
         core::read_text(dir + "/evaluated.yaml") == key) {
       spdlog::info("quickstart: reusing {}", dir);
       row = eval::read_summary(dir + "/summary.json").result();
     } else {
+      auto policy = load_eval_policy(m.kind, m.path, m.reset_each_episode, m.label, nullptr, ec.greedy, ec.eval.seed);
       row = eval::run_evaluation(ec, *policy, m.path, dir);
       core::atomic_write_text(dir + "/evaluated.yaml", key);
     }
@@ -598,9 +603,7 @@ void run_maze_experiment(const ExperimentPlan& plan) {
     std::vector<eval::MethodResult> probe_rows;
     // The paper's generalisation rows: one task-difficulty agent (fixed sequencing), no ablations.
     for (const auto& key : methods) {
-      if (key == "td_auto" || key == "td_no_cross" || key == "lp_no_cross" || key == "td_fixed_wiped" ||
-          key == "lp_wiped")
-        continue;
+      if (!find_method(key)->in_probes) continue;  // keys were checked by plan_maze_experiment
       Method m = method_of(key);
       if (key == "td_fixed") m.label = "Ours (TD)";
       probe_rows.push_back(evaluate(m, "eval_" + slug(probe.setting) + "_" + key, env, d, probe.setting));

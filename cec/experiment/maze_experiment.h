@@ -61,11 +61,13 @@ struct TdVariant {
 // The methods the runner knows, as the paper's tables name them (cec report's row labels), and two
 // diagnostics that are no method of the paper: a trained CEC agent evaluated with its memory wiped
 // at every episode start (does its memory of earlier episodes help it?). `all` is the paper's
-// methods, not the diagnostics.
+// methods, not the diagnostics. The generalisation probes evaluate the paper's probe rows: one
+// task-difficulty agent (fixed sequencing), no ablations or diagnostics.
 struct MethodInfo {
   const char* key;
   const char* label;
   bool in_all = true;
+  bool in_probes = true;
 };
 const std::vector<MethodInfo>& method_infos();
 

@@ -105,6 +105,16 @@ models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::str
   return policy;
 }
 
+std::string resolve_policy_file(const std::string& kind, const std::string& path) {
+  if (kind == "cec") return run_and_checkpoint(path, "a run folder or checkpoint file").second;
+  if (kind == "ppo") {
+    const std::string file = fs::is_directory(path) ? (fs::path(path) / "policy_final.pt").string() : path;
+    if (!fs::exists(file)) fail_input(path, "policy", "a PPO policy file or run folder with policy_final.pt", "none");
+    return file;
+  }
+  fail_input("eval config", "policy", "one of: cec, ppo", "'" + kind + "'");
+}
+
 std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, const std::string& path,
                                                    bool reset_each_episode, const std::string& label,
                                                    std::string* resolved_path, bool greedy, uint64_t seed,
@@ -124,9 +134,7 @@ std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, cons
                                                   seed, gmm_mode);
   }
   if (kind == "ppo") {
-    std::string file = path;
-    if (fs::is_directory(path)) file = (fs::path(path) / "policy_final.pt").string();
-    if (!fs::exists(file)) fail_input(path, "policy", "a PPO policy file or run folder with policy_final.pt", "none");
+    const std::string file = resolve_policy_file(kind, path);
     if (resolved_path) *resolved_path = file;
     return std::make_unique<eval::PpoEvalPolicy>(rl::PpoPolicy::load(file), label.empty() ? file : label, greedy, seed);
   }

@@ -28,6 +28,11 @@ std::unique_ptr<eval::EvalPolicy> load_baseline_policy(const std::string& run_or
                                                        const baselines::EvalSettings& settings,
                                                        std::string* checkpoint_used = nullptr);
 
+// The file load_eval_policy(kind, path) reads: a CEC or baseline run folder's newest checkpoint,
+// a checkpoint file itself, a PPO run folder's policy_final.pt or a policy file. Reads no weights;
+// the same input errors as loading.
+std::string resolve_policy_file(const std::string& kind, const std::string& path);
+
 // kind "cec" (run folder or checkpoint of CEC or of a baseline: config.yaml's method decides) or "ppo" (policy file, or a PPO run folder -> its final
 // policy). Errors name the path and the kind.
 std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, const std::string& path,
