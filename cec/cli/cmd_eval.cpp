@@ -1,17 +1,20 @@
 // `cec eval CONFIG --checkpoint PATH [--all-checkpoints] [--video FILE] [key.sub=value ...]`:
 // evaluates a trained run or an RL oracle with the paper's protocol (maze tasks) or robomimic's
 // (Lift, Can) and writes episodes.csv and summary.json into runs/<name>/.
+#include <spdlog/spdlog.h>
+
 #include <cstdio>
 #include <filesystem>
 
 #include "cec/cli/command.h"
-#include "cec/experiment/policy_loading.h"
 #include "cec/config/yaml_bind.h"
 #include "cec/core/error.h"
-#include "cec/dist/group.h"
 #include "cec/core/fs.h"
 #include "cec/core/json.h"
+#include "cec/dist/group.h"
 #include "cec/eval/eval_run.h"
+#include "cec/experiment/evaluation_reuse.h"
+#include "cec/experiment/policy_loading.h"
 #include "cec/train/checkpoint.h"
 
 namespace {
@@ -32,8 +35,11 @@ const char* kEvalHelp =
     "  --all-checkpoints  (= checkpoints=all) evaluate every checkpoint of the run folder into\n"
     "                  <name>/step_<N>/ and report the best by plain success (robomimic's rule)\n"
     "  --video FILE    (= video=FILE) MP4/AVI of run 0's first video_episodes episodes\n"
+    "  --fresh         evaluate again even where the folder holds this very evaluation\n"
     "Writes runs/<name>/episodes.csv (run,level,difficulty,episode,test,return,success,length),\n"
-    "summary.json, and prints the result as a markdown table row.";
+    "summary.json, and prints the result as a markdown table row. An evaluation resumes: a folder\n"
+    "(or step_<N>/ folder) whose evaluated.yaml records the same resolved config and policy file\n"
+    "(size, modification time) is reused without loading the policy (not in a distributed job).";
 
 std::string with_suffix(const std::string& path, const std::string& suffix) {
   if (path.empty()) return path;
@@ -42,8 +48,8 @@ std::string with_suffix(const std::string& path, const std::string& suffix) {
 }
 
 int run_eval(const std::vector<std::string>& argv) {
-  const cec::core::Args args(argv, {"--all-checkpoints"});
-  args.allow_only({"--checkpoint", "--all-checkpoints", "--video"});
+  const cec::core::Args args(argv, {"--all-checkpoints", "--fresh"});
+  args.allow_only({"--checkpoint", "--all-checkpoints", "--video", "--fresh"});
   const std::string file = args.positional(0, "CONFIG");
   const std::string checkpoint = args.get("--checkpoint");
   if (checkpoint.empty()) cec::fail_input("command line", "--checkpoint", "a run folder or checkpoint", "nothing");
@@ -59,12 +65,25 @@ int run_eval(const std::vector<std::string>& argv) {
   const bool lead = !group || group->is_lead();
   cec::core::ensure_dir(out_dir);
   if (lead) cec::core::atomic_write_text(out_dir + "/config.yaml", cec::config::dump(cec::config::to_yaml(config)));
+  // One evaluation (config c, policy file `path`, into `dir`): reused when the folder holds it.
+  // Not in a distributed job, whose ranks must all take part in the evaluation's collectives.
+  const bool may_reuse = !group && !args.has("--fresh");
+  auto evaluate = [&](const cec::eval::EvalConfig& c, const std::string& path, const std::string& dir) {
+    auto run = [&] {
+      auto policy = cec::experiment::load_eval_policy(c.policy, path, c.reset_each_episode, c.label, nullptr,
+                                                      c.greedy, c.eval.seed, c.gmm_eval == "mode");
+      return cec::eval::run_evaluation(c, *policy, path, dir);
+    };
+    // A video asked for and missing is made again (the summary alone would not make it).
+    if (!may_reuse || (!c.video.empty() && !cec::core::file_exists(c.video))) return run();
+    bool reused = false;
+    auto row = cec::experiment::evaluate_or_reuse(dir, cec::experiment::evaluation_key(c, path), run, lead, &reused);
+    if (reused) spdlog::info("eval: reusing {} (the same config and policy file; --fresh evaluates again)", dir);
+    return row;
+  };
 
   if (config.checkpoints == "newest") {
-    std::string resolved;
-    auto policy = cec::experiment::load_eval_policy(config.policy, checkpoint, config.reset_each_episode, config.label,
-                                             &resolved, config.greedy, config.eval.seed, config.gmm_eval == "mode");
-    const auto row = cec::eval::run_evaluation(config, *policy, resolved, out_dir);
+    const auto row = evaluate(config, cec::experiment::resolve_policy_file(config.policy, checkpoint), out_dir);
     if (lead) std::printf("%s", cec::eval::markdown_table({row}).c_str());
     return 0;
   }
@@ -83,9 +102,7 @@ int run_eval(const std::vector<std::string>& argv) {
     auto c = config;
     c.label = label;
     c.video = with_suffix(config.video, "_step" + std::to_string(step));
-    auto policy = cec::experiment::load_eval_policy(c.policy, path, c.reset_each_episode, c.label, nullptr, c.greedy,
-                                             c.eval.seed, c.gmm_eval == "mode");
-    rows.push_back(cec::eval::run_evaluation(c, *policy, path, out_dir + "/step_" + std::to_string(step)));
+    rows.push_back(evaluate(c, path, out_dir + "/step_" + std::to_string(step)));
     rows.back().method = label + " @ step " + std::to_string(step);
     char line[512];
     std::snprintf(line, sizeof line, "%lld,%s,%.6f,%.6f,%.6f,%.6f\n", static_cast<long long>(step), path.c_str(),

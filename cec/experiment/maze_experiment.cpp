@@ -23,6 +23,7 @@
 #include "cec/core/runtime.h"
 #include "cec/eval/eval_run.h"
 #include "cec/eval/summary.h"
+#include "cec/experiment/evaluation_reuse.h"
 #include "cec/experiment/policy_loading.h"
 #include "cec/train/checkpoint.h"
 #include "cec/train/train_run.h"
@@ -249,20 +250,6 @@ std::string run_baseline(const baselines::BaselineConfig& bc) {
   spdlog::info("quickstart: training {}", dir);
   baselines::run_baseline_training(bc, /*resume=*/true, config::dump(config::to_yaml(bc)), "quickstart " + bc.name);
   return dir;
-}
-
-// What makes an evaluation the same as an earlier one: its resolved config and the policy file it
-// read (path, size, modification time), as YAML text.
-std::string evaluation_key(const eval::EvalConfig& ec, const std::string& policy_file) {
-  YAML::Node n;
-  n["eval"] = config::to_yaml(ec);
-  n["policy_file"] = policy_file;
-  std::error_code error;
-  const auto size = std::filesystem::file_size(policy_file, error);
-  n["policy_bytes"] = error ? int64_t{-1} : static_cast<int64_t>(size);
-  const auto time = std::filesystem::last_write_time(policy_file, error);
-  n["policy_mtime_ns"] = error ? int64_t{-1} : static_cast<int64_t>(time.time_since_epoch().count());
-  return config::dump(n);
 }
 
 // "Context 100" -> "context_100": a run-folder name.
@@ -570,21 +557,17 @@ void run_maze_experiment(const ExperimentPlan& plan) {
     ec.eval.sequencing.mode = m.sequencing;
     ec.eval.sequencing.levels = m.sequencing == "none" ? std::vector<double>{} : m.levels;
     ec.eval.sequencing.test_difficulty = test_difficulty;
-    // Evaluations resume like the other stages: a folder whose summary.json came from this very
-    // evaluation (evaluated.yaml: the resolved config and the policy file with its size and time)
-    // is reused, without loading the policy; anything else is evaluated again (docs/quickstart.md).
+    // Evaluations resume like the other stages (evaluation_reuse.h, docs/quickstart.md).
     const std::string dir = qs.out + "/" + ec.name;
-    const std::string key = evaluation_key(ec, resolve_policy_file(m.kind, m.path));
-    eval::MethodResult row;
-    if (core::file_exists(dir + "/summary.json") && core::file_exists(dir + "/evaluated.yaml") &&
-        core::read_text(dir + "/evaluated.yaml") == key) {
-      spdlog::info("quickstart: reusing {}", dir);
-      row = eval::read_summary(dir + "/summary.json").result();
-    } else {
-      auto policy = load_eval_policy(m.kind, m.path, m.reset_each_episode, m.label, nullptr, ec.greedy, ec.eval.seed);
-      row = eval::run_evaluation(ec, *policy, m.path, dir);
-      core::atomic_write_text(dir + "/evaluated.yaml", key);
-    }
+    bool reused = false;
+    const eval::MethodResult row = evaluate_or_reuse(
+        dir, evaluation_key(ec, resolve_policy_file(m.kind, m.path)),
+        [&] {
+          auto policy = load_eval_policy(m.kind, m.path, m.reset_each_episode, m.label, nullptr, ec.greedy, ec.eval.seed);
+          return eval::run_evaluation(ec, *policy, m.path, dir);
+        },
+        true, &reused);
+    if (reused) spdlog::info("quickstart: reusing {}", dir);
     spdlog::info("quickstart: {}{}: {:.1f} +- {:.1f}", m.label, setting.empty() ? "" : " on " + setting,
                  100 * row.paper_score().mean, 100 * row.paper_score().std);
     return row;

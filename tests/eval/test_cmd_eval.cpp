@@ -6,6 +6,7 @@
 // After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -62,6 +63,44 @@ TEST_CASE("cec eval --all-checkpoints evaluates every checkpoint and reports the
   CHECK_THAT(r.output, Catch::Contains("max over 3 checkpoints: step " + std::to_string(10 * (best + 1))));
   const std::string csv = core::read_text(root + "/sweep/checkpoints.csv");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 4);
+
+  // The same sweep again resumes: every step is reused, the files are the same. A checkpoint whose
+  // file changed is evaluated again (alone); so is every step with --fresh or another config.
+  auto reused = [](const std::string& output, int step) {
+    return output.find("reusing " + std::string(CEC_BINARY_DIR) + "/test_cmd_eval/sweep/step_" +
+                       std::to_string(step)) != std::string::npos;
+  };
+  const std::string cmd = "eval " + root + "/eval.yaml --checkpoint " + run + " --all-checkpoints";
+  const auto again = test::cec_cli(cmd);
+  INFO(again.output);
+  REQUIRE(again.code == 0);
+  for (int step : {10, 20, 30}) CHECK(reused(again.output, step));
+  CHECK(core::read_text(root + "/sweep/checkpoints.csv") == csv);
+  CHECK(core::read_text(root + "/sweep/summary.json") == summary);
+  const fs::path file20 = run + "/checkpoints/step_00000020.pt";
+  fs::last_write_time(file20, fs::last_write_time(file20) + std::chrono::seconds(5));
+  const auto touched = test::cec_cli(cmd);
+  REQUIRE(touched.code == 0);
+  CHECK(reused(touched.output, 10));
+  CHECK_FALSE(reused(touched.output, 20));
+  CHECK(reused(touched.output, 30));
+  const auto fresh = test::cec_cli(cmd + " --fresh");
+  REQUIRE(fresh.code == 0);
+  for (int step : {10, 20, 30}) CHECK_FALSE(reused(fresh.output, step));
+  CHECK(core::read_text(root + "/sweep/checkpoints.csv") == csv);  // evaluated again: the same numbers
+  const auto other = test::cec_cli(cmd + " eval.seed=4");
+  REQUIRE(other.code == 0);
+  for (int step : {10, 20, 30}) CHECK_FALSE(reused(other.output, step));
+  const auto back = test::cec_cli(cmd);  // the seed-3 evaluation was replaced, not kept beside it
+  for (int step : {10, 20, 30}) CHECK_FALSE(reused(back.output, step));
+  CHECK(core::read_text(root + "/sweep/checkpoints.csv") == csv);
+  // The newest checkpoint alone resumes the same way.
+  const std::string newest = "eval " + root + "/eval.yaml --checkpoint " + run + " name=newest";
+  REQUIRE(test::cec_cli(newest).code == 0);
+  const auto newest_again = test::cec_cli(newest);
+  REQUIRE(newest_again.code == 0);
+  CHECK_THAT(newest_again.output, Catch::Contains("reusing " + root + "/newest"));
+  CHECK(json_number(core::read_text(root + "/newest/summary.json"), "plain_success_mean") == Approx(plain[2]));
 
   // A checkpoint file (not a run folder) cannot be swept; a PPO policy has no checkpoints.
   const auto bad = test::cec_cli("eval " + root + "/eval.yaml --checkpoint " + run +

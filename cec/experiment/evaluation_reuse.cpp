@@ -1,0 +1,37 @@
+#include "cec/experiment/evaluation_reuse.h"
+
+#include <filesystem>
+
+#include "cec/config/yaml_bind.h"
+#include "cec/core/fs.h"
+#include "cec/eval/summary.h"
+
+namespace cec::experiment {
+
+std::string evaluation_key(const eval::EvalConfig& config, const std::string& policy_file) {
+  YAML::Node n;
+  n["eval"] = config::to_yaml(config);
+  n["policy_file"] = policy_file;
+  std::error_code error;
+  const auto size = std::filesystem::file_size(policy_file, error);
+  n["policy_bytes"] = error ? int64_t{-1} : static_cast<int64_t>(size);
+  const auto time = std::filesystem::last_write_time(policy_file, error);
+  n["policy_mtime_ns"] = error ? int64_t{-1} : static_cast<int64_t>(time.time_since_epoch().count());
+  return config::dump(n);
+}
+
+eval::MethodResult evaluate_or_reuse(const std::string& dir, const std::string& key,
+                                     const std::function<eval::MethodResult()>& evaluate, bool write_key,
+                                     bool* reused) {
+  const std::string summary = dir + "/summary.json", marker = dir + "/evaluated.yaml";
+  const bool same = core::file_exists(summary) && core::file_exists(marker) && core::read_text(marker) == key;
+  if (reused) *reused = same;
+  if (same) return eval::read_summary(summary).result();
+  // A stale marker must not outlive the summary it described if this evaluation is killed.
+  if (write_key && core::file_exists(marker)) std::filesystem::remove(marker);
+  eval::MethodResult row = evaluate();
+  if (write_key) core::atomic_write_text(marker, key);
+  return row;
+}
+
+}  // namespace cec::experiment

@@ -1,0 +1,23 @@
+// Evaluations resume like the other stages (docs/evaluation.md): an evaluation folder remembers
+// what produced its summary.json (evaluated.yaml: the resolved evaluation config and the policy
+// file it read, with the file's size and modification time). The same evaluation again reuses the
+// summary without loading the policy; anything else is evaluated again.
+#pragma once
+#include <functional>
+#include <string>
+
+#include "cec/eval/eval_run.h"
+
+namespace cec::experiment {
+
+// What makes an evaluation the same as an earlier one, as YAML text.
+std::string evaluation_key(const eval::EvalConfig& config, const std::string& policy_file);
+
+// DIR's result: its summary.json's row when DIR/evaluated.yaml equals `key` (`reused` set true),
+// else `evaluate()` (which writes DIR's summary.json), after which evaluated.yaml is written when
+// `write_key` (false on the non-lead ranks of a distributed job).
+eval::MethodResult evaluate_or_reuse(const std::string& dir, const std::string& key,
+                                     const std::function<eval::MethodResult()>& evaluate, bool write_key = true,
+                                     bool* reused = nullptr);
+
+}  // namespace cec::experiment
