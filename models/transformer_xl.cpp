@@ -19,8 +19,8 @@ namespace cec::models {
 namespace {
 
 constexpr float kLnEps = 1e-5f;
-// From this many rows on, a step's linear layers run as fp32 matrix products (the BLAS amortises
-// the weights over the rows) instead of fp16 matrix-vector kernels.
+// From this many rows on, a step's linear layers run as BLAS matrix products (which amortise the
+// weights over the rows) instead of the matrix-vector kernels (fp16 AVX-512 or fp32 AVX2).
 constexpr int64_t kBlasRows = 8;
 
 void validate(const TransformerXLOptions& o) {
@@ -97,6 +97,11 @@ void step_linear(const Mat& m, const float* x_bi, float* y_bo, int64_t B, bool a
     kernels::linear_f16(reinterpret_cast<const uint16_t*>(m.w16_oi.data_ptr<at::Half>()),
                         m.bias_o.defined() ? m.bias_o.data_ptr<float>() : nullptr, x_bi, y_bo, B, O, I, accumulate,
                         relu);
+    return;
+  }
+  if (kernels::fp32_isa() == kernels::Fp32Isa::avx2 && I % 8 == 0 && B < kBlasRows) {
+    kernels::linear_f32(m.w32_oi.data_ptr<float>(), m.bias_o.defined() ? m.bias_o.data_ptr<float>() : nullptr, x_bi,
+                        y_bo, B, O, I, accumulate, relu);
     return;
   }
   const auto opts = torch::TensorOptions().dtype(torch::kFloat);

@@ -21,6 +21,7 @@
 #include "cec/dist/grad_sync.h"
 #include "cec/dist/group.h"
 #include "cec/dist/launch.h"
+#include "models/kernels/step_kernels.h"
 #include "models/transformer_xl.h"
 
 namespace {
@@ -75,6 +76,9 @@ cec::core::JsonLine base_line(const Preset& p, const std::string& figure, int64_
   j.add("bench", "txl").add("figure", figure).add("preset", p.name).add("hidden", o.hidden()).add("layers", o.layers());
   j.add("heads", o.heads()).add("context_len", o.context_len()).add("memory_size", o.memory_size());
   j.add("batch", batch).add("threads", static_cast<int64_t>(torch::get_num_threads()));
+  // Which kernel bodies ran (models/kernels/step_kernels.h): fp16 AVX-512, fp32 AVX2 or portable.
+  namespace k = cec::models::kernels;
+  j.add("kernels", k::has_avx512() ? "avx512_fp16" : k::fp32_isa_name(k::fp32_isa()));
   return j;
 }
 

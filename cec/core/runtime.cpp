@@ -51,6 +51,14 @@ bool fast_kernels_requested() {
   return on;
 }
 
+bool portable_kernels_requested() {
+  static const bool on = [] {
+    const char* v = std::getenv("CEC_PORTABLE_KERNELS");
+    return v != nullptr && std::string(v) == "1";
+  }();
+  return on;
+}
+
 void init_runtime(int threads) {
   // Keep big blocks in the heap instead of returning them to the kernel: measured 130 ms -> 1.8 ms
   // for an elementwise op on a 16M-element tensor on this machine kind (DESIGN.md, performance).

@@ -20,6 +20,10 @@ void use_passive_openmp(char** argv);
 // portable fp32 path every CPU runs, which made results depend on the machine.
 bool fast_kernels_requested();
 
+// CEC_PORTABLE_KERNELS=1: the Transformer-XL's own kernels run their portable C++ bodies instead
+// of the AVX2 + FMA ones (models/kernels/step_kernels.h), e.g. to compare the two.
+bool portable_kernels_requested();
+
 // Call once at program start, before any tensor work. threads <= 0 means all cores.
 void init_runtime(int threads);
 

@@ -9,6 +9,23 @@ namespace cec::models::kernels {
 // CEC_FAST_KERNELS=1 asked for them (core::fast_kernels_requested).
 bool has_avx512();
 
+// The fp32 bodies in use where the fp16 AVX-512 path is not: avx2 (AVX2 + FMA; the default on a
+// CPU that has them) or portable (CEC_PORTABLE_KERNELS=1, or no AVX2). Both compute the same fp32
+// formulas; sums run in another order and exp is a polynomial (relative error < 2e-7), so results
+// agree to rounding, not bit for bit (docs/transformer_xl.md).
+enum class Fp32Isa { portable, avx2 };
+bool cpu_has_avx2();
+Fp32Isa fp32_isa();
+const char* fp32_isa_name(Fp32Isa isa);
+// Switches the fp32 bodies for the whole process (tests compare the two, benchmarks time both) and
+// returns the previous choice; avx2 on a CPU without it is an error.
+Fp32Isa set_fp32_isa(Fp32Isa isa);
+
+// y_bo (+)= x_bi . w_oi^T + bias_o in fp32 (then ReLU): one pass over the weights for all B rows,
+// no packing (the batch-1 step's linear layers). Needs fp32_isa() == avx2 and I % 8 == 0.
+void linear_f32(const float* w_oi, const float* bias_o, const float* x_bi, float* y_bo, int64_t B, int64_t O,
+                int64_t I, bool accumulate, bool relu);
+
 // y_bo (+)= x_bi . w_oi^T + bias_o, optionally followed by ReLU; w holds IEEE fp16 bit patterns.
 // Needs has_avx512() and I % 16 == 0. bias may be null. accumulate adds to y (before the ReLU).
 void linear_f16(const uint16_t* w_oi, const float* bias_o, const float* x_bi, float* y_bo, int64_t B, int64_t O,

@@ -1,7 +1,8 @@
 // The raw-pointer kernels of one-step inference (models/kernels/step_kernels.h) against plain torch
-// ops at several shapes: layer norm, the relative bias, attention over a ring of memory slots, the
-// band softmax row and its backward (against autograd), and the fp16 linear layer where the CPU
-// has AVX-512 and CEC_FAST_KERNELS=1 asks for it (elsewhere: it refuses).
+// ops at several shapes, each fp32 body the CPU has (portable, AVX2 + FMA): layer norm, the
+// relative bias, attention over a ring of memory slots, the band softmax row and its backward
+// (against autograd), the fp32 matrix-vector layer, and the fp16 linear layer where the CPU has
+// AVX-512 and CEC_FAST_KERNELS=1 asks for it (elsewhere: it refuses).
 #include <torch/torch.h>
 // After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
 #include <catch2/catch.hpp>
@@ -22,6 +23,21 @@ float* fp(torch::Tensor& t) { return t.data_ptr<float>(); }
 bool close(const torch::Tensor& a, const torch::Tensor& b, double rtol = 1e-5, double atol = 1e-6) {
   return torch::allclose(a, b, rtol, atol);
 }
+
+// The fp32 bodies this CPU has: portable always, AVX2 + FMA where the CPU has them. Each is
+// checked against the same torch reference; the process's choice is restored after.
+std::vector<k::Fp32Isa> isas() {
+  std::vector<k::Fp32Isa> out{k::Fp32Isa::portable};
+  if (k::cpu_has_avx2()) out.push_back(k::Fp32Isa::avx2);
+  else WARN("this CPU has no AVX2 + FMA: only the portable bodies are tested");
+  return out;
+}
+
+struct IsaScope {
+  explicit IsaScope(k::Fp32Isa isa) : previous(k::set_fp32_isa(isa)) {}
+  ~IsaScope() { k::set_fp32_isa(previous); }
+  k::Fp32Isa previous;
+};
 
 }  // namespace
 
@@ -48,8 +64,10 @@ TEST_CASE("step kernels: layer_norm_row equals torch::layer_norm", "[kernels]") 
 
 TEST_CASE("step kernels: rel_bias is the product of the coefficients and the basis", "[kernels]") {
   torch::manual_seed(2);
+  for (const auto isa : isas())
   for (auto [H, n, M] : {std::array<int64_t, 3>{1, 1, 1}, {2, 3, 5}, {8, 4, 16}, {3, 2, 37}, {4, 6, 100}}) {
-    INFO("H " << H << " n " << n << " M " << M);
+    const IsaScope scope(isa);
+    INFO(k::fp32_isa_name(isa) << " H " << H << " n " << n << " M " << M);
     auto r = torch::randn({H, n}), basis = torch::randn({n, M}), bias = torch::empty({H, M});
     k::rel_bias(fp(r), fp(basis), H, n, M, fp(bias));
     CHECK(close(bias, torch::matmul(r, basis)));
@@ -61,9 +79,12 @@ TEST_CASE("step kernels: attend_ring equals a masked softmax over the slots with
   struct Shape {
     int64_t M, H, dh, newest;
   };
-  for (const Shape s : {Shape{1, 1, 4, 0}, {5, 2, 3, 2}, {17, 4, 16, 16}, {64, 8, 20, 10}, {33, 3, 17, 0}}) {
+  for (const auto isa : isas())
+  for (const Shape s : {Shape{1, 1, 4, 0}, {5, 2, 3, 2}, {17, 4, 16, 16}, {64, 8, 20, 10}, {33, 3, 17, 0},
+                        {1000, 8, 32, 999}}) {
+    const IsaScope scope(isa);
     const int64_t D = s.H * s.dh;
-    INFO("M " << s.M << " H " << s.H << " dh " << s.dh << " newest " << s.newest);
+    INFO(k::fp32_isa_name(isa) << " M " << s.M << " H " << s.H << " dh " << s.dh << " newest " << s.newest);
     auto q = torch::randn({D}), kk = torch::randn({s.M, D}), v = torch::randn({s.M, D});
     auto bias = torch::randn({s.H, s.M});
     auto valid = torch::rand({s.M}) < 0.7;
@@ -94,8 +115,10 @@ TEST_CASE("step kernels: softmax_band_row is a softmax over [clo, chi] and zero 
   struct Row {
     int64_t clo, chi, width;
   };
+  for (const auto isa : isas())
   for (const Row r : {Row{0, 0, 1}, {0, 9, 10}, {3, 3, 8}, {2, 20, 30}, {5, 36, 40}, {0, 70, 71}, {17, 80, 100}}) {
-    INFO("clo " << r.clo << " chi " << r.chi << " width " << r.width);
+    const IsaScope scope(isa);
+    INFO(k::fp32_isa_name(isa) << " clo " << r.clo << " chi " << r.chi << " width " << r.width);
     auto s = torch::randn({r.width}) * 4, bias = torch::randn({r.width});
     const float scale = 0.25f;
     auto expected = torch::zeros({r.width});
@@ -116,6 +139,42 @@ TEST_CASE("step kernels: softmax_band_row is a softmax over [clo, chi] and zero 
     auto d = g.clone();
     k::softmax_band_row_backward(fp(got), fp(d), r.clo, r.chi, r.width);
     CHECK(close(d, z.grad(), 1e-4, 1e-6));
+  }
+}
+
+TEST_CASE("step kernels: the AVX2 bodies are the default where the CPU has them", "[kernels]") {
+  const char* v = std::getenv("CEC_PORTABLE_KERNELS");
+  const bool portable = v != nullptr && std::string(v) == "1";
+  CHECK(k::fp32_isa() == (k::cpu_has_avx2() && !portable ? k::Fp32Isa::avx2 : k::Fp32Isa::portable));
+  if (!k::cpu_has_avx2()) CHECK_THROWS_AS(k::set_fp32_isa(k::Fp32Isa::avx2), cec::Error);
+}
+
+TEST_CASE("step kernels: linear_f32 equals x . w^T + bias, or refuses", "[kernels]") {
+  torch::manual_seed(6);
+  {
+    const IsaScope scope(k::Fp32Isa::portable);
+    std::vector<float> w(8, 0.0f), x(8, 0.0f), y(1, 0.0f);
+    CHECK_THROWS_AS(k::linear_f32(w.data(), nullptr, x.data(), y.data(), 1, 1, 8, false, false), cec::Error);
+  }
+  if (!k::cpu_has_avx2()) return;
+  const IsaScope scope(k::Fp32Isa::avx2);
+  std::vector<float> w(12, 0.0f), x(12, 0.0f), y(1, 0.0f);
+  CHECK_THROWS_AS(k::linear_f32(w.data(), nullptr, x.data(), y.data(), 1, 1, 12, false, false), cec::Error);
+  for (auto [B, O, I] : {std::array<int64_t, 3>{1, 1, 8}, {1, 7, 24}, {3, 16, 48}, {2, 33, 256}, {7, 1024, 256}}) {
+    for (bool with_bias : {false, true})
+      for (bool accumulate : {false, true})
+        for (bool relu : {false, true}) {
+          INFO("B " << B << " O " << O << " I " << I << " bias " << with_bias << " accumulate " << accumulate
+                    << " relu " << relu);
+          auto w = torch::randn({O, I}), bias = torch::randn({O}), x = torch::randn({B, I});
+          auto y0 = torch::randn({B, O}), y = y0.clone();
+          k::linear_f32(fp(w), with_bias ? fp(bias) : nullptr, fp(x), fp(y), B, O, I, accumulate, relu);
+          auto ref = torch::matmul(x.to(torch::kDouble), w.to(torch::kDouble).t());
+          if (with_bias) ref = ref + bias.to(torch::kDouble);
+          if (accumulate) ref = ref + y0.to(torch::kDouble);
+          if (relu) ref = ref.clamp_min(0);
+          CHECK(close(y.to(torch::kDouble), ref, 1e-5, 1e-5));
+        }
   }
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cec/core/error.h"
+#include "models/kernels/step_kernels.h"
 #include "models/script_writer.h"
 #include "models/transformer_xl.h"
 #include "script_parity.h"
@@ -159,29 +160,37 @@ TEST_CASE("detach_memory stops the gradient between chunks", "[txl]") {
 }
 
 TEST_CASE("one-step inference equals the chunk forward, with resets and the ring offset", "[txl]") {
-  // hidden a multiple of 16 so the fp16 kernels run; batch 2 uses them, batch 8 the fp32 products.
+  // Batch 2 runs the matrix-vector kernels (fp16 with CEC_FAST_KERNELS=1 on AVX-512, else fp32),
+  // batch 8 the BLAS products; each under every fp32 body this CPU has (portable, AVX2 + FMA).
+  namespace k = cec::models::kernels;
   const auto o = TransformerXLOptions().hidden(32).layers(2).heads(2).pointwise_ratio(2).context_len(8).memory_size(14).n_rel_basis(4);
   auto m = make_model(o, torch::kFloat, 11);
-  for (int64_t B : {2, 8}) {
-    INFO("batch " << B);
-    torch::manual_seed(12);
-    const int64_t L = 20;
-    const torch::Tensor x = torch::randn({B, L, o.hidden()});
-    torch::Tensor first = torch::zeros({B, L}, torch::kBool);
-    first[0][0] = true;
-    first[1][11] = true;
-    torch::NoGradGuard no_grad;
-    const torch::Tensor y_ref = m->forward_reference(x, first);
-    TxlState s = m->initial_state(B);
-    std::vector<torch::Tensor> ys;
-    for (int64_t t = 0; t < 13; ++t) ys.push_back(m->step(x.select(1, t), first.select(1, t), s));
-    CHECK(s.offset == 13 % o.max_len());
-    // The rest through the chunk path, from a ring state whose oldest slot is not slot 0.
-    auto [tail, next] = m->forward(x.narrow(1, 13, L - 13), first.narrow(1, 13, L - 13), s);
-    const torch::Tensor y = torch::cat({torch::stack(ys, 1), tail}, 1);
-    const double tol = B < 8 ? 5e-3 : 1e-4;  // fp16 weights vs fp32 matrix products
-    CHECK(max_abs_diff(y, y_ref) < tol * y_ref.abs().max().item<double>());
-  }
+  std::vector<k::Fp32Isa> isas{k::Fp32Isa::portable};
+  if (k::cpu_has_avx2()) isas.push_back(k::Fp32Isa::avx2);
+  const k::Fp32Isa previous = k::fp32_isa();
+  for (const auto isa : isas)
+    for (int64_t B : {2, 8}) {
+      k::set_fp32_isa(isa);
+      INFO(k::fp32_isa_name(isa) << " batch " << B);
+      torch::manual_seed(12);
+      const int64_t L = 20;
+      const torch::Tensor x = torch::randn({B, L, o.hidden()});
+      torch::Tensor first = torch::zeros({B, L}, torch::kBool);
+      first[0][0] = true;
+      first[1][11] = true;
+      torch::NoGradGuard no_grad;
+      const torch::Tensor y_ref = m->forward_reference(x, first);
+      TxlState s = m->initial_state(B);
+      std::vector<torch::Tensor> ys;
+      for (int64_t t = 0; t < 13; ++t) ys.push_back(m->step(x.select(1, t), first.select(1, t), s));
+      CHECK(s.offset == 13 % o.max_len());
+      // The rest through the chunk path, from a ring state whose oldest slot is not slot 0.
+      auto [tail, next] = m->forward(x.narrow(1, 13, L - 13), first.narrow(1, 13, L - 13), s);
+      const torch::Tensor y = torch::cat({torch::stack(ys, 1), tail}, 1);
+      const double tol = B < 8 && k::has_avx512() ? 5e-3 : 1e-4;  // fp16 weights vs fp32
+      CHECK(max_abs_diff(y, y_ref) < tol * y_ref.abs().max().item<double>());
+    }
+  k::set_fp32_isa(previous);
 }
 
 TEST_CASE("threads stepping one module with their own states get the single-thread outputs", "[txl]") {
