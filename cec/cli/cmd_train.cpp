@@ -54,14 +54,14 @@ int run_train(const std::vector<std::string>& argv) {
                       "1 for method " + method + " (data-parallel training covers method cec; docs/distributed.md)",
                       std::to_string(job->world_size));
     const auto config = cec::config::load_baseline_config(file, args.overrides());
-    const std::string resolved = cec::config::dump(cec::config::to_yaml(config));
+    const std::string resolved = cec::config::run_config_yaml(config);
     const auto result = cec::baselines::run_baseline_training(config, args.has("--resume"), resolved, file);
     std::printf("trained %s (%s): steps %lld -> %lld\n", result.run_dir.c_str(), config.method.c_str(),
                 static_cast<long long>(result.start_step), static_cast<long long>(result.steps_done));
     return 0;
   }
   const cec::train::TrainConfig config = cec::config::load_train_config(file, args.overrides());
-  const std::string resolved = cec::config::dump(cec::config::to_yaml(config));
+  const std::string resolved = cec::config::run_config_yaml(config);
   const auto result = cec::train::run_training(config, args.has("--resume"), resolved, file);
   if (const auto group = cec::dist::world(); group && !group->is_lead()) return 0;
   std::printf("trained %s: steps %lld -> %lld\n", result.run_dir.c_str(), static_cast<long long>(result.start_step),

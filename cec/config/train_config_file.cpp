@@ -1,6 +1,8 @@
 // `cec train` config files (see train_config_file.h).
 #include "cec/config/train_config_file.h"
 
+#include <filesystem>
+
 #include "cec/config/yaml_bind.h"
 
 namespace cec::config {
@@ -19,7 +21,17 @@ void read_data_file(const YAML::Node& root, Config& config, const std::string& f
   const YAML::Node data = load_with_overrides(config.data_file, {}, {"curriculum.data_dir"});
   from_yaml(data, config.data, "", config.data_file);
 }
+template <class Config>
+std::string run_yaml(const Config& config) {
+  YAML::Node root = to_yaml(config);
+  rewrite_paths(root, kTrainPathKeys,
+                [](const std::string& v) { return std::filesystem::absolute(v).lexically_normal().string(); });
+  return dump(root);
+}
 }  // namespace
+
+std::string run_config_yaml(const train::TrainConfig& config) { return run_yaml(config); }
+std::string run_config_yaml(const baselines::BaselineConfig& config) { return run_yaml(config); }
 
 train::TrainConfig load_train_config(const std::string& file, const std::vector<std::string>& overrides) {
   YAML::Node root = load_with_overrides(file, overrides, kTrainPathKeys);

@@ -20,4 +20,11 @@ std::string train_method(const std::string& file, const std::vector<std::string>
 // file's keys and the overrides. Does not validate (baselines::validate).
 baselines::BaselineConfig load_baseline_config(const std::string& file, const std::vector<std::string>& overrides);
 
+// The YAML a run folder keeps (config.yaml): the config with its input paths (data_file,
+// data.curriculum.data_dir) made absolute against the working directory, so that `cec train
+// RUN/config.yaml` reads the same data from any directory (a relative path there would be read
+// against the run folder).
+std::string run_config_yaml(const train::TrainConfig& config);
+std::string run_config_yaml(const baselines::BaselineConfig& config);
+
 }  // namespace cec::config

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 namespace cec::config {
@@ -76,26 +77,30 @@ std::string resolve_against(const std::string& file, const std::string& value) {
   return (dir / value).lexically_normal().string();
 }
 
+void rewrite_paths(YAML::Node& root, const std::vector<std::string>& path_keys,
+                   const std::function<std::string(const std::string&)>& rewrite) {
+  for (const auto& key : path_keys) {
+    // Walks with fresh handles (reset) and never indexes a missing key (that would create it).
+    YAML::Node at;
+    at.reset(root);
+    std::stringstream ss(key);
+    bool found = true;
+    for (std::string part; found && std::getline(ss, part, '.');) {
+      if (!at.IsMap() || !at[part]) {
+        found = false;
+        break;
+      }
+      YAML::Node next = at[part];
+      at.reset(next);
+    }
+    if (found && at.IsScalar() && !at.Scalar().empty()) at = rewrite(at.Scalar());
+  }
+}
+
 YAML::Node load_with_overrides(const std::string& file, const std::vector<std::string>& overrides,
                                const std::vector<std::string>& path_keys) {
   YAML::Node root = load_with_overrides(file, {});
-  if (!file.empty())
-    for (const auto& key : path_keys) {
-      // Walks with fresh handles (reset) and never indexes a missing key (that would create it).
-      YAML::Node at;
-      at.reset(root);
-      std::stringstream ss(key);
-      bool found = true;
-      for (std::string part; found && std::getline(ss, part, '.');) {
-        if (!at.IsMap() || !at[part]) {
-          found = false;
-          break;
-        }
-        YAML::Node next = at[part];
-        at.reset(next);
-      }
-      if (found && at.IsScalar() && !at.Scalar().empty()) at = resolve_against(file, at.Scalar());
-    }
+  if (!file.empty()) rewrite_paths(root, path_keys, [&](const std::string& v) { return resolve_against(file, v); });
   for (const auto& o : overrides) apply_override(root, o);
   return root;
 }

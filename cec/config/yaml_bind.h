@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <set>
 #include <string>
@@ -184,6 +185,10 @@ YAML::Node load_with_overrides(const std::string& file, const std::vector<std::s
 // given. Absolute paths and absent keys are left alone.
 YAML::Node load_with_overrides(const std::string& file, const std::vector<std::string>& overrides,
                                const std::vector<std::string>& path_keys);
+// Replaces every non-empty string at one of `path_keys` (dotted) by rewrite(string); absent keys
+// are left alone (and not created).
+void rewrite_paths(YAML::Node& root, const std::vector<std::string>& path_keys,
+                   const std::function<std::string(const std::string&)>& rewrite);
 // `value` (a path written in `file`) resolved against the folder of `file`: absolute, normalised.
 std::string resolve_against(const std::string& file, const std::string& value);
 std::string dump(const YAML::Node& n);

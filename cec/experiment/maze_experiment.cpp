@@ -158,7 +158,7 @@ std::string run_cec(const train::TrainConfig& tc) {
     return dir;
   }
   spdlog::info("quickstart: training {}", dir);
-  train::run_training(tc, /*resume=*/true, config::dump(config::to_yaml(tc)), "quickstart " + tc.name);
+  train::run_training(tc, /*resume=*/true, config::run_config_yaml(tc), "quickstart " + tc.name);
   return dir;
 }
 
@@ -248,7 +248,7 @@ std::string run_baseline(const baselines::BaselineConfig& bc) {
     return dir;
   }
   spdlog::info("quickstart: training {}", dir);
-  baselines::run_baseline_training(bc, /*resume=*/true, config::dump(config::to_yaml(bc)), "quickstart " + bc.name);
+  baselines::run_baseline_training(bc, /*resume=*/true, config::run_config_yaml(bc), "quickstart " + bc.name);
   return dir;
 }
 

@@ -168,4 +168,23 @@ TEST_CASE("paths in a config file are relative to it; overrides are relative to 
   CHECK(d.data.curriculum.data_dir == (away.dir / "exp" / "data").string());
   CHECK(config::resolve_against("/x/y/f.yaml", "/abs") == "/abs");
   CHECK(config::resolve_against("/x/y/f.yaml", "../z/./w") == "/x/z/w");
+
+  // The config.yaml a run folder keeps names its data absolutely (the override's "mine" against
+  // the working directory), so loading it again, from anywhere, reads the same data; the relative
+  // path as given would have been read against the run folder.
+  const fs::path run = away.dir / "exp" / "runs" / "t";
+  fs::create_directories(run);
+  std::ofstream(run / "config.yaml") << config::run_config_yaml(c);
+  fs::current_path(away.dir);
+  const auto again = config::load_train_config((run / "config.yaml").string(), {});
+  CHECK(again.data.curriculum.data_dir == (away.dir / "exp" / "mine").string());
+  CHECK(again.data_file == c.data_file);
+  std::ofstream(cfg_dir / "b.yaml") << "name: b\nmethod: bc_rnn\n";
+  fs::current_path(away.dir / "exp");
+  const auto bc = config::load_baseline_config((cfg_dir / "b.yaml").string(), {"data.curriculum.data_dir=mine"});
+  CHECK(bc.data.curriculum.data_dir == "mine");
+  std::ofstream(run / "baseline.yaml") << config::run_config_yaml(bc);
+  fs::current_path(away.dir);
+  CHECK(config::load_baseline_config((run / "baseline.yaml").string(), {}).data.curriculum.data_dir ==
+        (away.dir / "exp" / "mine").string());
 }
