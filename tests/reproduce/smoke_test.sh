@@ -41,10 +41,15 @@ expect "$OUT/report_ablation/report.md" "| Ours |" "| Ours w/o cross-episodic at
 for t in main generalisation granularity context robomimic ablation; do
   [ -s "$OUT/report_$t/report.png" ] || fail "report_$t/report.png missing"
 done
-# A second run resumes: data, checkpoints and the demos are reused, nothing is trained again.
+# A second run resumes: data, checkpoints, the demos and the evaluations of every checkpoint are
+# reused, nothing is trained or evaluated again, and the table is the same.
+cp "$OUT/report_robomimic/report.md" "$OUT/report_robomimic.first.md"
 "$HERE/scripts/reproduce/robomimic_mh.sh" --scale smoke --out "$OUT" --cec "$CEC" > "$OUT/again.log" 2>&1 ||
   { tail -30 "$OUT/again.log" >&2; fail "the second robomimic_mh.sh run exited non-zero"; }
-expect "$OUT/again.log" "reusing $OUT/robomimic/data/lift/mh/low_dim.hdf5" "steps 2 -> 2"
+expect "$OUT/again.log" "reusing $OUT/robomimic/data/lift/mh/low_dim.hdf5" "steps 2 -> 2" \
+  "eval: reusing $OUT/robomimic/eval_lift_cec/step_" "eval: reusing $OUT/robomimic/eval_can_cql/step_"
+if grep -q "^eval .* runs |" "$OUT/again.log"; then fail "the second robomimic_mh.sh run evaluated again"; fi
+cmp -s "$OUT/report_robomimic/report.md" "$OUT/report_robomimic.first.md" || fail "report_robomimic differs after reuse"
 # Evaluations are reused too, unless what they read changed: a newer RL oracle file is evaluated again.
 touch "$OUT/maze/goal_maze/ppo_lp/policy_final.pt"
 cp "$OUT/report_main/report.md" "$OUT/report_main.first.md"
