@@ -93,7 +93,7 @@ Mat make_mat(torch::Tensor w32, torch::Tensor bias) {
 // y_bo (+)= x_bi W^T + b (then ReLU) for one step's rows.
 void step_linear(const Mat& m, const float* x_bi, float* y_bo, int64_t B, bool accumulate, bool relu) {
   const int64_t O = m.w32_oi.size(0), I = m.w32_oi.size(1);
-  if (kernels::has_avx512() && I % 16 == 0 && B < kBlasRows) {
+  if (kernels::fp16_step_enabled() && I % 16 == 0 && B < kBlasRows) {
     kernels::linear_f16(reinterpret_cast<const uint16_t*>(m.w16_oi.data_ptr<at::Half>()),
                         m.bias_o.defined() ? m.bias_o.data_ptr<float>() : nullptr, x_bi, y_bo, B, O, I, accumulate,
                         relu);

@@ -76,9 +76,11 @@ cec::core::JsonLine base_line(const Preset& p, const std::string& figure, int64_
   j.add("bench", "txl").add("figure", figure).add("preset", p.name).add("hidden", o.hidden()).add("layers", o.layers());
   j.add("heads", o.heads()).add("context_len", o.context_len()).add("memory_size", o.memory_size());
   j.add("batch", batch).add("threads", static_cast<int64_t>(torch::get_num_threads()));
-  // Which kernel bodies ran (models/kernels/step_kernels.h): fp16 AVX-512, fp32 AVX2 or portable.
+  // Which kernel bodies ran (models/kernels/step_kernels.h): AVX-512, AVX2 or portable, and whether
+  // step() read fp16 weight copies (CEC_FAST_KERNELS=1).
   namespace k = cec::models::kernels;
-  j.add("kernels", k::has_avx512() ? "avx512_fp16" : k::fp32_isa_name(k::fp32_isa()));
+  j.add("kernels", k::has_avx512() ? "avx512" : k::fp32_isa_name(k::fp32_isa()));
+  j.add("fp16_weights", k::fp16_step_enabled());
   return j;
 }
 

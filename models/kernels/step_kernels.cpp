@@ -290,6 +290,51 @@ CEC_AVX2 void linear_f32_avx2(const float* w_oi, const float* bias_o, const floa
   }
 }
 
+#define CEC_AVX2_F16C __attribute__((target("avx2,fma,f16c")))
+
+// 8 fp16 bit patterns -> 8 floats (exact).
+CEC_AVX2_F16C inline __m256 widen(const uint16_t* p) {
+  return _mm256_cvtph_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+}
+
+// linear_f16 on AVX2 + FMA + F16C: fp16 weights widened with vcvtph2ps, fp32 sums (I % 16 == 0).
+CEC_AVX2_F16C void linear_f16_avx2(const uint16_t* w_oi, const float* bias_o,
+                                                               const float* x_bi, float* y_bo, int64_t B, int64_t O,
+                                                               int64_t I, bool accumulate, bool relu) {
+  constexpr int64_t kRows = 4;
+  auto finish = [&](float* y, int64_t o, float v) {
+    if (bias_o) v += bias_o[o];
+    if (accumulate) v += y[o];
+    y[o] = relu ? std::max(v, 0.0f) : v;
+  };
+  int64_t o = 0;
+  for (; o + kRows <= O; o += kRows) {
+    const uint16_t* w = w_oi + o * I;
+    for (int64_t b = 0; b < B; ++b) {
+      const float* x = x_bi + b * I;
+      __m256 acc[kRows][2];
+      for (auto& a : acc) a[0] = a[1] = _mm256_setzero_ps();
+      for (int64_t i = 0; i < I; i += 16) {
+        const __m256 x0 = _mm256_loadu_ps(x + i), x1 = _mm256_loadu_ps(x + i + 8);
+        for (int64_t r = 0; r < kRows; ++r) {
+          acc[r][0] = _mm256_fmadd_ps(widen(w + r * I + i), x0, acc[r][0]);
+          acc[r][1] = _mm256_fmadd_ps(widen(w + r * I + i + 8), x1, acc[r][1]);
+        }
+      }
+      for (int64_t r = 0; r < kRows; ++r) finish(y_bo + b * O, o + r, hsum8(_mm256_add_ps(acc[r][0], acc[r][1])));
+    }
+  }
+  for (; o < O; ++o) {
+    const uint16_t* w = w_oi + o * I;
+    for (int64_t b = 0; b < B; ++b) {
+      const float* x = x_bi + b * I;
+      __m256 acc = _mm256_setzero_ps();
+      for (int64_t i = 0; i < I; i += 8) acc = _mm256_fmadd_ps(widen(w + i), _mm256_loadu_ps(x + i), acc);
+      finish(y_bo + b * O, o, hsum8(acc));
+    }
+  }
+}
+
 CEC_AVX2 void attend_ring_avx2(const float* q_d, const float* k_md, const float* v_md, const bool* valid_m,
                                const float* bias_hm, int64_t M, int64_t D, int64_t H, int64_t newest, float scale,
                                float* out_d, float* scratch_hm) {
@@ -440,12 +485,29 @@ void attend_ring_portable(const float* q_d, const float* k_md, const float* v_md
 
 }  // namespace
 
-bool has_avx512() {
-  // Opt-in (CEC_FAST_KERNELS=1): the fp16 path's results differ from the fp32 path's.
-  static const bool ok = core::fast_kernels_requested() && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+namespace {
+bool cpu_has_avx512() {
+  static const bool ok = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
                          __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq") &&
                          __builtin_cpu_supports("fma");  // F16C: on every CPU with AVX-512F (and clang 14
                                                          // does not take "f16c" here)
+  return ok;
+}
+}  // namespace
+
+bool has_avx512() {
+  // Opt-in (CEC_FAST_KERNELS=1): the fp16 path's results differ from the fp32 path's.
+  static const bool ok = core::fast_kernels_requested() && cpu_has_avx512();
+  return ok;
+}
+
+bool fp16_linear_supported() {
+  static const bool ok = cpu_has_avx512() || (cpu_has_avx2() && __builtin_cpu_supports("f16c"));
+  return ok;
+}
+
+bool fp16_step_enabled() {
+  static const bool ok = core::fast_kernels_requested() && fp16_linear_supported();
   return ok;
 }
 
@@ -480,8 +542,11 @@ void linear_f32(const float* w_oi, const float* bias_o, const float* x_bi, float
 
 void linear_f16(const uint16_t* w_oi, const float* bias_o, const float* x_bi, float* y_bo, int64_t B, int64_t O,
                 int64_t I, bool accumulate, bool relu) {
-  cec::check(has_avx512() && I % 16 == 0, "linear_f16 needs AVX-512 and I % 16 == 0");
-  linear_f16_avx512(w_oi, bias_o, x_bi, y_bo, B, O, I, accumulate, relu);
+  cec::check(fp16_linear_supported() && I % 16 == 0, "linear_f16 needs AVX-512 or AVX2 + F16C, and I % 16 == 0");
+  if (cpu_has_avx512())
+    linear_f16_avx512(w_oi, bias_o, x_bi, y_bo, B, O, I, accumulate, relu);
+  else
+    linear_f16_avx2(w_oi, bias_o, x_bi, y_bo, B, O, I, accumulate, relu);
 }
 
 void layer_norm_row(const float* x_d, const float* gamma_d, const float* beta_d, float* y_d, int64_t D, float eps) {

@@ -5,7 +5,7 @@
 
 namespace cec::models::kernels {
 
-// True when the AVX-512 fp16 kernels are used: the CPU has them (checked once at run time) and
+// True when the AVX-512 bodies are used: the CPU has them (checked once at run time) and
 // CEC_FAST_KERNELS=1 asked for them (core::fast_kernels_requested).
 bool has_avx512();
 
@@ -26,8 +26,14 @@ Fp32Isa set_fp32_isa(Fp32Isa isa);
 void linear_f32(const float* w_oi, const float* bias_o, const float* x_bi, float* y_bo, int64_t B, int64_t O,
                 int64_t I, bool accumulate, bool relu);
 
-// y_bo (+)= x_bi . w_oi^T + bias_o, optionally followed by ReLU; w holds IEEE fp16 bit patterns.
-// Needs has_avx512() and I % 16 == 0. bias may be null. accumulate adds to y (before the ReLU).
+// The fp16 weight path of step(): linear_f16 runs on this CPU (AVX-512, or AVX2 + FMA + F16C), and
+// step() uses it at batch < 8 only when CEC_FAST_KERNELS=1 asks (its weights round to fp16).
+bool fp16_linear_supported();
+bool fp16_step_enabled();
+
+// y_bo (+)= x_bi . w_oi^T + bias_o, optionally followed by ReLU; w holds IEEE fp16 bit patterns,
+// sums in fp32. Needs fp16_linear_supported() and I % 16 == 0 (AVX-512 body where the CPU has it,
+// else AVX2 + F16C). bias may be null. accumulate adds to y (before the ReLU).
 void linear_f16(const uint16_t* w_oi, const float* bias_o, const float* x_bi, float* y_bo, int64_t B, int64_t O,
                 int64_t I, bool accumulate, bool relu);
 

@@ -180,7 +180,11 @@ TEST_CASE("step kernels: linear_f32 equals x . w^T + bias, or refuses", "[kernel
 
 TEST_CASE("step kernels: linear_f16 equals x . w^T + bias with fp16 weights, or refuses", "[kernels]") {
   torch::manual_seed(5);
-  if (!k::has_avx512()) {
+  // The kernel runs wherever the CPU has it; step() uses it only with CEC_FAST_KERNELS=1.
+  const char* fast = std::getenv("CEC_FAST_KERNELS");
+  CHECK(k::fp16_step_enabled() == (k::fp16_linear_supported() && fast != nullptr && std::string(fast) == "1"));
+  if (!k::fp16_linear_supported()) {
+    WARN("this CPU has neither AVX-512 nor AVX2 + F16C: linear_f16 is not tested");
     std::vector<uint16_t> w(16, 0);
     std::vector<float> x(16, 0.0f), y(1, 0.0f);
     CHECK_THROWS_AS(k::linear_f16(w.data(), nullptr, x.data(), y.data(), 1, 1, 16, false, false), cec::Error);
@@ -199,4 +203,7 @@ TEST_CASE("step kernels: linear_f16 equals x . w^T + bias with fp16 weights, or 
         CHECK(close(y, ref, 1e-4, 1e-4));
       }
   }
+  std::vector<uint16_t> w(8, 0);
+  std::vector<float> x(8, 0.0f), y(1, 0.0f);
+  CHECK_THROWS_AS(k::linear_f16(w.data(), nullptr, x.data(), y.data(), 1, 1, 8, false, false), cec::Error);
 }

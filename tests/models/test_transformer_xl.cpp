@@ -187,7 +187,7 @@ TEST_CASE("one-step inference equals the chunk forward, with resets and the ring
       // The rest through the chunk path, from a ring state whose oldest slot is not slot 0.
       auto [tail, next] = m->forward(x.narrow(1, 13, L - 13), first.narrow(1, 13, L - 13), s);
       const torch::Tensor y = torch::cat({torch::stack(ys, 1), tail}, 1);
-      const double tol = B < 8 && k::has_avx512() ? 5e-3 : 1e-4;  // fp16 weights vs fp32
+      const double tol = B < 8 && k::fp16_step_enabled() ? 5e-3 : 1e-4;  // fp16 weights vs fp32
       CHECK(max_abs_diff(y, y_ref) < tol * y_ref.abs().max().item<double>());
     }
   k::set_fp32_isa(previous);
