@@ -74,10 +74,12 @@ int run_eval(const std::vector<std::string>& argv) {
                                                       c.greedy, c.eval.seed, c.gmm_eval == "mode");
       return cec::eval::run_evaluation(c, *policy, path, dir);
     };
-    // A video asked for and missing is made again (the summary alone would not make it).
-    if (!may_reuse || (!c.video.empty() && !cec::core::file_exists(c.video))) return run();
+    // A video asked for and missing is made again (the summary alone would not make it). An
+    // evaluation that is not reused still replaces the folder's evaluated.yaml.
+    const bool allow = may_reuse && (c.video.empty() || cec::core::file_exists(c.video));
     bool reused = false;
-    auto row = cec::experiment::evaluate_or_reuse(dir, cec::experiment::evaluation_key(c, path), run, lead, &reused);
+    auto row = cec::experiment::evaluate_or_reuse(dir, cec::experiment::evaluation_key(c, path), run, allow, lead,
+                                                  &reused);
     if (reused) spdlog::info("eval: reusing {} (the same config and policy file; --fresh evaluates again)", dir);
     return row;
   };

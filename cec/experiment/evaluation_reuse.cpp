@@ -21,13 +21,15 @@ std::string evaluation_key(const eval::EvalConfig& config, const std::string& po
 }
 
 eval::MethodResult evaluate_or_reuse(const std::string& dir, const std::string& key,
-                                     const std::function<eval::MethodResult()>& evaluate, bool write_key,
-                                     bool* reused) {
+                                     const std::function<eval::MethodResult()>& evaluate, bool allow_reuse,
+                                     bool write_key, bool* reused) {
   const std::string summary = dir + "/summary.json", marker = dir + "/evaluated.yaml";
-  const bool same = core::file_exists(summary) && core::file_exists(marker) && core::read_text(marker) == key;
+  const bool same =
+      allow_reuse && core::file_exists(summary) && core::file_exists(marker) && core::read_text(marker) == key;
   if (reused) *reused = same;
   if (same) return eval::read_summary(summary).result();
-  // A stale marker must not outlive the summary it described if this evaluation is killed.
+  // The old marker goes first: it must not outlive the summary it described (this evaluation
+  // replaces that summary, and may be killed before it writes its own marker).
   if (write_key && core::file_exists(marker)) std::filesystem::remove(marker);
   eval::MethodResult row = evaluate();
   if (write_key) core::atomic_write_text(marker, key);

@@ -13,11 +13,12 @@ namespace cec::experiment {
 // What makes an evaluation the same as an earlier one, as YAML text.
 std::string evaluation_key(const eval::EvalConfig& config, const std::string& policy_file);
 
-// DIR's result: its summary.json's row when DIR/evaluated.yaml equals `key` (`reused` set true),
-// else `evaluate()` (which writes DIR's summary.json), after which evaluated.yaml is written when
-// `write_key` (false on the non-lead ranks of a distributed job).
+// DIR's result: its summary.json's row when `allow_reuse` and DIR/evaluated.yaml equals `key`
+// (`reused` set true); else `evaluate()` (which writes DIR's summary.json), with DIR's old
+// evaluated.yaml removed before and `key` written after when `write_key` (false on the non-lead
+// ranks of a distributed job, which write nothing).
 eval::MethodResult evaluate_or_reuse(const std::string& dir, const std::string& key,
-                                     const std::function<eval::MethodResult()>& evaluate, bool write_key = true,
-                                     bool* reused = nullptr);
+                                     const std::function<eval::MethodResult()>& evaluate, bool allow_reuse = true,
+                                     bool write_key = true, bool* reused = nullptr);
 
 }  // namespace cec::experiment

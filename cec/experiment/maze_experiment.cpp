@@ -566,7 +566,7 @@ void run_maze_experiment(const ExperimentPlan& plan) {
           auto policy = load_eval_policy(m.kind, m.path, m.reset_each_episode, m.label, nullptr, ec.greedy, ec.eval.seed);
           return eval::run_evaluation(ec, *policy, m.path, dir);
         },
-        true, &reused);
+        true, true, &reused);
     if (reused) spdlog::info("quickstart: reusing {}", dir);
     spdlog::info("quickstart: {}{}: {:.1f} +- {:.1f}", m.label, setting.empty() ? "" : " on " + setting,
                  100 * row.paper_score().mean, 100 * row.paper_score().std);

@@ -94,6 +94,11 @@ TEST_CASE("cec eval --all-checkpoints evaluates every checkpoint and reports the
   const auto back = test::cec_cli(cmd);  // the seed-3 evaluation was replaced, not kept beside it
   for (int step : {10, 20, 30}) CHECK_FALSE(reused(back.output, step));
   CHECK(core::read_text(root + "/sweep/checkpoints.csv") == csv);
+  // --fresh with another seed replaces the record too: the seed-3 run after it is not a reuse.
+  REQUIRE(test::cec_cli(cmd + " --fresh eval.seed=4").code == 0);
+  const auto after_fresh = test::cec_cli(cmd);
+  for (int step : {10, 20, 30}) CHECK_FALSE(reused(after_fresh.output, step));
+  CHECK(core::read_text(root + "/sweep/checkpoints.csv") == csv);
   // The newest checkpoint alone resumes the same way.
   const std::string newest = "eval " + root + "/eval.yaml --checkpoint " + run + " name=newest";
   REQUIRE(test::cec_cli(newest).code == 0);
