@@ -20,7 +20,8 @@ namespace {
 
 constexpr float kLnEps = 1e-5f;
 // From this many rows on, a step's linear layers run as BLAS matrix products (which amortise the
-// weights over the rows) instead of the matrix-vector kernels (fp16 AVX-512 or fp32 AVX2).
+// weights over the rows) instead of the matrix-vector kernels (fp16 weights with
+// CEC_FAST_KERNELS=1, else fp32 AVX2).
 constexpr int64_t kBlasRows = 8;
 
 void validate(const TransformerXLOptions& o) {
