@@ -249,8 +249,19 @@ CEC_AVX2 inline __m256i lanes8(int64_t rem) {
   return _mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(rem)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
 }
 
-CEC_AVX2 void linear_f32_avx2(const float* w_oi, const float* bias_o, const float* x_bi, float* y_bo, int64_t B,
-                              int64_t O, int64_t I, bool accumulate, bool relu) {
+#define CEC_AVX2_F16C __attribute__((target("avx2,fma,f16c")))
+
+// 8 weights as floats: fp32 loaded, fp16 bit patterns widened (exactly) with vcvtph2ps.
+CEC_AVX2_F16C inline __m256 load8(const float* p) { return _mm256_loadu_ps(p); }
+CEC_AVX2_F16C inline __m256 load8(const uint16_t* p) {
+  return _mm256_cvtph_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+}
+
+// y_bo (+)= x_bi . w_oi^T + bias_o (then ReLU) with fp32 sums, W float (linear_f32) or fp16 bits
+// (linear_f16); I % 8 == 0. Compiled for AVX2 + FMA + F16C: cpu_has_avx2() checks all three.
+template <class W>
+CEC_AVX2_F16C void linear_avx2(const W* w_oi, const float* bias_o, const float* x_bi, float* y_bo, int64_t B,
+                               int64_t O, int64_t I, bool accumulate, bool relu) {
   constexpr int64_t kRows = 4;  // output rows at once: independent FMA chains, each x load reused
   auto finish = [&](float* y, int64_t o, float v) {
     if (bias_o) v += bias_o[o];
@@ -259,7 +270,7 @@ CEC_AVX2 void linear_f32_avx2(const float* w_oi, const float* bias_o, const floa
   };
   int64_t o = 0;
   for (; o + kRows <= O; o += kRows) {
-    const float* w = w_oi + o * I;
+    const W* w = w_oi + o * I;
     for (int64_t b = 0; b < B; ++b) {
       const float* x = x_bi + b * I;
       __m256 acc[kRows][2];
@@ -268,68 +279,23 @@ CEC_AVX2 void linear_f32_avx2(const float* w_oi, const float* bias_o, const floa
       for (; i + 16 <= I; i += 16) {
         const __m256 x0 = _mm256_loadu_ps(x + i), x1 = _mm256_loadu_ps(x + i + 8);
         for (int64_t r = 0; r < kRows; ++r) {
-          acc[r][0] = _mm256_fmadd_ps(_mm256_loadu_ps(w + r * I + i), x0, acc[r][0]);
-          acc[r][1] = _mm256_fmadd_ps(_mm256_loadu_ps(w + r * I + i + 8), x1, acc[r][1]);
+          acc[r][0] = _mm256_fmadd_ps(load8(w + r * I + i), x0, acc[r][0]);
+          acc[r][1] = _mm256_fmadd_ps(load8(w + r * I + i + 8), x1, acc[r][1]);
         }
       }
       for (; i < I; i += 8) {
         const __m256 x0 = _mm256_loadu_ps(x + i);
-        for (int64_t r = 0; r < kRows; ++r) acc[r][0] = _mm256_fmadd_ps(_mm256_loadu_ps(w + r * I + i), x0, acc[r][0]);
+        for (int64_t r = 0; r < kRows; ++r) acc[r][0] = _mm256_fmadd_ps(load8(w + r * I + i), x0, acc[r][0]);
       }
       for (int64_t r = 0; r < kRows; ++r) finish(y_bo + b * O, o + r, hsum8(_mm256_add_ps(acc[r][0], acc[r][1])));
     }
   }
   for (; o < O; ++o) {
-    const float* w = w_oi + o * I;
+    const W* w = w_oi + o * I;
     for (int64_t b = 0; b < B; ++b) {
       const float* x = x_bi + b * I;
       __m256 acc = _mm256_setzero_ps();
-      for (int64_t i = 0; i < I; i += 8) acc = _mm256_fmadd_ps(_mm256_loadu_ps(w + i), _mm256_loadu_ps(x + i), acc);
-      finish(y_bo + b * O, o, hsum8(acc));
-    }
-  }
-}
-
-#define CEC_AVX2_F16C __attribute__((target("avx2,fma,f16c")))
-
-// 8 fp16 bit patterns -> 8 floats (exact).
-CEC_AVX2_F16C inline __m256 widen(const uint16_t* p) {
-  return _mm256_cvtph_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
-}
-
-// linear_f16 on AVX2 + FMA + F16C: fp16 weights widened with vcvtph2ps, fp32 sums (I % 16 == 0).
-CEC_AVX2_F16C void linear_f16_avx2(const uint16_t* w_oi, const float* bias_o,
-                                                               const float* x_bi, float* y_bo, int64_t B, int64_t O,
-                                                               int64_t I, bool accumulate, bool relu) {
-  constexpr int64_t kRows = 4;
-  auto finish = [&](float* y, int64_t o, float v) {
-    if (bias_o) v += bias_o[o];
-    if (accumulate) v += y[o];
-    y[o] = relu ? std::max(v, 0.0f) : v;
-  };
-  int64_t o = 0;
-  for (; o + kRows <= O; o += kRows) {
-    const uint16_t* w = w_oi + o * I;
-    for (int64_t b = 0; b < B; ++b) {
-      const float* x = x_bi + b * I;
-      __m256 acc[kRows][2];
-      for (auto& a : acc) a[0] = a[1] = _mm256_setzero_ps();
-      for (int64_t i = 0; i < I; i += 16) {
-        const __m256 x0 = _mm256_loadu_ps(x + i), x1 = _mm256_loadu_ps(x + i + 8);
-        for (int64_t r = 0; r < kRows; ++r) {
-          acc[r][0] = _mm256_fmadd_ps(widen(w + r * I + i), x0, acc[r][0]);
-          acc[r][1] = _mm256_fmadd_ps(widen(w + r * I + i + 8), x1, acc[r][1]);
-        }
-      }
-      for (int64_t r = 0; r < kRows; ++r) finish(y_bo + b * O, o + r, hsum8(_mm256_add_ps(acc[r][0], acc[r][1])));
-    }
-  }
-  for (; o < O; ++o) {
-    const uint16_t* w = w_oi + o * I;
-    for (int64_t b = 0; b < B; ++b) {
-      const float* x = x_bi + b * I;
-      __m256 acc = _mm256_setzero_ps();
-      for (int64_t i = 0; i < I; i += 8) acc = _mm256_fmadd_ps(widen(w + i), _mm256_loadu_ps(x + i), acc);
+      for (int64_t i = 0; i < I; i += 8) acc = _mm256_fmadd_ps(load8(w + i), _mm256_loadu_ps(x + i), acc);
       finish(y_bo + b * O, o, hsum8(acc));
     }
   }
@@ -502,7 +468,7 @@ bool has_avx512() {
 }
 
 bool fp16_linear_supported() {
-  static const bool ok = cpu_has_avx512() || (cpu_has_avx2() && __builtin_cpu_supports("f16c"));
+  static const bool ok = cpu_has_avx512() || cpu_has_avx2();
   return ok;
 }
 
@@ -521,7 +487,9 @@ bool use_avx2() { return isa_slot().load(std::memory_order_relaxed) == Fp32Isa::
 }  // namespace
 
 bool cpu_has_avx2() {
-  static const bool ok = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  // F16C too (every CPU with AVX2 has it): the AVX2 matrix-vector body is compiled with it.
+  static const bool ok =
+      __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("f16c");
   return ok;
 }
 
@@ -537,7 +505,7 @@ const char* fp32_isa_name(Fp32Isa isa) { return isa == Fp32Isa::avx2 ? "avx2" : 
 void linear_f32(const float* w_oi, const float* bias_o, const float* x_bi, float* y_bo, int64_t B, int64_t O,
                 int64_t I, bool accumulate, bool relu) {
   cec::check(use_avx2() && I % 8 == 0, "linear_f32 needs the AVX2 kernels and I % 8 == 0");
-  linear_f32_avx2(w_oi, bias_o, x_bi, y_bo, B, O, I, accumulate, relu);
+  linear_avx2(w_oi, bias_o, x_bi, y_bo, B, O, I, accumulate, relu);
 }
 
 void linear_f16(const uint16_t* w_oi, const float* bias_o, const float* x_bi, float* y_bo, int64_t B, int64_t O,
@@ -546,7 +514,7 @@ void linear_f16(const uint16_t* w_oi, const float* bias_o, const float* x_bi, fl
   if (cpu_has_avx512())
     linear_f16_avx512(w_oi, bias_o, x_bi, y_bo, B, O, I, accumulate, relu);
   else
-    linear_f16_avx2(w_oi, bias_o, x_bi, y_bo, B, O, I, accumulate, relu);
+    linear_avx2(w_oi, bias_o, x_bi, y_bo, B, O, I, accumulate, relu);
 }
 
 void layer_norm_row(const float* x_d, const float* gamma_d, const float* beta_d, float* y_d, int64_t D, float eps) {

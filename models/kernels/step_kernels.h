@@ -9,8 +9,8 @@ namespace cec::models::kernels {
 // CEC_FAST_KERNELS=1 asked for them (core::fast_kernels_requested).
 bool has_avx512();
 
-// The fp32 bodies in use where the fp16 AVX-512 path is not: avx2 (AVX2 + FMA; the default on a
-// CPU that has them) or portable (CEC_PORTABLE_KERNELS=1, or no AVX2). Both compute the same fp32
+// The fp32 bodies in use where the fp16 AVX-512 path is not: avx2 (AVX2 + FMA + F16C; the default
+// on a CPU that has them) or portable (CEC_PORTABLE_KERNELS=1, or no AVX2). Both compute the same fp32
 // formulas; sums run in another order and exp is a polynomial (relative error < 2e-7), so results
 // agree to rounding, not bit for bit (docs/transformer_xl.md).
 enum class Fp32Isa { portable, avx2 };
