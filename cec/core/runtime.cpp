@@ -65,6 +65,13 @@ void init_runtime(int threads) {
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_TOP_PAD, 256 << 20);
+  // Those settings hold for the main arena only: a thread's own arena grows in 64 MB heaps, so a
+  // block above that is mmapped and unmapped on free whatever the threshold, and page-faults anew
+  // each time. One arena for every thread: the maze runner trains DT in two threads, whose
+  // [16, 4, 600, 600] attention tensors (92 MB) made its updates 5x slower there (0.1 vs 0.5
+  // steps/s on Irreversible Path; docs/benchmarks.md, "Big blocks in worker threads"). Set before any thread allocates;
+  // a MALLOC_ARENA_MAX the user set is kept (glibc has read it already).
+  if (std::getenv("MALLOC_ARENA_MAX") == nullptr) mallopt(M_ARENA_MAX, 1);
   if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
   if (threads <= 0) threads = 1;
   torch::set_num_threads(threads);
