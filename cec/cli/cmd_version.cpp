@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "cec/cli/command.h"
+#include "cec/core/runtime.h"
 #include "cec/core/version.h"
 
 CEC_COMMAND("version", "print the version and the runtime configuration", "cec version",
@@ -14,7 +15,7 @@ CEC_COMMAND("version", "print the version and the runtime configuration", "cec v
                           torch::get_num_threads());
               // The variables cec's re-exec fixes (cec/core/runtime.h), as this process sees them.
               std::printf("runtime:");
-              for (const char* v : {"OMP_WAIT_POLICY", "OPENBLAS_CORETYPE", "ATEN_CPU_CAPABILITY"}) {
+              for (const char* v : {"OMP_WAIT_POLICY", "OPENBLAS_CORETYPE", "ATEN_CPU_CAPABILITY", "ONEDNN_MAX_CPU_ISA"}) {
                 const char* value = std::getenv(v);
                 std::printf(" %s=%s", v, value ? value : "(unset)");
               }
@@ -25,5 +26,8 @@ CEC_COMMAND("version", "print the version and the runtime configuration", "cec v
               const size_t pos = config.find(tag);
               if (pos != std::string::npos)
                 std::printf("ATen CPU kernels: %s\n", config.substr(pos + tag.size(), config.find('\n', pos) - pos - tag.size()).c_str());
+              // oneDNN's (LibTorch's convolutions), as oneDNN reports it ("cpu_isa_avx2").
+              const std::string isa = cec::core::onednn_cpu_isa();
+              if (!isa.empty()) std::printf("oneDNN CPU ISA: %s\n", isa.c_str());
               return 0;
             });

@@ -38,6 +38,14 @@ void use_passive_openmp(char** argv) {
     ::setenv("ATEN_CPU_CAPABILITY", "avx2", 1);
     changed = true;
   }
+  // And oneDNN (LibTorch's convolutions: the symbolic, IMPALA and ResNet encoders) by its own
+  // CPU dispatch: AVX-512 kernels where the CPU has them round differently from the AVX2 ones
+  // (an exported DT's logits moved 1.1e-5 on a Zen 4 EPYC, docs/reliability.md).
+  if (std::getenv("ONEDNN_MAX_CPU_ISA") == nullptr && std::getenv("DNNL_MAX_CPU_ISA") == nullptr &&
+      __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    ::setenv("ONEDNN_MAX_CPU_ISA", "AVX2", 1);
+    changed = true;
+  }
   if (!changed) return;
   ::execv("/proc/self/exe", argv);
   // exec failed (no /proc?): run on with the default policy.
@@ -91,6 +99,17 @@ void set_compute_threads(int threads) {
 }
 
 int compute_threads() { return torch::get_num_threads(); }
+
+std::string onednn_cpu_isa() {
+  // oneDNN's C API, looked up at run time like OpenBLAS's (a LibTorch without oneDNN has neither).
+  using IsaFn = int (*)();
+  using NameFn = const char* (*)(int);
+  const auto isa = reinterpret_cast<IsaFn>(::dlsym(RTLD_DEFAULT, "dnnl_get_effective_cpu_isa"));
+  const auto name = reinterpret_cast<NameFn>(::dlsym(RTLD_DEFAULT, "dnnl_cpu_isa2str"));
+  if (isa == nullptr || name == nullptr) return "";
+  const char* n = name(isa());
+  return n ? n : "";
+}
 
 long long peak_rss_bytes() {
   std::ifstream in("/proc/self/status");

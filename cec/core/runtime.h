@@ -2,6 +2,8 @@
 // glibc allocator thresholds (large fresh tensors otherwise page-fault on every allocation).
 #pragma once
 
+#include <string>
+
 namespace cec::core {
 
 // First thing in main(): LibTorch's OpenMP threads spin-wait between parallel regions by default,
@@ -12,7 +14,9 @@ namespace cec::core {
 // The same re-exec fixes OpenBLAS's kernels (read at load time too): OPENBLAS_CORETYPE=Haswell
 // (AVX2 + FMA) unless set, so that machines of one kind whose CPUs differ in AVX-512 (AMD Zen 3 vs
 // Zen 4) run the same matrix kernels and round alike (docs/reliability.md, determinism); and
-// LibTorch's ATen kernels likewise: ATEN_CPU_CAPABILITY=avx2 unless set (`cec version` prints it).
+// LibTorch's ATen kernels likewise: ATEN_CPU_CAPABILITY=avx2 unless set, and oneDNN's (LibTorch's
+// convolutions): ONEDNN_MAX_CPU_ISA=AVX2 unless it or DNNL_MAX_CPU_ISA is set (`cec version`
+// prints them).
 void use_passive_openmp(char** argv);
 
 // Whether the AVX-512 fp16 fast path of TransformerXL::step may be used: only with
@@ -33,6 +37,10 @@ void init_runtime(int threads);
 // 10x slower than one after the other (measured: 0.35 vs about 3.5 steps/s, docs/quickstart.md).
 void set_compute_threads(int threads);
 int compute_threads();
+
+// The CPU ISA oneDNN dispatches to in this process ("cpu_isa_avx2", "cpu_isa_avx512_core_bf16",
+// ...), or "" when LibTorch has no oneDNN.
+std::string onednn_cpu_isa();
 
 // Peak resident set size of this process in bytes (from /proc/self/status VmHWM).
 long long peak_rss_bytes();

@@ -1,6 +1,6 @@
-// The runtime environment `cec` re-executes itself with: OpenBLAS's kernels fixed to Haswell's
-// (AVX2 + FMA) unless the user chose, so that CPUs of one machine kind that differ in AVX-512 run
-// the same matrix kernels (docs/reliability.md).
+// The runtime environment `cec` re-executes itself with: OpenBLAS's, ATen's and oneDNN's kernels
+// fixed to AVX2 + FMA ones unless the user chose, so that CPUs of one machine kind that differ in
+// AVX-512 run the same kernels (docs/reliability.md).
 #include <catch2/catch.hpp>
 
 #include "cli_run.h"
@@ -34,4 +34,24 @@ TEST_CASE("cec runs LibTorch's ATen with the AVX2 kernels unless ATEN_CPU_CAPABI
   const auto chosen = cec::test::shell("ATEN_CPU_CAPABILITY=default " + std::string(CEC_BINARY_DIR) + "/cec version");
   REQUIRE(chosen.code == 0);
   CHECK_THAT(chosen.output, Catch::Contains("ATEN_CPU_CAPABILITY=default") && Catch::Contains("ATen CPU kernels: NO AVX"));
+}
+
+TEST_CASE("cec runs oneDNN (LibTorch's convolutions) with its AVX2 kernels unless ONEDNN_MAX_CPU_ISA is set", "[cli]") {
+  // oneDNN's own report (dnnl_get_effective_cpu_isa), printed by `cec version`. On a CPU with
+  // AVX-512 the unpinned default is an AVX-512 ISA, which rounds differently.
+  const auto fixed = cec::test::shell(std::string(CEC_BINARY_DIR) + "/cec version");
+  REQUIRE(fixed.code == 0);
+  if (fixed.output.find("oneDNN CPU ISA: ") == std::string::npos) {
+    WARN("this LibTorch has no oneDNN: nothing to check");
+    return;
+  }
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) {
+    WARN("this CPU has no AVX2 + FMA: the default is oneDNN's own choice");
+    return;
+  }
+  CHECK_THAT(fixed.output, Catch::Contains("ONEDNN_MAX_CPU_ISA=AVX2") && Catch::Contains("oneDNN CPU ISA: cpu_isa_avx2\n"));
+  // The user's choice is kept.
+  const auto chosen = cec::test::shell("ONEDNN_MAX_CPU_ISA=SSE41 " + std::string(CEC_BINARY_DIR) + "/cec version");
+  REQUIRE(chosen.code == 0);
+  CHECK_THAT(chosen.output, Catch::Contains("ONEDNN_MAX_CPU_ISA=SSE41") && Catch::Contains("oneDNN CPU ISA: cpu_isa_sse41"));
 }
