@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 namespace cec::core {
 
@@ -39,11 +40,19 @@ JsonLine& JsonLine::add(const std::string& key, const std::string& value) {
 
 JsonLine& JsonLine::add(const std::string& key, bool value) { return add_raw(key, value ? "true" : "false"); }
 
-JsonLine& JsonLine::add(const std::string& key, double value) {
-  if (!std::isfinite(value)) return add_raw(key, "null");
+std::string json_number(double value) {
+  if (!std::isfinite(value)) return "null";
+  // The fewest significant digits (6 at least) that read back as the same double: a summary read
+  // by `cec report` must give the digits the writer printed (0.0175 written as "0.0175" reads back
+  // 1.75e-2 + 1.7e-18 and prints 1.8 where the evaluation printed 1.7).
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", value);
-  return add_raw(key, buf);
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, value);
+    if (std::strtod(buf, nullptr) == value) break;
+  }
+  return buf;
 }
+
+JsonLine& JsonLine::add(const std::string& key, double value) { return add_raw(key, json_number(value)); }
 
 }  // namespace cec::core

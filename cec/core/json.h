@@ -25,5 +25,8 @@ class JsonLine {
 };
 
 std::string json_escape(const std::string& s);
+// A double as JSON: the shortest %g form (6 significant digits at least) that reads back as the
+// same double; "null" for NaN and infinities.
+std::string json_number(double value);
 
 }  // namespace cec::core

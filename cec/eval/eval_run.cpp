@@ -152,8 +152,8 @@ MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const 
   const std::string task = config.suite == "manip" ? config.manip.task : config.env.task;
   std::string scores = "[", plain = "[";
   for (size_t i = 0; i < result.run_scores.size(); ++i) {
-    scores += (i ? ", " : "") + std::to_string(result.run_scores[i]);
-    plain += (i ? ", " : "") + std::to_string(result.run_plain[i]);
+    scores += (i ? ", " : "") + core::json_number(result.run_scores[i]);
+    plain += (i ? ", " : "") + core::json_number(result.run_plain[i]);
   }
   scores += "]", plain += "]";
   core::JsonLine summary;
