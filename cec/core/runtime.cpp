@@ -29,23 +29,21 @@ void use_passive_openmp(char** argv) {
     ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
     changed = true;
   }
-  if (std::getenv("OPENBLAS_CORETYPE") == nullptr && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-    ::setenv("OPENBLAS_CORETYPE", "Haswell", 1);
+  // The kernels of OpenBLAS, ATen and oneDNN, each picked per CPU at load time, fixed to AVX2 +
+  // FMA ones where the CPU has them, unless the user set the variable (or oneDNN's older name).
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  auto pin = [&](const char* var, const char* value, const char* alias) {
+    if (!avx2 || std::getenv(var) != nullptr || (alias != nullptr && std::getenv(alias) != nullptr)) return;
+    ::setenv(var, value, 1);
     changed = true;
-  }
-  // LibTorch's ATen picks its CPU kernels the same way (AVX2 or AVX-512): AVX2 unless set.
-  if (std::getenv("ATEN_CPU_CAPABILITY") == nullptr && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-    ::setenv("ATEN_CPU_CAPABILITY", "avx2", 1);
-    changed = true;
-  }
+  };
+  pin("OPENBLAS_CORETYPE", "Haswell", nullptr);
+  // LibTorch's ATen picks its CPU kernels the same way (AVX2 or AVX-512).
+  pin("ATEN_CPU_CAPABILITY", "avx2", nullptr);
   // And oneDNN (LibTorch's convolutions: the symbolic, IMPALA and ResNet encoders) by its own
   // CPU dispatch: AVX-512 kernels where the CPU has them round differently from the AVX2 ones
   // (an exported DT's logits moved 1.1e-5 on a Zen 4 EPYC, docs/reliability.md).
-  if (std::getenv("ONEDNN_MAX_CPU_ISA") == nullptr && std::getenv("DNNL_MAX_CPU_ISA") == nullptr &&
-      __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-    ::setenv("ONEDNN_MAX_CPU_ISA", "AVX2", 1);
-    changed = true;
-  }
+  pin("ONEDNN_MAX_CPU_ISA", "AVX2", "DNNL_MAX_CPU_ISA");
   if (!changed) return;
   ::execv("/proc/self/exe", argv);
   // exec failed (no /proc?): run on with the default policy.
