@@ -13,10 +13,7 @@ maze_experiment goal_maze "$METHODS" main_evaluation=false \
   "generalisation=[{setting: Goal Maze (obstructed), task: obstructed_goal_maze}, {setting: Goal Maze (action repeat 2), action_repeat: $AR}]"
 maze_experiment watermaze "$METHODS" main_evaluation=false \
   "generalisation=[{setting: Watermaze (action repeat 2), action_repeat: $AR}]"
-# AT is not trained on Irreversible Path at the cpu scale (its cost: irreversible_path_cpu.yaml).
-IP_METHODS=$METHODS
-[ "$SCALE" = cpu ] && IP_METHODS="methods=[td_fixed,lp,dt_md,dt_sd,bc_expert,rl_oracle,curriculum_rl_oracle]"
-maze_experiment irreversible_path "$IP_METHODS" main_evaluation=false \
+maze_experiment irreversible_path "$METHODS" main_evaluation=false \
   "generalisation=[{setting: Irreversible Path (difficulty 1.0), test_difficulty: 1.0}, {setting: Irreversible Path (action repeat 2), action_repeat: $AR}]"
 report generalisation "$OUT"/maze/goal_maze/eval_goal_maze_obstructed_* "$OUT"/maze/*/eval_*_action_repeat_2_* \
   "$OUT"/maze/irreversible_path/eval_irreversible_path_difficulty_1_0_*

@@ -7,7 +7,7 @@
 DESCRIPTION="Main results (paper Fig. 3 / Table A.5) on the re-created maze tasks."
 source "$(dirname "$0")/lib.sh"
 parse_args "$@"
-# The methods are each task's config's (methods: [all], but for AT on Irreversible Path at the cpu
-# scale, see irreversible_path_cpu.yaml); a row a task does not train is left empty in the table.
+# The methods are each task's config's (methods: [all]); a row a task does not train is left empty
+# in the table.
 for task in "${MAZE_TASKS[@]}"; do maze_experiment "$task"; done
 report main $(maze_evals "${MAIN_KEYS[@]}")

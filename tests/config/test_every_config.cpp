@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "cec/baselines/rc/at.h"
 #include "cec/config/train_config_file.h"
 #include "cec/config/yaml_bind.h"
 #include "cec/eval/eval_run.h"
@@ -114,19 +115,30 @@ TEST_CASE("the reproduction scripts' experiment configs pass the runner's --chec
     // From the checkout's parent folder: the dt/at configs they name are relative to the file.
     const auto r = test::cec_cli("quickstart " + path.string() + " --check");
     CHECK(r.code == 0);
-    CHECK_THAT(r.output, Catch::Contains("valid.") && Catch::Contains("dt_md"));
-    // Every method, but AT on Irreversible Path at the cpu scale (its cost, the config says why).
-    if (path.filename() == "irreversible_path_cpu.yaml") CHECK_THAT(r.output, !Catch::Contains("at_sd"));
-    else CHECK_THAT(r.output, Catch::Contains("at_sd"));
+    CHECK_THAT(r.output, Catch::Contains("valid.") && Catch::Contains("dt_md") && Catch::Contains("at_sd"));
   }
   CHECK(counted == 6);  // three tasks x cpu, paper
   // DT's and AT's sequence capacity follows the task's horizon (Watermaze 100 steps: DT 3 x 100
-  // tokens; Irreversible Path 200: AT 5 x 200 x 4 episodes), not the Goal Maze config they share;
-  // before, Watermaze's DT stopped after an hour of source agents and CEC training.
+  // tokens; Irreversible Path 200: AT 5 x 200 x 3 episodes, its own config's chains of 1-3), not the
+  // Goal Maze config; before, Watermaze's DT stopped after an hour of source agents and CEC training.
   const auto water = test::cec_cli("quickstart scripts/reproduce/maze/watermaze_cpu.yaml --check");
   CHECK_THAT(water.output, Catch::Contains("dt_md: n_positions 256 -> 300, max_ep_len 64 -> 100"));
-  const auto ip = test::cec_cli("quickstart scripts/reproduce/maze/irreversible_path_cpu.yaml --check methods=[at_md]");
+  const auto ip = test::cec_cli(
+      "quickstart scripts/reproduce/maze/irreversible_path_cpu.yaml --check methods=[at_md] "
+      "at_config=scripts/configs/train_at_goal_maze_md.yaml");
   CHECK_THAT(ip.output, Catch::Contains("at_md: n_positions 1280 -> 4000, max_ep_len 256 -> 800"));
+  // Irreversible Path's own AT config has the release's settings for the task (chains of 1-3,
+  // batch 1, 2 test episodes as context) and the capacity its horizon needs, raised by nothing.
+  const auto ip_at = config::load_baseline_config(
+      (kSource / "scripts/configs/train_at_irreversible_path_md.yaml").string(), {});
+  const auto release = baselines::rc::AtOptions::irreversible_path();
+  CHECK(ip_at.at.batch_size == release.batch_size);
+  CHECK(ip_at.at.chain.episodes_min == release.chain.episodes_min);
+  CHECK(ip_at.at.chain.episodes_max == release.chain.episodes_max);
+  CHECK(ip_at.at.eval_context_episodes == release.eval_context_episodes);
+  const auto ip_own = test::cec_cli("quickstart scripts/reproduce/maze/irreversible_path_cpu.yaml --check methods=[at_md]");
+  CHECK(ip_own.code == 0);
+  CHECK_THAT(ip_own.output, !Catch::Contains("at_md: n_positions"));
   // The embedded defaults are the main job's seven rows.
   const auto r = test::cec_cli("quickstart --check");
   CHECK(r.code == 0);

@@ -10,10 +10,9 @@ test_difficulty: 0.9
 train_levels: [0.1, 0.3, 0.5, 0.7]
 eval:
   sequencing: {fixed_episodes: 2, auto_successes: 2}
-# Every method but AT: AT reads chains of up to 4 episodes, 4000 tokens at this horizon (twice
-# Watermaze's 2000, where its two trainings ran at 0.2 steps/s each, about 2.8 h for 2000 steps);
-# with attention quadratic in the chain that is beyond a few hours on 2 cores. The paper scale
-# (irreversible_path_paper.yaml) and the smoke scale train it.
-methods: [td_auto, td_fixed, lp, dt_md, dt_sd, bc_expert, rl_oracle, curriculum_rl_oracle, td_no_cross, lp_no_cross]
+# Every method. AT with the release's Irreversible Path settings (chains of 1-3 episodes, batch 1,
+# a test cache of 2 episodes: train_at_irreversible_path_md.yaml); with Goal Maze's (1-4, batch 2)
+# its chains of up to 4000 tokens at this horizon measured 0.2 steps/s (SD), about 2.8 h.
+methods: [all]
 dt_config: ../../configs/train_dt_goal_maze_md.yaml
-at_config: ../../configs/train_at_goal_maze_md.yaml
+at_config: ../../configs/train_at_irreversible_path_md.yaml

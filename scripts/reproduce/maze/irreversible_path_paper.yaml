@@ -47,4 +47,4 @@ eval:
   sequencing: {test_episodes: 50, fixed_episodes: 2, auto_successes: 2}
 methods: [all]
 dt_config: ../../configs/train_dt_goal_maze_md.yaml
-at_config: ../../configs/train_at_goal_maze_md.yaml
+at_config: ../../configs/train_at_irreversible_path_md.yaml
