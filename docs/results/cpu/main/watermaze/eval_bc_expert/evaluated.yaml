@@ -1,0 +1,49 @@
+eval:
+  name: eval_bc_expert
+  runs_dir: runs/reproduce/cpu/maze/watermaze
+  policy: cec
+  reset_each_episode: true
+  label: BC w/ expert data
+  setting: ""
+  greedy: true
+  gmm_eval: low_noise
+  suite: maze
+  env:
+    task: watermaze
+    difficulty: 580
+    observation: symbolic
+    height: 72
+    width: 96
+    symbolic_size: 9
+    horizon: 100
+    action_repeat: 3
+    reward_shaping: false
+  manip:
+    task: lift
+    horizon: 500
+    cameras: false
+    image_size: 84
+    control_freq: 20
+  eval:
+    runs: 20
+    batch: 20
+    threads: 2
+    seed: 12345
+    sequencing:
+      mode: none
+      levels:
+        []
+      test_difficulty: 580
+      test_episodes: 20
+      fixed_episodes: 3
+      auto_successes: 3
+      auto_cap: 100
+  checkpoints: newest
+  video: ""
+  video_size: 256
+  video_episodes: 3
+  video_fps: 20
+  tensorboard: true
+policy_file: runs/reproduce/cpu/maze/watermaze/bc_expert/checkpoints/step_00000400.pt
+policy_bytes: 5733240
+policy_mtime_ns: -4639599369665390377
