@@ -5,6 +5,10 @@
 # (the quickstart's 64 / 2 layers / 4 heads, symbolic encoder 16/32; AdamW 5e-4, warm-up, cosine,
 # clip 0.5, 2,000 steps). The reproduction scripts' Irreversible Path runs take AT from here
 # (scripts/reproduce/maze/irreversible_path_*.yaml: at_config), for MD and SD alike.
+# Sequence capacity (max_ep_len, n_positions) for 3 episodes of the reproduction scripts' 200-step
+# horizon, as measured there (docs/reproducing.md); episodes at the task's default horizon (600
+# steps, what ppo_irreversible_path_curriculum_cpu.yaml records) need at.model.max_ep_len=1800
+# at.model.n_positions=9000 (training stops naming the key otherwise).
 # Data: curricula/td_irreversible_path.yaml (its header says how to collect it); paths here are
 # relative to this file.
 #   cec train scripts/configs/train_at_irreversible_path_md.yaml
