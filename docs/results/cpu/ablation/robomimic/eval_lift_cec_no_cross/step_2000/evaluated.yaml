@@ -1,0 +1,49 @@
+eval:
+  name: eval_lift_cec_no_cross
+  runs_dir: runs/reproduce/cpu/robomimic
+  policy: cec
+  reset_each_episode: true
+  label: Ours w/o cross-episodic attention
+  setting: ""
+  greedy: true
+  gmm_eval: low_noise
+  suite: manip
+  env:
+    task: goal_maze
+    difficulty: -1
+    observation: rgb
+    height: 72
+    width: 96
+    symbolic_size: 9
+    horizon: 0
+    action_repeat: 1
+    reward_shaping: false
+  manip:
+    task: lift
+    horizon: 500
+    cameras: false
+    image_size: 84
+    control_freq: 20
+  eval:
+    runs: 5
+    batch: 5
+    threads: 1
+    seed: 12345
+    sequencing:
+      mode: none
+      levels:
+        []
+      test_difficulty: -1
+      test_episodes: 10
+      fixed_episodes: 3
+      auto_successes: 3
+      auto_cap: 100
+  checkpoints: all
+  video: ""
+  video_size: 256
+  video_episodes: 3
+  video_fps: 20
+  tensorboard: true
+policy_file: runs/reproduce/cpu/robomimic/lift_cec_no_cross/checkpoints/step_00002000.pt
+policy_bytes: 55259328
+policy_mtime_ns: -4639592059209390377
