@@ -3,7 +3,6 @@
 // (JSON is also valid YAML flow syntax, so the text pastes into a `policy:` block or a method's
 // section of a baseline config).
 #pragma once
-#include <cstdio>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -42,12 +41,8 @@ struct is_vector : std::false_type {};
 template <class T, class A>
 struct is_vector<std::vector<T, A>> : std::true_type {};
 
-inline std::string number(double v) {
-  if (v != v || v - v != 0) return "null";  // NaN / infinite: JSON has no such numbers
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
-}
+// NaN / infinite as null (JSON has no such numbers), else the shortest form that reads back exactly.
+inline std::string number(double v) { return core::json_number(v); }
 
 template <class T>
 std::string to_json(const T& value) {
