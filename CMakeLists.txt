@@ -66,7 +66,7 @@ cec_library(cec_models   models      cec_core)
 cec_library(cec_envs     envs        cec_core ${OpenCV_LIBS} Eigen3::Eigen ${MUJOCO_LIB} ${OSMESA_LIB}
             INCLUDES ${MUJOCO_INCLUDE} ${OpenCV_INCLUDE_DIRS})
 cec_library(cec_curricula curricula  cec_io)
-cec_library(cec_data     cec/data    cec_curricula cec_io)
+cec_library(cec_data     cec/data    cec_curricula cec_io nlohmann_json::nlohmann_json)
 cec_library(cec_train    cec/train   cec_models cec_data cec_dist)
 cec_library(cec_rl       cec/rl      cec_models cec_envs cec_io cec_train)
 cec_library(cec_eval     cec/eval    cec_models cec_envs cec_train cec_data cec_rl nlohmann_json::nlohmann_json)

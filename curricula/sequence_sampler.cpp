@@ -33,20 +33,29 @@ std::pair<int64_t, int64_t> SequenceSampler::c_range(int level) const {
 }
 
 std::vector<PlannedEpisode> SequenceSampler::sample(core::Rng& rng) const {
+  return sample_with([&rng](int64_t lo, int64_t hi) { return rng.uniform_int(lo, hi); });
+}
+
+std::vector<PlannedEpisode> SequenceSampler::sample_with(const std::function<int64_t(int64_t, int64_t)>& draw) const {
   std::vector<PlannedEpisode> plan;
-  const int64_t shared = options_.shared_c ? rng.uniform_int(options_.c_min, shared_hi_) : 0;
+  auto checked = [&](int64_t lo, int64_t hi) {
+    const int64_t v = draw(lo, hi);
+    check(v >= lo && v <= hi, "SequenceSampler: a draw outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+  };
+  const int64_t shared = options_.shared_c ? checked(options_.c_min, shared_hi_) : 0;
   for (int l = 0; l < num_levels(); ++l) {
     const auto [lo, hi] = c_range(l);
-    const int64_t c = options_.shared_c ? shared : rng.uniform_int(lo, hi);
+    const int64_t c = options_.shared_c ? shared : checked(lo, hi);
     const int64_t n = sizes_[l];
     if (options_.consecutive) {
-      const int64_t start = rng.uniform_int(0, n - c);
-      for (int64_t i = 0; i < c; ++i) plan.push_back({l, start + i});
+      const int64_t start = checked(0, options_.clip_at_end ? n - 1 : n - c);
+      for (int64_t i = start; i < std::min(n, start + c); ++i) plan.push_back({l, i});
     } else {
       // Partial Fisher-Yates: the first c entries are a uniform c-subset; sorted to keep level order.
       std::vector<int64_t> idx(n);
       std::iota(idx.begin(), idx.end(), 0);
-      for (int64_t i = 0; i < c; ++i) std::swap(idx[i], idx[rng.uniform_int(i, n - 1)]);
+      for (int64_t i = 0; i < c; ++i) std::swap(idx[i], idx[checked(i, n - 1)]);
       std::sort(idx.begin(), idx.begin() + c);
       for (int64_t i = 0; i < c; ++i) plan.push_back({l, idx[i]});
     }

@@ -3,6 +3,7 @@
 // episode of which level), so the plan is cheap, exact and independent of any file.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,6 +22,11 @@ struct SamplerOptions {
   // false: C distinct episodes drawn at random, kept in level order; true: C consecutive episodes
   // of the level from a random start.
   bool consecutive = false;
+  // Consecutive picks only. false: the start is uniform over [0, |level| - C], so all C episodes
+  // fit (the release's maze datasets); true: the start is uniform over the whole level and the
+  // window is cut at the level's end, so a window near the end holds fewer than C episodes (the
+  // release's RoboMimic dataset).
+  bool clip_at_end = false;
 };
 
 struct PlannedEpisode {
@@ -36,6 +42,11 @@ class SequenceSampler {
                   const std::string& where);
   // The episodes of one sequence, level by level. All randomness comes from `rng`.
   std::vector<PlannedEpisode> sample(core::Rng& rng) const;
+  // The same plan from any source of integers: draw(lo, hi) returns an integer in [lo, hi]. The
+  // draws come in this order: the shared C (shared_c), then per level its C (unless shared), then
+  // its start (consecutive) or its partial Fisher-Yates swaps (random picks, C draws). sample()
+  // is sample_with(uniform_int of the rng); tests script the draws to check hand-made plans.
+  std::vector<PlannedEpisode> sample_with(const std::function<int64_t(int64_t, int64_t)>& draw) const;
   // The inclusive range C is drawn from for `level` (for shared C: the same for all levels).
   std::pair<int64_t, int64_t> c_range(int level) const;
   const SamplerOptions& options() const { return options_; }

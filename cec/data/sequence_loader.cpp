@@ -26,6 +26,9 @@ const LoaderOptions& checked(const LoaderOptions& o, const std::string& where) {
   require_at_least(where, "loader.threads", o.threads, 0);
   require_at_least(where, "loader.cache_bytes", o.cache_bytes, 0);
   require_at_least(where, "loader.prefetch", o.prefetch, 1);
+  if (o.clip_at_end && !o.consecutive)
+    fail_input(where, "loader.clip_at_end", "consecutive: true (clip_at_end cuts consecutive windows)",
+               "consecutive: false");
   return o;
 }
 
@@ -232,6 +235,10 @@ Loaders make_loaders(const DataOptions& options, const std::string& where) {
   vo.threads = 0;
   vo.row_begin = vo.row_end = 0;  // rank 0 validates on whole batches
   vo.seed = options.loader.seed + 1000003;  // other sequences than the training stream's
+  // A level's held-out part may be smaller than the training sequences' C (the learning-progress
+  // layout takes 9 episodes of one level): validation sequences then hold the whole part.
+  for (int64_t size : held.level_sizes()) vo.c_min = std::min(vo.c_min, std::max<int64_t>(1, size));
+  vo.c_max = std::max(vo.c_max, vo.c_min);
   out.validation = std::make_unique<SequenceLoader>(std::move(held), vo, where + " (validation episodes)");
   return out;
 }

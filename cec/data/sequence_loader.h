@@ -27,6 +27,7 @@ struct LoaderOptions {
   int64_t c_max = 5;
   bool shared_c = false;       // one C per sequence for all levels (release) instead of per level (paper)
   bool consecutive = false;    // C consecutive episodes of a level instead of C random ones
+  bool clip_at_end = false;    // consecutive: start anywhere in the level, window cut at its end
   int64_t seed = 0;
   int64_t threads = 2;         // worker threads; 0: build each batch in next() on the caller's thread
   int64_t cache_bytes = int64_t(1) << 30;  // bound of the loaded-episode cache
@@ -50,6 +51,7 @@ struct LoaderOptions {
     v("c_max", c_max);
     v("shared_c", shared_c);
     v("consecutive", consecutive);
+    v("clip_at_end", clip_at_end);
     v("seed", seed);
     v("threads", threads);
     v("cache_bytes", cache_bytes);
@@ -58,7 +60,7 @@ struct LoaderOptions {
     v("hwc_keys", hwc_keys);
     v("holdout", holdout);
   }
-  curricula::SamplerOptions sampler() const { return {c_min, c_max, shared_c, consecutive}; }
+  curricula::SamplerOptions sampler() const { return {c_min, c_max, shared_c, consecutive, clip_at_end}; }
 };
 
 class SequenceLoader : public BatchSource {

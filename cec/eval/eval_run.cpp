@@ -178,6 +178,7 @@ MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const 
       .add("policy_steps", result.steps)
       .add("seconds", result.seconds)
       .add("steps_per_s", result.seconds > 0 ? result.steps / result.seconds : 0.0);
+  if (config.training_seed >= 0) summary.add("training_seed", config.training_seed);
   if (!config.video.empty()) summary.add("video", config.video);
   if (group) summary.add("ranks", group->world_size());
   if (lead) core::atomic_write_text(out_dir + "/summary.json", summary.str() + "\n");

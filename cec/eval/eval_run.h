@@ -24,6 +24,10 @@ struct EvalConfig {
   // The table column this evaluation belongs to (`cec report`, docs/evaluation.md), for example
   // "Goal Maze (obstructed)"; empty = the task's display name (task_display_name).
   std::string setting;
+  // The training seed (replicate) the evaluated policy belongs to, >= 0: written to summary.json
+  // as "training_seed", so that `cec report` averages one row's seeds with an interval over them
+  // instead of refusing two summaries for one cell; -1: none (not written).
+  int64_t training_seed = -1;
   // true: argmax actions for CEC, baselines and RL oracles alike (the release's evaluation, used by
   // every table); false: actions sampled from each policy, as the PPO agents acted while recording.
   bool greedy = true;
@@ -59,6 +63,7 @@ struct EvalConfig {
     v("reset_each_episode", reset_each_episode);
     v("label", label);
     v("setting", setting);
+    v("training_seed", training_seed);
     v("greedy", greedy);
     v("gmm_eval", gmm_eval);
     v("suite", suite);

@@ -8,6 +8,7 @@
 #include <regex>
 
 #include "cec/core/error.h"
+#include "cec/eval/seed_stats.h"
 
 namespace cec::eval {
 
@@ -127,16 +128,35 @@ ResultTable build_table(const std::vector<Summary>& summaries, const std::string
         if (pr >= 0 && !p->numbers.empty()) cell.paper = p->numbers[pr][pc];  // context rows: figure only
       }
   std::vector<TableCell> reference(t.columns.size());  // context: the reference row's cells
+  std::map<const TableCell*, std::vector<const Summary*>> members;  // the summaries of each cell
   for (const auto& s : summaries) {
     const int c = index_of(t.columns, s.setting);
     const bool is_reference = context && s.method == p->reference_row;
     TableCell& cell = is_reference ? reference[c] : t.cells[index_of(t.rows, s.method)][c];
-    if (cell.present)
-      fail_input(s.file, "method, setting", "one summary per (row, column) of the table",
-                 "a second summary for ('" + s.method + "', '" + s.setting + "'); the first is " + cell.file);
+    auto& in_cell = members[&cell];
+    for (const Summary* other : in_cell)
+      if (s.training_seed < 0 || other->training_seed < 0 || other->training_seed == s.training_seed)
+        fail_input(s.file, "method, setting",
+                   "one summary per (row, column) of the table, or one per training seed (distinct training_seed)",
+                   "a second summary for ('" + s.method + "', '" + s.setting + "')" +
+                       (s.training_seed >= 0 ? " of training seed " + std::to_string(s.training_seed) : "") +
+                       "; the first is " + other->file);
+    in_cell.push_back(&s);
     const bool in_paper = cell.in_paper;
     const PaperNumber number = cell.paper;
-    cell = cell_of(s);
+    if (in_cell.size() == 1) {
+      cell = cell_of(s);
+    } else {
+      std::vector<double> scores;
+      for (const Summary* m : in_cell) scores.push_back(m->score.mean);
+      const SeedInterval over = interval_over_seeds(scores);
+      cell.seeds = over.n;
+      cell.score = {over.mean, over.half_width()};
+      cell.lo = over.lo;
+      cell.hi = over.hi;
+      cell.runs = std::min(cell.runs, s.runs);
+      cell.file += ", " + s.file;
+    }
     cell.in_paper = in_paper;
     cell.paper = number;
   }
@@ -207,6 +227,12 @@ std::string table_markdown(const ResultTable& t) {
       "Cells: the paper's rule, mean ± std over runs (sliding-window maximum for the in-context methods, plain "
       "success for oracles, baselines and RoboMimic (Lift, Can)); " +
       std::to_string(t.summaries.size()) + " summaries of " + runs + " runs each.\n";
+  bool seeded = false;
+  for (const auto& row : t.cells)
+    for (const auto& cell : row) seeded = seeded || cell.seeds >= 2;
+  if (seeded)
+    out += "A cell with \"(N seeds)\": the mean over N training seeds of each seed's score (the mean over its runs) "
+           "and the 95% Student-t interval over seeds [low, high].\n";
   if (t.relative)
     out += "Values relative to the row '" + t.reference_row +
            "' of the same column (ratio of means), the absolute score % in parentheses.\n";
@@ -231,7 +257,10 @@ std::string table_markdown(const ResultTable& t) {
       const bool average = static_cast<int>(c) == t.average_column;
       std::string text = kDash;
       if (cell.present) {
-        const std::string absolute = average ? pct(cell.score.mean) : pct_std(cell.score);
+        std::string absolute = average ? pct(cell.score.mean) : pct_std(cell.score);
+        if (!average && cell.seeds >= 2)
+          absolute = pct(cell.score.mean) + " [" + pct(cell.lo) + ", " + pct(cell.hi) + "] (" +
+                     std::to_string(cell.seeds) + " seeds)";
         if (!t.relative)
           text = absolute;
         else

@@ -18,6 +18,11 @@ struct TableCell {
   std::string rule;      // "window" or "plain" (not set in the Average column)
   int runs = 0;
   std::string file;  // the summary it came from (not set in the Average column)
+  // Summaries of several training seeds (distinct "training_seed"): score.mean is the mean over
+  // seeds of each seed's score, [lo, hi] its 95% t-interval over seeds (cec/eval/seed_stats.h) and
+  // score.std its half width; seeds = 0 for a cell of one summary (mean ± std over its runs).
+  int seeds = 0;
+  double lo = 0, hi = 0;
   // Relative tables: the ratio of score.mean to the reference's mean in the same column (its std:
   // score.std over the reference's mean); false when the reference's mean is 0.
   bool relative_ok = false;
@@ -40,7 +45,8 @@ struct ResultTable {
   std::vector<Summary> summaries;  // the inputs, in order
 };
 
-// Merges summaries (in input order) into a table. paper empty: rows and columns in the order first
+// Merges summaries (in input order) into a table. One cell holds one summary, or one summary per
+// training seed (each with a distinct "training_seed"), averaged over seeds with an interval. paper empty: rows and columns in the order first
 // seen, an "Average" column when there is more than one column. paper = a name of paper_tables():
 // the paper's rows and columns in its order, ours not in it appended (extra_row / extra_column).
 // Input errors: an unknown table (listing the names), two summaries for one (row, column) (naming

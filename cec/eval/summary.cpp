@@ -198,6 +198,11 @@ Summary read_summary(const std::string& path) {
   s.source = f.find("source") ? f.str("source", false) : "";
   s.window = f.find("success_mean") ? f.mean_std("success", "") : s.score;
   if (f.find("plain_success_mean")) s.plain = f.mean_std("plain_success", "");
+  if (const JsonValue* seed = f.find("training_seed")) {
+    const double v = f.num("training_seed", 0, 1e15, "an integer >= 0");
+    if (v != std::floor(v)) fail_input(path, "training_seed", "an integer >= 0", describe(*seed));
+    s.training_seed = static_cast<int64_t>(v);
+  }
   return s;
 }
 

@@ -46,6 +46,9 @@ struct Summary {
   // Both scores as stored ("success_*" and "plain_success_*"); plain.mean < 0 when an older
   // summary has no plain success.
   MeanStd window, plain{-1, 0};
+  // "training_seed": the replicate the evaluated policy belongs to (the experiment runner's seeds);
+  // -1 when the summary has none. cec report averages one cell's summaries over distinct seeds.
+  int64_t training_seed = -1;
 
   // The table row run_evaluation returned when it wrote this summary (a reused evaluation).
   MethodResult result() const;

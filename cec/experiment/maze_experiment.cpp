@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <future>
 #include <map>
 #include <mutex>
 
@@ -21,7 +20,9 @@
 #include "cec/core/fs.h"
 #include "cec/core/progress.h"
 #include "cec/core/runtime.h"
+#include "cec/core/thread_pool.h"
 #include "cec/eval/eval_run.h"
+#include "cec/eval/seed_stats.h"
 #include "cec/eval/summary.h"
 #include "cec/experiment/evaluation_reuse.h"
 #include "cec/experiment/policy_loading.h"
@@ -44,7 +45,9 @@ const std::vector<MethodInfo>& method_infos() {
       {"rl_oracle", "RL oracle"},
       {"curriculum_rl_oracle", "Curriculum RL oracle"},
       {"td_no_cross", "Ours (TD) w/o cross-episodic attention", true, false},
+      {"td_no_cross_kept", "Ours (TD) w/o cross-episodic attention, memory kept", true, false},
       {"lp_no_cross", "Ours (LP) w/o cross-episodic attention", true, false},
+      {"lp_no_cross_kept", "Ours (LP) w/o cross-episodic attention, memory kept", true, false},
       {"td_fixed_wiped", "Ours (TD, fixed), memory wiped at every episode start (diagnostic)", false, false},
       {"lp_wiped", "Ours (LP), memory wiped at every episode start (diagnostic)", false, false},
   };
@@ -86,8 +89,10 @@ MazeExperimentConfig::MazeExperimentConfig() {
   eval.runs = 20;
   eval.batch = 20;
   eval.threads = 2;
-  eval.sequencing.test_episodes = 20;
+  eval.sequencing.test_episodes = 100;  // the paper's run length (window 25)
 }
+
+int64_t replicate_seed(int64_t configured, int64_t seed) { return configured + 1000 * seed; }
 
 namespace {
 
@@ -130,15 +135,19 @@ std::vector<std::string> obs_keys_of(const models::CecPolicyOptions& policy) {
 // The CEC run `name` of the experiment. context_len > 0 replaces the policy's context (memory twice
 // as long, training chunks as long).
 train::TrainConfig cec_config(const MazeExperimentConfig& qs, const std::string& name,
-                              const curricula::CurriculumSpec& curriculum, int64_t c_max, bool cross_episodic,
-                              int64_t context_len) {
+                              const curricula::CurriculumSpec& curriculum, const curricula::SamplerOptions& sampler,
+                              bool cross_episodic, int64_t context_len) {
   train::TrainConfig tc;
   tc.name = name;
   tc.runs_dir = qs.out;
   tc.policy = qs.policy;
   tc.data.curriculum = curriculum;
   tc.data.loader = qs.loader;
-  tc.data.loader.c_max = c_max;
+  tc.data.loader.c_min = sampler.c_min;
+  tc.data.loader.c_max = sampler.c_max;
+  tc.data.loader.shared_c = sampler.shared_c;
+  tc.data.loader.consecutive = sampler.consecutive;
+  tc.data.loader.clip_at_end = sampler.clip_at_end;
   tc.data.loader.obs_keys = obs_keys_of(qs.policy);
   if (context_len > 0) {
     tc.policy.txl().context_len(context_len).memory_size(2 * context_len);
@@ -195,7 +204,7 @@ curricula::CurriculumSpec expert_curriculum(const MazeExperimentConfig& qs) {
 baselines::BaselineConfig baseline_config(const MazeExperimentConfig& qs, const std::string& key,
                                           const curricula::CurriculumSpec& curriculum,
                                           const std::vector<std::string>& obs_keys, int64_t n_actions,
-                                          int64_t horizon) {
+                                          int64_t horizon, int64_t seed) {
   const bool dt = key.rfind("dt", 0) == 0;
   const std::string& file = dt ? qs.dt_config : qs.at_config;
   const std::string field = dt ? "dt_config" : "at_config";
@@ -207,6 +216,7 @@ baselines::BaselineConfig baseline_config(const MazeExperimentConfig& qs, const 
     fail_input(file, "method", key.substr(0, 2) + " (it is the quickstart's " + field + ")", "'" + bc.method + "'");
   bc.name = key;
   bc.runs_dir = qs.out;
+  bc.train.seed = replicate_seed(bc.train.seed, seed);
   bc.data_file.clear();
   bc.data.curriculum = curriculum;
   bc.data.loader.obs_keys = obs_keys;
@@ -283,6 +293,160 @@ std::string label_of(const std::string& key) {
 
 }  // namespace
 
+namespace {
+
+// The learning-progress curriculum of a replicate (SequenceLayout) and the sampler its sequences use.
+struct PlannedData {
+  curricula::CurriculumSpec curriculum;
+  curricula::SamplerOptions sampler;
+};
+
+PlannedData lp_data(const MazeExperimentConfig& qs) {
+  PlannedData d;
+  d.curriculum.name = "quickstart learning progress";
+  d.curriculum.data_dir = qs.out;
+  auto l = level("learning progress", "ppo_lp/episodes", qs.test_difficulty);
+  l.pick = "even";
+  l.count = qs.lp_episodes;
+  if (qs.layout == SequenceLayout::kRelease) {
+    d.sampler = {qs.lp_sequence_episodes, qs.lp_sequence_episodes, false, true, false};
+  } else {
+    l.split = qs.lp_sequence_episodes;
+    d.sampler = {1, 1, false, false, false};
+  }
+  d.curriculum.levels = {l};
+  return d;
+}
+
+PlannedData td_data(const MazeExperimentConfig& qs, const std::vector<double>& levels, int64_t per_level) {
+  PlannedData d;
+  d.curriculum.name = "quickstart task difficulty";
+  d.curriculum.data_dir = qs.out;
+  const bool release = qs.layout == SequenceLayout::kRelease;
+  for (double diff : levels) {
+    auto l = level("difficulty " + format_level(diff), "ppo_td/episodes", diff);
+    l.pick = release ? "even" : "last";
+    l.count = per_level;
+    d.curriculum.levels.push_back(l);
+  }
+  d.sampler = {1, qs.td_c_max, release, release, false};
+  return d;
+}
+
+// Runs fn(i) for i in [0, n) on `workers` threads (one LibTorch thread each); after a failure no
+// new item starts, and the first error is rethrown once the running ones end.
+void run_pool(size_t n, int workers, const std::function<void(size_t)>& fn) {
+  const int threads = core::compute_threads();
+  core::set_compute_threads(std::max(1, threads / std::max(1, workers)));
+  std::atomic<bool> failed{false};
+  try {
+    core::ThreadPool pool(std::max(1, workers));  // the caller is one of them
+    pool.parallel_for(static_cast<int64_t>(n), [&](int64_t i) {
+      if (failed) return;
+      try {
+        fn(static_cast<size_t>(i));
+      } catch (...) {
+        failed = true;
+        throw;
+      }
+    });
+  } catch (...) {
+    core::set_compute_threads(threads);
+    throw;
+  }
+  core::set_compute_threads(threads);
+}
+
+Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const std::vector<std::string>& methods,
+                         const std::string& where, int64_t n_actions, int64_t horizon) {
+  MazeExperimentConfig qs = base;
+  qs.out = base.out + "/seed_" + std::to_string(seed);
+  qs.ppo.seed = static_cast<uint64_t>(replicate_seed(static_cast<int64_t>(base.ppo.seed), seed));
+  qs.train.seed = replicate_seed(base.train.seed, seed);
+  qs.loader.seed = replicate_seed(base.loader.seed, seed);
+  qs.eval.seed = static_cast<uint64_t>(replicate_seed(static_cast<int64_t>(base.eval.seed), seed));
+  auto wants = [&](const std::string& key) { return std::find(methods.begin(), methods.end(), key) != methods.end(); };
+  const std::vector<std::string> obs_keys = obs_keys_of(qs.policy);
+
+  // 1. Source agents.
+  rl::PpoOptions lp = qs.ppo;
+  lp.env = qs.env;
+  lp.env.difficulty = qs.test_difficulty;
+  lp.levels.clear();
+  lp.frames_per_level.clear();
+  lp.total_frames = qs.lp_frames;
+  rl::PpoOptions td = lp;
+  td.levels = qs.train_levels;
+  td.levels.push_back(qs.test_difficulty);
+  td.frames_per_level.assign(td.levels.size(), qs.td_frames_per_level);
+  td.seed = lp.seed + 1;
+  rl::validate(lp, where + " (ppo_lp)");
+  rl::validate(td, where + " (ppo_td)");
+
+  // 2. CEC and the baselines (their configs are built and checked before anything runs).
+  const PlannedData lp_planned = lp_data(qs);
+  // Single-difficulty data (DT/AT SD): the learning-progress episodes as one level (AT's chains stay in a level).
+  curricula::CurriculumSpec sd_curriculum = lp_planned.curriculum;
+  sd_curriculum.name = "quickstart single difficulty";
+  sd_curriculum.levels[0].split = 1;
+  const PlannedData td_planned = td_data(qs, qs.train_levels, qs.td_episodes_per_level);
+
+  std::vector<TrainingJob> jobs;
+  auto cec_job = [&](const std::string& name, const PlannedData& d, bool cross_episodic, int64_t context_len) {
+    const train::TrainConfig tc = cec_config(qs, name, d.curriculum, d.sampler, cross_episodic, context_len);
+    jobs.push_back({name, tc.data, [tc] { return run_cec(tc); }});
+  };
+  const bool td_needed = wants("td_auto") || wants("td_fixed") || wants("td_fixed_wiped");
+  if (td_needed) cec_job("cec_td", td_planned, true, 0);
+  if (wants("lp") || wants("lp_wiped")) cec_job("cec_lp", lp_planned, true, 0);
+  if (wants("td_no_cross") || wants("td_no_cross_kept")) cec_job("cec_td_no_cross_episodic", td_planned, false, 0);
+  if (wants("lp_no_cross") || wants("lp_no_cross_kept")) cec_job("cec_lp_no_cross_episodic", lp_planned, false, 0);
+  if (wants("bc_expert")) {
+    // The expert's store is chosen when the job runs (it reads the recorded stores); C distinct
+    // random episodes of the one level, as before the layouts (BC's memory is wiped per episode).
+    const curricula::SamplerOptions bc_sampler{1, qs.td_c_max, false, false, false};
+    const auto checked = cec_config(qs, "bc_expert", lp_planned.curriculum, bc_sampler, false, 0);  // checks the options now
+    jobs.push_back({"bc_expert", checked.data, [qs, bc_sampler] {
+                      return run_cec(cec_config(qs, "bc_expert", expert_curriculum(qs), bc_sampler, false, 0));
+                    }});
+  }
+  std::vector<std::string> variant_runs;  // run name of each td_variant
+  for (const auto& v : qs.td_variants) {
+    const bool same = (v.levels.empty() || v.levels == qs.train_levels) &&
+                      (v.episodes_per_level == 0 || v.episodes_per_level == qs.td_episodes_per_level) &&
+                      (v.context_len == 0 || v.context_len == qs.policy.txl().context_len());
+    if (same) {
+      if (std::none_of(jobs.begin(), jobs.end(), [](const TrainingJob& j) { return j.name == "cec_td"; }))
+        cec_job("cec_td", td_planned, true, 0);
+      variant_runs.push_back("cec_td");
+      continue;
+    }
+    const std::string name = "cec_td_" + slug(v.row);
+    cec_job(name,
+            td_data(qs, v.levels.empty() ? qs.train_levels : v.levels,
+                    v.episodes_per_level > 0 ? v.episodes_per_level : qs.td_episodes_per_level),
+            true, v.context_len);
+    variant_runs.push_back(name);
+  }
+  for (const char* key : {"dt_md", "dt_sd", "at_md", "at_sd"}) {
+    if (!wants(key)) continue;
+    const std::string k = key;
+    const auto& curriculum = k.substr(3) == "md" ? td_planned.curriculum : sd_curriculum;
+    const baselines::BaselineConfig bc = baseline_config(qs, k, curriculum, obs_keys, n_actions, horizon, seed);
+    jobs.push_back({k, bc.data, [bc] { return run_baseline(bc); }});
+  }
+  Replicate r;
+  r.seed = seed;
+  r.config = qs;
+  r.lp = lp;
+  r.td = td;
+  r.jobs = std::move(jobs);
+  r.variant_runs = variant_runs;
+  return r;
+}
+
+}  // namespace
+
 ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& where) {
   // The methods, checked and expanded ("all": every one, in table order).
   std::vector<std::string> methods;
@@ -305,7 +469,6 @@ ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& 
     if (methods.empty() && qs.td_variants.empty() && qs.generalisation.empty())
       fail_input(where, "methods", "at least one method (or a td_variant / generalisation probe)", "none");
   }
-  auto wants = [&](const std::string& key) { return std::find(methods.begin(), methods.end(), key) != methods.end(); };
   for (size_t i = 0; i < qs.td_variants.size(); ++i) {
     const auto& v = qs.td_variants[i];
     const std::string at = "td_variants[" + std::to_string(i) + "]";
@@ -319,6 +482,17 @@ ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& 
   for (size_t i = 0; i < qs.generalisation.size(); ++i)
     if (qs.generalisation[i].setting.empty())
       fail_input(where, "generalisation[" + std::to_string(i) + "].setting", "the probe's table column", "nothing");
+  if (qs.seeds.empty()) fail_input(where, "seeds", "at least one training seed", "none");
+  for (size_t i = 0; i < qs.seeds.size(); ++i) {
+    if (qs.seeds[i] < 0) fail_input(where, "seeds[" + std::to_string(i) + "]", "a seed >= 0", std::to_string(qs.seeds[i]));
+    for (size_t j = 0; j < i; ++j)
+      if (qs.seeds[j] == qs.seeds[i])
+        fail_input(where, "seeds", "distinct seeds", std::to_string(qs.seeds[i]) + " twice");
+  }
+  if (qs.lp_sequence_episodes < 1 || qs.lp_sequence_episodes > qs.lp_episodes)
+    fail_input(where, "lp_sequence_episodes", "1 .. lp_episodes (" + std::to_string(qs.lp_episodes) + ")",
+               std::to_string(qs.lp_sequence_episodes));
+  if (qs.td_c_max < 1) fail_input(where, "td_c_max", "at least 1", std::to_string(qs.td_c_max));
 
   // The policy's observation shapes and action count follow the env (e.g. Watermaze: 15 actions).
   int64_t n_actions = 0, horizon = 0;
@@ -339,123 +513,187 @@ ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& 
     qs.policy.observations(observations);
     qs.policy.categorical().n_actions(n_actions);
   }
-  const std::vector<std::string> obs_keys = obs_keys_of(qs.policy);
-
-  // 1. Source agents.
-  rl::PpoOptions lp = qs.ppo;
-  lp.env = qs.env;
-  lp.env.difficulty = qs.test_difficulty;
-  lp.levels.clear();
-  lp.frames_per_level.clear();
-  lp.total_frames = qs.lp_frames;
-  rl::PpoOptions td = lp;
-  td.levels = qs.train_levels;
-  td.levels.push_back(qs.test_difficulty);
-  td.frames_per_level.assign(td.levels.size(), qs.td_frames_per_level);
-  td.seed = lp.seed + 1;
-  rl::validate(lp, where + " (ppo_lp)");
-  rl::validate(td, where + " (ppo_td)");
   qs.eval.validate(where);
 
-  // 2. CEC and the baselines (their configs are built and checked before anything runs).
-  curricula::CurriculumSpec lp_curriculum;
-  lp_curriculum.name = "quickstart learning progress";
-  lp_curriculum.data_dir = qs.out;
-  auto lp_level = level("learning progress", "ppo_lp/episodes", qs.test_difficulty);
-  lp_level.pick = "even";
-  lp_level.count = qs.lp_episodes;
-  lp_level.split = qs.lp_levels;
-  lp_curriculum.levels = {lp_level};
-  // Single-difficulty data (DT/AT SD): the same episodes as one level (AT's chains stay in a level).
-  curricula::CurriculumSpec sd_curriculum = lp_curriculum;
-  sd_curriculum.name = "quickstart single difficulty";
-  sd_curriculum.levels[0].split = 1;
-
-  auto td_curriculum_of = [&](const std::vector<double>& levels, int64_t per_level) {
-    curricula::CurriculumSpec c;
-    c.name = "quickstart task difficulty";
-    c.data_dir = qs.out;
-    for (double d : levels) {
-      auto l = level("difficulty " + std::to_string(d), "ppo_td/episodes", d);
-      l.pick = "last";
-      l.count = per_level;
-      c.levels.push_back(l);
-    }
-    return c;
-  };
-  const curricula::CurriculumSpec td_curriculum = td_curriculum_of(qs.train_levels, qs.td_episodes_per_level);
-
-  // The training jobs, run side by side (one LibTorch thread each: small models are faster so).
-  std::vector<TrainingJob> jobs;
-  auto cec_job = [&](const std::string& name, const curricula::CurriculumSpec& curriculum, int64_t c_max,
-                     bool cross_episodic, int64_t context_len) {
-    const train::TrainConfig tc = cec_config(qs, name, curriculum, c_max, cross_episodic, context_len);
-    jobs.push_back({name, [tc] { return run_cec(tc); }});
-  };
-  const bool td_needed = wants("td_auto") || wants("td_fixed") || wants("td_fixed_wiped");
-  if (td_needed) cec_job("cec_td", td_curriculum, qs.td_c_max, true, 0);
-  if (wants("lp") || wants("lp_wiped")) cec_job("cec_lp", lp_curriculum, 1, true, 0);
-  if (wants("td_no_cross")) cec_job("cec_td_no_cross_episodic", td_curriculum, qs.td_c_max, false, 0);
-  if (wants("lp_no_cross")) cec_job("cec_lp_no_cross_episodic", lp_curriculum, 1, false, 0);
-  if (wants("bc_expert")) {
-    cec_config(qs, "bc_expert", lp_curriculum, qs.td_c_max, false, 0);  // checks the options now
-    jobs.push_back({"bc_expert", [qs] { return run_cec(cec_config(qs, "bc_expert", expert_curriculum(qs), qs.td_c_max, false, 0)); }});
-  }
-  std::vector<std::string> variant_runs;  // run name of each td_variant
-  for (const auto& v : qs.td_variants) {
-    const bool same = (v.levels.empty() || v.levels == qs.train_levels) &&
-                      (v.episodes_per_level == 0 || v.episodes_per_level == qs.td_episodes_per_level) &&
-                      (v.context_len == 0 || v.context_len == qs.policy.txl().context_len());
-    if (same) {
-      if (!td_needed && std::none_of(jobs.begin(), jobs.end(), [](const TrainingJob& j) { return j.name == "cec_td"; }))
-        cec_job("cec_td", td_curriculum, qs.td_c_max, true, 0);
-      variant_runs.push_back("cec_td");
-      continue;
-    }
-    const std::string name = "cec_td_" + slug(v.row);
-    cec_job(name,
-            td_curriculum_of(v.levels.empty() ? qs.train_levels : v.levels,
-                             v.episodes_per_level > 0 ? v.episodes_per_level : qs.td_episodes_per_level),
-            qs.td_c_max, true, v.context_len);
-    variant_runs.push_back(name);
-  }
-  for (const char* key : {"dt_md", "dt_sd", "at_md", "at_sd"}) {
-    if (!wants(key)) continue;
-    const std::string k = key;
-    const auto& curriculum = k.substr(3) == "md" ? td_curriculum : sd_curriculum;
-    const baselines::BaselineConfig bc = baseline_config(qs, k, curriculum, obs_keys, n_actions, horizon);
-    jobs.push_back({k, [bc] { return run_baseline(bc); }});
-  }
   ExperimentPlan plan;
   plan.config = qs;
   plan.where = where;
   plan.methods = methods;
   plan.n_actions = n_actions;
   plan.horizon = horizon;
-  plan.lp = lp;
-  plan.td = td;
-  plan.jobs = std::move(jobs);
-  plan.variant_runs = variant_runs;
+  for (int64_t seed : qs.seeds) plan.replicates.push_back(plan_replicate(qs, seed, methods, where, n_actions, horizon));
   return plan;
 }
 
 std::string describe_plan(const ExperimentPlan& p) {
-  std::string s = p.where + ": valid. Source agents: ppo_lp (" + std::to_string(p.lp.total_frames) + " frames at " +
-                  format_level(p.config.test_difficulty) + "), ppo_td (levels";
-  for (double d : p.td.levels) s += " " + format_level(d);
+  const Replicate& r = p.replicates.front();
+  std::string s = p.where + ": valid. Layout " + core::enum_name(p.config.layout) + ", seeds";
+  for (const auto& rep : p.replicates) s += " " + std::to_string(rep.seed);
+  s += " (each in " + p.config.out + "/seed_<s>). Source agents: ppo_lp (" + std::to_string(r.lp.total_frames) +
+       " frames at " + format_level(p.config.test_difficulty) + "), ppo_td (levels";
+  for (double d : r.td.levels) s += " " + format_level(d);
   s += "). Training runs:";
-  for (const auto& j : p.jobs) s += " " + j.name;
+  for (const auto& j : r.jobs) s += " " + j.name;
   s += ". Evaluations: " + std::to_string(p.config.main_evaluation ? p.methods.size() : 0) + " main rows, " +
        std::to_string(p.config.generalisation.size()) + " probes, " + std::to_string(p.config.td_variants.size()) +
-       " variants.";
+       " variants, per seed.";
   return s;
 }
+
+namespace {
+
+// What one evaluation row plays: which policy, how its memory is kept, which sequencing.
+struct Method {
+  std::string key, label, kind, path;
+  bool reset_each_episode;
+  std::string sequencing;
+  std::vector<double> levels;
+};
+
+Method method_of(const MazeExperimentConfig& qs, const std::map<std::string, std::string>& dirs,
+                 const std::string& key) {
+  const std::string label = label_of(key);
+  if (key == "td_auto") return {key, label, "cec", dirs.at("cec_td"), false, "auto", qs.train_levels};
+  if (key == "td_fixed") return {key, label, "cec", dirs.at("cec_td"), false, "fixed", qs.train_levels};
+  if (key == "lp") return {key, label, "cec", dirs.at("cec_lp"), false, "none", {}};
+  if (key == "td_no_cross")
+    return {key, label, "cec", dirs.at("cec_td_no_cross_episodic"), true, "fixed", qs.train_levels};
+  if (key == "td_no_cross_kept")
+    return {key, label, "cec", dirs.at("cec_td_no_cross_episodic"), false, "fixed", qs.train_levels};
+  if (key == "lp_no_cross") return {key, label, "cec", dirs.at("cec_lp_no_cross_episodic"), true, "none", {}};
+  if (key == "lp_no_cross_kept") return {key, label, "cec", dirs.at("cec_lp_no_cross_episodic"), false, "none", {}};
+  if (key == "td_fixed_wiped") return {key, label, "cec", dirs.at("cec_td"), true, "fixed", qs.train_levels};
+  if (key == "lp_wiped") return {key, label, "cec", dirs.at("cec_lp"), true, "none", {}};
+  if (key == "bc_expert") return {key, label, "cec", dirs.at("bc_expert"), true, "none", {}};
+  if (key == "rl_oracle") return {key, label, "ppo", qs.out + "/ppo_lp", false, "none", {}};
+  if (key == "curriculum_rl_oracle") return {key, label, "ppo", qs.out + "/ppo_td", false, "none", {}};
+  return {key, label, "cec", dirs.at(key), false, "none", {}};  // DT, AT
+}
+
+// One evaluated row of one replicate: the result and its evaluation folder.
+struct Evaluated {
+  eval::MethodResult result;
+  std::string folder;
+};
+
+Evaluated evaluate(const Replicate& rep, const Method& m, const std::string& eval_name,
+                   const envs::maze::MazeEnvOptions& env, double test_difficulty, const std::string& setting) {
+  const MazeExperimentConfig& qs = rep.config;
+  eval::EvalConfig ec;
+  ec.name = eval_name;
+  ec.runs_dir = qs.out;
+  ec.policy = m.kind;
+  ec.reset_each_episode = m.reset_each_episode;
+  ec.label = m.label;
+  ec.setting = setting;
+  ec.training_seed = rep.seed;
+  ec.env = env;
+  ec.env.difficulty = test_difficulty;
+  ec.eval = qs.eval;
+  ec.eval.sequencing.mode = m.sequencing;
+  ec.eval.sequencing.levels = m.sequencing == "none" ? std::vector<double>{} : m.levels;
+  ec.eval.sequencing.test_difficulty = test_difficulty;
+  // Evaluations resume like the other stages (evaluation_reuse.h, docs/quickstart.md).
+  const std::string dir = qs.out + "/" + ec.name;
+  bool reused = false;
+  const eval::MethodResult row = evaluate_or_reuse(
+      dir, evaluation_key(ec, resolve_policy_file(m.kind, m.path)),
+      [&] {
+        auto policy = load_eval_policy(m.kind, m.path, m.reset_each_episode, m.label, nullptr, ec.greedy, ec.eval.seed);
+        return eval::run_evaluation(ec, *policy, m.path, dir);
+      },
+      true, true, &reused);
+  if (reused) spdlog::info("quickstart: reusing {}", dir);
+  spdlog::info("quickstart: seed {}: {}{}: {:.1f} +- {:.1f}", rep.seed, m.label, setting.empty() ? "" : " on " + setting,
+               100 * row.paper_score().mean, 100 * row.paper_score().std);
+  return {row, dir};
+}
+
+// One table of the experiment: its rows (method keys and labels) and, per replicate, the results.
+struct SeedTable {
+  std::string title;  // empty: the main table
+  std::vector<std::string> keys, labels;
+  std::vector<std::vector<Evaluated>> per_seed;  // [replicate][row]
+};
+
+std::vector<double> column(const SeedTable& t, size_t row, bool plain) {
+  std::vector<double> v;
+  for (const auto& seed_rows : t.per_seed) {
+    const auto& r = seed_rows[row].result;
+    v.push_back(plain ? r.plain.mean : r.paper_score().mean);
+  }
+  return v;
+}
+
+// The markdown of one table over seeds: mean over seeds of each seed's score (the mean over its
+// runs), the 95% t-interval over seeds, per row.
+std::string seed_table_markdown(const SeedTable& t, const std::vector<int64_t>& seeds) {
+  std::string s = "| Method | Score % (paper's rule), mean over seeds [95% CI] | Rule | Plain success % [95% CI] | "
+                  "Seeds | Runs per seed |\n|---|---|---|---|---|---|\n";
+  for (size_t r = 0; r < t.labels.size(); ++r) {
+    const auto& first = t.per_seed.front()[r].result;
+    s += "| " + t.labels[r] + " | " + eval::format_interval_pct(eval::interval_over_seeds(column(t, r, false))) +
+         " | " + (first.scored_by_window ? "window" : "plain") + " | " +
+         eval::format_interval_pct(eval::interval_over_seeds(column(t, r, true))) + " | " +
+         std::to_string(seeds.size()) + " | " + std::to_string(first.runs) + " |\n";
+  }
+  return s;
+}
+
+// Paired differences (same seed, same data, same evaluation seed) of each CEC row to its ablation
+// under both protocols and to BC w/ expert data, on the paper's-rule score and on plain success.
+std::string paired_markdown(const SeedTable& t) {
+  const std::vector<std::pair<const char*, const char*>> pairs{
+      {"td_fixed", "td_no_cross"}, {"td_fixed", "td_no_cross_kept"}, {"td_auto", "td_no_cross"},
+      {"td_auto", "td_no_cross_kept"}, {"lp", "lp_no_cross"}, {"lp", "lp_no_cross_kept"},
+      {"td_fixed", "bc_expert"}, {"td_auto", "bc_expert"}, {"lp", "bc_expert"}};
+  auto index = [&](const char* key) -> int {
+    for (size_t i = 0; i < t.keys.size(); ++i)
+      if (t.keys[i] == key) return static_cast<int>(i);
+    return -1;
+  };
+  std::string s;
+  for (const auto& [a, b] : pairs) {
+    const int ia = index(a), ib = index(b);
+    if (ia < 0 || ib < 0) continue;
+    const auto score = eval::paired_difference(column(t, ia, false), column(t, ib, false), "paired difference");
+    const auto plain = eval::paired_difference(column(t, ia, true), column(t, ib, true), "paired difference");
+    s += "| " + t.labels[ia] + " − " + t.labels[ib] + " | " + eval::format_interval_pct(score, true) + " | " +
+         eval::format_interval_pct(plain, true) + " | " + std::to_string(score.n) + " |\n";
+  }
+  if (s.empty()) return s;
+  return "| Paired difference (same seed) | Score (paper's rules) [95% CI], points | Plain success [95% CI], points "
+         "| Seeds |\n|---|---|---|---|\n" +
+         s;
+}
+
+// Plain success by quarter of the test run for the rows that keep or wipe memory (CEC rows and
+// their ablations), mean over seeds.
+std::string quarters_markdown(const SeedTable& t) {
+  std::string s;
+  for (size_t r = 0; r < t.keys.size(); ++r) {
+    if (t.keys[r].rfind("td", 0) != 0 && t.keys[r].rfind("lp", 0) != 0) continue;
+    std::vector<double> mean(4, 0.0);
+    for (const auto& seed_rows : t.per_seed) {
+      const auto q = eval::success_by_part(seed_rows[r].folder + "/episodes.csv", 4);
+      for (int i = 0; i < 4; ++i) mean[i] += q[i] / static_cast<double>(t.per_seed.size());
+    }
+    char buf[128];
+    std::snprintf(buf, sizeof buf, " | %.2f | %.2f | %.2f | %.2f |\n", mean[0], mean[1], mean[2], mean[3]);
+    s += "| " + t.labels[r] + buf;
+  }
+  if (s.empty()) return s;
+  return "| Plain success by quarter of the test run (mean over seeds and runs) | 1st | 2nd | 3rd | 4th |\n"
+         "|---|---|---|---|---|\n" +
+         s;
+}
+
+}  // namespace
 
 void run_maze_experiment(const ExperimentPlan& plan) {
   const MazeExperimentConfig& qs = plan.config;
   const auto& methods = plan.methods;
-  const auto& jobs = plan.jobs;
-  const auto& variant_runs = plan.variant_runs;
+  const auto& reps = plan.replicates;
   const auto t0 = std::chrono::steady_clock::now();
   auto stage_done = [&, last = t0](const char* stage) mutable {
     const auto now = std::chrono::steady_clock::now();
@@ -466,170 +704,165 @@ void run_maze_experiment(const ExperimentPlan& plan) {
   };
   core::ensure_dir(qs.out);
   core::atomic_write_text(qs.out + "/config.yaml", config::dump(config::to_yaml(qs)));
+  for (const auto& r : reps) {
+    core::ensure_dir(r.config.out);
+    core::atomic_write_text(r.config.out + "/config.yaml", config::dump(config::to_yaml(r.config)));
+  }
 
-  // The two source agents are small networks: one LibTorch thread each, side by side on the two
-  // cores, is faster than both threads for one agent after the other.
+  // 1. Source agents: small networks, one LibTorch thread each, two side by side on the two cores
+  // (faster than both threads for one agent after the other).
   {
-    const int threads = core::compute_threads();
-    core::set_compute_threads(1);
-    auto td_run = std::async(std::launch::async, [&] { run_ppo(plan.td, qs.out + "/ppo_td"); });
-    std::exception_ptr lp_error;
-    try {
-      run_ppo(plan.lp, qs.out + "/ppo_lp");
-    } catch (...) {
-      lp_error = std::current_exception();
+    std::vector<std::pair<const rl::PpoOptions*, std::string>> agents;
+    for (const auto& r : reps) {
+      agents.push_back({&r.td, r.config.out + "/ppo_td"});
+      agents.push_back({&r.lp, r.config.out + "/ppo_lp"});
     }
-    td_run.wait();
-    core::set_compute_threads(threads);
-    if (lp_error) std::rethrow_exception(lp_error);
-    td_run.get();  // rethrows the curriculum agent's error, if any
+    run_pool(agents.size(), 2, [&](size_t i) { run_ppo(*agents[i].first, agents[i].second); });
   }
   stage_done("1. source agents");
 
-
-  std::map<std::string, std::string> dirs;  // job name -> run folder
+  // 2. Imitation: every replicate's runs, imitation_parallel side by side.
+  std::vector<std::map<std::string, std::string>> dirs(reps.size());  // job name -> run folder
   {
-    const int threads = core::compute_threads();
-    core::set_compute_threads(std::max(1, threads / std::max(1, qs.imitation_parallel)));
-    std::atomic<size_t> next{0};
+    std::vector<std::pair<size_t, const TrainingJob*>> all;
+    for (size_t r = 0; r < reps.size(); ++r)
+      for (const auto& j : reps[r].jobs) all.push_back({r, &j});
     std::mutex mutex;
-    auto worker = [&] {
-      for (size_t i; (i = next++) < jobs.size();) {
-        try {
-          const std::string dir = jobs[i].run();
-          std::lock_guard<std::mutex> lock(mutex);
-          dirs[jobs[i].name] = dir;
-        } catch (...) {
-          next = jobs.size();  // the other worker starts no new run
-          throw;
-        }
-      }
-    };
-    std::vector<std::future<void>> workers;
-    for (int w = 0; w < std::max(1, qs.imitation_parallel); ++w) workers.push_back(std::async(std::launch::async, worker));
-    std::exception_ptr error;
-    for (auto& w : workers) {
-      try {
-        w.get();
-      } catch (...) {
-        if (!error) error = std::current_exception();
-      }
-    }
-    core::set_compute_threads(threads);
-    if (error) std::rethrow_exception(error);
+    run_pool(all.size(), qs.imitation_parallel, [&](size_t i) {
+      const std::string dir = all[i].second->run();
+      std::lock_guard<std::mutex> lock(mutex);
+      dirs[all[i].first][all[i].second->name] = dir;
+    });
   }
   stage_done("2. imitation training");
 
   // 3. Evaluation. The main rows, then each generalisation probe, then the task-difficulty variants.
-  struct Method {
-    std::string key, label, kind, path;
-    bool reset_each_episode;
-    std::string sequencing;
-    std::vector<double> levels;
-  };
-  auto method_of = [&](const std::string& key) -> Method {
-    const std::string label = label_of(key);
-    if (key == "td_auto") return {key, label, "cec", dirs.at("cec_td"), false, "auto", qs.train_levels};
-    if (key == "td_fixed") return {key, label, "cec", dirs.at("cec_td"), false, "fixed", qs.train_levels};
-    if (key == "lp") return {key, label, "cec", dirs.at("cec_lp"), false, "none", {}};
-    if (key == "td_no_cross")
-      return {key, label, "cec", dirs.at("cec_td_no_cross_episodic"), true, "fixed", qs.train_levels};
-    if (key == "lp_no_cross") return {key, label, "cec", dirs.at("cec_lp_no_cross_episodic"), true, "none", {}};
-    if (key == "td_fixed_wiped") return {key, label, "cec", dirs.at("cec_td"), true, "fixed", qs.train_levels};
-    if (key == "lp_wiped") return {key, label, "cec", dirs.at("cec_lp"), true, "none", {}};
-    if (key == "bc_expert") return {key, label, "cec", dirs.at("bc_expert"), true, "none", {}};
-    if (key == "rl_oracle") return {key, label, "ppo", qs.out + "/ppo_lp", false, "none", {}};
-    if (key == "curriculum_rl_oracle") return {key, label, "ppo", qs.out + "/ppo_td", false, "none", {}};
-    return {key, label, "cec", dirs.at(key), false, "none", {}};  // DT, AT
-  };
-  auto evaluate = [&](const Method& m, const std::string& eval_name, const envs::maze::MazeEnvOptions& env,
-                      double test_difficulty, const std::string& setting) {
-    eval::EvalConfig ec;
-    ec.name = eval_name;
-    ec.runs_dir = qs.out;
-    ec.policy = m.kind;
-    ec.reset_each_episode = m.reset_each_episode;
-    ec.label = m.label;
-    ec.setting = setting;
-    ec.env = env;
-    ec.env.difficulty = test_difficulty;
-    ec.eval = qs.eval;
-    ec.eval.sequencing.mode = m.sequencing;
-    ec.eval.sequencing.levels = m.sequencing == "none" ? std::vector<double>{} : m.levels;
-    ec.eval.sequencing.test_difficulty = test_difficulty;
-    // Evaluations resume like the other stages (evaluation_reuse.h, docs/quickstart.md).
-    const std::string dir = qs.out + "/" + ec.name;
-    bool reused = false;
-    const eval::MethodResult row = evaluate_or_reuse(
-        dir, evaluation_key(ec, resolve_policy_file(m.kind, m.path)),
-        [&] {
-          auto policy = load_eval_policy(m.kind, m.path, m.reset_each_episode, m.label, nullptr, ec.greedy, ec.eval.seed);
-          return eval::run_evaluation(ec, *policy, m.path, dir);
-        },
-        true, true, &reused);
-    if (reused) spdlog::info("quickstart: reusing {}", dir);
-    spdlog::info("quickstart: {}{}: {:.1f} +- {:.1f}", m.label, setting.empty() ? "" : " on " + setting,
-                 100 * row.paper_score().mean, 100 * row.paper_score().std);
-    return row;
-  };
-  std::vector<eval::MethodResult> rows;
-  if (qs.main_evaluation)
-    for (const auto& key : methods)
-      rows.push_back(evaluate(method_of(key), "eval_" + key, qs.env, qs.test_difficulty, qs.setting));
-  std::vector<std::pair<std::string, std::vector<eval::MethodResult>>> extra_tables;
-  for (size_t p = 0; p < qs.generalisation.size(); ++p) {
-    const Probe& probe = qs.generalisation[p];
+  std::vector<SeedTable> tables;
+  if (qs.main_evaluation && !methods.empty()) {
+    SeedTable t;
+    for (const auto& key : methods) {
+      t.keys.push_back(key);
+      t.labels.push_back(label_of(key));
+    }
+    for (size_t r = 0; r < reps.size(); ++r) {
+      std::vector<Evaluated> rows;
+      for (const auto& key : methods)
+        rows.push_back(evaluate(reps[r], method_of(reps[r].config, dirs[r], key), "eval_" + key, reps[r].config.env,
+                                qs.test_difficulty, qs.setting));
+      t.per_seed.push_back(rows);
+    }
+    tables.push_back(t);
+  }
+  for (const Probe& probe : qs.generalisation) {
     envs::maze::MazeEnvOptions env = qs.env;
     if (!probe.task.empty()) env.task = probe.task;
     if (probe.action_repeat > 0) env.action_repeat = probe.action_repeat;
     const double d = probe.test_difficulty >= 0 ? probe.test_difficulty : qs.test_difficulty;
-    std::vector<eval::MethodResult> probe_rows;
+    SeedTable t;
+    t.title = probe.setting;
     // The paper's generalisation rows: one task-difficulty agent (fixed sequencing), no ablations.
     for (const auto& key : methods) {
       if (!find_method(key)->in_probes) continue;  // keys were checked by plan_maze_experiment
-      Method m = method_of(key);
-      if (key == "td_fixed") m.label = "Ours (TD)";
-      probe_rows.push_back(evaluate(m, "eval_" + slug(probe.setting) + "_" + key, env, d, probe.setting));
+      t.keys.push_back(key);
+      t.labels.push_back(key == "td_fixed" ? "Ours (TD)" : label_of(key));
     }
-    extra_tables.emplace_back(probe.setting, probe_rows);
+    for (size_t r = 0; r < reps.size(); ++r) {
+      std::vector<Evaluated> rows;
+      for (size_t k = 0; k < t.keys.size(); ++k) {
+        Method m = method_of(reps[r].config, dirs[r], t.keys[k]);
+        m.label = t.labels[k];
+        rows.push_back(evaluate(reps[r], m, "eval_" + slug(probe.setting) + "_" + t.keys[k], env, d, probe.setting));
+      }
+      t.per_seed.push_back(rows);
+    }
+    tables.push_back(t);
   }
   if (!qs.td_variants.empty()) {
-    std::vector<eval::MethodResult> variant_rows;
-    for (size_t i = 0; i < qs.td_variants.size(); ++i) {
-      const TdVariant& v = qs.td_variants[i];
-      const Method m{"variant", v.row, "cec", dirs.at(variant_runs[i]), false, v.sequencing,
-                     v.levels.empty() ? qs.train_levels : v.levels};
-      variant_rows.push_back(evaluate(m, "eval_" + variant_runs[i] + "_" + v.sequencing, qs.env, qs.test_difficulty,
-                                      qs.setting));
+    SeedTable t;
+    t.title = "Task-difficulty variants";
+    for (const auto& v : qs.td_variants) {
+      t.keys.push_back("variant");
+      t.labels.push_back(v.row);
     }
-    extra_tables.emplace_back("Task-difficulty variants", variant_rows);
+    for (size_t r = 0; r < reps.size(); ++r) {
+      std::vector<Evaluated> rows;
+      for (size_t i = 0; i < qs.td_variants.size(); ++i) {
+        const TdVariant& v = qs.td_variants[i];
+        const Method m{"variant", v.row, "cec", dirs[r].at(reps[r].variant_runs[i]), false, v.sequencing,
+                       v.levels.empty() ? qs.train_levels : v.levels};
+        rows.push_back(evaluate(reps[r], m, "eval_" + reps[r].variant_runs[i] + "_" + v.sequencing, qs.env,
+                                qs.test_difficulty, qs.setting));
+      }
+      t.per_seed.push_back(rows);
+    }
+    tables.push_back(t);
   }
   stage_done("3. evaluation");
 
-  // 4. Report.
+  // 4. Reports: each replicate's own table (mean ± std over its runs), then the table over seeds.
   const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60.0;
-  std::string table = rows.empty() ? "" : eval::markdown_table(rows);
-  for (const auto& [title, t] : extra_tables) table += "\n### " + title + "\n\n" + eval::markdown_table(t);
   char header[512];
   std::snprintf(header, sizeof header,
                 "# %s on the re-created %s (CPU scale)\n\n"
                 "Task: %s, %s view, test level %g, train levels",
                 qs.title.c_str(), qs.env.task.c_str(), qs.env.task.c_str(), qs.env.observation.c_str(),
                 qs.test_difficulty);
-  std::string report = header;
-  for (double d : qs.train_levels) report += " " + format_level(d);
-  char tail[640];
+  std::string levels;
+  for (double d : qs.train_levels) levels += " " + format_level(d);
+  for (size_t r = 0; r < reps.size(); ++r) {
+    std::string table;
+    for (const auto& t : tables) {
+      std::vector<eval::MethodResult> rows;
+      for (const auto& e : t.per_seed[r]) rows.push_back(e.result);
+      table += (t.title.empty() ? "" : "\n### " + t.title + "\n\n") + eval::markdown_table(rows);
+    }
+    core::atomic_write_text(reps[r].config.out + "/report.md",
+                            std::string(header) + levels + ". Training seed " + std::to_string(reps[r].seed) +
+                                " of the experiment in " + qs.out + " (its report.md has the table over seeds); "
+                                "mean ± std over this seed's runs.\n\n" + table);
+  }
+  std::string seeds;
+  for (const auto& r : reps) seeds += (seeds.empty() ? "" : ", ") + std::to_string(r.seed);
+  char tail[1024];
   std::snprintf(tail, sizeof tail,
-                ". Success rate %% over %d runs of %d test episodes, mean ± std over runs: the paper's rule per "
-                "row (max over sliding windows of a quarter of the episodes for the in-context methods, plain "
-                "success for oracles and baselines; both are shown). This is the project's own re-creation of "
-                "the DeepMind Lab task at CPU scale, not DeepMind Lab: compare the ordering of methods with the "
-                "paper's results, not the numbers. Took %.1f minutes (this run, including reused stages).\n\n",
-                qs.eval.runs, qs.eval.sequencing.test_episodes, minutes);
-  report += tail + table + "\n![success](success.png)\n";
-  core::atomic_write_text(qs.out + "/report.md", report);
-  if (!rows.empty()) eval::write_bar_chart(rows, qs.title + " (" + qs.env.task + ", re-created, CPU scale): success %", qs.out + "/success.png");
-  std::printf("\n%s\nreport: %s/report.md, chart: %s/success.png (%.1f min)\n", table.c_str(), qs.out.c_str(),
+                ". Sequence layout: %s. Training seeds: %s (%zu); per seed %d evaluation runs of %d test episodes "
+                "(sliding window %d). A cell is the mean over seeds of each seed's score (the mean over its "
+                "runs) with a 95%% Student-t interval over seeds (no interval for one seed); the score follows "
+                "the paper's rule per row (max over sliding windows of a quarter of the test episodes for the "
+                "in-context methods, plain success for oracles and baselines) and plain success is beside it. "
+                "Paired differences subtract two rows seed by seed (same source data, same evaluation seed). "
+                "This is the project's own re-creation of the DeepMind Lab task at CPU scale, not DeepMind Lab: "
+                "compare the ordering of methods with the paper's results, not the numbers. Took %.1f minutes "
+                "(this run, including reused stages).\n\n",
+                core::enum_name(qs.layout), seeds.c_str(), reps.size(), qs.eval.runs, qs.eval.sequencing.test_episodes,
+                eval::window_width(static_cast<int>(qs.eval.sequencing.test_episodes)), minutes);
+  std::string body;
+  for (const auto& t : tables) {
+    body += (t.title.empty() ? "" : "\n### " + t.title + "\n\n") + seed_table_markdown(t, qs.seeds);
+    if (t.title.empty()) {
+      const std::string paired = paired_markdown(t);
+      if (!paired.empty()) body += "\n" + paired;
+      const std::string quarters = quarters_markdown(t);
+      if (!quarters.empty()) body += "\n" + quarters;
+    }
+  }
+  core::atomic_write_text(qs.out + "/report.md", std::string(header) + levels + tail + body + "\n![success](success.png)\n");
+  if (!tables.empty() && tables.front().title.empty()) {
+    const SeedTable& t = tables.front();
+    std::vector<eval::MethodResult> bars;
+    for (size_t r = 0; r < t.labels.size(); ++r) {
+      const auto score = eval::interval_over_seeds(column(t, r, false));
+      const auto plain = eval::interval_over_seeds(column(t, r, true));
+      const auto& first = t.per_seed.front()[r].result;
+      bars.push_back({t.labels[r], {score.mean, score.half_width()}, first.runs, first.source,
+                      {plain.mean, plain.half_width()}, first.scored_by_window});
+    }
+    eval::write_bar_chart(bars,
+                          qs.title + " (" + qs.env.task + ", re-created, CPU scale): success %, mean and 95% CI over " +
+                              std::to_string(reps.size()) + " seeds",
+                          qs.out + "/success.png");
+  }
+  std::printf("\n%s\nreport: %s/report.md, chart: %s/success.png (%.1f min)\n", body.c_str(), qs.out.c_str(),
               qs.out.c_str(), minutes);
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cec/core/enum_names.h"
 #include "cec/data/sequence_loader.h"
 #include "cec/eval/evaluator.h"
 #include "cec/rl/ppo_learner.h"
@@ -20,6 +21,20 @@
 #include "models/cec_policy.h"
 
 namespace cec::experiment {
+
+// How the runner builds its curricula's training sequences.
+// kRelease (the default): the public release's layouts. Learning progress: ONE level of
+//   lp_episodes episodes evenly spaced over the source agent's whole recording (first and last
+//   included, in learning order); a sequence is lp_sequence_episodes CONSECUTIVE picks from a
+//   uniformly drawn start (a local window of the learning history). Task difficulty: per train
+//   level td_episodes_per_level episodes evenly spaced over that level's whole recording; one C
+//   in [1, td_c_max] per sequence for every level, C consecutive picks per level.
+// kStageBins (the earlier layout, for comparison): learning progress split by stage into
+//   lp_sequence_episodes levels with one random episode per level (every sequence runs from the
+//   worst stage to the best); task difficulty: the last td_episodes_per_level episodes of each
+//   level, a fresh C per level and C random distinct episodes.
+enum class SequenceLayout { kRelease, kStageBins };
+
 
 // A generalisation probe (paper Fig. 4): the trained agents evaluated on a changed env, one table
 // column named `setting`. Unset fields keep the experiment's env and test level.
@@ -60,8 +75,10 @@ struct TdVariant {
 
 // The methods the runner knows, as the paper's tables name them (cec report's row labels), and two
 // diagnostics that are no method of the paper: a trained CEC agent evaluated with its memory wiped
-// at every episode start (does its memory of earlier episodes help it?). `all` is the paper's
-// methods, not the diagnostics. The generalisation probes evaluate the paper's probe rows: one
+// at every episode start (does its memory of earlier episodes help it?). Each ablation without
+// cross-episodic attention is evaluated under two protocols: memory wiped at every test episode
+// (trained as tested; the paper's row label) and memory kept across the run (deployed exactly like
+// CEC; "..., memory kept"). `all` is the paper's methods and both protocols, not the diagnostics. The generalisation probes evaluate the paper's probe rows: one
 // task-difficulty agent (fixed sequencing), no ablations or diagnostics.
 struct MethodInfo {
   const char* key;
@@ -84,10 +101,17 @@ struct MazeExperimentConfig {
   rl::PpoOptions ppo;
   int64_t lp_frames = 300000;              // PPO at the test level: LP data + RL oracle
   int64_t td_frames_per_level = 120000;    // curriculum PPO per level (train levels + test)
-  int64_t lp_episodes = 1200;              // LP curriculum: evenly spaced episodes ...
-  int64_t lp_levels = 6;                   // ... split by stage into levels, one per sequence slot
-  int64_t td_episodes_per_level = 300;
-  int64_t td_c_max = 3;
+  SequenceLayout layout = SequenceLayout::kRelease;  // see SequenceLayout
+  int64_t lp_episodes = 300;               // LP curriculum: episodes evenly spaced over the recording
+  int64_t lp_sequence_episodes = 9;        // episodes per LP sequence (paper: 9, Irreversible Path 8)
+  int64_t td_episodes_per_level = 100;     // TD curriculum: episodes per train level (paper: 100)
+  int64_t td_c_max = 5;                    // C in [1, td_c_max] (paper: 5, Irreversible Path 3)
+  // Training seeds: one replicate of the whole experiment per seed (source agents, data order,
+  // training and evaluation), in <out>/seed_<s>/. Replicate s adds 1000 * s to every configured
+  // seed (ppo.seed, train.seed, loader.seed, eval.seed; the baselines' train.seed), so seed 0 is
+  // the config as written. Tables give the mean over seeds with a 95% t-interval and paired
+  // differences (cec/eval/seed_stats.h).
+  std::vector<int64_t> seeds{0, 1, 2};
   // BC w/ expert data: the last episodes at the test level of the better RL oracle (the paper's
   // "best performing RL oracle"), as many as the task-difficulty curriculum holds.
   int64_t bc_episodes = 600;
@@ -97,8 +121,9 @@ struct MazeExperimentConfig {
   train::TrainerOptions train;
   eval::EvaluatorOptions eval;
   // What is trained and evaluated (method_infos() keys, in table order). The default is the main
-  // job's seven rows; "all" stands for every method.
-  std::vector<std::string> methods{"td_fixed", "lp", "td_no_cross", "lp_no_cross", "bc_expert", "rl_oracle",
+  // job's nine rows (both ablations under both protocols); "all" stands for every method.
+  std::vector<std::string> methods{"td_fixed",    "lp",         "td_no_cross",         "td_no_cross_kept",
+                                   "lp_no_cross", "lp_no_cross_kept", "bc_expert", "rl_oracle",
                                    "curriculum_rl_oracle"};
   // The main evaluations' table column (cec report); empty: the task's display name.
   std::string setting;
@@ -126,8 +151,10 @@ struct MazeExperimentConfig {
     v("ppo", ppo);
     v("lp_frames", lp_frames);
     v("td_frames_per_level", td_frames_per_level);
+    v("layout", layout);
+    v("seeds", seeds);
     v("lp_episodes", lp_episodes);
-    v("lp_levels", lp_levels);
+    v("lp_sequence_episodes", lp_sequence_episodes);
     v("td_episodes_per_level", td_episodes_per_level);
     v("td_c_max", td_c_max);
     v("bc_episodes", bc_episodes);
@@ -147,10 +174,26 @@ struct MazeExperimentConfig {
   }
 };
 
-// One training run of the plan: its run-folder name and the call that trains it (or reuses it).
+// The seed of a component (PPO, loader, training, evaluation) in the replicate of training seed
+// `seed`: the configured value plus 1000 * seed. The one seed rule of the runner.
+int64_t replicate_seed(int64_t configured, int64_t seed);
+
+// One training run of the plan: its run-folder name, the data it trains on (the curriculum and
+// loader options as planned; BC w/ expert data picks its source store when it runs) and the call
+// that trains it (or reuses it).
 struct TrainingJob {
   std::string name;
+  data::DataOptions data;
   std::function<std::string()> run;  // returns the run folder
+};
+
+// One replicate: the experiment at one training seed, in its own folder.
+struct Replicate {
+  int64_t seed = 0;
+  MazeExperimentConfig config;  // out = <out>/seed_<seed>, the component seeds replicate_seed()
+  rl::PpoOptions lp, td;          // the source agents: PPO at the test level, curriculum PPO
+  std::vector<TrainingJob> jobs;  // CEC, BC, DT/AT and the variants' runs, in training order
+  std::vector<std::string> variant_runs;  // the run of each td_variant
 };
 
 // Everything the stages run, resolved and checked.
@@ -159,9 +202,7 @@ struct ExperimentPlan {
   std::string where;            // the config's name in errors and logs
   std::vector<std::string> methods;  // expanded ("all"), unique, in the config's order
   int64_t n_actions = 0, horizon = 0;
-  rl::PpoOptions lp, td;          // the source agents: PPO at the test level, curriculum PPO
-  std::vector<TrainingJob> jobs;  // CEC, BC, DT/AT and the variants' runs, in training order
-  std::vector<std::string> variant_runs;  // the run of each td_variant
+  std::vector<Replicate> replicates;  // one per seed, in the config's order
 };
 
 // Checks the config (unknown methods and variant levels are input errors naming `where` and the
@@ -169,7 +210,17 @@ struct ExperimentPlan {
 ExperimentPlan plan_maze_experiment(MazeExperimentConfig config, const std::string& where);
 // "FILE: valid. Source agents: ... Training runs: ... Evaluations: ..." (`cec quickstart --check`).
 std::string describe_plan(const ExperimentPlan& plan);
-// Runs the stages into config.out, prints the table and writes report.md and success.png.
+// Runs the stages into config.out (every replicate's stage 1, then every stage 2, ...), prints the
+// table over seeds and writes report.md (and each replicate's own report.md) and success.png.
 void run_maze_experiment(const ExperimentPlan& plan);
 
 }  // namespace cec::experiment
+
+namespace cec::core {
+template <>
+struct EnumNames<experiment::SequenceLayout> {
+  static std::vector<std::pair<experiment::SequenceLayout, const char*>> values() {
+    return {{experiment::SequenceLayout::kRelease, "release"}, {experiment::SequenceLayout::kStageBins, "stage_bins"}};
+  }
+};
+}  // namespace cec::core

@@ -3,11 +3,13 @@
 # attention (the memory masked at every episode start in training, wiped at every episode start
 # in evaluation). Maze: "Ours" is Ours (TD) with fixed sequencing, the main figure's best row, and
 # its ablation; both come from the maze experiment (reused from main_results.sh in the same --out).
-# Lift / Can: the expertise-curriculum agent of robomimic_mh.sh and its ablation.
+# Lift / Can: the expertise-curriculum agent of robomimic_mh.sh and its ablation. The ablation is
+# evaluated under both protocols: memory wiped at every test episode (trained as tested, the
+# paper's row) and memory kept across the run (deployed exactly like CEC, "..., memory kept").
 DESCRIPTION="Cross-episodic attention ablation (paper Table 3) on the re-created maze tasks and MuJoCo Lift/Can."
 source "$(dirname "$0")/lib.sh"
 parse_args "$@"
-for task in "${MAZE_TASKS[@]}"; do maze_experiment "$task" methods=[td_fixed,td_no_cross]; done
+for task in "${MAZE_TASKS[@]}"; do maze_experiment "$task" methods=[td_fixed,td_no_cross,td_no_cross_kept]; done
 for task in lift can; do
   manip_task "$task"
   train_run "${task}_cec" "train_${task}_mh$IMG.yaml" "$SRC"
@@ -15,6 +17,10 @@ for task in lift can; do
   eval_run "eval_${task}_cec" "${task}_cec" "eval_$task.yaml" "Ours" "${EVAL_EXTRA[@]}"
   eval_run "eval_${task}_cec_no_cross" "${task}_cec_no_cross" "eval_$task.yaml" "Ours w/o cross-episodic attention" \
     reset_each_episode=true "${EVAL_EXTRA[@]}"
+  eval_run "eval_${task}_cec_no_cross_kept" "${task}_cec_no_cross" "eval_$task.yaml" \
+    "Ours w/o cross-episodic attention, memory kept" "${EVAL_EXTRA[@]}"
 done
-report ablation $(maze_evals td_fixed td_no_cross) "$OUT"/robomimic/eval_{lift,can}_{cec,cec_no_cross} -- \
-  --rename "Ours (TD, fixed)=Ours" --rename "Ours (TD) w/o cross-episodic attention=Ours w/o cross-episodic attention"
+report ablation $(maze_evals td_fixed td_no_cross td_no_cross_kept) \
+  "$OUT"/robomimic/eval_{lift,can}_{cec,cec_no_cross,cec_no_cross_kept} -- \
+  --rename "Ours (TD, fixed)=Ours" --rename "Ours (TD) w/o cross-episodic attention=Ours w/o cross-episodic attention" \
+  --rename "Ours (TD) w/o cross-episodic attention, memory kept=Ours w/o cross-episodic attention, memory kept"

@@ -16,4 +16,4 @@ for task in "${MAZE_TASKS[@]}"; do
   maze_experiment "$task" methods=[td_auto] \
     "td_variants=[{row: Context $((C / 2)), context_len: $((C / 2)), sequencing: auto}, {row: Context $C, sequencing: auto}, {row: Context $((C * 2)), context_len: $((C * 2)), sequencing: auto}]"
 done
-report context $(maze_evals td_auto) "$OUT"/maze/*/eval_cec_td_context_*_auto "$OUT"/maze/*/eval_cec_td_auto
+report context $(maze_evals td_auto) "$OUT"/maze/*/seed_*/eval_cec_td_context_*_auto "$OUT"/maze/*/seed_*/eval_cec_td_auto

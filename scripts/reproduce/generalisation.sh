@@ -15,5 +15,5 @@ maze_experiment watermaze "$METHODS" main_evaluation=false \
   "generalisation=[{setting: Watermaze (action repeat 2), action_repeat: $AR}]"
 maze_experiment irreversible_path "$METHODS" main_evaluation=false \
   "generalisation=[{setting: Irreversible Path (difficulty 1.0), test_difficulty: 1.0}, {setting: Irreversible Path (action repeat 2), action_repeat: $AR}]"
-report generalisation "$OUT"/maze/goal_maze/eval_goal_maze_obstructed_* "$OUT"/maze/*/eval_*_action_repeat_2_* \
-  "$OUT"/maze/irreversible_path/eval_irreversible_path_difficulty_1_0_*
+report generalisation "$OUT"/maze/goal_maze/seed_*/eval_goal_maze_obstructed_* "$OUT"/maze/*/seed_*/eval_*_action_repeat_2_* \
+  "$OUT"/maze/irreversible_path/seed_*/eval_irreversible_path_difficulty_1_0_*

@@ -19,4 +19,4 @@ IP="[{row: Fine}, {row: Medium, levels: [0.1, 0.5, 0.7], episodes_per_level: $((
 maze_experiment goal_maze methods=[] "td_variants=$GM"
 maze_experiment watermaze methods=[] "td_variants=$WM"
 maze_experiment irreversible_path methods=[] "td_variants=$IP"
-report granularity "$OUT"/maze/*/eval_cec_td_fixed "$OUT"/maze/*/eval_cec_td_medium_fixed "$OUT"/maze/*/eval_cec_td_coarse_fixed
+report granularity "$OUT"/maze/*/seed_*/eval_cec_td_fixed "$OUT"/maze/*/seed_*/eval_cec_td_medium_fixed "$OUT"/maze/*/seed_*/eval_cec_td_coarse_fixed

@@ -53,7 +53,7 @@ config_scale() { [ "$SCALE" = paper ] && echo paper || echo cpu; }
 # Toy sizes for the maze experiment runner (`cec quickstart`): a few PPO updates, a few training
 # steps, two runs of two test episodes, every method. Exercises every stage, measures nothing.
 SMOKE_MAZE=(methods=[all] lp_frames=2048 td_frames_per_level=1024 ppo.num_envs=4 ppo.rollout=64 ppo.bptt=16 ppo.minibatches=2
-  ppo.checkpoint_every=1000 env.horizon=16 lp_episodes=24 lp_levels=3 td_episodes_per_level=6 bc_episodes=6
+  ppo.checkpoint_every=1000 env.horizon=16 seeds=[0] lp_episodes=24 lp_sequence_episodes=3 td_episodes_per_level=6 bc_episodes=6
   train.steps=3 train.total_steps=3 train.warmup_steps=1 train.checkpoint_every=3 train.log_every=1
   loader.chunk_len=32 loader.max_chunks=2 loader.batch_size=2 policy.txl.context_len=32 policy.txl.memory_size=64
   baseline_steps=2 eval.runs=2 eval.batch=2 eval.sequencing.test_episodes=2 eval.sequencing.fixed_episodes=1
@@ -149,14 +149,18 @@ report() {
 MAZE_TASKS=(goal_maze watermaze irreversible_path)
 MAIN_KEYS=(td_auto td_fixed lp dt_md dt_sd at_md at_sd bc_expert rl_oracle curriculum_rl_oracle)
 
-# The evaluation folders of the given method keys for every maze task (what `cec report` reads);
-# a method a task's config does not run is named on stderr and left out (an empty table cell).
+# The evaluation folders of the given method keys for every maze task and training seed (what
+# `cec report` reads: it averages a row's seeds); a method a task's config does not run is named on
+# stderr and left out (an empty table cell).
 maze_evals() {
-  local task key
+  local task key dir found
   for task in "${MAZE_TASKS[@]}"; do
     for key in "$@"; do
-      if [ -d "$OUT/maze/$task/eval_$key" ]; then echo "$OUT/maze/$task/eval_$key"
-      else echo "== $(basename "$0"): $task has no eval_$key (not in its config's methods)" >&2; fi
+      found=0
+      for dir in "$OUT/maze/$task"/seed_*/"eval_$key"; do
+        [ -d "$dir" ] && { echo "$dir"; found=1; }
+      done
+      [ "$found" = 1 ] || echo "== $(basename "$0"): $task has no eval_$key (not in its config's methods)" >&2
     done
   done
 }

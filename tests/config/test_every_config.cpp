@@ -139,10 +139,10 @@ TEST_CASE("the reproduction scripts' experiment configs pass the runner's --chec
   const auto ip_own = test::cec_cli("quickstart scripts/reproduce/maze/irreversible_path_cpu.yaml --check methods=[at_md]");
   CHECK(ip_own.code == 0);
   CHECK_THAT(ip_own.output, !Catch::Contains("at_md: n_positions"));
-  // The embedded defaults are the main job's seven rows.
+  // The embedded defaults are the main job's nine rows.
   const auto r = test::cec_cli("quickstart --check");
   CHECK(r.code == 0);
-  CHECK_THAT(r.output, Catch::Contains("7 main rows"));
+  CHECK_THAT(r.output, Catch::Contains("9 main rows"));
   // A method the runner does not know fails naming the key and the allowed ones.
   const auto bad = test::cec_cli("quickstart --check methods=[td_fixed,ours]");
   CHECK(bad.code != 0);

@@ -150,3 +150,107 @@ TEST_CASE("bad C ranges and small levels are input errors naming the level") {
                     Catch::Contains("spec.yaml") && Catch::Contains("level 2 'hard'") &&
                         Catch::Contains("at least c_min = 3") && Catch::Contains("2 episodes"));
 }
+
+namespace {
+
+// A scripted source of draws: each call must ask for the expected range and gets the given value.
+struct ScriptedDraws {
+  struct Draw {
+    int64_t lo, hi, value;
+  };
+  std::vector<Draw> script;
+  size_t next = 0;
+  std::function<int64_t(int64_t, int64_t)> fn() {
+    return [this](int64_t lo, int64_t hi) {
+      REQUIRE(next < script.size());
+      const Draw d = script[next++];
+      CHECK(lo == d.lo);
+      CHECK(hi == d.hi);
+      return d.value;
+    };
+  }
+};
+
+std::vector<PlannedEpisode> plan_of(std::initializer_list<std::pair<int, int64_t>> items) {
+  std::vector<PlannedEpisode> out;
+  for (const auto& [l, p] : items) out.push_back({l, p});
+  return out;
+}
+
+}  // namespace
+
+// The release's layouts (the presets' defaults, docs/curricula.md), each against a plan worked out
+// by hand from the draws it asks for.
+TEST_CASE("release layouts: hand-computed plans from scripted draws") {
+  SECTION("learning progress: one level, 9 consecutive picks, start drawn so the window fits") {
+    SamplerOptions o;
+    o.c_min = 9;
+    o.c_max = 9;
+    o.consecutive = true;
+    SequenceSampler s({300}, {"lp"}, o, "test");
+    ScriptedDraws at_end{{{9, 9, 9}, {0, 291, 291}}};
+    CHECK(s.sample_with(at_end.fn()) ==
+          plan_of({{0, 291}, {0, 292}, {0, 293}, {0, 294}, {0, 295}, {0, 296}, {0, 297}, {0, 298}, {0, 299}}));
+    ScriptedDraws at_start{{{9, 9, 9}, {0, 291, 0}}};
+    CHECK(s.sample_with(at_start.fn()) ==
+          plan_of({{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}, {0, 5}, {0, 6}, {0, 7}, {0, 8}}));
+    CHECK(at_end.next == 2);
+  }
+  SECTION("task difficulty: one C for every level, C consecutive picks per level") {
+    SamplerOptions o;
+    o.c_min = 1;
+    o.c_max = 5;
+    o.shared_c = true;
+    o.consecutive = true;
+    SequenceSampler s({100, 100, 100}, {}, o, "test");
+    ScriptedDraws d{{{1, 5, 3}, {0, 97, 97}, {0, 97, 0}, {0, 97, 50}}};
+    CHECK(s.sample_with(d.fn()) ==
+          plan_of({{0, 97}, {0, 98}, {0, 99}, {1, 0}, {1, 1}, {1, 2}, {2, 50}, {2, 51}, {2, 52}}));
+    CHECK(d.next == 4);
+  }
+  SECTION("RoboMimic expertise: fresh C in [1, 4] per level, start anywhere, window cut at the end") {
+    SamplerOptions o;
+    o.c_min = 1;
+    o.c_max = 4;
+    o.consecutive = true;
+    o.clip_at_end = true;
+    SequenceSampler s({10, 8, 6}, {}, o, "test");
+    ScriptedDraws d{{{1, 4, 4}, {0, 9, 8}, {1, 4, 1}, {0, 7, 7}, {1, 4, 3}, {0, 5, 2}}};
+    CHECK(s.sample_with(d.fn()) == plan_of({{0, 8}, {0, 9}, {1, 7}, {2, 2}, {2, 3}, {2, 4}}));
+    CHECK(d.next == 6);
+  }
+  SECTION("stage bins (the earlier layout): one random episode per stage level") {
+    SamplerOptions o;
+    o.c_min = 1;
+    o.c_max = 1;
+    SequenceSampler s({4, 4, 4}, {}, o, "test");
+    ScriptedDraws d{{{1, 1, 1}, {0, 3, 2}, {1, 1, 1}, {0, 3, 0}, {1, 1, 1}, {0, 3, 3}}};
+    CHECK(s.sample_with(d.fn()) == plan_of({{0, 2}, {1, 0}, {2, 3}}));
+  }
+  SECTION("random picks: C distinct episodes by partial Fisher-Yates, in level order") {
+    SamplerOptions o;
+    o.c_min = 3;
+    o.c_max = 3;
+    SequenceSampler s({5}, {}, o, "test");
+    // idx 01234: swap(0, 4) -> 41230, swap(1, 1) -> 41230, swap(2, 4) -> 41032; first 3 sorted: 0 1 4.
+    ScriptedDraws d{{{3, 3, 3}, {0, 4, 4}, {1, 4, 1}, {2, 4, 4}}};
+    CHECK(s.sample_with(d.fn()) == plan_of({{0, 0}, {0, 1}, {0, 4}}));
+  }
+}
+
+TEST_CASE("sample() draws through sample_with: the same plans from the same seed") {
+  SamplerOptions o;
+  o.c_min = 1;
+  o.c_max = 4;
+  o.consecutive = true;
+  o.clip_at_end = true;
+  SequenceSampler s({7, 3}, {}, o, "test");
+  for (uint64_t seed = 0; seed < 50; ++seed) {
+    cec::core::Rng a(seed), b(seed);
+    const auto plan = s.sample(a);
+    CHECK(plan == s.sample_with([&b](int64_t lo, int64_t hi) { return b.uniform_int(lo, hi); }));
+    // Clipped windows: within the level, consecutive, at most C (<= 4) long.
+    for (size_t i = 1; i < plan.size(); ++i)
+      if (plan[i].level == plan[i - 1].level) CHECK(plan[i].position == plan[i - 1].position + 1);
+  }
+}

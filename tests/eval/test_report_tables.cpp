@@ -451,3 +451,34 @@ TEST_CASE("cec report: the binary prints the paper's table and writes report.md 
   CHECK(bad_rename.code != 0);
   CHECK_THAT(bad_rename.output, Catch::Contains("--rename: expected OLD=NEW"));
 }
+
+TEST_CASE("cec report averages a row's training seeds with a t-interval; one seed twice is refused") {
+  const std::string root = temp_root("seeds");
+  auto seeded = [&](const std::string& dir, double mean, int seed) {
+    const std::string file = write_summary(dir, {"Ours", "Goal Maze", mean, 0.1});
+    std::string text = core::read_text(file);
+    text.insert(text.rfind('}'), ", \"training_seed\": " + std::to_string(seed));
+    std::ofstream(file) << text;
+  };
+  seeded(root + "/s0", 0.5, 0);
+  seeded(root + "/s1", 0.6, 1);
+  seeded(root + "/s2", 0.7, 2);
+  CHECK(eval::read_summary(root + "/s2/summary.json").training_seed == 2);
+  const auto t = eval::build_table(read_all({root}), "");
+  REQUIRE(t.rows == std::vector<std::string>{"Ours"});
+  const auto& cell = t.cells[0][0];
+  CHECK(cell.seeds == 3);
+  // 0.5 0.6 0.7: mean 0.6, half width 4.3027 * 0.1 / sqrt(3) = 0.2484 (cec/eval/seed_stats.h).
+  CHECK(cell.score.mean == Approx(0.6));
+  CHECK(cell.lo == Approx(0.6 - 0.248417).epsilon(1e-4));
+  CHECK(cell.hi == Approx(0.6 + 0.248417).epsilon(1e-4));
+  CHECK_THAT(eval::table_markdown(t), Catch::Contains("| Ours | 60.0 [35.2, 84.8] (3 seeds) |") &&
+                                          Catch::Contains("95% Student-t interval over seeds"));
+  // A second summary of seed 1, or one without a seed beside seeded ones: which cell is meant is unclear.
+  seeded(root + "/s1_again", 0.9, 1);
+  REQUIRE_THROWS_WITH(eval::build_table(read_all({root}), ""),
+                      Catch::Contains("training seed 1") && Catch::Contains("one per training seed"));
+  fs::remove_all(root + "/s1_again");
+  write_summary(root + "/unseeded", {"Ours", "Goal Maze", 0.9, 0.1});
+  REQUIRE_THROWS_WITH(eval::build_table(read_all({root}), ""), Catch::Contains("a second summary"));
+}

@@ -16,8 +16,14 @@ using experiment::plan_maze_experiment;
 namespace {
 std::vector<std::string> job_names(const experiment::ExperimentPlan& p) {
   std::vector<std::string> names;
-  for (const auto& j : p.jobs) names.push_back(j.name);
+  for (const auto& j : p.replicates.at(0).jobs) names.push_back(j.name);
   return names;
+}
+const experiment::TrainingJob& job(const experiment::Replicate& r, const std::string& name) {
+  for (const auto& j : r.jobs)
+    if (j.name == name) return j;
+  FAIL("no job " << name);
+  throw;
 }
 MazeExperimentConfig with_baselines() {
   MazeExperimentConfig c;
@@ -27,10 +33,10 @@ MazeExperimentConfig with_baselines() {
 }
 }  // namespace
 
-TEST_CASE("the default plan: the main job's seven rows, five trainings, the env's shapes and actions") {
+TEST_CASE("the default plan: the main job's nine rows, five trainings, the env's shapes and actions") {
   const auto p = plan_maze_experiment(MazeExperimentConfig{}, "test");
-  CHECK(p.methods == std::vector<std::string>{"td_fixed", "lp", "td_no_cross", "lp_no_cross", "bc_expert", "rl_oracle",
-                                              "curriculum_rl_oracle"});
+  CHECK(p.methods == std::vector<std::string>{"td_fixed", "lp", "td_no_cross", "td_no_cross_kept", "lp_no_cross",
+                                              "lp_no_cross_kept", "bc_expert", "rl_oracle", "curriculum_rl_oracle"});
   CHECK(job_names(p) ==
         std::vector<std::string>{"cec_td", "cec_lp", "cec_td_no_cross_episodic", "cec_lp_no_cross_episodic", "bc_expert"});
   // The policy reads what the env at the test level emits (a second, independent env here).
@@ -43,15 +49,99 @@ TEST_CASE("the default plan: the main job's seven rows, five trainings, the env'
   CHECK(p.config.policy.categorical().n_actions() == p.n_actions);
   CHECK(p.horizon == 60);
   // Source agents: PPO at the test level, curriculum PPO over the train levels then the test level.
-  CHECK(p.lp.levels.empty());
-  CHECK(p.lp.total_frames == 300000);
-  CHECK(p.td.levels == std::vector<double>{2, 3, 4});
-  CHECK(p.td.frames_per_level == std::vector<int64_t>{120000, 120000, 120000});
-  CHECK(p.td.seed == p.lp.seed + 1);
+  const auto& r0 = p.replicates.at(0);
+  CHECK(r0.lp.levels.empty());
+  CHECK(r0.lp.total_frames == 300000);
+  CHECK(r0.td.levels == std::vector<double>{2, 3, 4});
+  CHECK(r0.td.frames_per_level == std::vector<int64_t>{120000, 120000, 120000});
+  CHECK(r0.td.seed == r0.lp.seed + 1);
   CHECK_THAT(experiment::describe_plan(p),
              Catch::Contains("test: valid.") && Catch::Contains("ppo_td (levels 2 3 4)") &&
+                 Catch::Contains("Layout release, seeds 0 1 2") &&
                  Catch::Contains("Training runs: cec_td cec_lp cec_td_no_cross_episodic") &&
-                 Catch::Contains("7 main rows, 0 probes, 0 variants"));
+                 Catch::Contains("9 main rows, 0 probes, 0 variants"));
+}
+
+TEST_CASE("training seeds: one replicate per seed, in its own folder, every seed moved by 1000 per seed") {
+  MazeExperimentConfig c;
+  c.out = "runs/x";
+  c.seeds = {0, 2};
+  c.ppo.seed = 7;
+  c.train.seed = 3;
+  c.loader.seed = 5;
+  c.eval.seed = 11;
+  const auto p = plan_maze_experiment(c, "test");
+  REQUIRE(p.replicates.size() == 2);
+  const auto& a = p.replicates[0];
+  const auto& b = p.replicates[1];
+  CHECK(a.config.out == "runs/x/seed_0");
+  CHECK(b.config.out == "runs/x/seed_2");
+  CHECK(a.lp.seed == 7);
+  CHECK(a.td.seed == 8);
+  CHECK(b.lp.seed == 2007);
+  CHECK(b.td.seed == 2008);
+  CHECK(a.config.train.seed == 3);
+  CHECK(b.config.train.seed == 2003);
+  CHECK(b.config.loader.seed == 2005);
+  CHECK(b.config.eval.seed == 2011);
+  // Each replicate reads its own source agents' stores.
+  CHECK(job(b, "cec_lp").data.curriculum.data_dir == "runs/x/seed_2");
+  CHECK(job(b, "cec_lp").data.loader.seed == 2005);
+  auto dup = c;
+  dup.seeds = {1, 1};
+  REQUIRE_THROWS_WITH(plan_maze_experiment(dup, "exp.yaml"), Catch::Contains("seeds") && Catch::Contains("1 twice"));
+  auto none = c;
+  none.seeds = {};
+  REQUIRE_THROWS_WITH(plan_maze_experiment(none, "exp.yaml"), Catch::Contains("at least one training seed"));
+}
+
+TEST_CASE("sequence layouts: the release's (default) and the earlier stage bins, as the runner plans them") {
+  MazeExperimentConfig c;
+  c.seeds = {0};
+  const auto release = plan_maze_experiment(c, "test").replicates.at(0);
+  // Learning progress: ONE level of 300 episodes evenly spaced over the recording, sequences of 9
+  // consecutive picks whose start is drawn so that they fit.
+  const auto& lp = job(release, "cec_lp").data;
+  REQUIRE(lp.curriculum.levels.size() == 1);
+  CHECK(lp.curriculum.levels[0].pick == "even");
+  CHECK(lp.curriculum.levels[0].count == 300);
+  CHECK(lp.curriculum.levels[0].split == 1);
+  CHECK(lp.curriculum.levels[0].order == "stage");
+  CHECK(lp.loader.c_min == 9);
+  CHECK(lp.loader.c_max == 9);
+  CHECK(lp.loader.consecutive);
+  CHECK_FALSE(lp.loader.clip_at_end);
+  // Task difficulty: per train level 100 evenly spaced over its whole recording; one C in [1, 5]
+  // for every level; consecutive picks. The ablation trains on the same data.
+  const auto& td = job(release, "cec_td").data;
+  REQUIRE(td.curriculum.levels.size() == 2);
+  for (const auto& l : td.curriculum.levels) {
+    CHECK(l.pick == "even");
+    CHECK(l.count == 100);
+  }
+  CHECK(td.curriculum.levels[0].difficulties == std::vector<double>{2});
+  CHECK(td.curriculum.levels[1].difficulties == std::vector<double>{3});
+  CHECK(td.loader.c_min == 1);
+  CHECK(td.loader.c_max == 5);
+  CHECK(td.loader.shared_c);
+  CHECK(td.loader.consecutive);
+  CHECK(job(release, "cec_td_no_cross_episodic").data.curriculum.levels[0].pick == "even");
+  CHECK(job(release, "cec_td_no_cross_episodic").data.loader.shared_c);
+
+  c.layout = experiment::SequenceLayout::kStageBins;
+  const auto bins = plan_maze_experiment(c, "test").replicates.at(0);
+  const auto& lp_bins = job(bins, "cec_lp").data;
+  CHECK(lp_bins.curriculum.levels[0].split == 9);
+  CHECK(lp_bins.loader.c_max == 1);
+  CHECK_FALSE(lp_bins.loader.consecutive);
+  const auto& td_bins = job(bins, "cec_td").data;
+  CHECK(td_bins.curriculum.levels[0].pick == "last");
+  CHECK_FALSE(td_bins.loader.shared_c);
+  CHECK_FALSE(td_bins.loader.consecutive);
+
+  auto bad = c;
+  bad.lp_sequence_episodes = 301;
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"), Catch::Contains("lp_sequence_episodes"));
 }
 
 TEST_CASE("methods: [all] is every method once in table order; unknown names list the allowed ones") {
@@ -61,8 +151,8 @@ TEST_CASE("methods: [all] is every method once in table order; unknown names lis
   std::vector<std::string> all;
   for (const auto& m : experiment::method_infos())
     if (m.in_all) all.push_back(m.key);
-  REQUIRE(all.size() == 12);  // the paper's ten and the two ablations; not the diagnostics
-  REQUIRE(experiment::method_infos().size() == 14);
+  REQUIRE(all.size() == 14);  // the paper's ten and the two ablations under two protocols; not the diagnostics
+  REQUIRE(experiment::method_infos().size() == 16);
   std::vector<std::string> want{"lp"};
   for (const auto& k : all)
     if (k != "lp") want.push_back(k);
@@ -102,9 +192,9 @@ TEST_CASE("task-difficulty variants: the main model itself, or one more run on a
   context.context_len = 100;
   c.td_variants = {fine, medium, context};
   const auto p = plan_maze_experiment(c, "test");
-  CHECK(p.variant_runs == std::vector<std::string>{"cec_td", "cec_td_medium", "cec_td_context_100"});
+  CHECK(p.replicates.at(0).variant_runs == std::vector<std::string>{"cec_td", "cec_td_medium", "cec_td_context_100"});
   CHECK(job_names(p) == std::vector<std::string>{"cec_td", "cec_td_medium", "cec_td_context_100"});
-  CHECK_THAT(experiment::describe_plan(p), Catch::Contains("0 main rows, 0 probes, 3 variants"));
+  CHECK_THAT(experiment::describe_plan(p), Catch::Contains("0 main rows, 0 probes, 3 variants, per seed"));
 
   auto bad_level = c;
   bad_level.td_variants[1].levels = {5};

@@ -36,7 +36,8 @@ expect "$OUT/report_generalisation/report.md" "Goal Maze (obstructed)" "Irrevers
 expect "$OUT/report_granularity/report.md" "| Fine |" "| Medium |" "| Coarse |"
 expect "$OUT/report_context/report.md" "| Context 16 |" "| Context 32 |" "| Context 64 |"
 expect "$OUT/report_robomimic/report.md" "| Lift | Can |" "| Ours |" "| BC-RNN |" "| BCQ |" "| CQL |" "(paper: 96.0 ± 1.6)"
-expect "$OUT/report_ablation/report.md" "| Ours |" "| Ours w/o cross-episodic attention |" "Goal Maze" "Lift" "Can" \
+expect "$OUT/report_ablation/report.md" "| Ours |" "| Ours w/o cross-episodic attention |" \
+  "| Ours w/o cross-episodic attention, memory kept †" "Goal Maze" "Lift" "Can" \
   "(paper: 75.9 ± 12.3)"
 for t in main generalisation granularity context robomimic ablation; do
   [ -s "$OUT/report_$t/report.png" ] || fail "report_$t/report.png missing"
@@ -51,13 +52,15 @@ expect "$OUT/again.log" "reusing $OUT/robomimic/data/lift/mh/low_dim.hdf5" "step
 if grep -q "^eval .* runs |" "$OUT/again.log"; then fail "the second robomimic_mh.sh run evaluated again"; fi
 cmp -s "$OUT/report_robomimic/report.md" "$OUT/report_robomimic.first.md" || fail "report_robomimic differs after reuse"
 # Evaluations are reused too, unless what they read changed: a newer RL oracle file is evaluated again.
-touch "$OUT/maze/goal_maze/ppo_lp/policy_final.pt"
+touch "$OUT/maze/goal_maze/seed_0/ppo_lp/policy_final.pt"
 cp "$OUT/report_main/report.md" "$OUT/report_main.first.md"
 "$HERE/scripts/reproduce/main_results.sh" --scale smoke --out "$OUT" --cec "$CEC" > "$OUT/again2.log" 2>&1 ||
   { tail -30 "$OUT/again2.log" >&2; fail "the second main_results.sh run exited non-zero"; }
-expect "$OUT/again2.log" "quickstart: reusing $OUT/maze/goal_maze/ppo_lp" "quickstart: reusing $OUT/maze/irreversible_path/at_sd" \
-  "quickstart: reusing $OUT/maze/goal_maze/eval_td_auto" "quickstart: reusing $OUT/maze/irreversible_path/eval_at_sd"
-if grep -qF "quickstart: reusing $OUT/maze/goal_maze/eval_rl_oracle" "$OUT/again2.log"; then
+S0=seed_0
+expect "$OUT/again2.log" "quickstart: reusing $OUT/maze/goal_maze/$S0/ppo_lp" \
+  "quickstart: reusing $OUT/maze/irreversible_path/$S0/at_sd" "quickstart: reusing $OUT/maze/goal_maze/$S0/eval_td_auto" \
+  "quickstart: reusing $OUT/maze/irreversible_path/$S0/eval_at_sd"
+if grep -qF "quickstart: reusing $OUT/maze/goal_maze/$S0/eval_rl_oracle" "$OUT/again2.log"; then
   fail "eval_rl_oracle reused although its policy file changed"
 fi
 expect "$OUT/again2.log" "eval RL oracle"

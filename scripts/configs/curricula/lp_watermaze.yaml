@@ -1,6 +1,8 @@
 # Learning-progress curriculum (paper §2.3, appendix Table "Experiment details on DMLab tasks"):
-# 300 episodes of one PPO run at the test difficulty, evenly spaced over its learning stages, split
-# by stage into 9 consecutive levels; one episode per level gives 9 episodes per sequence.
+# 300 episodes of one PPO run at the test difficulty, evenly spaced over its whole learning (first and
+# last included), in learning order (update index) as ONE level; a sequence is 9 CONSECUTIVE picks
+# from a uniformly drawn start: a local window of the learning history (the release's layout;
+# lp_goal_maze_stage_bins.yaml is the earlier stage-bin layout).
 # Data: `cec collect ppo scripts/configs/ppo_watermaze_cpu.yaml --out data/watermaze_lp` (PPO at the test
 # level 580; the source watermaze_lp is that run folder, data_dir the checkout's data/; the
 # relative data_dir is relative to this file). Elsewhere: `cec train ... data.curriculum.data_dir=DIR`.
@@ -15,11 +17,10 @@ curriculum:
       order: stage
       pick: even
       count: 300
-      split: 9
-loader:
+      loader:
   chunk_len: 400
   batch_size: 4
-  c_min: 1
-  c_max: 1
+  c_min: 9
+  c_max: 9
   shared_c: false
-  consecutive: false
+  consecutive: true

@@ -1,8 +1,10 @@
 # Task-difficulty curriculum (paper §2.3, appendix Table "Experiment details on DMLab tasks"),
 # granularity "fine": difficulty .1 -> .3 -> .5 -> .7, 100 episodes per level, C in [1, 3].
 # Data: the episode store(s) written by `cec collect ppo` for curriculum PPO on irreversible_path (every
-# difficulty in one store, or one store per difficulty matching the glob); each level keeps the
-# last episodes (the adapted agent) at its difficulty. `cec collect ppo
+# difficulty in one store, or one store per difficulty matching the glob); each level keeps
+# episodes evenly spaced over its whole recording at that difficulty (the adapting agent's early,
+# weaker episodes included), in learning order; one C per sequence for every level, C consecutive
+# picks per level from a uniform start (the release's layout). `cec collect ppo
 # scripts/configs/ppo_irreversible_path_curriculum_cpu.yaml --out data/irreversible_path_td` writes the run folder the
 # glob matches (data_dir is relative to this file: the checkout's data/). Elsewhere:
 # `cec train ... data.curriculum.data_dir=DIR`.
@@ -15,30 +17,30 @@ curriculum:
       task: irreversible_path
       difficulties: [0.1]
       order: stage
-      pick: last
+      pick: even
       count: 100
     - name: irreversible_path difficulty 0.3
       task: irreversible_path
       difficulties: [0.3]
       order: stage
-      pick: last
+      pick: even
       count: 100
     - name: irreversible_path difficulty 0.5
       task: irreversible_path
       difficulties: [0.5]
       order: stage
-      pick: last
+      pick: even
       count: 100
     - name: irreversible_path difficulty 0.7
       task: irreversible_path
       difficulties: [0.7]
       order: stage
-      pick: last
+      pick: even
       count: 100
 loader:
   chunk_len: 1600
   batch_size: 2
   c_min: 1
   c_max: 3
-  shared_c: false
-  consecutive: false
+  shared_c: true
+  consecutive: true

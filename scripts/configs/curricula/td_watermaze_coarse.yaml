@@ -1,8 +1,10 @@
 # Task-difficulty curriculum (paper §2.3, appendix Table "Experiment details on DMLab tasks"),
 # granularity "coarse": spawn radius 150 -> 450, the same 300 episodes as fine.
 # Data: the episode store(s) written by `cec collect ppo` for curriculum PPO on watermaze (every
-# difficulty in one store, or one store per difficulty matching the glob); each level keeps the
-# last episodes (the adapted agent) at its difficulty. `cec collect ppo
+# difficulty in one store, or one store per difficulty matching the glob); each level keeps
+# episodes evenly spaced over its whole recording at that difficulty (the adapting agent's early,
+# weaker episodes included), in learning order; one C per sequence for every level, C consecutive
+# picks per level from a uniform start (the release's layout). `cec collect ppo
 # scripts/configs/ppo_watermaze_curriculum_cpu.yaml --out data/watermaze_td` writes the run folder the
 # glob matches (data_dir is relative to this file: the checkout's data/). Elsewhere:
 # `cec train ... data.curriculum.data_dir=DIR`.
@@ -15,18 +17,18 @@ curriculum:
       task: watermaze
       difficulties: [150]
       order: stage
-      pick: last
+      pick: even
       count: 150
     - name: watermaze difficulty 450
       task: watermaze
       difficulties: [450]
       order: stage
-      pick: last
+      pick: even
       count: 150
 loader:
   chunk_len: 400
   batch_size: 4
   c_min: 1
   c_max: 5
-  shared_c: false
-  consecutive: false
+  shared_c: true
+  consecutive: true

@@ -11,7 +11,7 @@ train_levels: [5, 10, 15]
 lp_frames: 200000000
 td_frames_per_level: 40000000
 lp_episodes: 300
-lp_levels: 9
+lp_sequence_episodes: 9
 td_episodes_per_level: 100
 td_c_max: 5
 bc_episodes: 300

@@ -11,7 +11,7 @@ train_levels: [0.1, 0.3, 0.5, 0.7]
 lp_frames: 200000000
 td_frames_per_level: 40000000
 lp_episodes: 400
-lp_levels: 8
+lp_sequence_episodes: 8
 td_episodes_per_level: 100
 td_c_max: 3
 bc_episodes: 300
