@@ -95,7 +95,8 @@ Image symbolic_to_image(const uint8_t* sym, int size, int scale) {
   for (int y = 0; y < im.height; ++y)
     for (int x = 0; x < im.width; ++x) {
       const size_t k = static_cast<size_t>(y / scale) * size + x / scale;
-      Rgb c = sym[k] ? Rgb{30, 30, 30} : Rgb{200, 200, 200};
+      // Unseen cells of the occluded view: a dark blue-grey, unlike wall (near black) or floor.
+      Rgb c = sym[k] == kUnseen ? Rgb{70, 80, 110} : sym[k] ? Rgb{30, 30, 30} : Rgb{200, 200, 200};
       if (sym[plane + k]) c = mix(c, palette[(sym[plane + k] - 1) % 64], 0.6);
       if (sym[2 * plane + k]) c = kGoalColour;
       if (y / scale == size / 2 && x / scale == size / 2) c = Rgb{255, 0, 0};

@@ -20,6 +20,12 @@ MazeEnv::MazeEnv(const MazeEnvOptions& o, const std::string& where)
     fail_input(where, "height/width", "image sides in [8, 1024]", std::to_string(o.height) + "x" + std::to_string(o.width));
   if (sym && (o.symbolic_size < 3 || o.symbolic_size % 2 == 0 || o.symbolic_size > 63))
     fail_input(where, "symbolic_size", "an odd integer in [3, 63]", std::to_string(o.symbolic_size));
+  if (o.symbolic_view != "see_through" && o.symbolic_view != "occluded")
+    fail_input(where, "symbolic_view", "one of: see_through, occluded", "'" + o.symbolic_view + "'");
+  occluded_ = sym && o.symbolic_view == "occluded";
+  if (occluded_ && (o.height < 8 || o.width < 8 || o.height > 1024 || o.width > 1024))
+    fail_input(where, "height/width", "camera sides in [8, 1024] (the occluded symbolic view sees what it sees)",
+               std::to_string(o.height) + "x" + std::to_string(o.width));
   if (o.horizon < 0) fail_input(where, "horizon", "an integer >= 0 (0 = task default)", std::to_string(o.horizon));
   spec_.task = task_->name;
   if (rgb) {
@@ -77,7 +83,9 @@ void MazeEnv::set_pose(const Pose& pose) {
 
 void MazeEnv::observe() {
   if (rgb_field_ >= 0) renderer_.render_rgb(world_, pose_, obs_.data(rgb_field_));
-  if (symbolic_field_ >= 0) render_symbolic(world_, pose_, options_.symbolic_size, obs_.data(symbolic_field_));
+  if (symbolic_field_ < 0) return;
+  if (occluded_) renderer_.visible_cells(world_, pose_, seen_);
+  render_symbolic(world_, pose_, options_.symbolic_size, obs_.data(symbolic_field_), occluded_ ? &seen_ : nullptr);
 }
 
 MazeEnv* find_maze_env(Env& env) {

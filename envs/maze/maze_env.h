@@ -26,6 +26,10 @@ struct MazeEnvOptions {
   int height = 72;
   int width = 96;
   int symbolic_size = 9;  // S: side of the ego-centric symbolic grid, odd
+  // see_through: the symbolic grid shows every cell of its window (walls do not hide what is
+  // behind them); occluded: only the cells the ego camera (height x width, 90 degree field of
+  // view) sees from the pose, the others kUnseen (envs/maze/renderer.h, docs/maze.md).
+  std::string symbolic_view = "see_through";
   // Episode length limit in agent steps (after action repeat); 0 = task default (docs/maze.md).
   int horizon = 0;
   int action_repeat = 1;        // > 1 wraps the env in ActionRepeat (generalisation probe)
@@ -39,6 +43,7 @@ struct MazeEnvOptions {
     v("height", height);
     v("width", width);
     v("symbolic_size", symbolic_size);
+    v("symbolic_view", symbolic_view);
     v("horizon", horizon);
     v("action_repeat", action_repeat);
     v("reward_shaping", reward_shaping);
@@ -80,6 +85,8 @@ class MazeEnv : public Env {
   Renderer renderer_;
   Observation obs_;
   int rgb_field_ = -1, symbolic_field_ = -1;
+  bool occluded_ = false;
+  std::vector<uint8_t> seen_;  // occluded view: the cells the camera sees (Renderer::visible_cells)
   int64_t episode_id_ = -1, steps_ = 0;
   double return_ = 0.0;
   bool done_ = true;

@@ -150,7 +150,7 @@ void Renderer::draw_goal(const World& w, const Pose& p, double horizon, uint8_t*
   }
 }
 
-void Renderer::render_sky(const World& w, const Pose& p, uint8_t* out) {
+void Renderer::render_sky(const World& w, const Pose& p, uint8_t* out, std::vector<uint8_t>* seen) {
   const TextGrid& g = w.grid;
   const double fx = std::cos(p.heading), fy = std::sin(p.heading);
   const double rx = -fy, ry = fx;
@@ -172,9 +172,10 @@ void Renderer::render_sky(const World& w, const Pose& p, uint8_t* out) {
     double side_x = dx < 0 ? (p.x - mx) * ddx : (mx + 1.0 - p.x) * ddx;
     double side_y = dy < 0 ? (p.y - my) * ddy : (my + 1.0 - p.y) * ddy;
     double t_near = 0;
+    bool painted = false;  // the current cell painted a pixel of this column
     auto paint = [&](double a, double b, Rgb c) {
       for (int y = row_at(a, h_), e = row_at(b, h_); y < e; ++y)
-        if (!covered_[y]) covered_[y] = 1, put(x, y, c);
+        if (!covered_[y]) covered_[y] = 1, put(x, y, c), painted = true;
     };
     while (g.inside(mx, my)) {
       const double t_far = std::min(side_x, side_y);
@@ -186,8 +187,10 @@ void Renderer::render_sky(const World& w, const Pose& p, uint8_t* out) {
         const double y_far = horizon + (eye_z - z) * f_ / t_far;
         const double y_near = t_near > 1e-9 ? horizon + (eye_z - z) * f_ / t_near : kInf;
         const double y_bot = t_near > 1e-9 ? horizon + (eye_z - z + w.level_height) * f_ / t_near : kInf;
+        painted = false;
         paint(y_far, y_near, top);
         paint(y_near, y_bot, shade(top, 0.6));
+        if (seen && painted) (*seen)[static_cast<size_t>(my) * g.width + mx] = 1;
       }
       t_near = t_far;
       if (side_x < side_y) {
@@ -198,6 +201,52 @@ void Renderer::render_sky(const World& w, const Pose& p, uint8_t* out) {
     }
     for (int y = 0; y < h_; ++y)
       if (!covered_[y]) put(x, y, y + 0.5 < horizon ? kSky : kVoid);
+  }
+}
+
+void Renderer::visible_cells(const World& w, const Pose& p, std::vector<uint8_t>& seen) {
+  const TextGrid& g = w.grid;
+  seen.assign(static_cast<size_t>(g.width) * g.height, 0);
+  auto mark = [&](int x, int y) {
+    if (g.inside(x, y)) seen[static_cast<size_t>(y) * g.width + x] = 1;
+  };
+  const int x0 = static_cast<int>(std::floor(p.x)), y0 = static_cast<int>(std::floor(p.y));
+  mark(x0, y0);
+  if (w.kind == WorldKind::kSky) {
+    sky_scratch_.resize(static_cast<size_t>(3) * h_ * w_);
+    render_sky(w, p, sky_scratch_.data(), &seen);
+    return;
+  }
+  const double fx = std::cos(p.heading), fy = std::sin(p.heading);
+  const double rx = -fy, ry = fx;
+  for (int x = 0; x < w_; ++x) {
+    const double s = (x + 0.5 - w_ / 2.0) / f_;
+    const double dx = fx + s * rx, dy = fy + s * ry;
+    // The arena's wall: where the ray leaves the circle (as cast_walls computes it).
+    double t_wall = kInf;
+    if (w.kind == WorldKind::kArena) {
+      const double ox = p.x - w.arena_cx, oy = p.y - w.arena_cy;
+      const double a = dx * dx + dy * dy, b = 2 * (ox * dx + oy * dy), c = ox * ox + oy * oy - w.arena_radius * w.arena_radius;
+      t_wall = (-b + std::sqrt(std::max(0.0, b * b - 4 * a * c))) / (2 * a);
+    }
+    // The DDA of cast_walls: every cell boundary the ray crosses, in order.
+    int mx = x0, my = y0;
+    const double ddx = dx == 0 ? kInf : std::abs(1 / dx), ddy = dy == 0 ? kInf : std::abs(1 / dy);
+    const int sx = dx < 0 ? -1 : 1, sy = dy < 0 ? -1 : 1;
+    double side_x = dx < 0 ? (p.x - mx) * ddx : (mx + 1.0 - p.x) * ddx;
+    double side_y = dy < 0 ? (p.y - my) * ddy : (my + 1.0 - p.y) * ddy;
+    for (;;) {
+      const double t = std::min(side_x, side_y);
+      if (t >= t_wall) break;
+      if (side_x < side_y) {
+        side_x += ddx, mx += sx;
+      } else {
+        side_y += ddy, my += sy;
+      }
+      if (!g.inside(mx, my)) break;
+      mark(mx, my);
+      if (w.kind == WorldKind::kGrid && !g.open(mx, my)) break;
+    }
   }
 }
 
@@ -212,7 +261,7 @@ void Renderer::render_rgb(const World& w, const Pose& p, uint8_t* out) {
   if (w.kind == WorldKind::kGrid) draw_goal(w, p, horizon, out);
 }
 
-void render_symbolic(const World& w, const Pose& p, int size, uint8_t* out) {
+void render_symbolic(const World& w, const Pose& p, int size, uint8_t* out, const std::vector<uint8_t>* seen) {
   const TextGrid& g = w.grid;
   const double fx = std::cos(p.heading), fy = std::sin(p.heading);
   const double rx = -fy, ry = fx;
@@ -226,6 +275,13 @@ void render_symbolic(const World& w, const Pose& p, int size, uint8_t* out) {
       const int cx = static_cast<int>(std::floor(p.x + fx * fwd + rx * right));
       const int cy = static_cast<int>(std::floor(p.y + fy * fwd + ry * right));
       const size_t k = static_cast<size_t>(i) * size + j;
+      if (seen && (!g.inside(cx, cy) || !(*seen)[static_cast<size_t>(cy) * g.width + cx])) {
+        out[k] = kUnseen;
+        out[plane + k] = 0;
+        out[2 * plane + k] = 0;
+        out[3 * plane + k] = 128;
+        continue;
+      }
       bool solid;
       int region = region_index(g.var(cx, cy));
       if (w.kind == WorldKind::kSky) {

@@ -42,12 +42,20 @@ class Renderer {
   double focal() const { return f_; }
   // Writes 3 x H x W uint8 into out_chw.
   void render_rgb(const World& world, const Pose& pose, uint8_t* out_chw);
+  // The cells the camera sees from `pose` (the occluded symbolic view): seen[y * grid.width + x]
+  // = 1 when some column's ray of the RGB frame reaches cell (x, y). Grid worlds: the cells a
+  // column's ray crosses up to and including the first wall cell it hits (the cell whose face the
+  // column shows). Arena: the cells a ray crosses before it meets the round wall. Sky maze: the
+  // cells that paint at least one pixel of some column (platforms hidden behind nearer, higher
+  // ones are not seen). Cells outside the grid are never seen. The agent's own cell is seen.
+  void visible_cells(const World& world, const Pose& pose, std::vector<uint8_t>& seen);
 
  private:
   void cast_walls(const World& world, const Pose& pose);
   void fill_rows(double horizon, uint8_t* out);
   void draw_goal(const World& world, const Pose& pose, double horizon, uint8_t* out);
-  void render_sky(const World& world, const Pose& pose, uint8_t* out);
+  // seen != nullptr: also marks the cells that paint a pixel (visible_cells).
+  void render_sky(const World& world, const Pose& pose, uint8_t* out, std::vector<uint8_t>* seen = nullptr);
 
   int h_, w_;
   double f_;
@@ -57,9 +65,18 @@ class Renderer {
   std::vector<uint8_t> pattern_;
   std::vector<double> u4_;  // texture coordinate along the face, in quarters of a cell
   std::vector<uint8_t> covered_;
+  std::vector<uint8_t> sky_scratch_;  // visible_cells of the sky maze paints into it
 };
 
-// Writes kSymbolicChannels x size x size uint8 into out (size odd).
-void render_symbolic(const World& world, const Pose& pose, int size, uint8_t* out);
+// The symbolic view's "unseen" value of the solid plane (channel 0) in the occluded view: a cell
+// the camera does not see has solid 2, region 0, goal 0, relative height 128.
+inline constexpr uint8_t kUnseen = 2;
+
+// Writes kSymbolicChannels x size x size uint8 into out (size odd). seen == nullptr: the
+// see-through view (every cell of the window as it is); else the occluded view: only the cells
+// with seen[y * grid.width + x] (Renderer::visible_cells) hold their values, the others kUnseen,
+// and the goal plane is set only on a seen goal cell.
+void render_symbolic(const World& world, const Pose& pose, int size, uint8_t* out,
+                     const std::vector<uint8_t>* seen = nullptr);
 
 }  // namespace cec::envs::maze
