@@ -1,9 +1,9 @@
 # Evaluation of a CEC run on the quickstart's goal maze (symbolic view, action repeat 3, horizon 60,
 # test level 4 rooms after 3 episodes each at 2 and 3 rooms) with the memory carried across the
 # 20 test episodes of each of 20 runs (docs/evaluation.md).
-#   cec eval scripts/configs/eval_goal_maze_cpu.yaml --checkpoint runs/quickstart/cec_td
+#   cec eval scripts/configs/eval_goal_maze_cpu.yaml --checkpoint runs/quickstart/seed_0/cec_td
 # Baselines trained without cross-episodic attention: reset_each_episode=true. An RL oracle:
-#   cec eval scripts/configs/eval_goal_maze_cpu.yaml policy=ppo --checkpoint runs/quickstart/ppo_lp
+#   cec eval scripts/configs/eval_goal_maze_cpu.yaml policy=ppo --checkpoint runs/quickstart/seed_0/ppo_lp
 # Sampled instead of argmax actions (a diagnostic; the tables are greedy): greedy=false.
 name: eval_goal_maze_cpu
 runs_dir: runs
