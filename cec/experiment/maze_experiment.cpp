@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -18,6 +19,7 @@
 #include "cec/config/yaml_bind.h"
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
+#include "cec/core/plot.h"
 #include "cec/core/progress.h"
 #include "cec/core/runtime.h"
 #include "cec/core/thread_pool.h"
@@ -688,6 +690,41 @@ std::string quarters_markdown(const SeedTable& t) {
          s;
 }
 
+// The in-context improvement curves: plain success by tenth of the test run (fewer parts for runs
+// of fewer than 10 test episodes) (test-episode index
+// on x) for the rows that keep or wipe memory (CEC rows, their ablations, memory-wiped
+// diagnostics), mean over seeds with a 95% t-interval band. Nothing to draw: false.
+bool write_incontext_chart(const SeedTable& t, const std::string& title, int test_episodes, const std::string& path) {
+  const int kParts = std::max(1, std::min(10, test_episodes));
+  core::LineChart chart;
+  chart.title = title;
+  chart.x_label = "test episode (middle of each tenth of the run)";
+  chart.y_label = "plain success % (mean over seeds; band: 95% t-interval)";
+  chart.y_min = 0;
+  chart.y_max = 100;
+  for (size_t r = 0; r < t.keys.size(); ++r) {
+    if (t.keys[r].rfind("td", 0) != 0 && t.keys[r].rfind("lp", 0) != 0) continue;
+    std::vector<std::vector<double>> per_part(kParts);
+    for (const auto& seed_rows : t.per_seed) {
+      const auto parts = eval::success_by_part(seed_rows[r].folder + "/episodes.csv", kParts);
+      for (int i = 0; i < kParts; ++i) per_part[i].push_back(parts[i]);
+    }
+    core::LineChart::Series s;
+    s.label = t.labels[r];
+    s.dashed = t.keys[r].find("no_cross") != std::string::npos || t.keys[r].find("wiped") != std::string::npos;
+    for (int i = 0; i < kParts; ++i) {
+      const auto ci = eval::interval_over_seeds(per_part[i]);
+      s.x.push_back((i + 0.5) * test_episodes / kParts);
+      s.y.push_back(100 * ci.mean);
+      s.error.push_back(ci.n >= 2 ? 100 * ci.half_width() : std::nan(""));
+    }
+    chart.series.push_back(s);
+  }
+  if (chart.series.empty()) return false;
+  core::write_chart(chart, path);
+  return true;
+}
+
 }  // namespace
 
 void run_maze_experiment(const ExperimentPlan& plan) {
@@ -846,7 +883,13 @@ void run_maze_experiment(const ExperimentPlan& plan) {
       if (!quarters.empty()) body += "\n" + quarters;
     }
   }
-  core::atomic_write_text(qs.out + "/report.md", std::string(header) + levels + tail + body + "\n![success](success.png)\n");
+  std::string charts = "\n![success](success.png)\n";
+  if (!tables.empty() && tables.front().title.empty() &&
+      write_incontext_chart(tables.front(),
+                            qs.title + ": success along the test run (" + qs.env.task + ", re-created, CPU scale)",
+                            static_cast<int>(qs.eval.sequencing.test_episodes), qs.out + "/incontext.png"))
+    charts += "\n![in-context improvement](incontext.png)\n";
+  core::atomic_write_text(qs.out + "/report.md", std::string(header) + levels + tail + body + charts);
   if (!tables.empty() && tables.front().title.empty()) {
     const SeedTable& t = tables.front();
     std::vector<eval::MethodResult> bars;
