@@ -17,7 +17,8 @@ CEC_COMMAND("dataset sequences", "the curricular sequences a training config's l
             "             validation hold-out (loader.holdout) if any\n"
             "  --json     one JSON object per sequence with an `episodes` list of objects (level,\n"
             "             level_name, source, index, name, stage, difficulty, success, length)\n"
-            "Text: one line per sequence, each episode as L<level> <file>#<index> stage <s> d <difficulty>\n"
+            "Text: one line per sequence (its file once when it has one), each episode as L<level> [<file>]#<index>\n"
+            "stage <s> d <difficulty> "
             "success <0|1> len <steps>. No episode is read, only the files' metadata.\n",
             [](const std::vector<std::string>& argv) {
               const cec::core::Args args(argv, {"--json"});

@@ -40,10 +40,14 @@ std::string sequences_text(const std::vector<ListedSequence>& sequences) {
                   static_cast<long long>(s.batch), static_cast<long long>(s.row), s.episodes.size(),
                   static_cast<long long>(s.steps()));
     out += buf;
+    // One file for the whole sequence: named once, episodes as #<index>.
+    bool one_file = true;
+    for (const auto& e : s.episodes) one_file = one_file && e.source == s.episodes.front().source;
+    if (one_file && !s.episodes.empty()) out += ", from " + s.episodes.front().source;
     for (const auto& e : s.episodes) {
       std::snprintf(buf, sizeof buf, " | L%d %s#%lld stage %lld d %g success %d len %lld", e.level + 1,
-                    e.source.c_str(), static_cast<long long>(e.index), static_cast<long long>(e.stage), e.difficulty,
-                    e.success ? 1 : 0, static_cast<long long>(e.length));
+                    one_file ? "" : e.source.c_str(), static_cast<long long>(e.index), static_cast<long long>(e.stage),
+                    e.difficulty, e.success ? 1 : 0, static_cast<long long>(e.length));
       out += buf;
     }
     out += "\n";

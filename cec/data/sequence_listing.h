@@ -31,8 +31,9 @@ struct ListedSequence {
 // The first `count` sequences the loader builds (metadata only: no episode is read).
 std::vector<ListedSequence> list_sequences(const SequenceLoader& loader, int64_t count);
 
-// One line per sequence: "seq K (batch B, row R): N episodes, S steps | L<level> <file>#<index>
-// stage <s> d <difficulty> success <0|1> len <T> | ...".
+// One line per sequence: "seq K (batch B, row R): N episodes, S steps[, from <file>] | L<level>
+// [<file>]#<index> stage <s> d <difficulty> success <0|1> len <T> | ..." (the file once when the
+// whole sequence comes from one file, else per episode).
 std::string sequences_text(const std::vector<ListedSequence>& sequences);
 // One JSON object per line: {"sequence", "batch", "row", "steps", "episodes": [{"level",
 // "level_name", "source", "index", "name", "stage", "difficulty", "success", "length"}, ...]}.

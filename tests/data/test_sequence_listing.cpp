@@ -120,7 +120,7 @@ TEST_CASE("cec dataset sequences: a training config's sequences, text and --json
   INFO(r.output);
   REQUIRE(r.code == 0);
   CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 4);
-  CHECK_THAT(r.output, Catch::Contains("seq 3 (batch 1, row 1): 3 episodes") && Catch::Contains("/store#"));
+  CHECK_THAT(r.output, Catch::Contains("seq 3 (batch 1, row 1): 3 episodes") && Catch::Contains("/store | L1 #"));
   const auto j = cec::test::cec_cli("dataset sequences " + cfg + " --count 2 --json loader.seed=1 data.loader.seed=9");
   INFO(j.output);
   // loader.seed is no key of a train config: refused; data.loader.seed is.
