@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "cec/core/device.h"
 #include "cec/core/error.h"
 
 namespace cec::rl {
@@ -60,7 +61,7 @@ void validate(const PpoOptions& o, const std::string& w) {
   need(o.max_grad_norm > 0, w, "max_grad_norm", "a positive number", num(o.max_grad_norm));
   need(o.hidden >= 1, w, "hidden", "an integer >= 1", std::to_string(o.hidden));
   need(o.checkpoint_every >= 1, w, "checkpoint_every", "an integer >= 1", std::to_string(o.checkpoint_every));
-  need(o.device == "cpu" || o.device.rfind("cuda", 0) == 0, w, "device", "'cpu' or 'cuda[:N]'", "'" + o.device + "'");
+  core::require_runnable_device(o.device, w, "device");
   plan_levels(o, w);
 }
 

@@ -3,6 +3,7 @@
 
 #include <torch/torch.h>
 
+#include "cec/core/device.h"
 #include "cec/core/error.h"
 
 namespace cec::train {
@@ -49,11 +50,7 @@ void validate(const TrainerOptions& o, const std::string& where) {
     fail_input(where, "train.dist.check_every", "an integer >= 0 (0 = at start and resume only)",
                std::to_string(o.dist.check_every));
   if (!(o.dist.bucket_mb > 0)) fail_input(where, "train.dist.bucket_mb", "a number > 0", num(o.dist.bucket_mb));
-  try {
-    (void)torch::Device(o.device);
-  } catch (const std::exception&) {
-    fail_input(where, "train.device", "a torch device such as cpu or cuda:0", "'" + o.device + "'");
-  }
+  core::require_runnable_device(o.device, where, "train.device");
 }
 
 }  // namespace cec::train
