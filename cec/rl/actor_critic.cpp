@@ -1,8 +1,10 @@
 // The recurrent actor-critic: the encoder runs once over all T*N observations of a chunk, the
-// GRU cell steps through time with the state masked at episode starts.
+// GRU runs through time as one fused function (cec/rl/gru_sequence.h) with the state masked at
+// episode starts.
 #include "cec/rl/actor_critic.h"
 
 #include "cec/core/error.h"
+#include "cec/rl/gru_sequence.h"
 
 namespace cec::rl {
 
@@ -30,8 +32,7 @@ torch::Tensor ActorCriticImpl::initial_state(int64_t n) const {
 ActorCriticStep ActorCriticImpl::step(const torch::Tensor& obs_n, const torch::Tensor& h_nh,
                                       const torch::Tensor& first_n) {
   const auto feat_nf = encoder_.forward(obs_n);
-  const auto keep_n1 = first_n.logical_not().to(h_nh.dtype()).unsqueeze(1);
-  const auto h = core_(feat_nf, h_nh * keep_n1);
+  const auto h = recur(feat_nf.unsqueeze(0), h_nh, first_n.unsqueeze(0))[0];
   return {actor_(h), critic_(h).squeeze(1), h};
 }
 
@@ -41,16 +42,23 @@ ActorCriticUnroll ActorCriticImpl::unroll(const torch::Tensor& obs_tn, const tor
   check(first_tn.size(0) == T && first_tn.size(1) == N && h0_nh.size(0) == N,
         "ActorCritic::unroll: obs [T, N, ...], first [T, N] and h0 [N, H] disagree");
   const auto feat_tnf = encoder_.forward(obs_tn.flatten(0, 1)).view({T, N, -1});
-  const auto keep_tn1 = first_tn.logical_not().to(h0_nh.dtype()).unsqueeze(2);
+  const auto h_tnh = recur(feat_tnf, h0_nh, first_tn);
+  return {actor_(h_tnh), critic_(h_tnh).squeeze(2), h_tnh[T - 1]};
+}
+
+torch::Tensor ActorCriticImpl::recur(const torch::Tensor& feat_tnf, const torch::Tensor& h0_nh,
+                                    const torch::Tensor& first_tn) {
+  const auto keep_tn = first_tn.logical_not().to(h0_nh.dtype());
+  if (feat_tnf.device().is_cpu())
+    return gru_sequence(feat_tnf, h0_nh, keep_tn, core_->weight_ih, core_->weight_hh, core_->bias_ih, core_->bias_hh);
+  // Other devices: the cell stepped through time (the fused recurrence is CPU code).
   std::vector<torch::Tensor> hs;
-  hs.reserve(T);
   auto h = h0_nh;
-  for (int64_t t = 0; t < T; ++t) {
-    h = core_(feat_tnf[t], h * keep_tn1[t]);
+  for (int64_t t = 0; t < feat_tnf.size(0); ++t) {
+    h = core_(feat_tnf[t], h * keep_tn[t].unsqueeze(1));
     hs.push_back(h);
   }
-  const auto h_tnh = torch::stack(hs);
-  return {actor_(h_tnh), critic_(h_tnh).squeeze(2), h};
+  return torch::stack(hs);
 }
 
 }  // namespace cec::rl

@@ -42,6 +42,9 @@ class ActorCriticImpl : public torch::nn::Module {
   const ActorCriticOptions& options() const { return options_; }
 
  private:
+  // The GRU through T steps: features [T, N, F], state [N, H], episode starts [T, N] -> [T, N, H].
+  torch::Tensor recur(const torch::Tensor& feat_tnf, const torch::Tensor& h0_nh, const torch::Tensor& first_tn);
+
   ActorCriticOptions options_;
   torch::nn::AnyModule encoder_;
   torch::nn::GRUCell core_{nullptr};
