@@ -1,11 +1,14 @@
 // `cec bench ppo`: PPO collection throughput end to end (env, batched inference, learning,
-// recording) with the symbolic and the RGB view, and a short learning curve on goal_maze 5 rooms.
+// recording) with the symbolic and the RGB view, the learner's encoder and unroll timed per frame,
+// and a short learning curve on goal_maze 5 rooms.
 #include <torch/torch.h>
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 
 #include "cec/cli/command.h"
 #include "cec/core/args.h"
@@ -13,6 +16,7 @@
 #include "cec/core/runtime.h"
 #include "cec/rl/learning_curve.h"
 #include "cec/rl/ppo_learner.h"
+#include "envs/maze/maze_env.h"
 
 namespace {
 
@@ -22,6 +26,10 @@ Prints one JSON line per figure:
   ppo_fps (symbolic and rgb): frames/s of `cec collect ppo` end to end on goal_maze 5 rooms
     (16 envs, rollout 64, bptt 16, 4 epochs x 4 minibatches, recording on), with the seconds
     spent in the env, inference, learning and recording.
+  ppo_learner_ms_per_frame (symbolic and rgb): milliseconds per frame, forward and forward +
+    backward, on one learner minibatch (rollout * num_envs / minibatches frames) of the encoder
+    alone with NCHW and with channels-last (NHWC) input, and of the actor-critic unroll (encoder,
+    GRU, heads) as the learner runs it.
   ppo_learning_curve: success rate and return against frames on goal_maze 5 rooms (symbolic),
     the PNG written to DIR/curve/learning_curve.png.
   --frames N        frames per throughput figure, symbolic (default 16384)
@@ -74,6 +82,62 @@ void throughput(const std::string& obs, int64_t frames, const std::string& dir, 
   std::fflush(stdout);
 }
 
+// The learner's arithmetic per frame on one minibatch (rollout * num_envs / minibatches frames),
+// forward and forward + backward: the encoder alone with NCHW and with channels-last (NHWC)
+// observations, then the whole actor-critic unroll (encoder, GRU, heads) as the learner runs it
+// (bptt steps of minibatch / bptt chunks, which feeds the encoder NHWC itself).
+void learner_timing(const std::string& obs, int env_threads) {
+  const auto o = base(obs, env_threads);
+  cec::rl::PolicyArch arch;
+  arch.field = obs;
+  const auto env = cec::envs::maze::make_env(o.env, "cec bench ppo");
+  arch.obs_shape = env->spec().observations[env->spec().field(obs)].shape;
+  arch.num_actions = env->spec().action.num_actions;
+  arch.hidden = o.hidden;
+  arch.impala = o.impala;
+  arch.symbolic = o.symbolic;
+  torch::manual_seed(0);
+  auto net = cec::rl::build_actor_critic(arch);
+  auto encoder = net->named_children()[0].value();  // "encoder"
+  const int64_t B = int64_t(o.rollout) * o.num_envs / o.minibatches, L = o.bptt, C = B / L;
+  std::vector<int64_t> shape{B};
+  shape.insert(shape.end(), arch.obs_shape.begin(), arch.obs_shape.end());
+  const auto x_nchw = torch::randint(0, 8, shape, torch::kUInt8);
+  const auto first = torch::rand({L, C}) < 0.05;
+  const auto h0 = torch::zeros({C, o.hidden});
+  auto encode = [&](const torch::Tensor& x) {
+    if (auto* impala = encoder->as<cec::models::ImpalaCnn>()) return impala->forward(x).sum();
+    return encoder->as<cec::models::SymbolicEncoder>()->forward(x).sum();
+  };
+  auto time_it = [&](const std::function<torch::Tensor()>& f, bool backward) {
+    const int reps = obs == "rgb" ? 3 : 10;
+    auto once = [&] {
+      if (backward) return f().backward();
+      torch::NoGradGuard no_grad;
+      f();
+    };
+    for (int i = 0; i < 2; ++i) once();  // warm-up
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < reps; ++i) once();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / reps / B * 1e3;
+  };
+  auto print = [&](const char* part, const char* layout, const std::function<torch::Tensor()>& f) {
+    cec::core::JsonLine j;
+    j.add("bench", "ppo_learner_ms_per_frame").add("observation", obs).add("obs_shape", c10::str(arch.obs_shape))
+        .add("part", part).add("layout", layout).add("batch", B).add("torch_threads", torch::get_num_threads())
+        .add("forward", time_it(f, false)).add("forward_backward", time_it(f, true));
+    std::printf("%s\n", j.str().c_str());
+    std::fflush(stdout);
+  };
+  const auto x_nhwc = x_nchw.contiguous(at::MemoryFormat::ChannelsLast);
+  print("encoder", "nchw", [&] { return encode(x_nchw); });
+  print("encoder", "nhwc", [&] { return encode(x_nhwc); });
+  print("unroll", "nhwc", [&] {
+    auto u = net->unroll(x_nchw.view({L, C, x_nchw.size(1), x_nchw.size(2), x_nchw.size(3)}), h0, first);
+    return u.logits_tna.sum() + u.values_tn.sum();
+  });
+}
+
 void curve(int64_t frames, const std::string& dir, int env_threads) {
   auto o = base("symbolic", env_threads);
   o.total_frames = frames;
@@ -114,6 +178,7 @@ int run_bench_ppo(const std::vector<std::string>& argv) {
   const int threads = static_cast<int>(args.get_int("--env-threads", 2));
   throughput("symbolic", args.get_int("--frames", 16384), out + "/symbolic", threads);
   throughput("rgb", args.get_int("--rgb-frames", 4096), out + "/rgb", threads);
+  for (const char* obs : {"symbolic", "rgb"}) learner_timing(obs, threads);
   const int64_t cf = args.get_int("--curve-frames", 300000);
   if (cf > 0) curve(cf, out + "/curve", threads);
   return 0;

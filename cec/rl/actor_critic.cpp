@@ -29,9 +29,19 @@ torch::Tensor ActorCriticImpl::initial_state(int64_t n) const {
   return torch::zeros({n, options_.hidden()}, actor_->weight.options());
 }
 
+namespace {
+// Image batches [B, C, H, W] enter the encoder channels-last (NHWC): the layout oneDNN's
+// convolutions run natively, so no reorder per convolution and faster kernels (the IMPALA CNN's
+// forward at 72x96 took about half the time per frame in `cec bench ppo`, docs/benchmarks.md).
+// The same values, only another memory order.
+torch::Tensor nhwc(const torch::Tensor& obs_bchw) {
+  return obs_bchw.dim() == 4 ? obs_bchw.contiguous(at::MemoryFormat::ChannelsLast) : obs_bchw;
+}
+}  // namespace
+
 ActorCriticStep ActorCriticImpl::step(const torch::Tensor& obs_n, const torch::Tensor& h_nh,
                                       const torch::Tensor& first_n) {
-  const auto feat_nf = encoder_.forward(obs_n);
+  const auto feat_nf = encoder_.forward(nhwc(obs_n));
   const auto h = recur(feat_nf.unsqueeze(0), h_nh, first_n.unsqueeze(0))[0];
   return {actor_(h), critic_(h).squeeze(1), h};
 }
@@ -41,7 +51,7 @@ ActorCriticUnroll ActorCriticImpl::unroll(const torch::Tensor& obs_tn, const tor
   const int64_t T = obs_tn.size(0), N = obs_tn.size(1);
   check(first_tn.size(0) == T && first_tn.size(1) == N && h0_nh.size(0) == N,
         "ActorCritic::unroll: obs [T, N, ...], first [T, N] and h0 [N, H] disagree");
-  const auto feat_tnf = encoder_.forward(obs_tn.flatten(0, 1)).view({T, N, -1});
+  const auto feat_tnf = encoder_.forward(nhwc(obs_tn.flatten(0, 1))).view({T, N, -1});
   const auto h_tnh = recur(feat_tnf, h0_nh, first_tn);
   return {actor_(h_tnh), critic_(h_tnh).squeeze(2), h_tnh[T - 1]};
 }

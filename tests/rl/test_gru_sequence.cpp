@@ -5,6 +5,7 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -120,4 +121,23 @@ TEST_CASE("gru_sequence runs without autograd (acting) and gives the same states
   }
   const auto b = run(c, false)[0];
   CHECK(torch::allclose(a, b, 1e-5, 1e-6));
+}
+
+// Not a check: the time of both paths at the learner's minibatch shapes (bptt 16) of the
+// quickstart's agents (8 chunks, features and state 64) and of `cec bench ppo` (16 chunks, 128),
+// printed for docs/ppo.md.
+TEST_CASE("gru_sequence vs GRUCell: forward + backward time per minibatch", "[rl][gru][timing]") {
+  for (int64_t n : {8, 16}) {
+    const int64_t width = n == 8 ? 64 : 128;
+    auto c = make_case(torch::kFloat32, 16, n, width, width);
+    for (bool fused : {false, true}) {
+      for (int i = 0; i < 3; ++i) run(c, fused);  // warm-up
+      const int reps = 50;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int i = 0; i < reps; ++i) run(c, fused);
+      const double ms = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / reps * 1e3;
+      std::printf("%s T=16 N=%lld F=H=%lld: %.3f ms forward + backward\n", fused ? "gru_sequence" : "GRUCell loop",
+                  (long long)n, (long long)width, ms);
+    }
+  }
 }
