@@ -17,7 +17,7 @@ curriculum:
       order: stage
       pick: even
       count: 300
-      loader:
+loader:
   chunk_len: 500
   batch_size: 4
   c_min: 9

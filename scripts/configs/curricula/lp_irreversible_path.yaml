@@ -17,7 +17,7 @@ curriculum:
       order: stage
       pick: even
       count: 400
-      loader:
+loader:
   chunk_len: 1600
   batch_size: 2
   c_min: 8
