@@ -61,6 +61,9 @@ struct LoaderOptions {
     v("holdout", holdout);
   }
   curricula::SamplerOptions sampler() const { return {c_min, c_max, shared_c, consecutive, clip_at_end}; }
+  void set_sampler(const curricula::SamplerOptions& s) {
+    c_min = s.c_min, c_max = s.c_max, shared_c = s.shared_c, consecutive = s.consecutive, clip_at_end = s.clip_at_end;
+  }
 };
 
 class SequenceLoader : public BatchSource {

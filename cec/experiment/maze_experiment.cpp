@@ -145,11 +145,7 @@ train::TrainConfig cec_config(const MazeExperimentConfig& qs, const std::string&
   tc.policy = qs.policy;
   tc.data.curriculum = curriculum;
   tc.data.loader = qs.loader;
-  tc.data.loader.c_min = sampler.c_min;
-  tc.data.loader.c_max = sampler.c_max;
-  tc.data.loader.shared_c = sampler.shared_c;
-  tc.data.loader.consecutive = sampler.consecutive;
-  tc.data.loader.clip_at_end = sampler.clip_at_end;
+  tc.data.loader.set_sampler(sampler);
   tc.data.loader.obs_keys = obs_keys_of(qs.policy);
   if (context_len > 0) {
     tc.policy.txl().context_len(context_len).memory_size(2 * context_len);
@@ -293,11 +289,8 @@ std::string label_of(const std::string& key) {
   return m ? m->label : key;
 }
 
-}  // namespace
-
-namespace {
-
-// The learning-progress curriculum of a replicate (SequenceLayout) and the sampler its sequences use.
+// A curriculum of a replicate (learning progress or task difficulty, as its SequenceLayout builds
+// it) and the sampler its sequences use.
 struct PlannedData {
   curricula::CurriculumSpec curriculum;
   curricula::SamplerOptions sampler;
@@ -629,7 +622,7 @@ std::vector<double> column(const SeedTable& t, size_t row, bool plain) {
 
 // The markdown of one table over seeds: mean over seeds of each seed's score (the mean over its
 // runs), the 95% t-interval over seeds, per row.
-std::string seed_table_markdown(const SeedTable& t, const std::vector<int64_t>& seeds) {
+std::string seed_table_markdown(const SeedTable& t) {
   std::string s = "| Method | Score % (paper's rule), mean over seeds [95% CI] | Rule | Plain success % [95% CI] | "
                   "Seeds | Runs per seed |\n|---|---|---|---|---|---|\n";
   for (size_t r = 0; r < t.labels.size(); ++r) {
@@ -637,7 +630,7 @@ std::string seed_table_markdown(const SeedTable& t, const std::vector<int64_t>& 
     s += "| " + t.labels[r] + " | " + eval::format_interval_pct(eval::interval_over_seeds(column(t, r, false))) +
          " | " + (first.scored_by_window ? "window" : "plain") + " | " +
          eval::format_interval_pct(eval::interval_over_seeds(column(t, r, true))) + " | " +
-         std::to_string(seeds.size()) + " | " + std::to_string(first.runs) + " |\n";
+         std::to_string(t.per_seed.size()) + " | " + std::to_string(first.runs) + " |\n";
   }
   return s;
 }
@@ -669,20 +662,33 @@ std::string paired_markdown(const SeedTable& t) {
          s;
 }
 
-// Plain success by quarter of the test run for the rows that keep or wipe memory (CEC rows and
-// their ablations), mean over seeds.
+// The rows whose memory matters (CEC rows, their ablations, the memory-wiped diagnostics): the
+// quarter table and the in-context curves show them.
+bool memory_row(const std::string& key) { return key.rfind("td", 0) == 0 || key.rfind("lp", 0) == 0; }
+
+// Plain success of `row` by part of the test run, [part][seed] (each seed's episodes.csv read once).
+std::vector<std::vector<double>> success_by_part_over_seeds(const SeedTable& t, size_t row, int parts) {
+  std::vector<std::vector<double>> out(parts);
+  for (const auto& seed_rows : t.per_seed) {
+    const auto p = eval::success_by_part(seed_rows[row].folder + "/episodes.csv", parts);
+    for (int i = 0; i < parts; ++i) out[i].push_back(p[i]);
+  }
+  return out;
+}
+
+// Plain success by quarter of the test run for the memory rows, mean over seeds.
 std::string quarters_markdown(const SeedTable& t) {
   std::string s;
   for (size_t r = 0; r < t.keys.size(); ++r) {
-    if (t.keys[r].rfind("td", 0) != 0 && t.keys[r].rfind("lp", 0) != 0) continue;
-    std::vector<double> mean(4, 0.0);
-    for (const auto& seed_rows : t.per_seed) {
-      const auto q = eval::success_by_part(seed_rows[r].folder + "/episodes.csv", 4);
-      for (int i = 0; i < 4; ++i) mean[i] += q[i] / static_cast<double>(t.per_seed.size());
+    if (!memory_row(t.keys[r])) continue;
+    const auto quarters = success_by_part_over_seeds(t, r, 4);
+    s += "| " + t.labels[r];
+    char buf[32];
+    for (const auto& q : quarters) {
+      std::snprintf(buf, sizeof buf, " | %.2f", eval::interval_over_seeds(q).mean);
+      s += buf;
     }
-    char buf[128];
-    std::snprintf(buf, sizeof buf, " | %.2f | %.2f | %.2f | %.2f |\n", mean[0], mean[1], mean[2], mean[3]);
-    s += "| " + t.labels[r] + buf;
+    s += " |\n";
   }
   if (s.empty()) return s;
   return "| Plain success by quarter of the test run (mean over seeds and runs) | 1st | 2nd | 3rd | 4th |\n"
@@ -690,12 +696,11 @@ std::string quarters_markdown(const SeedTable& t) {
          s;
 }
 
-// The in-context improvement curves: plain success by tenth of the test run (fewer parts for runs
-// of fewer than 10 test episodes) (test-episode index
-// on x) for the rows that keep or wipe memory (CEC rows, their ablations, memory-wiped
-// diagnostics), mean over seeds with a 95% t-interval band. Nothing to draw: false.
+// The in-context improvement curves: plain success by tenth of the test run (test-episode index on
+// x; fewer parts for runs of fewer than 10 test episodes) for the memory rows, mean over seeds with
+// a 95% t-interval band. Nothing to draw: false.
 bool write_incontext_chart(const SeedTable& t, const std::string& title, int test_episodes, const std::string& path) {
-  const int kParts = std::max(1, std::min(10, test_episodes));
+  const int parts = std::max(1, std::min(10, test_episodes));
   core::LineChart chart;
   chart.title = title;
   chart.x_label = "test episode (middle of each tenth of the run)";
@@ -703,18 +708,14 @@ bool write_incontext_chart(const SeedTable& t, const std::string& title, int tes
   chart.y_min = 0;
   chart.y_max = 100;
   for (size_t r = 0; r < t.keys.size(); ++r) {
-    if (t.keys[r].rfind("td", 0) != 0 && t.keys[r].rfind("lp", 0) != 0) continue;
-    std::vector<std::vector<double>> per_part(kParts);
-    for (const auto& seed_rows : t.per_seed) {
-      const auto parts = eval::success_by_part(seed_rows[r].folder + "/episodes.csv", kParts);
-      for (int i = 0; i < kParts; ++i) per_part[i].push_back(parts[i]);
-    }
+    if (!memory_row(t.keys[r])) continue;
+    const auto per_part = success_by_part_over_seeds(t, r, parts);
     core::LineChart::Series s;
     s.label = t.labels[r];
     s.dashed = t.keys[r].find("no_cross") != std::string::npos || t.keys[r].find("wiped") != std::string::npos;
-    for (int i = 0; i < kParts; ++i) {
+    for (int i = 0; i < parts; ++i) {
       const auto ci = eval::interval_over_seeds(per_part[i]);
-      s.x.push_back((i + 0.5) * test_episodes / kParts);
+      s.x.push_back((i + 0.5) * test_episodes / parts);
       s.y.push_back(100 * ci.mean);
       s.error.push_back(ci.n >= 2 ? 100 * ci.half_width() : std::nan(""));
     }
@@ -875,7 +876,7 @@ void run_maze_experiment(const ExperimentPlan& plan) {
                 eval::window_width(static_cast<int>(qs.eval.sequencing.test_episodes)), minutes);
   std::string body;
   for (const auto& t : tables) {
-    body += (t.title.empty() ? "" : "\n### " + t.title + "\n\n") + seed_table_markdown(t, qs.seeds);
+    body += (t.title.empty() ? "" : "\n### " + t.title + "\n\n") + seed_table_markdown(t);
     if (t.title.empty()) {
       const std::string paired = paired_markdown(t);
       if (!paired.empty()) body += "\n" + paired;
