@@ -38,6 +38,40 @@ inline int row_at(double edge, int h) {
   return std::clamp(static_cast<int>(std::ceil(edge - 0.5)), 0, h);
 }
 
+// A column's ray p + t (dx, dy) through the grid cells (DDA), starting in the pose's cell: step()
+// crosses the nearer cell boundary into the next cell and returns the t of the crossing;
+// next_t() is the t of the next crossing. The one grid march of the walls, the sky maze and the
+// occluded view.
+struct GridRay {
+  int mx, my, sx, sy;
+  double ddx, ddy, side_x, side_y;
+  GridRay(const Pose& p, double dx, double dy)
+      : mx(static_cast<int>(std::floor(p.x))), my(static_cast<int>(std::floor(p.y))), sx(dx < 0 ? -1 : 1),
+        sy(dy < 0 ? -1 : 1), ddx(dx == 0 ? kInf : std::abs(1 / dx)), ddy(dy == 0 ? kInf : std::abs(1 / dy)),
+        side_x(dx < 0 ? (p.x - mx) * ddx : (mx + 1.0 - p.x) * ddx),
+        side_y(dy < 0 ? (p.y - my) * ddy : (my + 1.0 - p.y) * ddy) {}
+  double next_t() const { return std::min(side_x, side_y); }
+  // y_face: whether the crossed boundary is a face across y.
+  double step(bool* y_face = nullptr) {
+    double t;
+    const bool y = !(side_x < side_y);
+    if (!y) {
+      t = side_x, side_x += ddx, mx += sx;
+    } else {
+      t = side_y, side_y += ddy, my += sy;
+    }
+    if (y_face) *y_face = y;
+    return t;
+  }
+};
+
+// Where the ray p + t (dx, dy) leaves the arena's circle.
+double arena_exit(const World& w, const Pose& p, double dx, double dy) {
+  const double ox = p.x - w.arena_cx, oy = p.y - w.arena_cy;
+  const double a = dx * dx + dy * dy, b = 2 * (ox * dx + oy * dy), c = ox * ox + oy * oy - w.arena_radius * w.arena_radius;
+  return (-b + std::sqrt(std::max(0.0, b * b - 4 * a * c))) / (2 * a);
+}
+
 }  // namespace
 
 Rgb shade(Rgb c, double f) { return {clamp_u8(c.r * f), clamp_u8(c.g * f), clamp_u8(c.b * f)}; }
@@ -61,29 +95,21 @@ void Renderer::cast_walls(const World& w, const Pose& p) {
     bool y_face = false;
     if (w.kind == WorldKind::kArena) {
       const double ox = p.x - w.arena_cx, oy = p.y - w.arena_cy;
-      const double a = dx * dx + dy * dy, b = 2 * (ox * dx + oy * dy), c = ox * ox + oy * oy - w.arena_radius * w.arena_radius;
-      t = (-b + std::sqrt(std::max(0.0, b * b - 4 * a * c))) / (2 * a);
+      t = arena_exit(w, p, dx, dy);
       const double ang = std::atan2(oy + t * dy, ox + t * dx) + M_PI;  // [0, 2pi]
       const int sector = std::min(7, static_cast<int>(ang / (M_PI / 4)));
       base = w.palette[sector];
       pattern = sector % 4;
       u = ang * w.arena_radius / 2.0;
     } else {
-      int mx = static_cast<int>(std::floor(p.x)), my = static_cast<int>(std::floor(p.y));
-      const double ddx = dx == 0 ? kInf : std::abs(1 / dx), ddy = dy == 0 ? kInf : std::abs(1 / dy);
-      const int sx = dx < 0 ? -1 : 1, sy = dy < 0 ? -1 : 1;
-      double side_x = dx < 0 ? (p.x - mx) * ddx : (mx + 1.0 - p.x) * ddx;
-      double side_y = dy < 0 ? (p.y - my) * ddy : (my + 1.0 - p.y) * ddy;
-      int prev_x = mx, prev_y = my;
+      GridRay ray(p, dx, dy);
+      int prev_x = ray.mx, prev_y = ray.my;
       for (;;) {
-        prev_x = mx, prev_y = my;
-        if (side_x < side_y) {
-          t = side_x, side_x += ddx, mx += sx, y_face = false;
-        } else {
-          t = side_y, side_y += ddy, my += sy, y_face = true;
-        }
-        if (!g.inside(mx, my) || !g.open(mx, my)) break;
+        prev_x = ray.mx, prev_y = ray.my;
+        t = ray.step(&y_face);
+        if (!g.inside(ray.mx, ray.my) || !g.open(ray.mx, ray.my)) break;
       }
+      const int mx = ray.mx, my = ray.my;
       if (g.at(mx, my) == kClosedDoor) {
         base = kClosedDoorColour;
         pattern = 1;
@@ -166,19 +192,16 @@ void Renderer::render_sky(const World& w, const Pose& p, uint8_t* out, std::vect
     std::fill(covered_.begin(), covered_.end(), 0);
     const double s = (x + 0.5 - w_ / 2.0) / f_;
     const double dx = fx + s * rx, dy = fy + s * ry;
-    int mx = cx0, my = cy0;
-    const double ddx = dx == 0 ? kInf : std::abs(1 / dx), ddy = dy == 0 ? kInf : std::abs(1 / dy);
-    const int sx = dx < 0 ? -1 : 1, sy = dy < 0 ? -1 : 1;
-    double side_x = dx < 0 ? (p.x - mx) * ddx : (mx + 1.0 - p.x) * ddx;
-    double side_y = dy < 0 ? (p.y - my) * ddy : (my + 1.0 - p.y) * ddy;
+    GridRay ray(p, dx, dy);
     double t_near = 0;
     bool painted = false;  // the current cell painted a pixel of this column
     auto paint = [&](double a, double b, Rgb c) {
       for (int y = row_at(a, h_), e = row_at(b, h_); y < e; ++y)
         if (!covered_[y]) covered_[y] = 1, put(x, y, c), painted = true;
     };
-    while (g.inside(mx, my)) {
-      const double t_far = std::min(side_x, side_y);
+    while (g.inside(ray.mx, ray.my)) {
+      const int mx = ray.mx, my = ray.my;
+      const double t_far = ray.next_t();
       if (g.open(mx, my)) {
         const double z = w.cell_height(mx, my) * w.level_height;
         const bool goal = mx == w.goal_x && my == w.goal_y;
@@ -193,11 +216,7 @@ void Renderer::render_sky(const World& w, const Pose& p, uint8_t* out, std::vect
         if (seen && painted) (*seen)[static_cast<size_t>(my) * g.width + mx] = 1;
       }
       t_near = t_far;
-      if (side_x < side_y) {
-        side_x += ddx, mx += sx;
-      } else {
-        side_y += ddy, my += sy;
-      }
+      ray.step();
     }
     for (int y = 0; y < h_; ++y)
       if (!covered_[y]) put(x, y, y + 0.5 < horizon ? kSky : kVoid);
@@ -223,26 +242,13 @@ void Renderer::visible_cells(const World& w, const Pose& p, std::vector<uint8_t>
     const double s = (x + 0.5 - w_ / 2.0) / f_;
     const double dx = fx + s * rx, dy = fy + s * ry;
     // The arena's wall: where the ray leaves the circle (as cast_walls computes it).
-    double t_wall = kInf;
-    if (w.kind == WorldKind::kArena) {
-      const double ox = p.x - w.arena_cx, oy = p.y - w.arena_cy;
-      const double a = dx * dx + dy * dy, b = 2 * (ox * dx + oy * dy), c = ox * ox + oy * oy - w.arena_radius * w.arena_radius;
-      t_wall = (-b + std::sqrt(std::max(0.0, b * b - 4 * a * c))) / (2 * a);
-    }
+    const double t_wall = w.kind == WorldKind::kArena ? arena_exit(w, p, dx, dy) : kInf;
     // The DDA of cast_walls: every cell boundary the ray crosses, in order.
-    int mx = x0, my = y0;
-    const double ddx = dx == 0 ? kInf : std::abs(1 / dx), ddy = dy == 0 ? kInf : std::abs(1 / dy);
-    const int sx = dx < 0 ? -1 : 1, sy = dy < 0 ? -1 : 1;
-    double side_x = dx < 0 ? (p.x - mx) * ddx : (mx + 1.0 - p.x) * ddx;
-    double side_y = dy < 0 ? (p.y - my) * ddy : (my + 1.0 - p.y) * ddy;
+    GridRay ray(p, dx, dy);
     for (;;) {
-      const double t = std::min(side_x, side_y);
-      if (t >= t_wall) break;
-      if (side_x < side_y) {
-        side_x += ddx, mx += sx;
-      } else {
-        side_y += ddy, my += sy;
-      }
+      if (ray.next_t() >= t_wall) break;
+      ray.step();
+      const int mx = ray.mx, my = ray.my;
       if (!g.inside(mx, my)) break;
       mark(mx, my);
       if (w.kind == WorldKind::kGrid && !g.open(mx, my)) break;
