@@ -104,8 +104,10 @@ std::string ResolvedCurriculum::summary() const {
   return os.str();
 }
 
-std::pair<ResolvedCurriculum, ResolvedCurriculum> split_holdout(const ResolvedCurriculum& curriculum, double fraction) {
+std::pair<ResolvedCurriculum, ResolvedCurriculum> split_holdout(const ResolvedCurriculum& curriculum, double fraction,
+                                                                int64_t block) {
   check(fraction >= 0.0 && fraction <= 0.5, "split_holdout: fraction must be in [0, 0.5]");
+  block = std::max<int64_t>(1, block);
   ResolvedCurriculum train = curriculum, held = curriculum;
   if (fraction == 0.0) {
     for (auto& l : held.levels) l.episodes.clear();
@@ -118,10 +120,11 @@ std::pair<ResolvedCurriculum, ResolvedCurriculum> split_holdout(const ResolvedCu
     auto& ho = held.levels[li].episodes;
     tr.clear();
     ho.clear();
-    const int64_t n = static_cast<int64_t>(all.size());
+    const int64_t n = (static_cast<int64_t>(all.size()) + block - 1) / block;  // units
     for (int64_t i = 0; i < n; ++i) {
       const bool out = n >= 2 && (i % k == k / 2 || (n <= k / 2 && i == n - 1));
-      (out ? ho : tr).push_back(all[i]);
+      const int64_t end = std::min<int64_t>(static_cast<int64_t>(all.size()), (i + 1) * block);
+      for (int64_t j = i * block; j < end; ++j) (out ? ho : tr).push_back(all[j]);
     }
   }
   return {train, held};

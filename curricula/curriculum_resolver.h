@@ -31,7 +31,11 @@ struct ResolvedCurriculum {
 // episode in curriculum order (k = round(1 / fraction), starting at k / 2, at least one, never all),
 // so the held-out set spans the level's learning stages. first = the rest (training), second = the
 // held-out ones (same levels, same files). fraction 0 holds out nothing; it must be in [0, 0.5].
-std::pair<ResolvedCurriculum, ResolvedCurriculum> split_holdout(const ResolvedCurriculum& curriculum, double fraction);
+// block > 1: the unit is a block of `block` consecutive episodes instead of one episode (every
+// k-th whole block held out, a trailing partial block counted as a block), so blocks that belong
+// together (one world's episodes, SamplerOptions::window_stride) stay whole on both sides.
+std::pair<ResolvedCurriculum, ResolvedCurriculum> split_holdout(const ResolvedCurriculum& curriculum, double fraction,
+                                                                int64_t block = 1);
 
 // `where` names the spec (its YAML file) in errors. Relative source paths are taken from
 // spec.data_dir; a pattern with * ? or [ is a glob (sorted matches, at least one required). A

@@ -16,6 +16,15 @@ SequenceSampler::SequenceSampler(std::vector<int64_t> level_sizes, std::vector<s
   if (options_.c_max < options_.c_min)
     fail_input(where, "c_max", "c_max >= c_min (" + std::to_string(options_.c_min) + ")",
                std::to_string(options_.c_max));
+  if (options_.window_stride < 0)
+    fail_input(where, "window_stride", "an integer >= 0 (0 or 1: windows start anywhere)",
+               std::to_string(options_.window_stride));
+  if (options_.window_stride > 1 && !options_.consecutive)
+    fail_input(where, "window_stride", "consecutive: true (a stride places consecutive windows)", "consecutive: false");
+  if (options_.window_stride > 1 && options_.c_max > options_.window_stride)
+    fail_input(where, "c_max", "at most window_stride = " + std::to_string(options_.window_stride) +
+                                   " (a window must fit in its block)",
+               std::to_string(options_.c_max));
   shared_hi_ = options_.c_max;
   for (size_t l = 0; l < sizes_.size(); ++l) {
     const std::string name = l < level_names.size() ? " '" + level_names[l] + "'" : "";
@@ -49,7 +58,8 @@ std::vector<PlannedEpisode> SequenceSampler::sample_with(const std::function<int
     const int64_t c = options_.shared_c ? shared : checked(lo, hi);
     const int64_t n = sizes_[l];
     if (options_.consecutive) {
-      const int64_t start = checked(0, options_.clip_at_end ? n - 1 : n - c);
+      const int64_t stride = std::max<int64_t>(1, options_.window_stride);
+      const int64_t start = stride * checked(0, (options_.clip_at_end ? n - 1 : n - c) / stride);
       for (int64_t i = start; i < std::min(n, start + c); ++i) plan.push_back({l, i});
     } else {
       // Partial Fisher-Yates: the first c entries are a uniform c-subset; sorted to keep level order.

@@ -27,6 +27,11 @@ struct SamplerOptions {
   // window is cut at the level's end, so a window near the end holds fewer than C episodes (the
   // release's RoboMimic dataset).
   bool clip_at_end = false;
+  // Consecutive picks only, > 1: windows start at multiples of window_stride only (draw k in
+  // [0, (|level| - C) / stride], start k * stride), so with C <= stride a window never crosses
+  // the boundary of a block of `stride` episodes: e.g. the worlds of a recording whose episodes
+  // come in blocks of one world each (rl::record_explorer). 0 or 1: any start.
+  int64_t window_stride = 0;
 };
 
 struct PlannedEpisode {

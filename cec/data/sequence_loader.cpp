@@ -229,7 +229,7 @@ Loaders make_loaders(const DataOptions& options, const std::string& where) {
     out.train = std::make_unique<SequenceLoader>(std::move(resolved), options.loader, where);
     return out;
   }
-  auto [train, held] = curricula::split_holdout(resolved, f);
+  auto [train, held] = curricula::split_holdout(resolved, f, options.loader.window_stride);
   out.train = std::make_unique<SequenceLoader>(std::move(train), options.loader, where);
   LoaderOptions vo = options.loader;
   vo.threads = 0;

@@ -28,6 +28,7 @@ struct LoaderOptions {
   bool shared_c = false;       // one C per sequence for all levels (release) instead of per level (paper)
   bool consecutive = false;    // C consecutive episodes of a level instead of C random ones
   bool clip_at_end = false;    // consecutive: start anywhere in the level, window cut at its end
+  int64_t window_stride = 0;   // consecutive, > 1: windows start at multiples of it (blocks of one world)
   int64_t seed = 0;
   int64_t threads = 2;         // worker threads; 0: build each batch in next() on the caller's thread
   int64_t cache_bytes = int64_t(1) << 30;  // bound of the loaded-episode cache
@@ -52,6 +53,7 @@ struct LoaderOptions {
     v("shared_c", shared_c);
     v("consecutive", consecutive);
     v("clip_at_end", clip_at_end);
+    v("window_stride", window_stride);
     v("seed", seed);
     v("threads", threads);
     v("cache_bytes", cache_bytes);
@@ -60,9 +62,10 @@ struct LoaderOptions {
     v("hwc_keys", hwc_keys);
     v("holdout", holdout);
   }
-  curricula::SamplerOptions sampler() const { return {c_min, c_max, shared_c, consecutive, clip_at_end}; }
+  curricula::SamplerOptions sampler() const { return {c_min, c_max, shared_c, consecutive, clip_at_end, window_stride}; }
   void set_sampler(const curricula::SamplerOptions& s) {
     c_min = s.c_min, c_max = s.c_max, shared_c = s.shared_c, consecutive = s.consecutive, clip_at_end = s.clip_at_end;
+    window_stride = s.window_stride;
   }
 };
 

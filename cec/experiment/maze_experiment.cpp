@@ -28,6 +28,8 @@
 #include "cec/eval/summary.h"
 #include "cec/experiment/evaluation_reuse.h"
 #include "cec/experiment/policy_loading.h"
+#include "cec/io/episode_reader.h"
+#include "cec/rl/explorer_source.h"
 #include "cec/train/checkpoint.h"
 #include "cec/train/train_run.h"
 #include "curricula/curriculum_resolver.h"
@@ -117,6 +119,44 @@ void run_ppo(const rl::PpoOptions& options, const std::string& dir) {
     progress.update(s.frames, extra);
   });
   progress.finish();
+}
+
+rl::ExplorerSourceOptions explorer_options(const MazeExperimentConfig& qs) {
+  rl::ExplorerSourceOptions o;
+  o.env = qs.env;
+  o.env.difficulty = qs.test_difficulty;
+  o.worlds = qs.explorer.worlds;
+  o.episodes_per_world = qs.explorer.episodes_per_world;
+  o.keep_world = qs.explorer.keep_world;
+  o.noise_start = qs.explorer.noise_start;
+  o.noise_end = qs.explorer.noise_end;
+  o.seed = qs.ppo.seed;
+  return o;
+}
+
+void run_explorer(const MazeExperimentConfig& qs) {
+  const std::string dir = qs.out + "/explorer_lp";
+  core::ensure_dir(dir);
+  const rl::ExplorerSourceOptions o = explorer_options(qs);
+  core::atomic_write_text(dir + "/config.yaml", config::dump(config::to_yaml(o)));
+  spdlog::info("quickstart: recording the exploring demonstrator into {}", dir);
+  rl::record_explorer(o, dir + "/episodes", dir);
+}
+
+// The demonstrator's success rate by episode of a world, from its recording.
+std::vector<double> explorer_success_by_episode(const std::string& store, int64_t episodes_per_world) {
+  io::EpisodeReader reader(store);
+  std::vector<double> hits(static_cast<size_t>(episodes_per_world), 0.0), n(hits.size(), 0.0);
+  for (const auto& info : reader.episodes()) {
+    const auto it = info.extra.find("world_episode");
+    if (it == info.extra.end()) continue;
+    const int64_t k = std::get<int64_t>(it->second);
+    if (k < 0 || k >= episodes_per_world) continue;
+    hits[static_cast<size_t>(k)] += info.success ? 1.0 : 0.0;
+    n[static_cast<size_t>(k)] += 1.0;
+  }
+  for (size_t k = 0; k < hits.size(); ++k) hits[k] = n[k] > 0 ? hits[k] / n[k] : 0.0;
+  return hits;
 }
 
 curricula::LevelSpec level(const std::string& name, const std::string& source, double difficulty) {
@@ -300,6 +340,13 @@ PlannedData lp_data(const MazeExperimentConfig& qs) {
   PlannedData d;
   d.curriculum.name = "quickstart learning progress";
   d.curriculum.data_dir = qs.out;
+  if (qs.lp_source == LpSource::kExplorer) {
+    // One world's first lp_sequence_episodes episodes per sequence: windows aligned to the worlds.
+    auto l = level("explorer worlds", "explorer_lp/episodes", qs.test_difficulty);
+    d.sampler = {qs.lp_sequence_episodes, qs.lp_sequence_episodes, false, true, false, qs.explorer.episodes_per_world};
+    d.curriculum.levels = {l};
+    return d;
+  }
   auto l = level("learning progress", "ppo_lp/episodes", qs.test_difficulty);
   l.pick = "even";
   l.count = qs.lp_episodes;
@@ -377,6 +424,7 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
   td.seed = lp.seed + 1;
   rl::validate(lp, where + " (ppo_lp)");
   rl::validate(td, where + " (ppo_td)");
+  if (qs.lp_source == LpSource::kExplorer) rl::validate(explorer_options(qs), where + " (explorer)");
 
   // 2. CEC and the baselines (their configs are built and checked before anything runs).
   const PlannedData lp_planned = lp_data(qs);
@@ -435,6 +483,7 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
   r.config = qs;
   r.lp = lp;
   r.td = td;
+  r.explorer = qs.lp_source == LpSource::kExplorer;
   r.jobs = std::move(jobs);
   r.variant_runs = variant_runs;
   return r;
@@ -484,9 +533,24 @@ ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& 
       if (qs.seeds[j] == qs.seeds[i])
         fail_input(where, "seeds", "distinct seeds", std::to_string(qs.seeds[i]) + " twice");
   }
-  if (qs.lp_sequence_episodes < 1 || qs.lp_sequence_episodes > qs.lp_episodes)
+  if (qs.lp_source == LpSource::kExplorer) {
+    // The positive control trains and evaluates the learning-progress rows only.
+    const std::vector<std::string> allowed{"lp", "lp_wiped", "lp_no_cross", "lp_no_cross_kept"};
+    for (const auto& k : methods)
+      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+        fail_input(where, "methods", "with lp_source: explorer, a list of: lp, lp_wiped, lp_no_cross, lp_no_cross_kept",
+                   "'" + k + "'");
+    if (!qs.td_variants.empty() || !qs.generalisation.empty())
+      fail_input(where, qs.td_variants.empty() ? "generalisation" : "td_variants",
+                 "none with lp_source: explorer (no task-difficulty models)", "a list");
+    if (qs.lp_sequence_episodes < 1 || qs.lp_sequence_episodes > qs.explorer.episodes_per_world)
+      fail_input(where, "lp_sequence_episodes",
+                 "1 .. explorer.episodes_per_world (" + std::to_string(qs.explorer.episodes_per_world) + ")",
+                 std::to_string(qs.lp_sequence_episodes));
+  } else if (qs.lp_sequence_episodes < 1 || qs.lp_sequence_episodes > qs.lp_episodes) {
     fail_input(where, "lp_sequence_episodes", "1 .. lp_episodes (" + std::to_string(qs.lp_episodes) + ")",
                std::to_string(qs.lp_sequence_episodes));
+  }
   if (qs.td_c_max < 1) fail_input(where, "td_c_max", "at least 1", std::to_string(qs.td_c_max));
 
   // The policy's observation shapes and action count follow the env (e.g. Watermaze: 15 actions).
@@ -524,10 +588,17 @@ std::string describe_plan(const ExperimentPlan& p) {
   const Replicate& r = p.replicates.front();
   std::string s = p.where + ": valid. Layout " + core::enum_name(p.config.layout) + ", seeds";
   for (const auto& rep : p.replicates) s += " " + std::to_string(rep.seed);
-  s += " (each in " + p.config.out + "/seed_<s>). Source agents: ppo_lp (" + std::to_string(r.lp.total_frames) +
-       " frames at " + format_level(p.config.test_difficulty) + "), ppo_td (levels";
-  for (double d : r.td.levels) s += " " + format_level(d);
-  s += "). Training runs:";
+  s += " (each in " + p.config.out + "/seed_<s>). ";
+  if (r.explorer) {
+    s += "Source: explorer_lp (the exploring demonstrator, " + std::to_string(p.config.explorer.worlds) + " worlds x " +
+         std::to_string(p.config.explorer.episodes_per_world) + " episodes at " + format_level(p.config.test_difficulty) +
+         "; no PPO). Training runs:";
+  } else {
+    s += "Source agents: ppo_lp (" + std::to_string(r.lp.total_frames) + " frames at " +
+         format_level(p.config.test_difficulty) + "), ppo_td (levels";
+    for (double d : r.td.levels) s += " " + format_level(d);
+    s += "). Training runs:";
+  }
   for (const auto& j : r.jobs) s += " " + j.name;
   s += ". Evaluations: " + std::to_string(p.config.main_evaluation ? p.methods.size() : 0) + " main rows, " +
        std::to_string(p.config.generalisation.size()) + " probes, " + std::to_string(p.config.td_variants.size()) +
@@ -750,12 +821,16 @@ void run_maze_experiment(const ExperimentPlan& plan) {
   // 1. Source agents: small networks, one LibTorch thread each, two side by side on the two cores
   // (faster than both threads for one agent after the other).
   {
-    std::vector<std::pair<const rl::PpoOptions*, std::string>> agents;
+    std::vector<std::function<void()>> sources;
     for (const auto& r : reps) {
-      agents.push_back({&r.td, r.config.out + "/ppo_td"});
-      agents.push_back({&r.lp, r.config.out + "/ppo_lp"});
+      if (r.explorer) {
+        sources.push_back([&r] { run_explorer(r.config); });
+        continue;
+      }
+      sources.push_back([&r] { run_ppo(r.td, r.config.out + "/ppo_td"); });
+      sources.push_back([&r] { run_ppo(r.lp, r.config.out + "/ppo_lp"); });
     }
-    run_pool(agents.size(), 2, [&](size_t i) { run_ppo(*agents[i].first, agents[i].second); });
+    run_pool(sources.size(), 2, [&](size_t i) { sources[i](); });
   }
   stage_done("1. source agents");
 
@@ -875,6 +950,34 @@ void run_maze_experiment(const ExperimentPlan& plan) {
                 core::enum_name(qs.layout), seeds.c_str(), reps.size(), qs.eval.runs, qs.eval.sequencing.test_episodes,
                 eval::window_width(static_cast<int>(qs.eval.sequencing.test_episodes)), minutes);
   std::string body;
+  if (qs.lp_source == LpSource::kExplorer) {
+    // The ceiling the memory rows can learn: the demonstrator's own success by episode of a world.
+    const int64_t K = qs.explorer.episodes_per_world;
+    std::vector<std::vector<double>> per_seed;
+    for (const auto& r : reps)
+      per_seed.push_back(explorer_success_by_episode(r.config.out + "/explorer_lp/episodes", K));
+    body += qs.explorer.keep_world
+                ? "Exploring demonstrator (the training data; it remembers the goal across a world's episodes), "
+                  "success by episode of a world, mean over seeds [95% interval]:\n\n| episode of the world |"
+                : "Exploring demonstrator (the training data; keep_world false: every episode on its own world), "
+                  "success by position in a block of episodes, mean over seeds [95% interval]:\n\n| episode of the block |";
+    for (int64_t k = 0; k < K; ++k) body += " " + std::to_string(k + 1) + " |";
+    body += "\n|---|";
+    for (int64_t k = 0; k < K; ++k) body += "---|";
+    body += "\n| success |";
+    for (int64_t k = 0; k < K; ++k) {
+      std::vector<double> v;
+      for (const auto& s : per_seed) v.push_back(s[static_cast<size_t>(k)]);
+      const auto ci = eval::interval_over_seeds(v);
+      char cell[64];
+      if (v.size() > 1)
+        std::snprintf(cell, sizeof cell, " %.2f [%.2f, %.2f] |", ci.mean, ci.lo, ci.hi);
+      else
+        std::snprintf(cell, sizeof cell, " %.2f |", ci.mean);
+      body += cell;
+    }
+    body += "\n\n";
+  }
   for (const auto& t : tables) {
     body += (t.title.empty() ? "" : "\n### " + t.title + "\n\n") + seed_table_markdown(t);
     if (t.title.empty()) {

@@ -35,6 +35,36 @@ namespace cec::experiment {
 //   level, a fresh C per level and C random distinct episodes.
 enum class SequenceLayout { kRelease, kStageBins };
 
+// Where the learning-progress rows' data comes from.
+// kPpo (the default): the PPO source agent at the test level (its recorded learning).
+// kExplorer: the positive control of cross-episodic memory (docs/science.md): envs::maze::Explorer
+//   plays `explorer.worlds` worlds for `explorer.episodes_per_world` episodes each (one maze, goal
+//   and spawn pose per world), remembering the goal across a world's episodes once it has seen it
+//   (rl::record_explorer). A training sequence is one world's first lp_sequence_episodes episodes
+//   (windows aligned to the worlds, validation by whole worlds); the evaluation keeps one world
+//   per test run when env.world_episodes is 0. Only the learning-progress rows (lp, lp_wiped,
+//   lp_no_cross, lp_no_cross_kept) run; no PPO is trained.
+enum class LpSource { kPpo, kExplorer };
+
+// The exploring demonstrator's recording (LpSource::kExplorer); its env is the experiment's at the
+// test level, its seed the replicate's ppo.seed.
+struct ExplorerData {
+  int64_t worlds = 60;
+  int64_t episodes_per_world = 9;
+  bool keep_world = true;    // false: a fresh world every episode (memory across episodes cannot pay)
+  double noise_start = 0.0;  // random-action probability at a world's first episode ...
+  double noise_end = 0.0;    // ... and at its last (linear between)
+
+  template <class V>
+  void fields(V& v) {
+    v("worlds", worlds);
+    v("episodes_per_world", episodes_per_world);
+    v("keep_world", keep_world);
+    v("noise_start", noise_start);
+    v("noise_end", noise_end);
+  }
+};
+
 
 // A generalisation probe (paper Fig. 4): the trained agents evaluated on a changed env, one table
 // column named `setting`. Unset fields keep the experiment's env and test level.
@@ -102,6 +132,8 @@ struct MazeExperimentConfig {
   int64_t lp_frames = 300000;              // PPO at the test level: LP data + RL oracle
   int64_t td_frames_per_level = 120000;    // curriculum PPO per level (train levels + test)
   SequenceLayout layout = SequenceLayout::kRelease;  // see SequenceLayout
+  LpSource lp_source = LpSource::kPpo;               // see LpSource
+  ExplorerData explorer;                             // lp_source: explorer
   int64_t lp_episodes = 300;               // LP curriculum: episodes evenly spaced over the recording
   int64_t lp_sequence_episodes = 9;        // episodes per LP sequence (paper: 9, Irreversible Path 8)
   int64_t td_episodes_per_level = 100;     // TD curriculum: episodes per train level (paper: 100)
@@ -152,6 +184,8 @@ struct MazeExperimentConfig {
     v("lp_frames", lp_frames);
     v("td_frames_per_level", td_frames_per_level);
     v("layout", layout);
+    v("lp_source", lp_source);
+    v("explorer", explorer);
     v("seeds", seeds);
     v("lp_episodes", lp_episodes);
     v("lp_sequence_episodes", lp_sequence_episodes);
@@ -192,6 +226,7 @@ struct Replicate {
   int64_t seed = 0;
   MazeExperimentConfig config;  // out = <out>/seed_<seed>, the component seeds replicate_seed()
   rl::PpoOptions lp, td;          // the source agents: PPO at the test level, curriculum PPO
+  bool explorer = false;          // lp_source explorer: no PPO; the demonstrator's recording instead
   std::vector<TrainingJob> jobs;  // CEC, BC, DT/AT and the variants' runs, in training order
   std::vector<std::string> variant_runs;  // the run of each td_variant
 };
@@ -221,6 +256,12 @@ template <>
 struct EnumNames<experiment::SequenceLayout> {
   static std::vector<std::pair<experiment::SequenceLayout, const char*>> values() {
     return {{experiment::SequenceLayout::kRelease, "release"}, {experiment::SequenceLayout::kStageBins, "stage_bins"}};
+  }
+};
+template <>
+struct EnumNames<experiment::LpSource> {
+  static std::vector<std::pair<experiment::LpSource, const char*>> values() {
+    return {{experiment::LpSource::kPpo, "ppo"}, {experiment::LpSource::kExplorer, "explorer"}};
   }
 };
 }  // namespace cec::core

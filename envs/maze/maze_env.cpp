@@ -27,6 +27,9 @@ MazeEnv::MazeEnv(const MazeEnvOptions& o, const std::string& where)
     fail_input(where, "height/width", "camera sides in [8, 1024] (the occluded symbolic view sees what it sees)",
                std::to_string(o.height) + "x" + std::to_string(o.width));
   if (o.horizon < 0) fail_input(where, "horizon", "an integer >= 0 (0 = task default)", std::to_string(o.horizon));
+  if (o.world_episodes < 0)
+    fail_input(where, "world_episodes", "an integer >= 0 (1 = a fresh world every episode, 0 = one world for the env's life)",
+               std::to_string(o.world_episodes));
   spec_.task = task_->name;
   if (rgb) {
     rgb_field_ = static_cast<int>(spec_.observations.size());
@@ -42,11 +45,20 @@ MazeEnv::MazeEnv(const MazeEnvOptions& o, const std::string& where)
 }
 
 const Observation& MazeEnv::reset(const EpisodeConfig& config) {
+  bool new_level = false;
   if (!std::isnan(config.difficulty)) {
     check_difficulty(*task_, config.difficulty, where_);
+    new_level = config.difficulty != difficulty_;
     difficulty_ = config.difficulty;
   }
-  world_ = make_world(*task_, difficulty_, config.seed);
+  const int64_t keep = options_.world_episodes;
+  if (world_id_ < 0 || new_level || keep == 1 || (keep > 1 && world_episode_ + 1 >= keep)) {
+    world_ = make_world(*task_, difficulty_, config.seed);  // motion never changes a world
+    ++world_id_;
+    world_episode_ = 0;
+  } else {
+    ++world_episode_;
+  }
   pose_ = world_.spawn;
   ++episode_id_;
   steps_ = 0;
@@ -79,6 +91,11 @@ StepResult MazeEnv::step(const Action& action) {
 void MazeEnv::set_pose(const Pose& pose) {
   pose_ = pose;
   observe();
+}
+
+void MazeEnv::set_world(const World& world) {
+  world_ = world;
+  set_pose(world_.spawn);
 }
 
 void MazeEnv::observe() {

@@ -34,6 +34,12 @@ struct MazeEnvOptions {
   int horizon = 0;
   int action_repeat = 1;        // > 1 wraps the env in ActionRepeat (generalisation probe)
   bool reward_shaping = false;  // wraps in RewardShaping: 5*tanh(r/5), negatives x0.3
+  // How many episodes share one world (maze, goal and spawn pose, as drawn from the seed of the
+  // first of them): 1 = a fresh world every episode (the tasks as defined); n > 1 = the env keeps
+  // the world it drew for n resets, then draws again; 0 = it keeps it for its whole life. A new
+  // difficulty always draws a new world. The positive control of cross-episodic memory (an
+  // evaluation run's episodes share one maze: docs/science.md).
+  int world_episodes = 1;
 
   template <class V>
   void fields(V& v) {
@@ -47,6 +53,7 @@ struct MazeEnvOptions {
     v("horizon", horizon);
     v("action_repeat", action_repeat);
     v("reward_shaping", reward_shaping);
+    v("world_episodes", world_episodes);
   }
 };
 
@@ -66,10 +73,16 @@ class MazeEnv : public Env {
   const World& world() const { return world_; }
   const Pose& pose() const { return pose_; }
   int64_t episode_id() const { return episode_id_; }  // increments on every reset
+  // Increments whenever a reset draws a new world (every reset unless world_episodes != 1).
+  int64_t world_id() const { return world_id_; }
+  int64_t world_episode() const { return world_episode_; }  // episodes of this world before this one
   int64_t episode_step() const { return steps_; }
   bool done() const { return done_; }
   // Re-renders the observation for the current pose (used after moving the agent in tests).
   void set_pose(const Pose& pose);
+  // Replaces the running episode's world and puts the agent at its spawn (tests: hand-edited
+  // worlds). The world id does not change: a kept world stays the edited one.
+  void set_world(const World& world);
 
  private:
   void observe();
@@ -88,6 +101,7 @@ class MazeEnv : public Env {
   bool occluded_ = false;
   std::vector<uint8_t> seen_;  // occluded view: the cells the camera sees (Renderer::visible_cells)
   int64_t episode_id_ = -1, steps_ = 0;
+  int64_t world_id_ = -1, world_episode_ = 0;
   double return_ = 0.0;
   bool done_ = true;
 };

@@ -7,12 +7,15 @@
 
 namespace cec::envs::maze {
 
-std::vector<int> goal_distances(const World& w) {
+std::vector<int> distances_to(const World& w, const std::vector<int>& targets) {
   const TextGrid& g = w.grid;
   std::vector<int> dist(static_cast<size_t>(g.width) * g.height, -1);
-  if (w.goal_x < 0) return dist;
-  std::deque<int> q{w.goal_y * g.width + w.goal_x};
-  dist[q.front()] = 0;
+  std::deque<int> q;
+  for (int t : targets) {
+    if (t < 0 || t >= static_cast<int>(dist.size()) || dist[t] == 0) continue;
+    dist[t] = 0;
+    q.push_back(t);
+  }
   while (!q.empty()) {
     const int c = q.front();
     q.pop_front();
@@ -28,29 +31,16 @@ std::vector<int> goal_distances(const World& w) {
   return dist;
 }
 
-int64_t Oracle::act(const MazeEnv& env) {
-  const World& w = env.world();
+std::vector<int> goal_distances(const World& w) {
+  if (w.goal_x < 0) return std::vector<int>(static_cast<size_t>(w.grid.width) * w.grid.height, -1);
+  return distances_to(w, {w.goal_y * w.grid.width + w.goal_x});
+}
+
+namespace {
+
+// Turn in place when far off, turn while walking when a little off, else walk straight.
+int64_t steer_to(const MazeEnv& env, double tx, double ty) {
   const Pose& p = env.pose();
-  double tx, ty;
-  if (w.kind == WorldKind::kArena) {
-    tx = w.platform_x, ty = w.platform_y;
-  } else {
-    if (cached_env_ != &env || cached_episode_ != env.episode_id()) {
-      dist_ = goal_distances(w);
-      cached_env_ = &env;
-      cached_episode_ = env.episode_id();
-    }
-    const TextGrid& g = w.grid;
-    const int cx = static_cast<int>(std::floor(p.x)), cy = static_cast<int>(std::floor(p.y));
-    int bx = cx, by = cy, best = g.inside(cx, cy) ? dist_[cy * g.width + cx] : -1;
-    for (auto [dx, dy] : {std::array<int, 2>{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
-      const int nx = cx + dx, ny = cy + dy;
-      if (!g.inside(nx, ny) || !w.passable(cx, cy, nx, ny)) continue;
-      const int d = dist_[ny * g.width + nx];
-      if (d >= 0 && (best < 0 || d < best)) best = d, bx = nx, by = ny;
-    }
-    tx = bx + 0.5, ty = by + 0.5;
-  }
   const double err = std::remainder(std::atan2(ty - p.y, tx - p.x) - p.heading, 2 * M_PI);
   const double deg = std::abs(err) * 180.0 / M_PI;
   const bool right = err > 0;
@@ -60,7 +50,6 @@ int64_t Oracle::act(const MazeEnv& env) {
       if (names[i] == name) return static_cast<int64_t>(i);
     return int64_t{0};
   };
-  // Turn in place when far off, turn while walking when a little off, else walk straight.
   if (env.task().kind == TaskKind::kWatermaze) {
     if (deg > 2 * kLookLargeDeg) return index(right ? "look_right_large" : "look_left_large");
     if (deg > kLookLargeDeg / 2 + kLookSmallDeg) return index(right ? "forward_look_right_large" : "forward_look_left_large");
@@ -69,6 +58,34 @@ int64_t Oracle::act(const MazeEnv& env) {
   }
   if (deg > kLookSmallDeg / 2) return index(right ? "forward_look_right" : "forward_look_left");
   return index("forward");
+}
+
+}  // namespace
+
+int64_t steer_down(const MazeEnv& env, const std::vector<int>& dist, const World* plan) {
+  const World& w = plan ? *plan : env.world();
+  const Pose& p = env.pose();
+  const TextGrid& g = w.grid;
+  const int cx = static_cast<int>(std::floor(p.x)), cy = static_cast<int>(std::floor(p.y));
+  int bx = cx, by = cy, best = g.inside(cx, cy) ? dist[cy * g.width + cx] : -1;
+  for (auto [dx, dy] : {std::array<int, 2>{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+    const int nx = cx + dx, ny = cy + dy;
+    if (!g.inside(nx, ny) || !w.passable(cx, cy, nx, ny)) continue;
+    const int d = dist[ny * g.width + nx];
+    if (d >= 0 && (best < 0 || d < best)) best = d, bx = nx, by = ny;
+  }
+  return steer_to(env, bx + 0.5, by + 0.5);
+}
+
+int64_t Oracle::act(const MazeEnv& env) {
+  const World& w = env.world();
+  if (w.kind == WorldKind::kArena) return steer_to(env, w.platform_x, w.platform_y);
+  if (cached_env_ != &env || cached_episode_ != env.episode_id()) {
+    dist_ = goal_distances(w);
+    cached_env_ = &env;
+    cached_episode_ = env.episode_id();
+  }
+  return steer_down(env, dist_);
 }
 
 }  // namespace cec::envs::maze

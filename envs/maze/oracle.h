@@ -12,6 +12,13 @@ namespace cec::envs::maze {
 // Steps to the goal from every cell (-1 where the goal cannot be reached), moving between
 // 4-neighbours the agent may pass (World::passable).
 std::vector<int> goal_distances(const World& world);
+// Steps to the nearest of `targets` (cell indices y * width + x) from every cell, likewise.
+std::vector<int> distances_to(const World& world, const std::vector<int>& targets);
+// The action that steers the agent towards the passable 4-neighbour of its cell with the smallest
+// distance in `dist` (its own cell's centre when none is smaller): turn in place when far off,
+// turn while walking when a little off, else walk straight. Grid worlds only. `plan` (default: the
+// env's world) is the world the neighbours' passability is read from (a belief of the maze).
+int64_t steer_down(const MazeEnv& env, const std::vector<int>& dist, const World* plan = nullptr);
 
 class Oracle {
  public:

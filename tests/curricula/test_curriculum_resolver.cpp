@@ -153,6 +153,31 @@ TEST_CASE("split_holdout keeps every k-th episode of each level apart, in order,
   CHECK_THROWS(split_holdout(r, 0.7));
 }
 
+TEST_CASE("split_holdout by blocks keeps whole blocks on either side") {
+  ResolvedCurriculum r;
+  Level l;
+  for (int64_t i = 0; i < 23; ++i) {
+    EpisodeRef e;
+    e.index = i;
+    l.episodes.push_back(e);
+  }
+  r.levels.push_back(l);
+  auto indices = [](const Level& lv) {
+    std::vector<int64_t> v;
+    for (const auto& e : lv.episodes) v.push_back(e.index);
+    return v;
+  };
+  // Blocks of 5: [0,5) [5,10) [10,15) [15,20) [20,23); k = 2 holds out blocks 1 and 3.
+  const auto [train, held] = split_holdout(r, 0.5, 5);
+  CHECK(indices(held.levels[0]) == std::vector<int64_t>{5, 6, 7, 8, 9, 15, 16, 17, 18, 19});
+  CHECK(indices(train.levels[0]) == std::vector<int64_t>{0, 1, 2, 3, 4, 10, 11, 12, 13, 14, 20, 21, 22});
+  // Block 1 is the per-episode rule.
+  const auto [t1, h1] = split_holdout(r, 0.5, 1);
+  const auto [t0, h0] = split_holdout(r, 0.5);
+  CHECK(indices(h1.levels[0]) == indices(h0.levels[0]));
+  CHECK(indices(h0.levels[0]).front() == 1);
+}
+
 TEST_CASE("a `cec collect ppo` run folder stands for its episodes/ store, globs included") {
   TempDir dir;
   std::vector<cec::io::Episode> a;

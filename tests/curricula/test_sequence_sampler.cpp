@@ -219,6 +219,33 @@ TEST_CASE("release layouts: hand-computed plans from scripted draws") {
     CHECK(s.sample_with(d.fn()) == plan_of({{0, 8}, {0, 9}, {1, 7}, {2, 2}, {2, 3}, {2, 4}}));
     CHECK(d.next == 6);
   }
+  SECTION("window stride: windows start at multiples of the stride, so they stay in one block") {
+    SamplerOptions o;
+    o.c_min = 3;
+    o.c_max = 3;
+    o.consecutive = true;
+    o.window_stride = 5;  // blocks [0,5) [5,10) [10,15) [15,20) [20,22)
+    SequenceSampler s({22}, {}, o, "test");
+    // (22 - 3) / 5 = 3: blocks 0..3 (the short last block cannot hold a window of 3 and is not drawn).
+    ScriptedDraws d{{{3, 3, 3}, {0, 3, 2}}};
+    CHECK(s.sample_with(d.fn()) == plan_of({{0, 10}, {0, 11}, {0, 12}}));
+    ScriptedDraws last{{{3, 3, 3}, {0, 3, 3}}};
+    CHECK(s.sample_with(last.fn()) == plan_of({{0, 15}, {0, 16}, {0, 17}}));
+    cec::core::Rng rng(4);
+    for (int i = 0; i < 500; ++i) {
+      const auto plan = s.sample(rng);
+      REQUIRE(plan.size() == 3);
+      REQUIRE(plan.front().position % 5 == 0);
+      REQUIRE(plan.back().position / 5 == plan.front().position / 5);
+    }
+    o.consecutive = false;
+    CHECK_THROWS_WITH(SequenceSampler({22}, {}, o, "spec.yaml"),
+                      Catch::Contains("window_stride") && Catch::Contains("consecutive: true"));
+    o.consecutive = true;
+    o.c_max = 6;
+    CHECK_THROWS_WITH(SequenceSampler({22}, {}, o, "spec.yaml"),
+                      Catch::Contains("c_max") && Catch::Contains("at most window_stride = 5"));
+  }
   SECTION("stage bins (the earlier layout): one random episode per stage level") {
     SamplerOptions o;
     o.c_min = 1;

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "../cli_run.h"
@@ -53,4 +54,52 @@ TEST_CASE("quickstart over two seeds: replicates, the table over seeds, paired d
   REQUIRE(rep.code == 0);
   std::snprintf(cell, sizeof cell, "| RL oracle | %.1f [", 100 * sum / 2);
   CHECK_THAT(rep.output, Catch::Contains(cell) && Catch::Contains("(2 seeds)"));
+}
+
+TEST_CASE("positive control at toy size: the explorer's worlds as training sequences, no PPO, one world per test run",
+          "[cli]") {
+  const std::string out = cec::test::fresh_dir("experiment", "explorer");
+  const std::string toy =
+      " seeds=[0] methods=[lp,lp_no_cross] lp_source=explorer explorer.worlds=4 explorer.episodes_per_world=3"
+      " explorer.noise_start=0.3 lp_sequence_episodes=3 env.symbolic_view=occluded env.world_episodes=0 env.horizon=16"
+      " train.steps=3 train.total_steps=3 train.warmup_steps=1 train.checkpoint_every=3 train.log_every=1"
+      " loader.chunk_len=32 loader.max_chunks=2 loader.batch_size=2 policy.txl.context_len=32"
+      " policy.txl.memory_size=64 eval.runs=2 eval.batch=2 eval.sequencing.test_episodes=4";
+  const auto check = cec::test::cec_cli("quickstart --check out=" + out + toy);
+  INFO(check.output);
+  REQUIRE(check.code == 0);
+  CHECK_THAT(check.output, Catch::Contains("explorer_lp") && Catch::Contains("no PPO"));
+  const auto r = cec::test::cec_cli("quickstart out=" + out + toy);
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  CHECK_FALSE(fs::exists(out + "/seed_0/ppo_lp"));
+  CHECK_FALSE(fs::exists(out + "/seed_0/ppo_td"));
+  CHECK(fs::exists(out + "/seed_0/eval_lp/summary.json"));
+  CHECK(fs::exists(out + "/seed_0/eval_lp_no_cross/summary.json"));
+  const std::string report = cec::core::read_text(out + "/report.md");
+  CHECK_THAT(report, Catch::Contains("Exploring demonstrator") && Catch::Contains("| episode of the world | 1 | 2 | 3 |"));
+  // Every training sequence is one world's three episodes, in order (the store holds world w's
+  // episodes at indices 3w .. 3w + 2); the fourth world is held out for validation.
+  const auto seq = cec::test::cec_cli("dataset sequences " + out + "/seed_0/cec_lp/config.yaml --count 12 --json");
+  INFO(seq.output);
+  REQUIRE(seq.code == 0);
+  int lines = 0;
+  std::istringstream in(seq.output);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] != '{') continue;
+    const auto j = nlohmann::json::parse(line);
+    const auto& eps = j["episodes"];
+    REQUIRE(eps.size() == 3);
+    const int64_t first = eps[0]["index"].get<int64_t>();
+    CHECK(first % 3 == 0);
+    CHECK(first / 3 < 3);
+    for (int k = 0; k < 3; ++k) CHECK(eps[k]["index"].get<int64_t>() == first + k);
+    ++lines;
+  }
+  CHECK(lines == 12);
+  // The positive control refuses rows that need PPO.
+  const auto bad = cec::test::cec_cli("quickstart --check out=" + out + toy + " methods=[lp,td_fixed]");
+  CHECK(bad.code != 0);
+  CHECK_THAT(bad.output, Catch::Contains("methods") && Catch::Contains("lp_source: explorer") &&
+                             Catch::Contains("td_fixed"));
 }
