@@ -27,6 +27,8 @@ function(cec_test area)
   target_link_libraries(test_${area} PRIVATE ${ARGN} Catch2::Catch2)
   target_include_directories(test_${area} PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_BINARY_DIR}/tests)
   target_precompile_headers(test_${area} REUSE_FROM cec_pch)
+  # A check that could not run prints "CEC-SKIPPED" (tests/skip.h): CTest reports it as skipped.
   catch_discover_tests(test_${area} TEST_PREFIX "${area}:" DISCOVERY_MODE PRE_TEST
-                       WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+                       WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+                       PROPERTIES SKIP_REGULAR_EXPRESSION "CEC-SKIPPED")
 endfunction()

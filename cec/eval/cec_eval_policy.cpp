@@ -53,4 +53,9 @@ torch::Tensor CecEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs
   return prev_action_r_;
 }
 
+void CecEvalPolicy::executed(const torch::Tensor& actions_r) {
+  if (actions_r.is_floating_point()) return;  // continuous heads take no previous action
+  prev_action_r_ = actions_r.to(torch::kInt64).clone();
+}
+
 }  // namespace cec::eval

@@ -26,6 +26,8 @@ class CecEvalPolicy : public EvalPolicy {
                 uint64_t seed = 0, bool gmm_mode = false);
   void begin(int64_t runs, int64_t first_run) override;
   torch::Tensor act(const std::map<std::string, torch::Tensor>& obs_r, const torch::Tensor& episode_start_r) override;
+  // Discrete actions: the executed ones become the previous-action input of the next step.
+  void executed(const torch::Tensor& actions_r) override;
   std::string name() const override { return name_; }
 
  private:

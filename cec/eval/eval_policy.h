@@ -30,6 +30,11 @@ class EvalPolicy {
     (void)reward_r;
     (void)done_r;
   }
+  // Called after act() when the env executed other actions than it returned (the teacher's
+  // actions of a demonstration prompt, EvaluatorOptions::prompt_episodes), actions_r like act()'s
+  // result: a policy that feeds its previous action back (CEC) takes these as its previous action.
+  // Ignored by default.
+  virtual void executed(const torch::Tensor& actions_r) { (void)actions_r; }
   virtual std::string name() const = 0;
   // Which score the paper reports for this kind of policy: the in-context methods (CEC and its
   // ablations) by the maximum success over sliding windows of test episodes; RL oracles and the

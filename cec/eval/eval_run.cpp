@@ -13,6 +13,7 @@
 #include "cec/core/tensorboard.h"
 #include "cec/dist/group.h"
 #include "cec/eval/summary.h"
+#include "envs/maze/explorer.h"
 #include "envs/video.h"
 
 namespace cec::eval {
@@ -62,6 +63,12 @@ void validate(const EvalConfig& c, const std::string& where) {
     fail_input(where, "eval.sequencing.mode", "none (Lift and Can have no difficulty levels)",
                "'" + c.eval.sequencing.mode + "'");
   c.eval.validate(where);
+  if (c.eval.prompt_episodes > 0 && (c.suite != "maze" || c.prompt_teacher != "explorer"))
+    fail_input(where, "prompt_teacher",
+               "explorer with eval.prompt_episodes > 0 (the maze suite's exploring demonstrator)",
+               "'" + c.prompt_teacher + "' (suite " + c.suite + ")");
+  if (c.eval.prompt_episodes == 0 && !c.prompt_teacher.empty())
+    fail_input(where, "prompt_teacher", "empty without eval.prompt_episodes", "'" + c.prompt_teacher + "'");
 }
 
 std::unique_ptr<envs::Env> make_eval_env(const EvalConfig& config, const std::string& where) {
@@ -116,7 +123,18 @@ MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const 
     options.run_begin = static_cast<int>(begin);
     options.run_end = static_cast<int>(end);
   }
-  EvalResult result = evaluate(make, policy, options, test_difficulty, observer);
+  // The demonstration prompt's teacher: one exploring demonstrator per run.
+  std::vector<envs::maze::Explorer> teachers;
+  Teacher teacher;
+  if (options.prompt_episodes > 0) {
+    teachers.resize(static_cast<size_t>(options.runs));
+    teacher = [&teachers](int run, envs::Env& env) {
+      const auto* maze = envs::maze::find_maze_env(env);
+      check(maze != nullptr, "prompt teacher: not a maze env");
+      return teachers.at(static_cast<size_t>(run)).act(*maze);
+    };
+  }
+  EvalResult result = evaluate(make, policy, options, test_difficulty, observer, teacher);
   if (video) video->close();
   if (group) {
     const auto parts = group->all_gather_bytes(serialise_episodes(result) + "#" + std::to_string(result.steps) + " " +

@@ -54,6 +54,9 @@ struct EvalConfig {
   // TensorBoard scalars of the result (eval/success, eval/plain_success, eval/success_level_<k>)
   // beside summary.json, at the checkpoint's step (0 when the policy is not a step_<N>.pt file).
   bool tensorboard = true;
+  // The teacher of a demonstration prompt (eval.prompt_episodes > 0; maze suite only): "explorer",
+  // the exploring demonstrator (envs/maze/explorer.h), one per run, its memory fresh per run.
+  std::string prompt_teacher;
 
   template <class V>
   void fields(V& v) {
@@ -76,6 +79,7 @@ struct EvalConfig {
     v("video_episodes", video_episodes);
     v("video_fps", video_fps);
     v("tensorboard", tensorboard);
+    v("prompt_teacher", prompt_teacher);
   }
 };
 

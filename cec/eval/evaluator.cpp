@@ -18,6 +18,9 @@ void EvaluatorOptions::validate(const std::string& where) const {
   if (runs <= 0) fail_input(where, "eval.runs", "a positive count", std::to_string(runs));
   if (batch <= 0) fail_input(where, "eval.batch", "a positive count", std::to_string(batch));
   if (threads <= 0) fail_input(where, "eval.threads", "a positive count", std::to_string(threads));
+  if (prompt_episodes < 0)
+    fail_input(where, "eval.prompt_episodes", "an integer >= 0 (0 = no demonstration prompt)",
+               std::to_string(prompt_episodes));
   if (run_begin < 0 || run_end < 0 || run_end > runs || (run_end > 0 && run_begin > run_end))
     fail_input(where, "eval runs shard", "0 <= run_begin <= run_end <= runs (" + std::to_string(runs) + ")",
                "[" + std::to_string(run_begin) + ", " + std::to_string(run_end) + ")");
@@ -42,8 +45,13 @@ void check_policy_actions(const torch::Tensor& actions_r, const envs::ActionSpec
 }
 
 EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int)>& make_env, EvalPolicy& policy,
-                    const EvaluatorOptions& options, double test_difficulty, const EnvObserver& observer) {
+                    const EvaluatorOptions& options, double test_difficulty, const EnvObserver& observer,
+                    const Teacher& teacher) {
   options.validate("evaluator options");
+  const int64_t prompt = options.prompt_episodes;
+  if (prompt > 0 && !teacher)
+    fail_input("evaluator options", "eval.prompt_episodes",
+               "0 here: a demonstration prompt needs a teacher (the maze runner's explorer)", std::to_string(prompt));
   const auto t0 = std::chrono::steady_clock::now();
   EvalResult result;
   std::vector<std::vector<EpisodeRecord>> per_run(options.runs);
@@ -65,17 +73,20 @@ EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int)>& make_e
         EpisodeRecord rec;
         rec.run = run;
         rec.level = seq.level();
-        rec.difficulty = seq.difficulty();
         rec.episode = static_cast<int>(last->episode);
-        rec.test = seq.at_test_level();
+        const bool prompted = last->episode < prompt;
+        rec.difficulty = prompted ? test_difficulty : seq.difficulty();
+        rec.test = !prompted && seq.at_test_level();
         rec.ret = last->ret;
         rec.success = last->success;
         rec.length = last->length;
         per_run[run].push_back(rec);
-        seq.record(last->success);
+        if (!prompted) seq.record(last->success);
       }
       if (seq.finished()) return false;
-      c.difficulty = seq.difficulty();
+      // The next episode: a prompt episode at the test level, or the sequencer's.
+      const int64_t next = last ? last->episode + 1 : 0;
+      c.difficulty = next < prompt ? test_difficulty : seq.difficulty();
       return true;
     });
     const envs::Spec& spec = venv.spec();
@@ -90,8 +101,23 @@ EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int)>& make_e
     policy.begin(g, group_start);
     int active = venv.active_count();
     while (active > 0) {
-      const torch::Tensor actions_r = policy.act(batch.obs, batch.first);
+      torch::Tensor actions_r = policy.act(batch.obs, batch.first);
       check_policy_actions(actions_r, spec.action, g, policy.name());
+      if (prompt > 0) {
+        // The teacher plays the runs that are in a prompt episode; the policy is told.
+        const bool* on = batch.active.data_ptr<bool>();
+        bool any = false;
+        torch::Tensor executed = actions_r.clone();
+        for (int i = 0; i < g; ++i) {
+          if (!on[i] || batch.episode_index[i] >= prompt) continue;
+          executed[i] = teacher(group_start + i, venv.env(i));
+          any = true;
+        }
+        if (any) {
+          policy.executed(executed);
+          actions_r = executed;
+        }
+      }
       venv.step(actions_r);
       policy.observe(batch.raw_reward, batch.done);
       result.steps += active;

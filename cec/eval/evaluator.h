@@ -20,6 +20,11 @@ struct EvaluatorOptions {
   int threads = 1;      // env-stepping threads
   uint64_t seed = 12345;
   SequencingOptions sequencing;
+  // A demonstration prompt: the first prompt_episodes episodes of every run are played by a
+  // teacher (evaluate()'s `teacher`: its actions are executed, the policy still acts and its memory
+  // sees them, EvalPolicy::executed gets the teacher's actions), at the test level and not scored;
+  // then test_episodes episodes are played by the policy. 0: none.
+  int prompt_episodes = 0;
   // Sharded evaluation (set by run_evaluation in a distributed job, not a config key): only runs
   // [run_begin, run_end) are played; run_end 0 = all. Run r is the same whichever process plays it.
   int run_begin = 0, run_end = 0;
@@ -31,6 +36,7 @@ struct EvaluatorOptions {
     v("threads", threads);
     v("seed", seed);
     v("sequencing", sequencing);
+    v("prompt_episodes", prompt_episodes);
   }
   void validate(const std::string& where) const;
 };
@@ -61,12 +67,19 @@ struct EvalResult {
 // video of run 0). May be called from an env-stepping thread, never twice at once for one run.
 using EnvObserver = std::function<void(int run, int64_t episode, envs::Env& env)>;
 
+// The teacher of a demonstration prompt: the action for run `run` in the state `env` shows (called
+// from the evaluating thread, once per step of a prompt episode, in step order for each run).
+using Teacher = std::function<int64_t(int run, envs::Env& env)>;
+
 // make_env(run) builds the env of a run. The runs of a batch step through one envs::VectorEnv
 // whose seed rule resets episode k of run r with mix_seed(mix_seed(seed, r), k), at the
 // sequencer's difficulty, so results depend on (seed, r, k) only, never on the batch size or
 // thread count. The policy's actions are checked against the env's action spec.
+// With options.prompt_episodes > 0 a teacher is required (cec::InputError otherwise); prompt
+// episodes are recorded with test = false and sequencing starts after them.
 EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int run)>& make_env, EvalPolicy& policy,
-                    const EvaluatorOptions& options, double test_difficulty, const EnvObserver& observer = {});
+                    const EvaluatorOptions& options, double test_difficulty, const EnvObserver& observer = {},
+                    const Teacher& teacher = {});
 
 // The result of `runs` runs from their episode records (any order; sorted into (run, episode)
 // order): scores, plain success and their mean and std over runs. steps and seconds are left 0.

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <sstream>
 
 #include "cec/baselines/baseline_config.h"
 #include "cec/config/train_config_file.h"
@@ -130,6 +131,7 @@ rl::ExplorerSourceOptions explorer_options(const MazeExperimentConfig& qs) {
   o.keep_world = qs.explorer.keep_world;
   o.noise_start = qs.explorer.noise_start;
   o.noise_end = qs.explorer.noise_end;
+  o.demonstrator_labels = qs.explorer.demonstrator_labels;
   o.seed = qs.ppo.seed;
   return o;
 }
@@ -547,6 +549,9 @@ ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& 
       fail_input(where, "lp_sequence_episodes",
                  "1 .. explorer.episodes_per_world (" + std::to_string(qs.explorer.episodes_per_world) + ")",
                  std::to_string(qs.lp_sequence_episodes));
+  } else if (qs.eval.prompt_episodes > 0) {
+    fail_input(where, "eval.prompt_episodes", "0 unless lp_source is explorer (the prompt's teacher)",
+               std::to_string(qs.eval.prompt_episodes));
   } else if (qs.lp_sequence_episodes < 1 || qs.lp_sequence_episodes > qs.lp_episodes) {
     fail_input(where, "lp_sequence_episodes", "1 .. lp_episodes (" + std::to_string(qs.lp_episodes) + ")",
                std::to_string(qs.lp_sequence_episodes));
@@ -656,6 +661,7 @@ Evaluated evaluate(const Replicate& rep, const Method& m, const std::string& eva
   ec.env = env;
   ec.env.difficulty = test_difficulty;
   ec.eval = qs.eval;
+  if (qs.eval.prompt_episodes > 0) ec.prompt_teacher = "explorer";  // lp_source explorer only (checked)
   ec.eval.sequencing.mode = m.sequencing;
   ec.eval.sequencing.levels = m.sequencing == "none" ? std::vector<double>{} : m.levels;
   ec.eval.sequencing.test_difficulty = test_difficulty;
@@ -770,6 +776,65 @@ std::string quarters_markdown(const SeedTable& t) {
 // The in-context improvement curves: plain success by tenth of the test run (test-episode index on
 // x; fewer parts for runs of fewer than 10 test episodes) for the memory rows, mean over seeds with
 // a 95% t-interval band. Nothing to draw: false.
+// The held-out NLL per episode of a training sequence (the trainer's val_loss_by_episode.csv of
+// each CEC run, mean over seeds): teacher-forced, does a model predict later episodes better
+// than the first, and better than its ablation? Empty when no run has the file.
+std::string heldout_by_episode_markdown(const std::vector<Replicate>& reps,
+                                        const std::vector<std::map<std::string, std::string>>& dirs) {
+  std::vector<std::string> rows;
+  std::vector<std::vector<std::vector<double>>> values;  // [row][episode][seed]
+  for (const auto& job : reps.front().jobs) {
+    std::vector<std::vector<double>> by_episode;
+    bool everywhere = true;
+    for (size_t r = 0; r < reps.size() && everywhere; ++r) {
+      const auto it = dirs[r].find(job.name);
+      const std::string file = it == dirs[r].end() ? "" : it->second + "/val_loss_by_episode.csv";
+      if (file.empty() || !core::file_exists(file)) {
+        everywhere = false;
+        break;
+      }
+      std::istringstream in(core::read_text(file));
+      std::string line;
+      std::getline(in, line);  // header
+      while (std::getline(in, line)) {
+        size_t e = 0;
+        double steps = 0, loss = 0;
+        if (std::sscanf(line.c_str(), "%zu,%lf,%lf", &e, &steps, &loss) != 3) continue;
+        if (by_episode.size() <= e) by_episode.resize(e + 1);
+        by_episode[e].push_back(loss);
+      }
+    }
+    if (!everywhere || by_episode.empty()) continue;
+    rows.push_back(job.name);
+    values.push_back(by_episode);
+  }
+  if (rows.empty()) return "";
+  size_t cols = 0;
+  for (const auto& v : values) cols = std::max(cols, v.size());
+  cols = std::min<size_t>(cols, 9);
+  std::string s = "| Held-out NLL by episode of a training sequence (teacher-forced, mean over seeds) |";
+  for (size_t e = 0; e < cols; ++e) s += " " + std::to_string(e + 1) + " |";
+  s += "\n|---|";
+  for (size_t e = 0; e < cols; ++e) s += "---|";
+  s += "\n";
+  for (size_t i = 0; i < rows.size(); ++i) {
+    s += "| " + rows[i] + " |";
+    for (size_t e = 0; e < cols; ++e) {
+      if (e >= values[i].size() || values[i][e].size() != reps.size()) {
+        s += " |";
+        continue;
+      }
+      double m = 0;
+      for (double x : values[i][e]) m += x / static_cast<double>(values[i][e].size());
+      char cell[32];
+      std::snprintf(cell, sizeof cell, " %.3f |", m);
+      s += cell;
+    }
+    s += "\n";
+  }
+  return s;
+}
+
 bool write_incontext_chart(const SeedTable& t, const std::string& title, int test_episodes, const std::string& path) {
   const int parts = std::max(1, std::min(10, test_episodes));
   core::LineChart chart;
@@ -950,6 +1015,10 @@ void run_maze_experiment(const ExperimentPlan& plan) {
                 core::enum_name(qs.layout), seeds.c_str(), reps.size(), qs.eval.runs, qs.eval.sequencing.test_episodes,
                 eval::window_width(static_cast<int>(qs.eval.sequencing.test_episodes)), minutes);
   std::string body;
+  if (qs.eval.prompt_episodes > 0)
+    body += "Demonstration prompt: every test run starts with " + std::to_string(qs.eval.prompt_episodes) +
+            " episode(s) played by the exploring demonstrator on the run's maze (its actions executed, the "
+            "policy's memory sees them; not scored), then the policy plays the scored episodes.\n\n";
   if (qs.lp_source == LpSource::kExplorer) {
     // The ceiling the memory rows can learn: the demonstrator's own success by episode of a world.
     const int64_t K = qs.explorer.episodes_per_world;
@@ -987,6 +1056,8 @@ void run_maze_experiment(const ExperimentPlan& plan) {
       if (!quarters.empty()) body += "\n" + quarters;
     }
   }
+  const std::string heldout = heldout_by_episode_markdown(reps, dirs);
+  if (!heldout.empty()) body += "\n" + heldout;
   std::string charts = "\n![success](success.png)\n";
   if (!tables.empty() && tables.front().title.empty() &&
       write_incontext_chart(tables.front(),

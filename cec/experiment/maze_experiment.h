@@ -54,6 +54,7 @@ struct ExplorerData {
   bool keep_world = true;    // false: a fresh world every episode (memory across episodes cannot pay)
   double noise_start = 0.0;  // random-action probability at a world's first episode ...
   double noise_end = 0.0;    // ... and at its last (linear between)
+  bool demonstrator_labels = false;  // noisy steps record the demonstrator's action (DART) instead of the random one
 
   template <class V>
   void fields(V& v) {
@@ -62,6 +63,7 @@ struct ExplorerData {
     v("keep_world", keep_world);
     v("noise_start", noise_start);
     v("noise_end", noise_end);
+    v("demonstrator_labels", demonstrator_labels);
   }
 };
 

@@ -61,10 +61,11 @@ ExplorerSourceSummary record_explorer(const ExplorerSourceOptions& o, const std:
     double ret = 0;
     for (;;) {
       frames_t.push_back(torch::from_blob(const_cast<uint8_t*>(obs->data(0)), field.shape, torch::kUInt8).clone());
-      int64_t a = explorer.act(*maze);
+      const int64_t chosen = explorer.act(*maze);
+      int64_t a = chosen;
       if (noise > 0 && rng.uniform() < noise) a = rng.uniform_int(0, n_actions - 1);
       const envs::StepResult r = env->step(a);
-      actions.push_back(a);
+      actions.push_back(o.demonstrator_labels ? chosen : a);
       rewards.push_back(static_cast<float>(r.info.raw_reward));
       ret += r.info.raw_reward;
       obs = r.obs;

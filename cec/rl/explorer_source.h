@@ -25,6 +25,11 @@ struct ExplorerSourceOptions {
   // distillation: a run of episodes that improves). 0, 0: the demonstrator as it is.
   double noise_start = 0.0;
   double noise_end = 0.0;
+  // Which action a noisy step records: false (executed) the random action taken, as in-context
+  // RL's noise distillation records it; true (demonstrator) the action the demonstrator chose at
+  // that state while the random one is executed (DART's noise injection, Laskey et al. 2017):
+  // states off the demonstrator's path labelled with the action that recovers from them.
+  bool demonstrator_labels = false;
   uint64_t seed = 0;
 
   template <class V>
@@ -35,6 +40,7 @@ struct ExplorerSourceOptions {
     v("keep_world", keep_world);
     v("noise_start", noise_start);
     v("noise_end", noise_end);
+    v("demonstrator_labels", demonstrator_labels);
     v("seed", seed);
   }
 };

@@ -53,8 +53,18 @@ std::pair<torch::Tensor, torch::Tensor> isolate_episodes(const data::Batch& batc
   return {first_bs, prev};
 }
 
+void EpisodeNll::add(int64_t episode, double nll_sum, double n) {
+  if (episode < 0) return;
+  if (static_cast<size_t>(episode) >= nll.size()) {
+    nll.resize(static_cast<size_t>(episode) + 1, 0.0);
+    steps.resize(static_cast<size_t>(episode) + 1, 0.0);
+  }
+  nll[static_cast<size_t>(episode)] += nll_sum;
+  steps[static_cast<size_t>(episode)] += n;
+}
+
 BatchLoss batch_loss(models::CecPolicyImpl& policy, const data::Batch& batch, bool cross_episodic,
-                     torch::Device device, core::Rng* rng) {
+                     torch::Device device, core::Rng* rng, EpisodeNll* by_episode) {
   check_batch(batch);
   torch::Tensor first_bs = batch.first, prev_bs = batch.prev_actions;
   if (!cross_episodic) std::tie(first_bs, prev_bs) = isolate_episodes(batch);
@@ -74,6 +84,16 @@ BatchLoss batch_loss(models::CecPolicyImpl& policy, const data::Batch& batch, bo
     auto out_k = policy.forward(obs, chunk(prev_bs), chunk(first_bs), state, rng);
     state = std::move(out_k.state);
     nll_sum = nll_sum + policy.nll_sum(out_k.params, chunk(batch.actions), mask);
+    if (by_episode) {
+      torch::NoGradGuard no_grad;
+      const auto episode = chunk(batch.episode);
+      const int64_t last = episode.max().item<int64_t>();
+      for (int64_t e = 0; e <= last; ++e) {
+        const auto m = mask & episode.eq(e);
+        const double n = static_cast<double>(m.sum().item<int64_t>());
+        if (n > 0) by_episode->add(e, policy.nll_sum(out_k.params, chunk(batch.actions), m).item<double>(), n);
+      }
+    }
   }
   out.loss = nll_sum / static_cast<double>(out.valid_steps);
   return out;

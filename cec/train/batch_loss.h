@@ -3,6 +3,8 @@
 #pragma once
 #include <torch/torch.h>
 
+#include <vector>
+
 #include <utility>
 
 #include "cec/core/rng.h"
@@ -29,10 +31,18 @@ struct BatchLoss {
   int64_t valid_steps = 0;  // steps with mask true
 };
 
+// The NLL summed per episode index of a sequence (Batch::episode: 0 = a sequence's first
+// episode): nll[e] over the valid steps of episode e, steps[e] their count. Accumulates.
+struct EpisodeNll {
+  std::vector<double> nll, steps;
+  void add(int64_t episode, double nll_sum, double n);
+};
+
 // Differentiable loss of `batch` (one forward per chunk; no backward). cross_episodic = false
 // applies isolate_episodes first. Tensors are moved to `device` one chunk at a time. rng feeds the
-// policy's random augmentations.
+// policy's random augmentations. by_episode (optional) also accumulates the NLL per episode index
+// (detached; what the trainer's validation writes to val_loss_by_episode.csv).
 BatchLoss batch_loss(models::CecPolicyImpl& policy, const data::Batch& batch, bool cross_episodic,
-                     torch::Device device, core::Rng* rng);
+                     torch::Device device, core::Rng* rng, EpisodeNll* by_episode = nullptr);
 
 }  // namespace cec::train

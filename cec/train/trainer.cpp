@@ -199,13 +199,27 @@ double Trainer::validation_loss() {
   policy_->eval();
   double nll_sum = 0;
   int64_t steps = 0;
+  EpisodeNll by_episode;
   for (int64_t i = 0; i < options_.validate_batches; ++i) {
     const data::Batch batch = validation_(i);
-    const BatchLoss bl = batch_loss(*policy_, batch, options_.cross_episodic, device_, nullptr);
+    const BatchLoss bl = batch_loss(*policy_, batch, options_.cross_episodic, device_, nullptr, &by_episode);
     nll_sum += bl.loss.item<double>() * static_cast<double>(bl.valid_steps);
     steps += bl.valid_steps;
   }
   policy_->train();
+  if (is_lead()) {
+    // The latest validation's NLL per episode of a sequence: does the model read earlier episodes?
+    std::string csv = "episode,steps,val_loss,step\n";
+    for (size_t e = 0; e < by_episode.nll.size(); ++e) {
+      if (by_episode.steps[e] <= 0) continue;
+      char line[128];
+      std::snprintf(line, sizeof line, "%zu,%.0f,%.9g,%lld\n", e, by_episode.steps[e],
+                    by_episode.nll[e] / by_episode.steps[e], static_cast<long long>(step_));
+      csv += line;
+    }
+    core::ensure_dir(run_dir_);
+    core::atomic_write_text(run_dir_ + "/val_loss_by_episode.csv", csv);
+  }
   return steps > 0 ? nll_sum / static_cast<double>(steps) : std::numeric_limits<double>::quiet_NaN();
 }
 

@@ -27,6 +27,7 @@
 #include "cec/export/policy_export.h"
 #include "test_paths.h"
 #include "python_torch.h"
+#include "skip.h"
 
 using namespace cec;
 using namespace cec::baselines;
@@ -500,8 +501,7 @@ std::vector<std::vector<double>> parse_rows(const std::string& text) {
 TEST_CASE("Python's torch.jit.load runs exported baselines with the same actions", "[export][baselines][python]") {
   const std::string python = cec::test::python_with_torch();
   if (python.empty()) {
-    WARN("skipped: neither /usr/bin/python3 nor python3 can import torch (install python3-torch to run this check)");
-    return;
+    CEC_SKIP("setup", "neither /usr/bin/python3 nor python3 can import torch (install python3-torch to run this check)");
   }
   torch::NoGradGuard no_grad;
   const fs::path dir = fs::path(CEC_BINARY_DIR) / "test_baseline_export_python";

@@ -115,9 +115,15 @@ TEST_CASE("the reproduction scripts' experiment configs pass the runner's --chec
     // From the checkout's parent folder: the dt/at configs they name are relative to the file.
     const auto r = test::cec_cli("quickstart " + path.string() + " --check");
     CHECK(r.code == 0);
+    if (path.filename() == "positive_control.yaml") {
+      // The positive control: the demonstrator's worlds, the learning-progress rows only.
+      CHECK_THAT(r.output, Catch::Contains("valid.") && Catch::Contains("explorer_lp") &&
+                               Catch::Contains("cec_lp cec_lp_no_cross_episodic"));
+      continue;
+    }
     CHECK_THAT(r.output, Catch::Contains("valid.") && Catch::Contains("dt_md") && Catch::Contains("at_sd"));
   }
-  CHECK(counted == 6);  // three tasks x cpu, paper
+  CHECK(counted == 7);  // three tasks x cpu, paper; the positive control
   // DT's and AT's sequence capacity follows the task's horizon (Watermaze 100 steps: DT 3 x 100
   // tokens; Irreversible Path 200: AT 5 x 200 x 3 episodes, its own config's chains of 1-3), not the
   // Goal Maze config; before, Watermaze's DT stopped after an hour of source agents and CEC training.

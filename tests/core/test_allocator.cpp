@@ -9,6 +9,7 @@
 
 #include <cstdlib>
 #include <thread>
+#include "skip.h"
 
 namespace {
 
@@ -24,8 +25,7 @@ long long mmapped_growth_of_a_big_tensor() {
 
 TEST_CASE("a big tensor is a heap block, not an mmapped chunk, on the main thread and a worker thread", "[runtime]") {
   if (std::getenv("MALLOC_ARENA_MAX") != nullptr) {
-    WARN("MALLOC_ARENA_MAX is set, so init_runtime keeps the user's arenas: nothing to check");
-    return;
+    CEC_SKIP("machine", "MALLOC_ARENA_MAX is set, so init_runtime keeps the user's arenas: nothing to check");
   }
   const long long on_main = mmapped_growth_of_a_big_tensor();
   long long on_worker = -1;

@@ -4,13 +4,13 @@
 #include <catch2/catch.hpp>
 
 #include "cli_run.h"
+#include "skip.h"
 
 TEST_CASE("cec runs OpenBLAS with the Haswell kernels unless OPENBLAS_CORETYPE is set", "[cli]") {
   const auto fixed = cec::test::shell("OPENBLAS_VERBOSE=2 " + std::string(CEC_BINARY_DIR) + "/cec version");
   REQUIRE(fixed.code == 0);
   if (fixed.output.find("Core: ") == std::string::npos) {
-    WARN("the BLAS behind LibTorch is not OpenBLAS (no OPENBLAS_VERBOSE output): nothing to check");
-    return;
+    CEC_SKIP("machine", "the BLAS behind LibTorch is not OpenBLAS (no OPENBLAS_VERBOSE output): nothing to check");
   }
   // The first line is the load before the re-exec (the CPU's own core), the last the one that runs.
   const std::string last = fixed.output.substr(fixed.output.rfind("Core: "));
@@ -26,8 +26,7 @@ TEST_CASE("cec runs LibTorch's ATen with the AVX2 kernels unless ATEN_CPU_CAPABI
   const auto fixed = cec::test::shell(std::string(CEC_BINARY_DIR) + "/cec version");
   REQUIRE(fixed.code == 0);
   if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) {
-    WARN("this CPU has no AVX2 + FMA: the default is LibTorch's own choice");
-    return;
+    CEC_SKIP("machine", "this CPU has no AVX2 + FMA: the default is LibTorch's own choice");
   }
   CHECK_THAT(fixed.output, Catch::Contains("ATEN_CPU_CAPABILITY=avx2") && Catch::Contains("ATen CPU kernels: AVX2"));
   // The user's choice is kept.
@@ -42,12 +41,10 @@ TEST_CASE("cec runs oneDNN (LibTorch's convolutions) with its AVX2 kernels unles
   const auto fixed = cec::test::shell(std::string(CEC_BINARY_DIR) + "/cec version");
   REQUIRE(fixed.code == 0);
   if (fixed.output.find("oneDNN CPU ISA: ") == std::string::npos) {
-    WARN("this LibTorch has no oneDNN: nothing to check");
-    return;
+    CEC_SKIP("machine", "this LibTorch has no oneDNN: nothing to check");
   }
   if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) {
-    WARN("this CPU has no AVX2 + FMA: the default is oneDNN's own choice");
-    return;
+    CEC_SKIP("machine", "this CPU has no AVX2 + FMA: the default is oneDNN's own choice");
   }
   CHECK_THAT(fixed.output, Catch::Contains("ONEDNN_MAX_CPU_ISA=AVX2") && Catch::Contains("oneDNN CPU ISA: cpu_isa_avx2\n"));
   // The user's choice is kept.

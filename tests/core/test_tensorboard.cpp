@@ -16,6 +16,7 @@
 #include "scratch.h"
 #include "test_paths.h"
 #include "tfevents_reader.h"
+#include "skip.h"
 
 namespace {
 
@@ -136,8 +137,7 @@ TEST_CASE("tensorboard: an unwritable folder fails naming the path", "[tensorboa
 TEST_CASE("tensorboard: Python's protobuf decodes the file to the same scalars", "[tensorboard]") {
   const std::string python = python_with_protobuf();
   if (python.empty()) {
-    WARN("skipped: no python3 with google.protobuf (Debian: apt-get install python3-protobuf)");
-    return;
+    CEC_SKIP("setup", "no python3 with google.protobuf (Debian: apt-get install python3-protobuf)");
   }
   const std::string dir = cec::test::fresh_dir("test_tmp/core", "tensorboard_python");
   const std::string path = write_sample(dir);

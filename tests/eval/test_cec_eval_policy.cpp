@@ -66,6 +66,31 @@ TEST_CASE("greedy evaluation takes the argmax of the policy's distribution, samp
   CHECK(equal_to_greedy < 6);
 }
 
+TEST_CASE("executed actions (a demonstration prompt) become the previous-action input") {
+  torch::manual_seed(2);
+  models::CecPolicy policy(tiny());
+  torch::manual_seed(2);
+  models::CecPolicy twin(tiny());
+  twin->eval();
+  eval::CecEvalPolicy p(policy, false, "p");
+  p.begin(3, 0);
+  auto state = twin->initial_state(3);
+  auto prev = torch::full({3}, -1, torch::kInt64);
+  for (int t = 0; t < 10; ++t) {
+    const auto start = torch::full({3}, t == 0, torch::kBool);
+    const auto a = p.act(obs_at(t), start).clone();
+    const auto params = twin->step(obs_at(t), prev, start, state);
+    CHECK(torch::equal(a, params.logits_na.argmax(-1)));
+    prev = params.logits_na.argmax(-1);
+    if (t % 3 == 1) {
+      // A teacher's actions executed instead: both the policy and the hand-stepped twin see them.
+      const auto teacher = (prev + 1 + t).remainder(7);
+      p.executed(teacher);
+      prev = teacher;
+    }
+  }
+}
+
 namespace {
 
 // Records each run's actions by global run index, whatever the batching.

@@ -189,3 +189,52 @@ TEST_CASE("auto sequencing in the evaluator scores only test-level episodes") {
   REQUIRE(scored == 16);
   REQUIRE(result.score.mean == Approx(1.0));
 }
+
+TEST_CASE("a demonstration prompt: teacher episodes executed, shown to the policy, not scored") {
+  // The teacher knows each run's target and plays it; the policy is told what was executed.
+  GuessingPolicy policy(false);
+  const int runs = 3;
+  class Recording : public eval::EvalPolicy {
+   public:
+    explicit Recording(GuessingPolicy& inner) : inner_(inner) {}
+    void begin(int64_t r, int64_t f) override { inner_.begin(r, f); }
+    torch::Tensor act(const std::map<std::string, torch::Tensor>& o, const torch::Tensor& s) override {
+      return inner_.act(o, s);
+    }
+    void executed(const torch::Tensor& a) override { executed_.push_back(a.clone()); }
+    std::string name() const override { return "recording"; }
+    std::vector<torch::Tensor> executed_;
+    GuessingPolicy& inner_;
+  } recording(policy);
+  auto make = [&](int run) { return std::make_unique<FeedbackEnv>(run % 4 + 1, &policy, run); };
+  auto o = options(runs, runs, 1);
+  o.sequencing.test_episodes = 5;
+  o.prompt_episodes = 2;
+  int teacher_calls = 0;
+  const eval::Teacher teacher = [&](int run, envs::Env&) {
+    ++teacher_calls;
+    return static_cast<int64_t>(run % 4 + 1);
+  };
+  const auto result = eval::evaluate(make, recording, o, 1.0, {}, teacher);
+  CHECK(teacher_calls == runs * 2);  // one-step episodes: one call per prompt episode and run
+  REQUIRE(recording.executed_.size() == 2);
+  CHECK(torch::equal(recording.executed_[0], torch::tensor({1, 2, 3}, torch::kInt64)));
+  CHECK(torch::equal(recording.executed_[1], torch::tensor({1, 2, 3}, torch::kInt64)));
+  REQUIRE(result.episodes.size() == static_cast<size_t>(runs * 7));
+  for (const auto& e : result.episodes) {
+    CHECK(e.test == (e.episode >= 2));
+    if (e.episode < 2) CHECK(e.success);  // the teacher's episodes succeed
+  }
+  // The prompt is not scored: plain success is over the 5 policy episodes only.
+  for (int r = 0; r < runs; ++r) {
+    int wins = 0;
+    for (const auto& e : result.episodes)
+      if (e.run == r && e.test) wins += e.success;
+    CHECK(result.run_plain[static_cast<size_t>(r)] == Approx(wins / 5.0));
+  }
+  GuessingPolicy other(false);
+  auto no_teacher = options(runs, runs, 1);
+  no_teacher.prompt_episodes = 1;
+  CHECK_THROWS_WITH(eval::evaluate(make, other, no_teacher, 1.0), Catch::Contains("prompt_episodes") &&
+                                                                      Catch::Contains("teacher"));
+}

@@ -78,6 +78,11 @@ TEST_CASE("positive control at toy size: the explorer's worlds as training seque
   CHECK(fs::exists(out + "/seed_0/eval_lp_no_cross/summary.json"));
   const std::string report = cec::core::read_text(out + "/report.md");
   CHECK_THAT(report, Catch::Contains("Exploring demonstrator") && Catch::Contains("| episode of the world | 1 | 2 | 3 |"));
+  // The held-out NLL by episode of a sequence, from each run's val_loss_by_episode.csv.
+  CHECK_THAT(report, Catch::Contains("| Held-out NLL by episode of a training sequence") &&
+                         Catch::Contains("| cec_lp |") && Catch::Contains("| cec_lp_no_cross_episodic |"));
+  CHECK_THAT(cec::core::read_text(out + "/seed_0/cec_lp/val_loss_by_episode.csv"),
+             Catch::StartsWith("episode,steps,val_loss,step\n0,"));
   // Every training sequence is one world's three episodes, in order (the store holds world w's
   // episodes at indices 3w .. 3w + 2); the fourth world is held out for validation.
   const auto seq = cec::test::cec_cli("dataset sequences " + out + "/seed_0/cec_lp/config.yaml --count 12 --json");
@@ -97,6 +102,15 @@ TEST_CASE("positive control at toy size: the explorer's worlds as training seque
     ++lines;
   }
   CHECK(lines == 12);
+  // With a demonstration prompt: the same trained runs, every test run opened by one episode of the
+  // demonstrator (recorded, not scored).
+  const auto prompted = cec::test::cec_cli("quickstart out=" + out + toy + " eval.prompt_episodes=1");
+  INFO(prompted.output);
+  REQUIRE(prompted.code == 0);
+  CHECK_THAT(cec::core::read_text(out + "/report.md"), Catch::Contains("Demonstration prompt: every test run starts with 1"));
+  const std::string csv = cec::core::read_text(out + "/seed_0/eval_lp/episodes.csv");
+  CHECK_THAT(csv, Catch::Contains("\n0,0,4,0,0,") && Catch::Contains("\n0,0,4,1,1,") && Catch::Contains("\n0,0,4,4,1,"));
+  CHECK_THAT(csv, !Catch::Contains("\n0,0,4,5,"));
   // The positive control refuses rows that need PPO.
   const auto bad = cec::test::cec_cli("quickstart --check out=" + out + toy + " methods=[lp,td_fixed]");
   CHECK(bad.code != 0);

@@ -9,6 +9,7 @@
 #include "cec/export/policy_export.h"
 #include "export/fixtures.h"
 #include "test_paths.h"
+#include "skip.h"
 
 using namespace cec::export_test;
 using cec::exporting::export_policy;
@@ -16,8 +17,7 @@ using cec::exporting::export_policy;
 TEST_CASE("`cec export` writes a trained run's policy", "[export][cli]") {
   const fs::path cec_bin = fs::path(CEC_BINARY_DIR) / "cec";
   if (!fs::exists(cec_bin)) {
-    WARN("skipped: " << cec_bin << " is not built");
-    return;
+    CEC_SKIP("setup", cec_bin << " is not built");
   }
   const auto dir = temp_dir("cli");
   const std::string config = std::string(CEC_SOURCE_DIR) + "/scripts/configs/train_synthetic.yaml";

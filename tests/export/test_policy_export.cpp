@@ -14,6 +14,7 @@
 #include "export/fixtures.h"
 #include "test_paths.h"
 #include "python_torch.h"
+#include "skip.h"
 
 namespace fs = std::filesystem;
 using cec::exporting::export_policy;
@@ -374,8 +375,7 @@ std::vector<std::vector<double>> parse_rows(const std::string& text) {
 TEST_CASE("Python's torch.jit.load gives the same actions", "[export][python]") {
   const std::string python = cec::test::python_with_torch();
   if (python.empty()) {
-    WARN("skipped: neither /usr/bin/python3 nor python3 can import torch (install python3-torch to run this check)");
-    return;
+    CEC_SKIP("setup", "neither /usr/bin/python3 nor python3 can import torch (install python3-torch to run this check)");
   }
   torch::NoGradGuard no_grad;
   const auto dir = temp_dir("python");

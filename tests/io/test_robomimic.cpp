@@ -10,6 +10,7 @@
 #include "raw_h5.h"
 #include "scratch.h"
 #include "test_paths.h"
+#include "skip.h"
 
 namespace fs = std::filesystem;
 using cec::io::RoboMimicDemo;
@@ -224,8 +225,7 @@ TEST_CASE("a RoboMimic file written by h5py loads", "[io][robomimic][h5py]") {
     }
   }
   if (python.empty()) {
-    WARN("python3-h5py is not installed: skipping the h5py cross-check");
-    return;
+    CEC_SKIP("setup", "python3-h5py is not installed: the h5py cross-check did not run");
   }
   const std::string dir = cec::test::fresh_path("tmp_io", "h5py");
   fs::create_directories(dir);

@@ -19,7 +19,7 @@ expect() {
   for text in "$@"; do grep -qF -- "$text" "$file" || fail "$file lacks '$text'"; done
 }
 
-for script in main_results generalisation granularity context_length robomimic_mh ablation; do
+for script in main_results generalisation granularity context_length robomimic_mh ablation factors; do
   start=$(date +%s)
   "$HERE/scripts/reproduce/$script.sh" --scale smoke --out "$OUT" --cec "$CEC" > "$OUT/$script.log" 2>&1 ||
     { tail -30 "$OUT/$script.log" >&2; fail "$script.sh exited non-zero"; }
@@ -65,6 +65,12 @@ if grep -qF "quickstart: reusing $OUT/maze/goal_maze/$S0/eval_rl_oracle" "$OUT/a
 fi
 expect "$OUT/again2.log" "eval RL oracle"
 cmp -s "$OUT/report_main/report.md" "$OUT/report_main.first.md" || fail "report_main differs after reusing the evaluations"
+# The factor study: every cell's report and the summary of paired differences; the prompt cell
+# reuses the positive control's trained runs.
+expect "$OUT/factors.log" "Factor study: Ours (LP) minus its ablation" "-- rooms4_fresh" "-- rooms3_kept" \
+  "| Ours (LP) − Ours (LP) w/o cross-episodic attention |"
+expect "$OUT/factors/rooms4_prompt/report.md" "Demonstration prompt: every test run starts with 1"
+expect "$OUT/factors.log" "quickstart: reusing $OUT/factors/rooms4_prompt/seed_0/cec_lp"
 # A bad scale is a clear error.
 if "$HERE/scripts/reproduce/main_results.sh" --scale huge --cec "$CEC" > "$OUT/bad.log" 2>&1; then fail "--scale huge accepted"; fi
 expect "$OUT/bad.log" "expected smoke, cpu or paper, found 'huge'"

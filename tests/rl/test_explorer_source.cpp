@@ -106,6 +106,26 @@ TEST_CASE("explorer source: a resumed recording equals one written at once; nois
   ExplorerSourceOptions fewer = o;
   fewer.worlds = 2;
   CHECK_THROWS_WITH(record_explorer(fewer, resumed, "test"), Catch::Contains("at most 6"));
+  // DART labels: the same executed path (same observations), the demonstrator's action recorded
+  // where the random one was executed, the executed one everywhere else.
+  const std::string executed = cec::test::fresh_path("rl", "explorer_source_executed/episodes");
+  const std::string dart = cec::test::fresh_path("rl", "explorer_source_dart/episodes");
+  ExplorerSourceOptions e = small(2);
+  e.noise_start = e.noise_end = 0.3;
+  record_explorer(e, executed, "test");
+  e.demonstrator_labels = true;
+  record_explorer(e, dart, "test");
+  cec::io::EpisodeReader ex(executed), da(dart);
+  REQUIRE(ex.size() == da.size());
+  int64_t differ = 0, steps = 0;
+  for (int64_t i = 0; i < ex.size(); ++i) {
+    const auto a = ex.read(i), b = da.read(i);
+    REQUIRE(torch::equal(a.obs.at("symbolic"), b.obs.at("symbolic")));
+    differ += a.actions.ne(b.actions).sum().item<int64_t>();
+    steps += a.actions.size(0);
+  }
+  CHECK(differ > 0);
+  CHECK(differ < steps * 3 / 10 + 5);  // at most the noisy steps (30%) differ
   ExplorerSourceOptions bad = o;
   bad.noise_end = 1.5;
   CHECK_THROWS_WITH(cec::rl::validate(bad, "cfg.yaml"), Catch::Contains("cfg.yaml") && Catch::Contains("noise_end"));

@@ -183,3 +183,26 @@ TEST_CASE("a malformed batch is refused naming its sources") {
   REQUIRE_THROWS_WITH(batch_loss(*policy, batch, true, torch::kCPU, nullptr),
                       Catch::Contains("whole number of chunks") && Catch::Contains("synthetic seed 0 sequence 0"));
 }
+
+TEST_CASE("the NLL by episode index equals the loss of the batch scored on that episode alone") {
+  torch::manual_seed(21);
+  CecPolicy policy(tiny_policy(8, 16));
+  const Batch a = episodes_batch({5, 9, 7}, 24, 8, 4);
+  torch::NoGradGuard no_grad;
+  for (const bool cross : {true, false}) {
+    cec::train::EpisodeNll by;
+    const auto all = batch_loss(*policy, a, cross, torch::kCPU, nullptr, &by);
+    REQUIRE(by.nll.size() == 3);
+    CHECK(by.steps == std::vector<double>{5, 9, 7});
+    double total = 0;
+    for (int64_t e = 0; e < 3; ++e) {
+      // Second code path: the same batch with only episode e's steps scored.
+      Batch only = a;
+      only.mask = a.mask & a.episode.eq(e);
+      const double le = batch_loss(*policy, only, cross, torch::kCPU, nullptr).loss.item<double>();
+      CHECK(by.nll[static_cast<size_t>(e)] / by.steps[static_cast<size_t>(e)] == Approx(le).margin(1e-5));
+      total += by.nll[static_cast<size_t>(e)];
+    }
+    CHECK(total / 21.0 == Approx(all.loss.item<double>()).margin(1e-5));
+  }
+}
