@@ -47,7 +47,6 @@ struct PpoOptions {
 
   uint64_t seed = 0;
   bool record = true;             // write every finished episode to <run>/episodes
-  bool record_obs = true;         // store observations (CEC trains on them); false: metadata only
   int checkpoint_every = 10;      // updates between checkpoints (and at each level end)
   std::string device = "cpu";
   bool tensorboard = true;        // TensorBoard scalars of every update (ppo/*, step = frames) in <run>
@@ -85,7 +84,6 @@ struct PpoOptions {
     v("symbolic", symbolic);
     v("seed", seed);
     v("record", record);
-    v("record_obs", record_obs);
     v("checkpoint_every", checkpoint_every);
     v("device", device);
     v("tensorboard", tensorboard);

@@ -25,3 +25,10 @@ TEST_CASE("cec train and cec collect ppo refuse train.device / device cuda befor
   CHECK(ppo.code != 0);
   CHECK_THAT(ppo.output, Catch::Contains("device") && Catch::Contains("'cuda'"));
 }
+
+TEST_CASE("cec collect ppo refuses record_obs, an option that once was accepted and did nothing", "[cli]") {
+  const auto ppo = cec::test::cec_cli("collect ppo scripts/configs/ppo_goal_maze_cpu.yaml record_obs=false --out /tmp/cec_no_such_run");
+  INFO(ppo.output);
+  CHECK(ppo.code != 0);
+  CHECK_THAT(ppo.output, Catch::Contains("record_obs"));
+}
