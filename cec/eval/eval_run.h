@@ -18,7 +18,9 @@ struct EvalConfig {
   std::string runs_dir = "runs";
   std::string policy = "cec";  // cec (a trained CEC/baseline run) | ppo (an RL oracle)
   // cec only: wipe the memory at every episode start (baselines trained without cross-episodic
-  // attention); CEC keeps the memory for the whole run.
+  // attention); CEC keeps the memory for the whole run. A baseline run (DT, AT, BC-RNN, BCQ, CQL)
+  // refuses true (its own rules decide); a PPO policy resets its GRU at every episode start
+  // whatever this says (as it was trained).
   bool reset_each_episode = false;
   std::string label;  // method name in tables; empty = the checkpoint path
   // The table column this evaluation belongs to (`cec report`, docs/evaluation.md), for example

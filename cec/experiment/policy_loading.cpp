@@ -124,8 +124,14 @@ std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, cons
       const auto [run_dir, checkpoint] = run_and_checkpoint(path, "a run folder or checkpoint file");
       (void)checkpoint;
       const fs::path config_path = run_dir / "config.yaml";
-      if (fs::exists(config_path) && baselines::is_baseline_method(run_method(config_path.string())))
+      if (fs::exists(config_path) && baselines::is_baseline_method(run_method(config_path.string()))) {
+        // A baseline's memory follows its own evaluation rules (docs/baselines.md); the CEC option
+        // would be dropped without a word.
+        if (reset_each_episode)
+          fail_input(path, "reset_each_episode",
+                     "false for a baseline run (DT, AT, BC-RNN, BCQ and CQL keep their own evaluation rules)", "true");
         return load_baseline_policy(path, baselines::EvalSettings{greedy, seed, label, gmm_mode}, resolved_path);
+      }
     }
     std::string used;
     auto policy = load_cec_policy(path, &used);

@@ -82,6 +82,9 @@ TEST_CASE("bad runs: missing paths, no checkpoints, no config, another method, a
   // config.yaml of a baseline method: a baseline run, not a CEC one.
   std::ofstream(result.run_dir + "/config.yaml") << "method: dt\n";
   CHECK(experiment::is_baseline_run(result.run_dir));
+  // reset_each_episode is CEC's: a baseline run refuses it instead of dropping it.
+  REQUIRE_THROWS_WITH(experiment::load_eval_policy("cec", result.run_dir, true, ""),
+                      Catch::Contains("reset_each_episode") && Catch::Contains("baseline"));
   REQUIRE_THROWS_WITH(experiment::load_cec_policy(result.run_dir),
                       Catch::Contains("a CEC run") && Catch::Contains("a run of dt"));
   CHECK_FALSE(experiment::is_baseline_run(root + "/absent"));
