@@ -106,14 +106,13 @@ EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int)>& make_e
       if (prompt > 0) {
         // The teacher plays the runs that are in a prompt episode; the policy is told.
         const bool* on = batch.active.data_ptr<bool>();
-        bool any = false;
-        torch::Tensor executed = actions_r.clone();
+        torch::Tensor executed;  // a copy only once some run is in a prompt episode
         for (int i = 0; i < g; ++i) {
           if (!on[i] || batch.episode_index[i] >= prompt) continue;
+          if (!executed.defined()) executed = actions_r.clone();
           executed[i] = teacher(group_start + i, venv.env(i));
-          any = true;
         }
-        if (any) {
+        if (executed.defined()) {
           policy.executed(executed);
           actions_r = executed;
         }

@@ -29,7 +29,6 @@
 #include "cec/eval/summary.h"
 #include "cec/experiment/evaluation_reuse.h"
 #include "cec/experiment/policy_loading.h"
-#include "cec/io/episode_reader.h"
 #include "cec/rl/explorer_source.h"
 #include "cec/train/checkpoint.h"
 #include "cec/train/train_run.h"
@@ -126,12 +125,7 @@ rl::ExplorerSourceOptions explorer_options(const MazeExperimentConfig& qs) {
   rl::ExplorerSourceOptions o;
   o.env = qs.env;
   o.env.difficulty = qs.test_difficulty;
-  o.worlds = qs.explorer.worlds;
-  o.episodes_per_world = qs.explorer.episodes_per_world;
-  o.keep_world = qs.explorer.keep_world;
-  o.noise_start = qs.explorer.noise_start;
-  o.noise_end = qs.explorer.noise_end;
-  o.demonstrator_labels = qs.explorer.demonstrator_labels;
+  static_cast<rl::ExplorerData&>(o) = qs.explorer;
   o.seed = qs.ppo.seed;
   return o;
 }
@@ -143,22 +137,6 @@ void run_explorer(const MazeExperimentConfig& qs) {
   core::atomic_write_text(dir + "/config.yaml", config::dump(config::to_yaml(o)));
   spdlog::info("quickstart: recording the exploring demonstrator into {}", dir);
   rl::record_explorer(o, dir + "/episodes", dir);
-}
-
-// The demonstrator's success rate by episode of a world, from its recording.
-std::vector<double> explorer_success_by_episode(const std::string& store, int64_t episodes_per_world) {
-  io::EpisodeReader reader(store);
-  std::vector<double> hits(static_cast<size_t>(episodes_per_world), 0.0), n(hits.size(), 0.0);
-  for (const auto& info : reader.episodes()) {
-    const auto it = info.extra.find("world_episode");
-    if (it == info.extra.end()) continue;
-    const int64_t k = std::get<int64_t>(it->second);
-    if (k < 0 || k >= episodes_per_world) continue;
-    hits[static_cast<size_t>(k)] += info.success ? 1.0 : 0.0;
-    n[static_cast<size_t>(k)] += 1.0;
-  }
-  for (size_t k = 0; k < hits.size(); ++k) hits[k] = n[k] > 0 ? hits[k] / n[k] : 0.0;
-  return hits;
 }
 
 curricula::LevelSpec level(const std::string& name, const std::string& source, double difficulty) {
@@ -485,7 +463,6 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
   r.config = qs;
   r.lp = lp;
   r.td = td;
-  r.explorer = qs.lp_source == LpSource::kExplorer;
   r.jobs = std::move(jobs);
   r.variant_runs = variant_runs;
   return r;
@@ -594,7 +571,7 @@ std::string describe_plan(const ExperimentPlan& p) {
   std::string s = p.where + ": valid. Layout " + core::enum_name(p.config.layout) + ", seeds";
   for (const auto& rep : p.replicates) s += " " + std::to_string(rep.seed);
   s += " (each in " + p.config.out + "/seed_<s>). ";
-  if (r.explorer) {
+  if (p.config.lp_source == LpSource::kExplorer) {
     s += "Source: explorer_lp (the exploring demonstrator, " + std::to_string(p.config.explorer.worlds) + " worlds x " +
          std::to_string(p.config.explorer.episodes_per_world) + " episodes at " + format_level(p.config.test_difficulty) +
          "; no PPO). Training runs:";
@@ -773,9 +750,36 @@ std::string quarters_markdown(const SeedTable& t) {
          s;
 }
 
-// The in-context improvement curves: plain success by tenth of the test run (test-episode index on
-// x; fewer parts for runs of fewer than 10 test episodes) for the memory rows, mean over seeds with
-// a 95% t-interval band. Nothing to draw: false.
+// The ceiling the memory rows can learn: the demonstrator's own success by episode of a world,
+// from each replicate's recording, mean over seeds with a 95% interval.
+std::string explorer_markdown(const MazeExperimentConfig& qs, const std::vector<Replicate>& reps) {
+  const int64_t K = qs.explorer.episodes_per_world;
+  std::vector<std::vector<double>> per_seed;
+  for (const auto& r : reps)
+    per_seed.push_back(rl::summarise_explorer_store(r.config.out + "/explorer_lp/episodes", K).success_by_world_episode);
+  std::string s = qs.explorer.keep_world
+                      ? "Exploring demonstrator (the training data; it remembers the goal across a world's episodes), "
+                        "success by episode of a world, mean over seeds [95% interval]:\n\n| episode of the world |"
+                      : "Exploring demonstrator (the training data; keep_world false: every episode on its own world), "
+                        "success by position in a block of episodes, mean over seeds [95% interval]:\n\n| episode of the block |";
+  for (int64_t k = 0; k < K; ++k) s += " " + std::to_string(k + 1) + " |";
+  s += "\n|---|";
+  for (int64_t k = 0; k < K; ++k) s += "---|";
+  s += "\n| success |";
+  for (int64_t k = 0; k < K; ++k) {
+    std::vector<double> v;
+    for (const auto& p : per_seed) v.push_back(p[static_cast<size_t>(k)]);
+    const auto ci = eval::interval_over_seeds(v);
+    char cell[64];
+    if (v.size() > 1)
+      std::snprintf(cell, sizeof cell, " %.2f [%.2f, %.2f] |", ci.mean, ci.lo, ci.hi);
+    else
+      std::snprintf(cell, sizeof cell, " %.2f |", ci.mean);
+    s += cell;
+  }
+  return s + "\n";
+}
+
 // The held-out NLL per episode of a training sequence (the trainer's val_loss_by_episode.csv of
 // each CEC run, mean over seeds): teacher-forced, does a model predict later episodes better
 // than the first, and better than its ablation? Empty when no run has the file.
@@ -786,7 +790,7 @@ std::string heldout_by_episode_markdown(const std::vector<Replicate>& reps,
   for (const auto& job : reps.front().jobs) {
     std::vector<std::vector<double>> by_episode;
     bool everywhere = true;
-    for (size_t r = 0; r < reps.size() && everywhere; ++r) {
+    for (size_t r = 0; r < reps.size(); ++r) {
       const auto it = dirs[r].find(job.name);
       const std::string file = it == dirs[r].end() ? "" : it->second + "/val_loss_by_episode.csv";
       if (file.empty() || !core::file_exists(file)) {
@@ -835,6 +839,9 @@ std::string heldout_by_episode_markdown(const std::vector<Replicate>& reps,
   return s;
 }
 
+// The in-context improvement curves: plain success by tenth of the test run (test-episode index on
+// x; fewer parts for runs of fewer than 10 test episodes) for the memory rows, mean over seeds with
+// a 95% t-interval band. Nothing to draw: false.
 bool write_incontext_chart(const SeedTable& t, const std::string& title, int test_episodes, const std::string& path) {
   const int parts = std::max(1, std::min(10, test_episodes));
   core::LineChart chart;
@@ -888,7 +895,7 @@ void run_maze_experiment(const ExperimentPlan& plan) {
   {
     std::vector<std::function<void()>> sources;
     for (const auto& r : reps) {
-      if (r.explorer) {
+      if (r.config.lp_source == LpSource::kExplorer) {
         sources.push_back([&r] { run_explorer(r.config); });
         continue;
       }
@@ -1019,34 +1026,7 @@ void run_maze_experiment(const ExperimentPlan& plan) {
     body += "Demonstration prompt: every test run starts with " + std::to_string(qs.eval.prompt_episodes) +
             " episode(s) played by the exploring demonstrator on the run's maze (its actions executed, the "
             "policy's memory sees them; not scored), then the policy plays the scored episodes.\n\n";
-  if (qs.lp_source == LpSource::kExplorer) {
-    // The ceiling the memory rows can learn: the demonstrator's own success by episode of a world.
-    const int64_t K = qs.explorer.episodes_per_world;
-    std::vector<std::vector<double>> per_seed;
-    for (const auto& r : reps)
-      per_seed.push_back(explorer_success_by_episode(r.config.out + "/explorer_lp/episodes", K));
-    body += qs.explorer.keep_world
-                ? "Exploring demonstrator (the training data; it remembers the goal across a world's episodes), "
-                  "success by episode of a world, mean over seeds [95% interval]:\n\n| episode of the world |"
-                : "Exploring demonstrator (the training data; keep_world false: every episode on its own world), "
-                  "success by position in a block of episodes, mean over seeds [95% interval]:\n\n| episode of the block |";
-    for (int64_t k = 0; k < K; ++k) body += " " + std::to_string(k + 1) + " |";
-    body += "\n|---|";
-    for (int64_t k = 0; k < K; ++k) body += "---|";
-    body += "\n| success |";
-    for (int64_t k = 0; k < K; ++k) {
-      std::vector<double> v;
-      for (const auto& s : per_seed) v.push_back(s[static_cast<size_t>(k)]);
-      const auto ci = eval::interval_over_seeds(v);
-      char cell[64];
-      if (v.size() > 1)
-        std::snprintf(cell, sizeof cell, " %.2f [%.2f, %.2f] |", ci.mean, ci.lo, ci.hi);
-      else
-        std::snprintf(cell, sizeof cell, " %.2f |", ci.mean);
-      body += cell;
-    }
-    body += "\n\n";
-  }
+  if (qs.lp_source == LpSource::kExplorer) body += explorer_markdown(qs, reps) + "\n";
   for (const auto& t : tables) {
     body += (t.title.empty() ? "" : "\n### " + t.title + "\n\n") + seed_table_markdown(t);
     if (t.title.empty()) {

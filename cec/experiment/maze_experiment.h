@@ -14,6 +14,7 @@
 #include "cec/core/enum_names.h"
 #include "cec/data/sequence_loader.h"
 #include "cec/eval/evaluator.h"
+#include "cec/rl/explorer_source.h"
 #include "cec/rl/ppo_learner.h"
 #include "cec/train/trainer_options.h"
 #include "curricula/curriculum_spec.h"
@@ -46,26 +47,6 @@ enum class SequenceLayout { kRelease, kStageBins };
 //   lp_no_cross, lp_no_cross_kept) run; no PPO is trained.
 enum class LpSource { kPpo, kExplorer };
 
-// The exploring demonstrator's recording (LpSource::kExplorer); its env is the experiment's at the
-// test level, its seed the replicate's ppo.seed.
-struct ExplorerData {
-  int64_t worlds = 60;
-  int64_t episodes_per_world = 9;
-  bool keep_world = true;    // false: a fresh world every episode (memory across episodes cannot pay)
-  double noise_start = 0.0;  // random-action probability at a world's first episode ...
-  double noise_end = 0.0;    // ... and at its last (linear between)
-  bool demonstrator_labels = false;  // noisy steps record the demonstrator's action (DART) instead of the random one
-
-  template <class V>
-  void fields(V& v) {
-    v("worlds", worlds);
-    v("episodes_per_world", episodes_per_world);
-    v("keep_world", keep_world);
-    v("noise_start", noise_start);
-    v("noise_end", noise_end);
-    v("demonstrator_labels", demonstrator_labels);
-  }
-};
 
 
 // A generalisation probe (paper Fig. 4): the trained agents evaluated on a changed env, one table
@@ -135,7 +116,9 @@ struct MazeExperimentConfig {
   int64_t td_frames_per_level = 120000;    // curriculum PPO per level (train levels + test)
   SequenceLayout layout = SequenceLayout::kRelease;  // see SequenceLayout
   LpSource lp_source = LpSource::kPpo;               // see LpSource
-  ExplorerData explorer;                             // lp_source: explorer
+  // lp_source explorer: the demonstrator's recording; its env is the experiment's at the test
+  // level, its seed the replicate's ppo.seed.
+  rl::ExplorerData explorer;
   int64_t lp_episodes = 300;               // LP curriculum: episodes evenly spaced over the recording
   int64_t lp_sequence_episodes = 9;        // episodes per LP sequence (paper: 9, Irreversible Path 8)
   int64_t td_episodes_per_level = 100;     // TD curriculum: episodes per train level (paper: 100)
@@ -228,7 +211,6 @@ struct Replicate {
   int64_t seed = 0;
   MazeExperimentConfig config;  // out = <out>/seed_<seed>, the component seeds replicate_seed()
   rl::PpoOptions lp, td;          // the source agents: PPO at the test level, curriculum PPO
-  bool explorer = false;          // lp_source explorer: no PPO; the demonstrator's recording instead
   std::vector<TrainingJob> jobs;  // CEC, BC, DT/AT and the variants' runs, in training order
   std::vector<std::string> variant_runs;  // the run of each td_variant
 };

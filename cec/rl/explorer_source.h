@@ -12,9 +12,10 @@
 
 namespace cec::rl {
 
-struct ExplorerSourceOptions {
-  envs::maze::MazeEnvOptions env;   // world_episodes is set by keep_world
-  int64_t worlds = 100;             // blocks of episodes_per_world episodes
+// What the recording holds: how many worlds and episodes, and the noise (the knobs an experiment
+// config sets; maze_experiment's `explorer:` section is this struct).
+struct ExplorerData {
+  int64_t worlds = 60;              // blocks of episodes_per_world episodes
   int64_t episodes_per_world = 9;
   // true: a block's episodes share one world (drawn from the block's seed); false: every episode
   // draws its own world (from its own seed), so the demonstrator explores every episode: the
@@ -30,17 +31,27 @@ struct ExplorerSourceOptions {
   // that state while the random one is executed (DART's noise injection, Laskey et al. 2017):
   // states off the demonstrator's path labelled with the action that recovers from them.
   bool demonstrator_labels = false;
-  uint64_t seed = 0;
 
   template <class V>
   void fields(V& v) {
-    v("env", env);
     v("worlds", worlds);
     v("episodes_per_world", episodes_per_world);
     v("keep_world", keep_world);
     v("noise_start", noise_start);
     v("noise_end", noise_end);
     v("demonstrator_labels", demonstrator_labels);
+  }
+};
+
+// A recording: the data knobs, the env it is played in and its seed.
+struct ExplorerSourceOptions : ExplorerData {
+  envs::maze::MazeEnvOptions env;   // world_episodes is set by keep_world
+  uint64_t seed = 0;
+
+  template <class V>
+  void fields(V& v) {
+    v("env", env);
+    ExplorerData::fields(v);
     v("seed", seed);
   }
 };
@@ -49,18 +60,23 @@ struct ExplorerSourceOptions {
 // task (the watermaze has no cells to explore), a symbolic observation.
 void validate(const ExplorerSourceOptions& options, const std::string& where);
 
-// What the recording held: success rate of the episodes at each index within a world.
+// What a recording holds: success rate of the episodes at each index within a world.
 struct ExplorerSourceSummary {
   std::vector<double> success_by_world_episode;  // [episodes_per_world]
   int64_t episodes = 0;
 };
 
+// The summary of the store `record_explorer` wrote, from its metadata alone (each episode's
+// "world_episode" attribute and success; episodes without it are not counted).
+ExplorerSourceSummary summarise_explorer_store(const std::string& store, int64_t episodes_per_world);
+
 // Records into `store` (an episode store folder; "symbolic" observations as the policy reads
 // them). Episode i = block i / K, its episode i % K; block w's world drawn from mix_seed(seed, w)
 // (keep_world; else episode i's from mix_seed(seed + 2, i)), the noise of episode i from
 // mix_seed(seed + 1, i), so the recording depends on the options only.
-// Resumes: the episodes already in the store are replayed (the demonstrator's memory needs them)
-// and not written again; a complete store is only summarised.
+// Resumes: the world of the first missing episode is played again from its first episode (the
+// demonstrator's memory needs the world's earlier episodes; other worlds do not matter to it),
+// and only the missing episodes are written; a complete store is only summarised.
 ExplorerSourceSummary record_explorer(const ExplorerSourceOptions& options, const std::string& store,
                                       const std::string& where);
 

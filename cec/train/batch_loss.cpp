@@ -83,7 +83,8 @@ BatchLoss batch_loss(models::CecPolicyImpl& policy, const data::Batch& batch, bo
     const auto mask = chunk(batch.mask);
     auto out_k = policy.forward(obs, chunk(prev_bs), chunk(first_bs), state, rng);
     state = std::move(out_k.state);
-    nll_sum = nll_sum + policy.nll_sum(out_k.params, chunk(batch.actions), mask);
+    const auto actions = chunk(batch.actions);
+    nll_sum = nll_sum + policy.nll_sum(out_k.params, actions, mask);
     if (by_episode) {
       torch::NoGradGuard no_grad;
       const auto episode = chunk(batch.episode);
@@ -91,7 +92,7 @@ BatchLoss batch_loss(models::CecPolicyImpl& policy, const data::Batch& batch, bo
       for (int64_t e = 0; e <= last; ++e) {
         const auto m = mask & episode.eq(e);
         const double n = static_cast<double>(m.sum().item<int64_t>());
-        if (n > 0) by_episode->add(e, policy.nll_sum(out_k.params, chunk(batch.actions), m).item<double>(), n);
+        if (n > 0) by_episode->add(e, policy.nll_sum(out_k.params, actions, m).item<double>(), n);
       }
     }
   }

@@ -98,7 +98,25 @@ TEST_CASE("explorer source: a resumed recording equals one written at once; nois
     const auto ea = a.read(i), eb = b.read(i);
     CHECK(torch::equal(ea.actions, eb.actions));
     CHECK(torch::equal(ea.obs.at("symbolic"), eb.obs.at("symbolic")));
+    CHECK(ea.info.stage_frames == eb.info.stage_frames);  // counted on from the stored episodes
     CHECK(std::get<double>(ea.info.extra.at("noise")) == Approx(0.6 * (1.0 - (i % 3) / 2.0)));
+  }
+  // A resume inside a world: the world's stored episodes are played again for the demonstrator's
+  // memory (here the first two of world 0, written by a recording of two episodes per world).
+  const std::string noiseless = cec::test::fresh_path("rl", "explorer_source_noiseless/episodes");
+  const std::string mid = cec::test::fresh_path("rl", "explorer_source_mid/episodes");
+  const ExplorerSourceOptions plain = small(2);
+  record_explorer(plain, noiseless, "test");
+  ExplorerSourceOptions two = small(1);
+  two.episodes_per_world = 2;
+  record_explorer(two, mid, "test");
+  record_explorer(plain, mid, "test");
+  cec::io::EpisodeReader c(noiseless), m(mid);
+  REQUIRE(m.size() == 6);
+  for (int64_t i = 0; i < 6; ++i) {
+    const auto ec = c.read(i), em = m.read(i);
+    CHECK(torch::equal(ec.actions, em.actions));
+    CHECK(ec.info.stage_frames == em.info.stage_frames);
   }
   // Once complete, a second call writes nothing and keeps the store.
   record_explorer(o, resumed, "test");
