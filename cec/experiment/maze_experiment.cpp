@@ -994,6 +994,7 @@ void run_maze_experiment(const ExperimentPlan& plan) {
                 qs.test_difficulty);
   std::string levels;
   for (double d : qs.train_levels) levels += " " + format_level(d);
+  if (qs.lp_source == LpSource::kExplorer) levels = " unused (the exploring demonstrator plays the test level)";
   for (size_t r = 0; r < reps.size(); ++r) {
     std::string table;
     for (const auto& t : tables) {

@@ -77,6 +77,7 @@ TEST_CASE("positive control at toy size: the explorer's worlds as training seque
   CHECK(fs::exists(out + "/seed_0/eval_lp/summary.json"));
   CHECK(fs::exists(out + "/seed_0/eval_lp_no_cross/summary.json"));
   const std::string report = cec::core::read_text(out + "/report.md");
+  CHECK_THAT(report, Catch::Contains("train levels unused (the exploring demonstrator plays the test level)"));
   CHECK_THAT(report, Catch::Contains("Exploring demonstrator") && Catch::Contains("| episode of the world | 1 | 2 | 3 |"));
   // The held-out NLL by episode of a sequence, from each run's val_loss_by_episode.csv.
   CHECK_THAT(report, Catch::Contains("| Held-out NLL by episode of a training sequence") &&
