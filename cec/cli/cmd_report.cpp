@@ -29,7 +29,8 @@ const char* kReportHelp =
     "  --out DIR       also write DIR/report.md and DIR/report.png (grouped bar chart); default: none\n"
     "  --rename OLD=NEW  read the row OLD as NEW (repeatable), e.g. 'Ours (TD, fixed)=Ours' for the\n"
     "                  ablation table, whose maze \"Ours\" is the task-difficulty agent\n"
-    "Prints the markdown table.";
+    "Prints the markdown table; with several training seeds per cell, also the paired differences (same\n"
+    "seed) of each \"Ours...\" row to its ablations and to BC w/ expert data, per column.";
 
 int run_report(const std::vector<std::string>& argv) {
   const cec::core::Args args(argv);
@@ -57,7 +58,8 @@ int run_report(const std::vector<std::string>& argv) {
     if (it != renames.end()) summaries.back().method = it->second;
   }
   const auto table = cec::eval::build_table(summaries, paper);
-  const std::string markdown = cec::eval::table_markdown(table);
+  const std::string paired = cec::eval::paired_markdown(table);
+  const std::string markdown = cec::eval::table_markdown(table) + (paired.empty() ? "" : "\n" + paired);
   std::printf("%s", markdown.c_str());
   if (args.has("--out")) {
     const std::string out = args.get("--out");

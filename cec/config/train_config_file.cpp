@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "cec/config/yaml_bind.h"
+#include "cec/core/error.h"
 
 namespace cec::config {
 
@@ -21,17 +22,27 @@ void read_data_file(const YAML::Node& root, Config& config, const std::string& f
   const YAML::Node data = load_with_overrides(config.data_file, {}, {"curriculum.data_dir"});
   from_yaml(data, config.data, "", config.data_file);
 }
+// The data.loader keys a baseline reads.
+bool baseline_loader_key(const std::string& key) { return key == "obs_keys" || key == "hwc_keys"; }
+
 template <class Config>
-std::string run_yaml(const Config& config) {
+YAML::Node run_yaml(const Config& config) {
   YAML::Node root = to_yaml(config);
   rewrite_paths(root, kTrainPathKeys,
                 [](const std::string& v) { return std::filesystem::absolute(v).lexically_normal().string(); });
-  return dump(root);
+  return root;
 }
 }  // namespace
 
-std::string run_config_yaml(const train::TrainConfig& config) { return run_yaml(config); }
-std::string run_config_yaml(const baselines::BaselineConfig& config) { return run_yaml(config); }
+std::string run_config_yaml(const train::TrainConfig& config) { return dump(run_yaml(config)); }
+std::string run_config_yaml(const baselines::BaselineConfig& config) {
+  YAML::Node root = run_yaml(config);
+  YAML::Node loader(YAML::NodeType::Map);
+  for (const auto& kv : root["data"]["loader"])
+    if (baseline_loader_key(kv.first.as<std::string>())) loader[kv.first] = kv.second;
+  root["data"]["loader"] = loader;
+  return dump(root);
+}
 
 train::TrainConfig load_train_config(const std::string& file, const std::vector<std::string>& overrides) {
   YAML::Node root = load_with_overrides(file, overrides, kTrainPathKeys);
@@ -50,8 +61,24 @@ std::string train_method(const std::string& file, const std::vector<std::string>
   return method;
 }
 
-baselines::BaselineConfig load_baseline_config(const std::string& file, const std::vector<std::string>& overrides) {
+baselines::BaselineConfig load_baseline_config(const std::string& file, const std::vector<std::string>& overrides,
+                                               bool run_folder) {
   YAML::Node root = load_with_overrides(file, overrides, kTrainPathKeys);
+  // A baseline reads whole episodes (its own sequence length in its section) and takes only the
+  // observation keys of data.loader: a sequence-layout key set in the config or on the command
+  // line would be silently ignored, so it is refused. (The data_file preset's loader section is
+  // CEC's and is not checked: the preset is shared.)
+  const YAML::Node loader = root["data"] ? root["data"]["loader"] : YAML::Node();
+  if (!run_folder && loader && loader.IsMap())
+    for (const auto& kv : loader) {
+      const std::string key = kv.first.as<std::string>();
+      if (!baseline_loader_key(key))
+        fail_input(file, "data.loader." + key,
+                   "only data.loader.obs_keys and data.loader.hwc_keys for a baseline (method " +
+                       (root["method"] ? root["method"].as<std::string>() : std::string("?")) +
+                       "; its sequence length is in its own section)",
+                   "data.loader." + key + " set in the config or on the command line");
+    }
   baselines::BaselineConfig config;
   read_data_file(root, config, file);
   from_yaml(root, config, "", file);

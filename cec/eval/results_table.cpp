@@ -50,6 +50,7 @@ TableCell cell_of(const Summary& s) {
   c.rule = s.rule;
   c.runs = s.runs;
   c.file = s.file;
+  c.per_seed = {{s.training_seed, s.score.mean, s.plain.mean}};
   return c;
 }
 
@@ -156,6 +157,7 @@ ResultTable build_table(const std::vector<Summary>& summaries, const std::string
       cell.hi = over.hi;
       cell.runs = std::min(cell.runs, s.runs);
       cell.file += ", " + s.file;
+      cell.per_seed.push_back({s.training_seed, s.score.mean, s.plain.mean});
     }
     cell.in_paper = in_paper;
     cell.paper = number;
@@ -285,6 +287,53 @@ std::string table_markdown(const ResultTable& t) {
     out += "- " + s.method + " | " + s.setting + ": " + s.folder + " (" + s.rule + ", " + std::to_string(s.runs) +
            " runs)\n";
   return out;
+}
+
+std::string paired_markdown(const ResultTable& t) {
+  std::string lines, unpaired;
+  for (size_t c = 0; c < t.columns.size(); ++c) {
+    if (static_cast<int>(c) == t.average_column) continue;
+    for (size_t a = 0; a < t.rows.size(); ++a) {
+      if (t.rows[a].rfind("Ours", 0) != 0) continue;
+      const std::string ablation = t.rows[a] + " w/o cross-episodic attention";
+      for (const std::string& other : {ablation, ablation + ", memory kept", std::string("BC w/ expert data")}) {
+        const int b = index_of(t.rows, other);
+        if (b < 0) continue;
+        const TableCell &x = t.cells[a][c], &y = t.cells[b][c];
+        if (x.seeds < 2 || y.seeds < 2) continue;
+        std::vector<double> xs, ys, xp, yp;
+        bool plain = true;
+        for (const auto& sx : x.per_seed)
+          for (const auto& sy : y.per_seed)
+            if (sx.seed == sy.seed) {
+              xs.push_back(sx.score);
+              ys.push_back(sy.score);
+              xp.push_back(sx.plain);
+              yp.push_back(sy.plain);
+              plain = plain && sx.plain >= 0 && sy.plain >= 0;
+            }
+        if (xs.size() != x.per_seed.size() || xs.size() != y.per_seed.size()) {
+          unpaired += "- " + t.columns[c] + ": " + t.rows[a] + " and " + other +
+                      " were not trained on the same seeds (not paired)\n";
+          continue;
+        }
+        const auto score = paired_difference(xs, ys, "paired difference");
+        lines += "| " + t.columns[c] + " | " + t.rows[a] + " − " + other + " | " + format_interval_pct(score, true) +
+                 " | " + (plain ? format_interval_pct(paired_difference(xp, yp, "paired difference"), true) : kDash) +
+                 " | " + std::to_string(score.n) + " |\n";
+      }
+    }
+  }
+  if (lines.empty() && unpaired.empty()) return "";
+  std::string out =
+      "Paired differences (same training seed, same data, same evaluation seeds): mean over seeds of the "
+      "per-seed difference, 95% Student-t interval, in points.\n\n";
+  if (!lines.empty())
+    out += "| Column | Difference | Score (paper's rule) [95% CI] | Plain success [95% CI] | Seeds |\n"
+           "|---|---|---|---|---|\n" +
+           lines;
+  if (!unpaired.empty()) out += "\n" + unpaired;
+  return out + "\n";
 }
 
 GroupedBarChart table_chart(const ResultTable& t) {

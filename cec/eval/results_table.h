@@ -23,6 +23,13 @@ struct TableCell {
   // score.std its half width; seeds = 0 for a cell of one summary (mean ± std over its runs).
   int seeds = 0;
   double lo = 0, hi = 0;
+  // Each summary's training seed and scores (fractions), in input order: what paired differences
+  // match by seed. plain < 0: the summary has no plain success.
+  struct SeedScore {
+    int64_t seed = -1;
+    double score = 0, plain = -1;
+  };
+  std::vector<SeedScore> per_seed;
   // Relative tables: the ratio of score.mean to the reference's mean in the same column (its std:
   // score.std over the reference's mean); false when the reference's mean is 0.
   bool relative_ok = false;
@@ -56,6 +63,14 @@ ResultTable build_table(const std::vector<Summary>& summaries, const std::string
 
 // The markdown: title, what the cells are, the table, and the sources.
 std::string table_markdown(const ResultTable& table);
+
+// Paired differences over training seeds (same seed, same data, same evaluation seeds), one line
+// per column where both rows have the same set of >= 2 seeds: every row "Ours..." minus its
+// ablations (the row's label + " w/o cross-episodic attention", and + ", memory kept") and minus
+// "BC w/ expert data", on the paper's-rule score and on plain success, with 95% t-intervals of the
+// per-seed differences. Empty when no pair has seeds in common; a pair whose seed sets differ is
+// named as not paired.
+std::string paired_markdown(const ResultTable& table);
 
 // The grouped bar chart of a table (groups = columns, bars = rows; relative tables plot ratios,
 // paper tables mark the paper's numbers).

@@ -64,7 +64,7 @@ std::unique_ptr<baselines::Algorithm> load_baseline_algorithm(const std::string&
                                                               std::string* checkpoint_used) {
   const auto [run_dir, checkpoint] = run_and_checkpoint(run_or_checkpoint, "a baseline run folder or checkpoint file");
   const std::string config_path = run_config_path(run_or_checkpoint, run_dir);
-  const auto config = config::load_baseline_config(config_path, {});
+  const auto config = config::load_baseline_config(config_path, {}, true);
   baselines::validate(config, config_path);
   auto algorithm = baselines::make_algorithm(config);
   baselines::load_baseline_checkpoint(checkpoint, *algorithm);

@@ -10,17 +10,20 @@ DESCRIPTION="Cross-episodic attention ablation (paper Table 3) on the re-created
 source "$(dirname "$0")/lib.sh"
 parse_args "$@"
 for task in "${MAZE_TASKS[@]}"; do maze_experiment "$task" methods=[td_fixed,td_no_cross,td_no_cross_kept]; done
-for task in lift can; do
+for task in "${MANIP_TASKS[@]}"; do
   manip_task "$task"
-  train_run "${task}_cec" "train_${task}_mh$IMG.yaml" "$SRC"
-  train_run "${task}_cec_no_cross" "train_${task}_mh$IMG.yaml" "$SRC" train.cross_episodic=false
-  eval_run "eval_${task}_cec" "${task}_cec" "eval_$task.yaml" "Ours" "${EVAL_EXTRA[@]}"
-  eval_run "eval_${task}_cec_no_cross" "${task}_cec_no_cross" "eval_$task.yaml" "Ours w/o cross-episodic attention" \
-    reset_each_episode=true "${EVAL_EXTRA[@]}"
-  eval_run "eval_${task}_cec_no_cross_kept" "${task}_cec_no_cross" "eval_$task.yaml" \
-    "Ours w/o cross-episodic attention, memory kept" "${EVAL_EXTRA[@]}"
+  for seed in "${SEEDS[@]}"; do
+    manip_seed "$seed"
+    train_run "${task}_cec" "train_${task}_mh$IMG.yaml" "$SRC"
+    train_run "${task}_cec_no_cross" "train_${task}_mh$IMG.yaml" "$SRC" train.cross_episodic=false
+    eval_run "eval_${task}_cec" "${task}_cec" "eval_$task.yaml" "Ours" "${EVAL_EXTRA[@]}"
+    eval_run "eval_${task}_cec_no_cross" "${task}_cec_no_cross" "eval_$task.yaml" \
+      "Ours w/o cross-episodic attention" reset_each_episode=true "${EVAL_EXTRA[@]}"
+    eval_run "eval_${task}_cec_no_cross_kept" "${task}_cec_no_cross" "eval_$task.yaml" \
+      "Ours w/o cross-episodic attention, memory kept" "${EVAL_EXTRA[@]}"
+  done
 done
 report ablation $(maze_evals td_fixed td_no_cross td_no_cross_kept) \
-  "$OUT"/robomimic/eval_{lift,can}_{cec,cec_no_cross,cec_no_cross_kept} -- \
+  $(manip_evals eval_{lift,can}_{cec,cec_no_cross,cec_no_cross_kept}) -- \
   --rename "Ours (TD, fixed)=Ours" --rename "Ours (TD) w/o cross-episodic attention=Ours w/o cross-episodic attention" \
   --rename "Ours (TD) w/o cross-episodic attention, memory kept=Ours w/o cross-episodic attention, memory kept"

@@ -10,15 +10,21 @@ REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 SCALE=cpu
 OUT=""
 CEC=${CEC:-}
+SEEDS_ARG=""
+TASKS_ARG=""
 
 usage() {
   cat <<USAGE
-usage: $0 [--scale smoke|cpu|paper] [--out DIR] [--cec BINARY]
+usage: $0 [--scale smoke|cpu|paper] [--out DIR] [--cec BINARY] [--seeds LIST] [--tasks LIST]
   --scale  smoke: every stage at toy size (about a minute; the test suite runs it)
            cpu:   sized for this 2-core machine (hours); what docs/reproducing.md reports
            paper: the paper's settings (days on a GPU machine)
   --out    results folder (default runs/reproduce/<scale>, shared by the scripts of one scale)
   --cec    the cec binary (default \$CEC, else build/cec of this checkout, built by scripts/setup.sh)
+  --seeds  training seeds, comma-separated (default 0,1,2; smoke 0): the Lift/Can replicates, and
+           the maze runner's seeds=[...] (else its config's)
+  --tasks  the tasks to run, comma-separated (default all the script has: goal_maze, watermaze,
+           irreversible_path, lift, can); e.g. --tasks lift,can for the manipulation cells only
 ${DESCRIPTION:-}
 USAGE
 }
@@ -29,8 +35,10 @@ parse_args() {
       --scale) SCALE=${2:?--scale needs a value}; shift 2 ;;
       --out) OUT=${2:?--out needs a folder}; shift 2 ;;
       --cec) CEC=${2:?--cec needs a binary}; shift 2 ;;
+      --seeds) SEEDS_ARG=${2:?--seeds needs a list such as 0,1,2}; shift 2 ;;
+      --tasks) TASKS_ARG=${2:?--tasks needs a list such as lift,can}; shift 2 ;;
       -h|--help) usage; exit 0 ;;
-      *) echo "$0: unknown argument '$1' (expected --scale, --out, --cec)" >&2; usage >&2; exit 2 ;;
+      *) echo "$0: unknown argument '$1' (expected --scale, --out, --cec, --seeds, --tasks)" >&2; usage >&2; exit 2 ;;
     esac
   done
   case "$SCALE" in
@@ -38,6 +46,23 @@ parse_args() {
     *) echo "$0: --scale: expected smoke, cpu or paper, found '$SCALE'" >&2; exit 2 ;;
   esac
   OUT=${OUT:-runs/reproduce/$SCALE}
+  local list=$SEEDS_ARG
+  [ -n "$list" ] || { [ "$SCALE" = smoke ] && list=0 || list=0,1,2; }
+  [[ "$list" =~ ^[0-9]+(,[0-9]+)*$ ]] ||
+    { echo "$0: --seeds: expected comma-separated integers >= 0 such as 0,1,2, found '$list'" >&2; exit 2; }
+  IFS=, read -r -a SEEDS <<< "$list"
+  if [ -n "$TASKS_ARG" ]; then
+    local wanted task keep_maze=() keep_manip=()
+    IFS=, read -r -a wanted <<< "$TASKS_ARG"
+    for task in "${wanted[@]}"; do
+      case " ${MAZE_TASKS[*]} ${MANIP_TASKS[*]} " in *" $task "*) ;; *)
+        echo "$0: --tasks: expected names among ${MAZE_TASKS[*]} ${MANIP_TASKS[*]}, found '$task'" >&2; exit 2 ;;
+      esac
+    done
+    for task in "${MAZE_TASKS[@]}"; do [[ ",$TASKS_ARG," == *",$task,"* ]] && keep_maze+=("$task"); done
+    for task in "${MANIP_TASKS[@]}"; do [[ ",$TASKS_ARG," == *",$task,"* ]] && keep_manip+=("$task"); done
+    MAZE_TASKS=("${keep_maze[@]}") MANIP_TASKS=("${keep_manip[@]}")
+  fi
   if [ -z "$CEC" ]; then
     CEC=$REPO/build/cec
     [ -x "$CEC" ] || "$REPO/scripts/setup.sh"
@@ -66,6 +91,7 @@ maze_experiment() {
   shift
   local extra=()
   [ "$SCALE" = smoke ] && extra=("${SMOKE_MAZE[@]}")
+  [ -n "$SEEDS_ARG" ] && extra+=("seeds=[$SEEDS_ARG]")
   echo "== $(basename "$0"): $task ($SCALE scale) -> $OUT/maze/$task"
   "$CEC" quickstart "$REPO/scripts/reproduce/maze/${task}_$(config_scale).yaml" out="$OUT/maze/$task" \
     "${extra[@]}" "$@"
@@ -106,30 +132,54 @@ manip_task() {
   fi
 }
 
-# train_run NAME CONFIG [key=value ...]: `cec train CONFIG` into OUT/robomimic/NAME on OUT's demos.
+# manip_seed S: the Lift/Can stages that follow train and evaluate training seed S in
+# RM=OUT/robomimic/seed_<S>/ (the demonstrations are shared: a fixed dataset, as RoboMimic's).
+# Replicate S trains with train.seed = 1000·S (CEC also data.loader.seed = 1000·S: the sequences'
+# order) and is evaluated with eval.seed = 12345 + 1000·S (other initial states per seed), and its
+# summaries carry training_seed = S, so `cec report` averages a row over seeds. Seed 0 is the
+# configs as written.
+manip_seed() {
+  MANIP_SEED=$1
+  RM="$OUT/robomimic/seed_$MANIP_SEED"
+}
+
+# manip_evals NAME...: the evaluation folders OUT/robomimic/seed_<s>/NAME of every --seeds seed
+# (one not run, e.g. of a task --tasks left out, is named on stderr and left out).
+manip_evals() {
+  local s name
+  for name in "$@"; do
+    for s in "${SEEDS[@]}"; do
+      if [ -d "$OUT/robomimic/seed_$s/$name" ]; then echo "$OUT/robomimic/seed_$s/$name"
+      else echo "== $(basename "$0"): no $OUT/robomimic/seed_$s/$name (not run)" >&2; fi
+    done
+  done
+}
+
+# train_run NAME CONFIG [key=value ...]: `cec train CONFIG` into RM/NAME on OUT's demos (manip_seed).
 train_run() {
   local name=$1 config=$2
   shift 2
-  local extra=()
+  local extra=(train.seed=$((1000 * MANIP_SEED)))
+  case "$config" in train_bc_rnn_*|train_bcq_*|train_cql_*) ;; *) extra+=(data.loader.seed=$((1000 * MANIP_SEED))) ;; esac
   if [ "$SCALE" = smoke ]; then
-    extra=("${SMOKE_TRAIN[@]}")
+    extra+=("${SMOKE_TRAIN[@]}")
     case "$config" in train_bc_rnn_*|train_bcq_*|train_cql_*) ;; *) extra+=("${SMOKE_TRAIN_CEC[@]}") ;; esac
   fi
-  echo "== $(basename "$0"): training $name ($config)"
-  "$CEC" train "$REPO/scripts/configs/$config" name="$name" runs_dir="$OUT/robomimic" \
+  echo "== $(basename "$0"): training $name ($config, seed $MANIP_SEED)"
+  "$CEC" train "$REPO/scripts/configs/$config" name="$name" runs_dir="$RM" \
     data.curriculum.data_dir="$OUT/robomimic/data" "${extra[@]}" "$@" --resume
 }
 
-# eval_run NAME RUN CONFIG LABEL [key=value ...]: every checkpoint of OUT/robomimic/RUN evaluated
-# with robomimic's rule (the best checkpoint by plain success) into OUT/robomimic/NAME.
+# eval_run NAME RUN CONFIG LABEL [key=value ...]: every checkpoint of RM/RUN evaluated with
+# robomimic's rule (the best checkpoint by plain success) into RM/NAME (manip_seed).
 eval_run() {
   local name=$1 run=$2 config=$3 label=$4
   shift 4
-  local extra=()
-  [ "$SCALE" = smoke ] && extra=("${SMOKE_EVAL[@]}")
-  echo "== $(basename "$0"): evaluating $label ($run)"
-  "$CEC" eval "$REPO/scripts/configs/$config" --checkpoint "$OUT/robomimic/$run" --all-checkpoints \
-    name="$name" runs_dir="$OUT/robomimic" label="$label" "${extra[@]}" "$@"
+  local extra=(eval.seed=$((12345 + 1000 * MANIP_SEED)) training_seed="$MANIP_SEED")
+  [ "$SCALE" = smoke ] && extra+=("${SMOKE_EVAL[@]}")
+  echo "== $(basename "$0"): evaluating $label ($run, seed $MANIP_SEED)"
+  "$CEC" eval "$REPO/scripts/configs/$config" --checkpoint "$RM/$run" --all-checkpoints \
+    name="$name" runs_dir="$RM" label="$label" "${extra[@]}" "$@"
 }
 
 # report TABLE DIRS... [-- cec report flags]: the paper's table from the evaluation summaries,
@@ -147,6 +197,7 @@ report() {
 }
 
 MAZE_TASKS=(goal_maze watermaze irreversible_path)
+MANIP_TASKS=(lift can)
 MAIN_KEYS=(td_auto td_fixed lp dt_md dt_sd at_md at_sd bc_expert rl_oracle curriculum_rl_oracle)
 
 # The evaluation folders of the given method keys for every maze task and training seed (what

@@ -3,6 +3,10 @@
 #include <catch2/catch.hpp>
 
 #include "../cli_run.h"
+#include <filesystem>
+#include <fstream>
+
+#include "cec/config/train_config_file.h"
 #include "cec/core/device.h"
 #include "cec/core/error.h"
 
@@ -31,4 +35,28 @@ TEST_CASE("cec collect ppo refuses record_obs, an option that once was accepted 
   INFO(ppo.output);
   CHECK(ppo.code != 0);
   CHECK_THAT(ppo.output, Catch::Contains("record_obs"));
+}
+
+TEST_CASE("a baseline refuses data.loader keys it does not read; its run folder keeps only the ones it does",
+          "[cli]") {
+  // On the command line: bc_rnn reads whole episodes (its seq_len), so batch_size would do nothing.
+  const auto cli = cec::test::cec_cli("train scripts/configs/train_bc_rnn_lift.yaml data.loader.batch_size=4");
+  INFO(cli.output);
+  CHECK(cli.code != 0);
+  CHECK_THAT(cli.output, Catch::Contains("train_bc_rnn_lift.yaml") && Catch::Contains("data.loader.batch_size") &&
+                             Catch::Contains("only data.loader.obs_keys and data.loader.hwc_keys"));
+  // In the file; obs_keys alone and the data_file preset's loader section (CEC's sequence layout)
+  // are accepted.
+  const std::string dir = std::string(CEC_BINARY_DIR) + "/test_devices_baseline";
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/bc.yaml";
+  std::ofstream(file) << "name: bc\nmethod: bc_rnn\ndata:\n  loader: {obs_keys: [object], c_max: 3}\n";
+  CHECK_THROWS_WITH(cec::config::load_baseline_config(file, {}), Catch::Contains("data.loader.c_max"));
+  const auto ok = cec::config::load_baseline_config(
+      std::string(CEC_SOURCE_DIR) + "/scripts/configs/train_bc_rnn_lift.yaml", {});
+  CHECK(ok.data.loader.obs_keys.size() == 4);
+  const std::string kept = cec::config::run_config_yaml(ok);
+  CHECK_THAT(kept, Catch::Contains("obs_keys") && !Catch::Contains("c_max") && !Catch::Contains("chunk_len"));
+  std::ofstream(dir + "/config.yaml") << kept;
+  CHECK(cec::config::load_baseline_config(dir + "/config.yaml", {}).data.loader.obs_keys == ok.data.loader.obs_keys);
 }

@@ -167,26 +167,29 @@ TEST_CASE("batched and one-at-a-time evaluation give the same results for the sa
   CHECK(batched.plain.mean == Approx(sum / 6));
 }
 
-TEST_CASE("auto sequencing in the evaluator scores only test-level episodes") {
+TEST_CASE("auto sequencing in the evaluator scores only test-level episodes; each run starts at the bottom") {
   GuessingPolicy policy(false);
   auto make = [&](int run) { return std::make_unique<FeedbackEnv>(2, &policy, run); };
-  auto o = options(2, 2, 1);
+  // 4 runs in 2 slots: runs 2 and 3 follow runs 0 and 1 in the same slot, after those reached the
+  // test level, and must start from the lowest level again (no sequencing state leaks between runs).
+  auto o = options(4, 2, 1);
   o.sequencing.mode = "auto";
   o.sequencing.levels = {0.1, 0.5};
   o.sequencing.auto_successes = 2;
   o.sequencing.test_episodes = 8;
   const auto result = eval::evaluate(make, policy, o, 0.9);
-  for (int run = 0; run < 2; ++run) {
+  for (int run = 0; run < 4; ++run) {
     std::vector<double> difficulties;
     for (const auto& e : result.episodes)
       if (e.run == run) difficulties.push_back(e.difficulty);
+    INFO("run " << run);
     // Guesses 0, 1 fail, 2 succeeds twice -> promoted; at 0.5 two more successes -> test level.
     const std::vector<double> expected{0.1, 0.1, 0.1, 0.1, 0.5, 0.5, 0.9, 0.9, 0.9, 0.9, 0.9, 0.9, 0.9, 0.9};
     REQUIRE(difficulties == expected);
   }
   int scored = 0;
   for (const auto& e : result.episodes) scored += e.test;
-  REQUIRE(scored == 16);
+  REQUIRE(scored == 32);
   REQUIRE(result.score.mean == Approx(1.0));
 }
 

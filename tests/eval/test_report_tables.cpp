@@ -7,8 +7,10 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
@@ -481,4 +483,112 @@ TEST_CASE("cec report averages a row's training seeds with a t-interval; one see
   fs::remove_all(root + "/s1_again");
   write_summary(root + "/unseeded", {"Ours", "Goal Maze", 0.9, 0.1});
   REQUIRE_THROWS_WITH(eval::build_table(read_all({root}), ""), Catch::Contains("a second summary"));
+}
+
+TEST_CASE("cec report pairs each Ours row with its ablations by training seed (hand-computed intervals)") {
+  const std::string root = temp_root("paired");
+  auto seeded = [&](const std::string& dir, const std::string& method, double mean, int seed) {
+    const std::string file = write_summary(dir, {method, "Lift", mean, 0.1});
+    std::string text = core::read_text(file);
+    text.insert(text.rfind('}'), ", \"training_seed\": " + std::to_string(seed));
+    std::ofstream(file) << text;
+  };
+  const std::string abl = "Ours w/o cross-episodic attention";
+  const double ours[] = {0.5, 0.6, 0.7}, wiped[] = {0.4, 0.4, 0.6};
+  for (int s = 0; s < 3; ++s) {
+    seeded(root + "/ours" + std::to_string(s), "Ours", ours[s], s);
+    seeded(root + "/abl" + std::to_string(s), abl, wiped[s], s);
+  }
+  // The kept protocol only has seeds 0 and 1: not the same seeds as Ours, so not paired.
+  seeded(root + "/kept0", abl + ", memory kept", 0.5, 0);
+  seeded(root + "/kept1", abl + ", memory kept", 0.5, 1);
+  const auto t = eval::build_table(read_all({root}), "");
+  const std::string md = eval::paired_markdown(t);
+  INFO(md);
+  // Differences 0.1 0.2 0.1: mean 0.1333, sd 0.05774, half width 4.3027 * 0.05774 / sqrt(3) = 0.1434
+  // -> [-1.0, 27.7] points; plain success is half the score in these summaries: +6.7 [-0.5, 13.8].
+  CHECK_THAT(md, Catch::Contains("| Lift | Ours − Ours w/o cross-episodic attention | +13.3 [-1.0, 27.7] | "
+                                 "+6.7 [-0.5, 13.8] | 3 |"));
+  CHECK_THAT(md, Catch::Contains("Lift: Ours and Ours w/o cross-episodic attention, memory kept were not trained on "
+                                 "the same seeds (not paired)"));
+  const auto r = test::cec_cli("report " + root);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.output, Catch::Contains("| Lift | Ours − Ours w/o cross-episodic attention | +13.3 [-1.0, 27.7]"));
+  // One seed per row: nothing to pair, no section.
+  const std::string single = temp_root("paired_single");
+  write_summary(single + "/a", {"Ours", "Lift", 0.5, 0.1});
+  write_summary(single + "/b", {abl, "Lift", 0.4, 0.1});
+  CHECK(eval::paired_markdown(eval::build_table(read_all({single}), "")).empty());
+}
+
+TEST_CASE("the paper's numbers in cec/eval/paper_tables.cpp equal the paper's tables as typed in its own layout") {
+  // tests/eval/data/paper_tables.txt: typed from the paper's tables, in the paper's orientation and
+  // names; here mapped onto ours. Tables whose paper rows are tasks are transposed.
+  const std::map<std::string, std::string> name{
+      {"Ours (Task Difficulty), Auto", "Ours (TD, auto)"},   {"Ours (Task Difficulty), Fixed", "Ours (TD, fixed)"},
+      {"Ours (Task Difficulty)", "Ours (TD)"},               {"Ours (Learning Progress)", "Ours (LP)"},
+      {"DT (Mixed Difficulty)", "DT (MD)"},                  {"DT (Single Difficulty)", "DT (SD)"},
+      {"AT (Mixed Difficulty)", "AT (MD)"},                  {"AT (Single Difficulty)", "AT (SD)"},
+      {"BC w/ Expert Data", "BC w/ expert data"},            {"RL (Oracle)", "RL oracle"},
+      {"Curriculum RL (Oracle)", "Curriculum RL oracle"},    {"Ours w/o Cross-Episodic Attention", "Ours w/o cross-episodic attention"},
+      {"Expertise-Based Curriculum", "Expertise-based curriculum"},
+      {"Learning-Progress-Based Curriculum", "Learning-progress-based curriculum"}};
+  auto ours = [&](const std::string& s) {
+    const auto it = name.find(s);
+    return it == name.end() ? s : it->second;
+  };
+  auto split = [](const std::string& line) {
+    std::vector<std::string> out;
+    size_t start = 0;
+    while (true) {
+      const size_t bar = line.find(" | ", start);
+      out.push_back(line.substr(start, bar == std::string::npos ? std::string::npos : bar - start));
+      if (bar == std::string::npos) return out;
+      start = bar + 3;
+    }
+  };
+  std::ifstream in(std::string(CEC_SOURCE_DIR) + "/tests/eval/data/paper_tables.txt");
+  REQUIRE(in);
+  std::string line, section;
+  std::vector<std::string> header;
+  int compared = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line[0] == '[') {
+      section = line.substr(1, line.size() - 2);
+      header.clear();
+      continue;
+    }
+    const auto fields = split(line);
+    if (header.empty()) {
+      header = fields;
+      continue;
+    }
+    const bool averages = section.find(" averages") != std::string::npos;
+    const std::string table_name = averages ? section.substr(0, section.find(' ')) : section;
+    const auto& table = eval::find_paper_table(table_name);
+    const bool tasks_are_rows = section == "robomimic" || section == "robomimic_curricula";
+    for (size_t i = averages ? 0 : 1; i < fields.size(); ++i) {
+      std::string row = averages ? ours(header[i]) : ours(fields[0]);
+      std::string column = averages ? "Average" : header[i];
+      if (tasks_are_rows) std::swap(row, column);
+      row = ours(row);
+      const auto r = std::find(table.rows.begin(), table.rows.end(), row);
+      const auto c = std::find(table.columns.begin(), table.columns.end(), column);
+      INFO(section << ": row '" << row << "', column '" << column << "', paper '" << fields[i] << "'");
+      REQUIRE(r != table.rows.end());
+      REQUIRE(c != table.columns.end());
+      const auto& n = table.numbers[r - table.rows.begin()][c - table.columns.begin()];
+      const auto pm = fields[i].find(" ± ");
+      CHECK(n.mean == std::stod(fields[i].substr(0, pm)));
+      if (pm == std::string::npos) {
+        CHECK(n.kind == eval::PaperNumber::Kind::Mean);
+      } else {
+        CHECK(n.kind == eval::PaperNumber::Kind::MeanStd);
+        CHECK(n.std == std::stod(fields[i].substr(pm + 4)));  // "±" is two bytes in UTF-8
+      }
+      ++compared;
+    }
+  }
+  CHECK(compared == 8 + 10 + 6 + 10 + 9);
 }

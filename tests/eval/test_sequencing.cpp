@@ -54,7 +54,8 @@ TEST_CASE("fixed sequencing plays a fixed count per lower level, then scores tes
     s.record(false);
   }
   REQUIRE(seen == std::vector<double>{5, 5, 10, 10, 15, 15, 20, 20, 20, 20});
-  // A new run starts from the bottom again: no state leaks between runs.
+  // A second sequencer built after the first finished starts from the bottom (no state shared
+  // between instances; that the evaluator gives each run its own is checked in test_evaluator.cpp).
   Sequencer t(opts("fixed"), 20);
   REQUIRE(t.difficulty() == 5);
 }

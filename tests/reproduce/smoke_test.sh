@@ -48,7 +48,7 @@ cp "$OUT/report_robomimic/report.md" "$OUT/report_robomimic.first.md"
 "$HERE/scripts/reproduce/robomimic_mh.sh" --scale smoke --out "$OUT" --cec "$CEC" > "$OUT/again.log" 2>&1 ||
   { tail -30 "$OUT/again.log" >&2; fail "the second robomimic_mh.sh run exited non-zero"; }
 expect "$OUT/again.log" "reusing $OUT/robomimic/data/lift/mh/low_dim.hdf5" "steps 2 -> 2" \
-  "eval: reusing $OUT/robomimic/eval_lift_cec/step_" "eval: reusing $OUT/robomimic/eval_can_cql/step_"
+  "eval: reusing $OUT/robomimic/seed_0/eval_lift_cec/step_" "eval: reusing $OUT/robomimic/seed_0/eval_can_cql/step_"
 if grep -q "^eval .* runs |" "$OUT/again.log"; then fail "the second robomimic_mh.sh run evaluated again"; fi
 cmp -s "$OUT/report_robomimic/report.md" "$OUT/report_robomimic.first.md" || fail "report_robomimic differs after reuse"
 # Evaluations are reused too, unless what they read changed: a newer RL oracle file is evaluated again.

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <set>
@@ -93,7 +94,8 @@ TEST_CASE("PPO records every finished episode, complete, with monotone stages", 
   CHECK_THROWS_AS(again.run(false), cec::InputError);
 }
 
-TEST_CASE("Curriculum PPO adapts level by level and keeps each level's agent", "[rl][ppo]") {
+TEST_CASE("Curriculum PPO trains its levels in order, each from the previous level's agent, and saves each",
+          "[rl][ppo]") {
   auto o = cec::test::tiny_ppo_options();
   o.levels = {1, 2, 3};
   o.frames_per_level = {128, 128, 192};
@@ -114,7 +116,26 @@ TEST_CASE("Curriculum PPO adapts level by level and keeps each level's agent", "
     auto p = PpoPolicy::load(dir + "/policy_level" + std::to_string(l) + ".pt");
     CHECK(p.arch().difficulty == o.levels[l]);
   }
-  // Each level starts from the previous agent: the final policy equals the last level's.
+  // Each level starts from the previous level's agent: a level's few updates move the weights far
+  // less from the previous level's than a fresh initialisation is from them (a learner built with
+  // another seed, not run).
+  auto distance = [](const PpoPolicy& a, const PpoPolicy& b) {
+    double d = 0;
+    auto pa = a.net()->parameters(), pb = b.net()->parameters();
+    for (size_t i = 0; i < pa.size(); ++i) d += (pa[i] - pb[i]).pow(2).sum().item<double>();
+    return std::sqrt(d);
+  };
+  auto other_seed = o;
+  other_seed.seed = o.seed + 77;
+  PpoLearner fresh(other_seed, cec::test::fresh_dir("tests/rl_scratch", "curriculum_fresh"), "test");
+  for (int l = 1; l < 3; ++l) {
+    const auto prev = PpoPolicy::load(dir + "/policy_level" + std::to_string(l - 1) + ".pt");
+    const auto cur = PpoPolicy::load(dir + "/policy_level" + std::to_string(l) + ".pt");
+    INFO("level " << l << ": moved " << distance(cur, prev) << ", fresh init " << distance(fresh.policy(), prev));
+    CHECK(distance(cur, prev) > 0);
+    CHECK(distance(cur, prev) < 0.2 * distance(fresh.policy(), prev));
+  }
+  // The final policy equals the last level's.
   auto last = PpoPolicy::load(dir + "/policy_level2.pt");
   auto fin = PpoPolicy::load(dir + "/policy_final.pt");
   auto pa = last.net()->parameters(), pb = fin.net()->parameters();

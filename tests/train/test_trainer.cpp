@@ -102,15 +102,37 @@ pid_t spawn_child(const std::vector<std::string>& env_add, const std::string& lo
 
 TEST_CASE("a training step applies AdamW at the scheduled rate and lowers the loss on its batch") {
   CecPolicy policy = make_policy(1);
-  Trainer trainer(policy, tiny_trainer(20), fresh_dir("trainer_step"));
+  auto opts = tiny_trainer(20);
+  opts.weight_decay = 0.1;
+  Trainer trainer(policy, opts, fresh_dir("trainer_step"));
   SyntheticSource src(tiny_source());
   const auto batch = src.next();
   const auto before = batch_loss(*policy, batch, true, torch::kCPU, nullptr).loss.item<double>();
+  // The rates by hand: linear warm-up over 3 steps from 1e-4 to 3e-3, then a cosine over the
+  // remaining 17 steps to 1e-4: step 4's is 1e-4 + 0.5 * 2.9e-3 * (1 + cos(pi / 17)).
+  const double rates[] = {1e-4, 1e-4 + 2.9e-3 / 3, 1e-4 + 2 * 2.9e-3 / 3, 3e-3,
+                          1e-4 + 0.5 * 2.9e-3 * (1 + std::cos(M_PI / 17))};
+  std::vector<torch::Tensor> theta0;
+  for (const auto& p : policy->parameters()) theta0.push_back(p.detach().clone());
   for (int64_t s = 0; s < 5; ++s) {
     const auto st = trainer.step(batch);
     REQUIRE(st.step == s + 1);
-    REQUIRE(st.lr == cec::train::learning_rate(trainer.options(), s));
+    REQUIRE(st.lr == Approx(rates[s]).epsilon(1e-12));
     REQUIRE(trainer.optimizer().param_groups()[0].options().get_lr() == st.lr);
+    if (s == 0) {
+      // AdamW's first step by hand: the moments' bias corrections leave m = g and v = g^2, so
+      // theta1 = theta0 * (1 - lr * wd) - lr * g / (|g| + 1e-8) (decoupled weight decay, LibTorch's
+      // default eps), g the clipped gradient the step left on the parameter.
+      double worst = 0;
+      const auto params = policy->parameters();
+      for (size_t i = 0; i < params.size(); ++i) {
+        const auto g = params[i].grad();
+        REQUIRE(g.defined());
+        const auto expect = theta0[i] * (1 - st.lr * 0.1) - st.lr * g / (g.abs() + 1e-8);
+        worst = std::max(worst, (params[i].detach() - expect).abs().max().item<double>());
+      }
+      CHECK(worst < 1e-7);
+    }
     REQUIRE(std::isfinite(st.grad_norm));
     REQUIRE(st.tokens == batch.mask.sum().item<int64_t>());
   }
