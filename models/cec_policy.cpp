@@ -8,6 +8,7 @@
 #include "cec/core/error.h"
 #include "cec/core/torch_dtype.h"
 #include "models/fan_in_init.h"
+#include "models/layer_norm.h"
 #include "models/image_encoder_script.h"
 #include "models/script_writer.h"
 
@@ -162,8 +163,8 @@ torch::Tensor CecPolicyImpl::encode(const ObsMap& obs_bt, const torch::Tensor& p
 }
 
 HeadParams CecPolicyImpl::decode(const torch::Tensor& y) {
-  auto h = post_ln0_->forward(torch::relu(y));
-  h = post_ln1_->forward(torch::relu(post_linear_->forward(h)));
+  auto h = deterministic_layer_norm(post_ln0_, torch::relu(y));
+  h = deterministic_layer_norm(post_ln1_, torch::relu(post_linear_->forward(h)));
   return categorical_ ? categorical_->forward(h) : gmm_->forward(h);
 }
 

@@ -11,6 +11,7 @@
 
 #include "cec/core/error.h"
 #include "models/fan_in_init.h"
+#include "models/layer_norm.h"
 #include "models/kernels/band_attention.h"
 #include "models/kernels/step_kernels.h"
 #include "models/script_writer.h"
@@ -211,13 +212,13 @@ std::pair<torch::Tensor, TxlState> TransformerXLImpl::forward(const torch::Tenso
   TxlState out;
   for (int64_t l = 0; l < options_.layers(); ++l) {
     Layer& L = layers_[l];
-    x = L.ln_pre(x);
-    const torch::Tensor h = L.ln_attn(x);
+    x = deterministic_layer_norm(L.ln_pre, x);
+    const torch::Tensor h = deterministic_layer_norm(L.ln_attn, x);
     const torch::Tensor k_bLd = torch::cat({linearize(state.k_bmd[l], state.offset), L.k(h)}, 1);
     const torch::Tensor v_bLd = torch::cat({linearize(state.v_bmd[l], state.offset), L.v(h)}, 1);
     const torch::Tensor a = kernels::band_attention(L.q(h), k_bLd, v_bLd, L.rel(h), L.rel_basis_nm, lo_bt, options_.heads());
     x = x + L.proj(a);
-    x = x + torch::relu(L.w2(torch::relu(L.w1(L.ln_mlp(x)))));
+    x = x + torch::relu(L.w2(torch::relu(L.w1(deterministic_layer_norm(L.ln_mlp, x)))));
     torch::Tensor k_new = k_bLd.narrow(1, T, M), v_new = v_bLd.narrow(1, T, M);
     if (options_.detach_memory()) {
       k_new = k_new.detach();

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "cec/core/error.h"
+#include "cec/core/grad_norm.h"
 #include "cec/core/fs.h"
 #include "cec/core/progress.h"
 #include "cec/train/batch_loss.h"
@@ -158,9 +159,8 @@ StepStats Trainer::step(const data::Batch& batch) {
     st.comm_wait_s = sync_->last_wait_s();
   }
   const auto params = policy_->parameters();
-  st.grad_norm = options_.grad_clip > 0
-                     ? torch::nn::utils::clip_grad_norm_(params, options_.grad_clip)
-                     : torch::nn::utils::clip_grad_norm_(params, std::numeric_limits<double>::infinity(), 2.0);
+  st.grad_norm =
+      core::clip_grad_norm(params, options_.grad_clip > 0 ? options_.grad_clip : std::numeric_limits<double>::infinity());
   if (!std::isfinite(st.grad_norm)) {
     optimizer_->zero_grad();
     throw Error("training stopped at step " + std::to_string(step_ + 1) + ": non-finite gradient norm (loss " +

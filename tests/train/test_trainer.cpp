@@ -14,10 +14,12 @@
 #include <sstream>
 
 #include "cec/core/error.h"
+#include "cec/core/grad_norm.h"
 #include "cec/train/batch_loss.h"
 #include "cec/train/checkpoint.h"
 #include "cec/train/schedule.h"
 #include "cec/train/trainer.h"
+#include "../cli_run.h"
 #include "train_fixtures.h"
 
 extern char** environ;
@@ -327,4 +329,106 @@ TEST_CASE("the validation loss is logged on held-out batches and equals an indep
   // Without validation batches the column stays empty and validation_loss() is NaN.
   Trainer plain(make_policy(1), opts, fresh_dir("trainer_no_validation"));
   CHECK(std::isnan(plain.validation_loss()));
+}
+
+namespace determinism {
+// The loss and every parameter's gradient of one step with ATen at 1 and at 2 threads (OpenBLAS's
+// pool left as it is: its thread split changes sgemm's rounding, see the CLI test below); the names
+// of the gradients that differ (empty: bitwise equal).
+std::string thread_dependence(const cec::models::CecPolicyOptions& po, const cec::train::SyntheticSourceOptions& so) {
+  const auto batch = SyntheticSource(so).next();
+  auto run = [&](int threads) {
+    at::set_num_threads(threads);
+    torch::manual_seed(7);
+    CecPolicy policy(po);
+    const auto bl = batch_loss(*policy, batch, true, torch::kCPU, nullptr);
+    bl.loss.backward();
+    std::vector<std::pair<std::string, torch::Tensor>> out{{"loss", bl.loss.detach().clone()}};
+    for (const auto& p : policy->named_parameters()) out.emplace_back(p.key(), p.value().grad().clone());
+    return out;
+  };
+  const int before = at::get_num_threads();
+  const auto one = run(1), two = run(2);
+  at::set_num_threads(before);
+  std::string differ;
+  for (size_t i = 0; i < one.size(); ++i)
+    if (!torch::equal(one[i].second, two[i].second))
+      differ += one[i].first + " (max " + std::to_string((one[i].second - two[i].second).abs().max().item<double>()) + ") ";
+  return differ;
+}
+}  // namespace determinism
+
+TEST_CASE("one training step's loss and gradients do not depend on the thread count", "[determinism]") {
+  // Large enough that ATen's reductions and the band attention split work between threads: the
+  // [batch, chunk, width] activations hold 16 * 48 * 64 = 49,152 values, above ATen's grain of
+  // 32,768. Low-dim observations, then the maze's symbolic view through its convolutions.
+  auto po = tiny_policy(48, 48);
+  po.txl().hidden(64).heads(4).memory_size(96);
+  auto so = tiny_source(3);
+  so.batch_size = 16;
+  so.chunk_len = 48;
+  const std::string low_dim = determinism::thread_dependence(po, so);
+  INFO("low-dim, differ: " << low_dim);
+  CHECK(low_dim.empty());
+  po.observations({{"symbolic", {4, 9, 9}, cec::core::DType::kUInt8}}).encoder(cec::models::EncoderKind::kSymbolic);
+  po.symbolic().channels({16, 32}).out_dim(64);
+  po.txl().context_len(200).memory_size(400);
+  so.chunk_len = 200;
+  so.batch_size = 8;
+  so.image_key = "symbolic";
+  so.image_channels = 4;
+  so.image_height = 9;
+  so.image_width = 9;
+  const std::string symbolic = determinism::thread_dependence(po, so);
+  INFO("symbolic, differ: " << symbolic);
+  CHECK(symbolic.empty());
+}
+
+TEST_CASE("gradient norms: the fixed-order sum of squares against a serial sum, the same for any thread count",
+          "[determinism]") {
+  torch::manual_seed(3);
+  const auto t = torch::randn({1000, 331}) * 0.01;  // 331,000 values: ATen would split it by thread
+  long double serial = 0;
+  const auto acc = t.to(torch::kFloat64).contiguous();
+  for (int64_t i = 0; i < acc.numel(); ++i) serial += static_cast<long double>(acc.data_ptr<double>()[i]) * acc.data_ptr<double>()[i];
+  const int before = at::get_num_threads();
+  at::set_num_threads(1);
+  const double one = cec::core::sum_of_squares(t);
+  at::set_num_threads(2);
+  const double two = cec::core::sum_of_squares(t);
+  at::set_num_threads(before);
+  CHECK(one == two);
+  CHECK(one == Approx(static_cast<double>(serial)).epsilon(1e-12));
+  // Clipping: LibTorch's rule (scale by max / (total + 1e-6) when below 1), total before clipping.
+  auto a = torch::ones({3}, torch::requires_grad()), b = torch::ones({4}, torch::requires_grad());
+  a.mutable_grad() = torch::full({3}, 2.0);
+  b.mutable_grad() = torch::full({4}, 1.0);
+  const double total = cec::core::clip_grad_norm({a, b}, 1.0);  // sqrt(3 * 4 + 4) = 4
+  CHECK(total == Approx(4.0));
+  CHECK(a.grad()[0].item<double>() == Approx(2.0 / (4.0 + 1e-6)));
+  CHECK(b.grad()[0].item<double>() == Approx(1.0 / (4.0 + 1e-6)));
+  CHECK(cec::core::clip_grad_norm({a, b}, std::numeric_limits<double>::infinity()) == Approx(1.0).epsilon(1e-5));
+  CHECK(a.grad()[0].item<double>() == Approx(2.0 / (4.0 + 1e-6)));  // infinity only measures
+}
+
+TEST_CASE("cec train: the same checksum with 1 and 2 threads when OpenBLAS's pool is fixed", "[determinism][cli]") {
+  // ATen's threads (CEC_THREADS) do not change a training's bits (layer norm and gradient norm in a
+  // fixed order); OpenBLAS's pool size does (its sgemm rounds differently per thread split), so it
+  // is held at 1 here (OPENBLAS_NUM_THREADS, which cec keeps when set).
+  const std::string exe = std::string(CEC_BINARY_DIR) + "/cec";
+  const std::string runs = std::string(CEC_BINARY_DIR) + "/test_tmp/train/threads";
+  auto checksum = [&](int threads) {
+    const std::string name = "t" + std::to_string(threads);
+    const auto r = cec::test::shell("rm -rf " + runs + "/" + name + " && OPENBLAS_NUM_THREADS=1 CEC_THREADS=" +
+                                    std::to_string(threads) + " " + exe +
+                                    " train scripts/configs/train_synthetic.yaml runs_dir=" + runs + " name=" + name +
+                                    " train.steps=40 train.checkpoint_every=40 > /dev/null && " + exe +
+                                    " checkpoint info " + runs + "/" + name);
+    INFO(r.output);
+    REQUIRE(r.code == 0);
+    const auto at = r.output.find("\"checksum\": \"");
+    REQUIRE(at != std::string::npos);
+    return r.output.substr(at + 13, 16);
+  };
+  CHECK(checksum(1) == checksum(2));
 }
