@@ -28,7 +28,10 @@ function(cec_test area)
   target_include_directories(test_${area} PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_BINARY_DIR}/tests)
   target_precompile_headers(test_${area} REUSE_FROM cec_pch)
   # A check that could not run prints "CEC-SKIPPED" (tests/skip.h): CTest reports it as skipped.
+  # -w NoTests: a CTest entry whose name matches no test case fails instead of passing with
+  # nothing run (a title with ';' was cut there by CMake's list splitting: 33 tests ran nothing).
   catch_discover_tests(test_${area} TEST_PREFIX "${area}:" DISCOVERY_MODE PRE_TEST
                        WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+                       EXTRA_ARGS -w NoTests
                        PROPERTIES SKIP_REGULAR_EXPRESSION "CEC-SKIPPED")
 endfunction()

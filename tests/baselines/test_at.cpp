@@ -307,7 +307,7 @@ TEST_CASE("at eval fixed: R* - reward so far, final triples kept, chain timestep
   }
 }
 
-TEST_CASE("at options: errors name the key; the Irreversible Path preset", "[rc][at]") {
+TEST_CASE("at options: errors name the key, the Irreversible Path preset", "[rc][at]") {
   auto o = tiny_at();
   o.model.tokens = "dt";
   REQUIRE_THROWS_WITH(make_at(o, 0), Catch::Contains("model.tokens"));

@@ -151,7 +151,7 @@ TEST_CASE("bcq learns the rewarded action of a one-step task", "[robomimic][bcq]
   CHECK((a - 0.5).abs().max().item<double>() < 0.2);
 }
 
-TEST_CASE("bcq checkpoints restore every network; bad options name their key", "[robomimic][bcq]") {
+TEST_CASE("bcq checkpoints restore every network, bad options name their key", "[robomimic][bcq]") {
   const auto data = cec::test::one_step_bandit(1);
   Bcq a(tiny_bcq(), 1), b(tiny_bcq(), 2);
   cec::core::Rng rng(1);

@@ -174,7 +174,7 @@ TEST_CASE("cql greedy action moves to the rewarded action of a one-step task", "
   CHECK(err < err0);
 }
 
-TEST_CASE("cql checkpoints restore the networks and temperatures; bad options name their key", "[robomimic][cql]") {
+TEST_CASE("cql checkpoints restore the networks and temperatures, bad options name their key", "[robomimic][cql]") {
   auto o = tiny_cql();
   o.observations = {{"x", {1}, cec::core::DType::kFloat32}};
   o.action_dim = 1;

@@ -78,7 +78,7 @@ TEST_CASE("dt samples: returns-to-go, timesteps 0..T-1, right zero-padding, mask
   REQUIRE_THROWS_AS(dt_batch(data, {2}, kToyKey), cec::InputError);
 }
 
-TEST_CASE("dt layout: state token of step t at 3t+1; logits_t see R_t, s_t and earlier, not a_t", "[rc][dt]") {
+TEST_CASE("dt layout: state token of step t at 3t+1, logits_t see R_t, s_t and earlier, not a_t", "[rc][dt]") {
   cec::core::Rng rng(2);
   std::vector<Trajectory> data{make_traj({0, 1, 0, 0, 2}, rng)};
   auto algo = make_dt(tiny_dt(), 11);
@@ -121,7 +121,7 @@ TEST_CASE("dt layout: state token of step t at 3t+1; logits_t see R_t, s_t and e
   REQUIRE(changed(o, 2));
 }
 
-TEST_CASE("dt loss: the masked mean cross-entropy; padded steps change nothing", "[rc][dt]") {
+TEST_CASE("dt loss: the masked mean cross-entropy, padded steps change nothing", "[rc][dt]") {
   cec::core::Rng rng(3);
   std::vector<Trajectory> data{make_traj({1, 0}, rng), make_traj({0, 0, 1, 0}, rng)};
   auto algo = make_dt(tiny_dt(), 12);
@@ -253,7 +253,7 @@ TEST_CASE("dt checkpoint: round trip, the target saved, mismatches name the entr
   REQUIRE_THROWS_WITH(make_dt(tiny_dt(), 0)->load(empty), Catch::Contains("'model'"));
 }
 
-TEST_CASE("dt eval policy: original keeps R constant, fixed decrements it; equal to a full forward", "[rc][dt]") {
+TEST_CASE("dt eval policy: original keeps R constant, fixed decrements it, equal to a full forward", "[rc][dt]") {
   cec::core::Rng rng(7);
   std::vector<Trajectory> data{make_traj({0, 1, 0}, rng), make_traj({0, 0, 3}, rng)};
   const std::vector<float> rewards{0.f, 1.f, 0.f, 0.5f};
@@ -306,7 +306,7 @@ TEST_CASE("dt eval policy: original keeps R constant, fixed decrements it; equal
   }
 }
 
-TEST_CASE("dt eval policy: seeded sampling per run; dropping the oldest tokens past n_positions", "[rc][dt]") {
+TEST_CASE("dt eval policy: seeded sampling per run, dropping the oldest tokens past n_positions", "[rc][dt]") {
   cec::core::Rng rng(8);
   std::vector<Trajectory> data{make_traj({0, 1}, rng)};
   auto o = tiny_dt();

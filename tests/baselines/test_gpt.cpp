@@ -155,7 +155,7 @@ TEST_CASE("gpt: HF GPT-2 initialisation", "[rc][gpt]") {
   }
 }
 
-TEST_CASE("gpt: dropout masks come from the given generator; n_positions bounds cache + new", "[rc][gpt]") {
+TEST_CASE("gpt: dropout masks come from the given generator, n_positions bounds cache + new", "[rc][gpt]") {
   torch::manual_seed(8);
   auto o = tiny_gpt();
   o.n_positions = 6;

@@ -10,7 +10,7 @@
 #include "cec/core/device.h"
 #include "cec/core/error.h"
 
-TEST_CASE("devices: cpu runs; cuda and malformed names are refused naming the key") {
+TEST_CASE("devices: cpu runs, cuda and malformed names are refused naming the key") {
   CHECK_NOTHROW(cec::core::require_runnable_device("cpu", "cfg.yaml", "train.device"));
   CHECK_THROWS_WITH(cec::core::require_runnable_device("cuda:0", "cfg.yaml", "train.device"),
                     Catch::Contains("cfg.yaml") && Catch::Contains("train.device") && Catch::Contains("cpu") &&
@@ -37,7 +37,7 @@ TEST_CASE("cec collect ppo refuses record_obs, an option that once was accepted 
   CHECK_THAT(ppo.output, Catch::Contains("record_obs"));
 }
 
-TEST_CASE("a baseline refuses data.loader keys it does not read; its run folder keeps only the ones it does",
+TEST_CASE("a baseline refuses data.loader keys it does not read, its run folder keeps only the ones it does",
           "[cli]") {
   // On the command line: bc_rnn reads whole episodes (its seq_len), so batch_size would do nothing.
   const auto cli = cec::test::cec_cli("train scripts/configs/train_bc_rnn_lift.yaml data.loader.batch_size=4");

@@ -158,7 +158,7 @@ TEST_CASE("the reproduction scripts' experiment configs pass the runner's --chec
   CHECK_THAT(no_dt.output, Catch::Contains("dt_config"));
 }
 
-TEST_CASE("paths in a config file are relative to it; overrides are relative to the working directory", "[configs]") {
+TEST_CASE("paths in a config file are relative to it, overrides are relative to the working directory", "[configs]") {
   Elsewhere away;
   const fs::path cfg_dir = away.dir / "exp" / "configs";
   fs::create_directories(cfg_dir / "curricula");

@@ -137,7 +137,7 @@ TEST_CASE("line chart: bands, a second axis and level marks", "[plot]") {
   fs::remove_all(root);
 }
 
-TEST_CASE("a missing or failing gnuplot is an error naming the PNG; the old PNG stays", "[plot]") {
+TEST_CASE("a missing or failing gnuplot is an error naming the PNG, the old PNG stays", "[plot]") {
   const std::string root = temp_root("missing");
   const std::string png = root + "/bars.png";
   core::PlotOptions missing;

@@ -5,7 +5,7 @@
 
 using cec::core::Rng;
 
-TEST_CASE("same seed gives the same stream; state round-trips mid-stream") {
+TEST_CASE("same seed gives the same stream, state round-trips mid-stream") {
   Rng a(42), b(42);
   for (int i = 0; i < 10; ++i) REQUIRE(a.next_u64() == b.next_u64());
   const std::string s = a.state();

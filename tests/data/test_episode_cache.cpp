@@ -125,7 +125,7 @@ TEST_CASE("episode cache: agrees with a reference LRU model over a random sequen
   CHECK(model_hits > 100);  // the sequence did exercise hits and evictions
 }
 
-TEST_CASE("episode cache: a hit is the same object; bytes count observations too", "[episode_cache]") {
+TEST_CASE("episode cache: a hit is the same object, bytes count observations too", "[episode_cache]") {
   EpisodeCache cache(1000);
   int loads = 0;
   auto load = [&] {

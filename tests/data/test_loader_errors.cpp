@@ -65,7 +65,7 @@ TEST_CASE("NaN and inf written into a store by another tool stop the batch with 
   CHECK_THROWS_WITH(l->next(), Catch::Contains("obs/pos") && Catch::Contains("step 1"));
 }
 
-TEST_CASE("RoboMimic: images become CHW, low-dim float32, actions float32 [T,7]; float64 overflow is inf") {
+TEST_CASE("RoboMimic: images become CHW, low-dim float32, actions float32 [T,7], float64 overflow is inf") {
   TempDir dir;
   const std::string f = dir / "mh.hdf5";
   cec::testing::write_robomimic(f, {3, 5}, {{"worse", {"demo_1"}}, {"better", {"demo_2"}}});

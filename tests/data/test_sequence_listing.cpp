@@ -108,7 +108,7 @@ TEST_CASE("listed sequences: windows of consecutive even picks, the episodes the
   }
 }
 
-TEST_CASE("cec dataset sequences: a training config's sequences, text and --json; baselines refused", "[cli]") {
+TEST_CASE("cec dataset sequences: a training config's sequences, text and --json, baselines refused", "[cli]") {
   TempDir dir;
   write_run(dir / "store");
   const std::string cfg = dir / "train.yaml";

@@ -64,7 +64,7 @@ void two_ranks(F body) {
 
 }  // namespace
 
-TEST_CASE("dist env: unset WORLD_SIZE is a plain run; the variables are read and checked") {
+TEST_CASE("dist env: unset WORLD_SIZE is a plain run, the variables are read and checked") {
   CHECK_FALSE(env_of({}).has_value());
   const auto e = env_of({{"WORLD_SIZE", "4"}, {"RANK", "3"}, {"LOCAL_RANK", "1"}, {"MASTER_ADDR", "node7"},
                          {"MASTER_PORT", "29611"}, {"CEC_DIST_TIMEOUT_S", "45"}});

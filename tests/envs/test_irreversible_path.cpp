@@ -46,7 +46,7 @@ TEST_CASE("irreversible path: height digits are base 62 and round-trip", "[irrev
   CHECK_THROWS_AS(height_digit(-1), cec::Error);
 }
 
-TEST_CASE("irreversible path: the platforms are one tree; its start-goal path is the goal path",
+TEST_CASE("irreversible path: the platforms are one tree, its start-goal path is the goal path",
           "[irreversible_path]") {
   for (double d : {0.0, 0.1, 0.5, 0.9, 1.0}) {
     for (uint64_t seed = 0; seed < 10; ++seed) {

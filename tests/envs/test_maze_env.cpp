@@ -153,7 +153,7 @@ TEST_CASE("oracle reaches the goal on every task and paper difficulty within the
   }
 }
 
-TEST_CASE("the same seed gives the same episode; another seed another layout") {
+TEST_CASE("the same seed gives the same episode, another seed another layout") {
   for (const auto& task : task_names()) {
     MazeEnv a(maze_options(task, -1, "rgb+symbolic"), "test"), b(maze_options(task, -1, "rgb+symbolic"), "test");
     a.reset({42});

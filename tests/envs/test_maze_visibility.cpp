@@ -176,7 +176,7 @@ TEST_CASE("occluded view: around a corner and beyond the field of view nothing i
   CHECK_FALSE(seen_at(room, seen, 6, 3));
 }
 
-TEST_CASE("occluded view: unseen cells carry the unseen value; the env emits the occluded grid") {
+TEST_CASE("occluded view: unseen cells carry the unseen value, the env emits the occluded grid") {
   MazeEnvOptions o;
   o.task = "goal_maze";
   o.difficulty = 4;

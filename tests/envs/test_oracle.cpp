@@ -172,7 +172,7 @@ TEST_CASE("oracle: act turns towards, or walks to, a neighbour one BFS step clos
   }
 }
 
-TEST_CASE("oracle: facing the next cell it walks forward; facing away it turns in place", "[oracle]") {
+TEST_CASE("oracle: facing the next cell it walks forward, facing away it turns in place", "[oracle]") {
   MazeEnv env(maze_options("goal_maze", 1), "test");
   env.reset({3});
   const World& w = env.world();

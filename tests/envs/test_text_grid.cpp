@@ -44,7 +44,7 @@ TEST_CASE("text grid: cells address the source rows (x right, y down), both laye
   CHECK(m.variations[2 * 6 + 3] == 'q');
 }
 
-TEST_CASE("text grid: open cells are floor, candidates and open doors; outside is wall", "[text_grid]") {
+TEST_CASE("text grid: open cells are floor, candidates and open doors, outside is wall", "[text_grid]") {
   const TextGrid g = TextGrid::parse(joined(kRows), joined(kVars));
   // Hand-listed: which entity characters the agent may walk on.
   auto walkable = [](char c) { return c == ' ' || c == 'P' || c == 'G' || c == 'D'; };

@@ -48,7 +48,7 @@ TEST_CASE("world: forward, strafe and turns move in the agent's frame (y down, r
   CHECK(d.y == Approx(1.5 + 0.3 / std::sqrt(2.0)));
 }
 
-TEST_CASE("world: walls stop the body agent_half short; a diagonal move slides along the wall", "[world]") {
+TEST_CASE("world: walls stop the body agent_half short, a diagonal move slides along the wall", "[world]") {
   const World w = room();
   Pose p{1.5, 2.5, 0, 0};
   // 0.3 per step: 1.8, 2.1, ..., 3.6, then 3.9 would put the body's edge into the wall at x = 4.
@@ -132,7 +132,7 @@ TEST_CASE("world: the arena's round wall keeps the centre radius - agent_half fr
   CHECK_FALSE(at_goal(w, {5, 5, 0, 0}));
 }
 
-TEST_CASE("world: platforms only step down; the body never climbs back", "[world]") {
+TEST_CASE("world: platforms only step down, the body never climbs back", "[world]") {
   World w;
   w.kind = WorldKind::kSky;
   w.grid = TextGrid::parse("P  G\n");

@@ -167,7 +167,7 @@ TEST_CASE("batched and one-at-a-time evaluation give the same results for the sa
   CHECK(batched.plain.mean == Approx(sum / 6));
 }
 
-TEST_CASE("auto sequencing in the evaluator scores only test-level episodes; each run starts at the bottom") {
+TEST_CASE("auto sequencing in the evaluator scores only test-level episodes, each run starts at the bottom") {
   GuessingPolicy policy(false);
   auto make = [&](int run) { return std::make_unique<FeedbackEnv>(2, &policy, run); };
   // 4 runs in 2 slots: runs 2 and 3 follow runs 0 and 1 in the same slot, after those reached the

@@ -21,7 +21,7 @@ TEST_CASE("markdown table has one row per method with percentages, the paper's r
   REQUIRE_THAT(t, Catch::Contains("| RL oracle | 55.0 ± 5.0 | plain | 90.0 ± 10.0 | 55.0 ± 5.0 | 20 | runs/qs/ppo |"));
 }
 
-TEST_CASE("bar chart is a readable PNG; its gnuplot script holds the scores and std error bars") {
+TEST_CASE("bar chart is a readable PNG, its gnuplot script holds the scores and std error bars") {
   const auto dir = std::filesystem::temp_directory_path() / "cec_test_report";
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "bars.png").string();

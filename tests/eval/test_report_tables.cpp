@@ -274,7 +274,7 @@ TEST_CASE("report --paper context: rows Context <N> sorted by N, relative to Our
                     Catch::Contains("'Context 50'"));
 }
 
-TEST_CASE("report: two summaries for one cell name both files; an unknown table lists the names") {
+TEST_CASE("report: two summaries for one cell name both files, an unknown table lists the names") {
   const std::string root = temp_root("errors");
   const std::string a = write_summary(root + "/a", {"Ours", "Goal Maze", 0.5, 0.1});
   const std::string b = write_summary(root + "/b", {"Ours", "Goal Maze", 0.4, 0.1});
@@ -454,7 +454,7 @@ TEST_CASE("cec report: the binary prints the paper's table and writes report.md 
   CHECK_THAT(bad_rename.output, Catch::Contains("--rename: expected OLD=NEW"));
 }
 
-TEST_CASE("cec report averages a row's training seeds with a t-interval; one seed twice is refused") {
+TEST_CASE("cec report averages a row's training seeds with a t-interval, one seed twice is refused") {
   const std::string root = temp_root("seeds");
   auto seeded = [&](const std::string& dir, double mean, int seed) {
     const std::string file = write_summary(dir, {"Ours", "Goal Maze", mean, 0.1});

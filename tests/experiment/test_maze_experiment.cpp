@@ -144,7 +144,7 @@ TEST_CASE("sequence layouts: the release's (default) and the earlier stage bins,
   REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"), Catch::Contains("lp_sequence_episodes"));
 }
 
-TEST_CASE("methods: [all] is every method once in table order; unknown names list the allowed ones") {
+TEST_CASE("methods: [all] is every method once in table order, unknown names list the allowed ones") {
   auto c = with_baselines();
   c.methods = {"lp", "all", "lp"};
   const auto p = plan_maze_experiment(c, "test");

@@ -36,7 +36,7 @@ train::TrainConfig tiny_run(const std::string& runs_dir) {
 }
 }  // namespace
 
-TEST_CASE("a CEC run folder loads its newest checkpoint; the checkpoint file loads itself") {
+TEST_CASE("a CEC run folder loads its newest checkpoint, the checkpoint file loads itself") {
   const std::string root = train_test::fresh_dir("policy_loading_cec");
   const auto config = tiny_run(root);
   train::validate(config, "test");

@@ -216,7 +216,7 @@ TEST_CASE("the maze and manip presets at full size match forward()", "[export]")
   check_close(compare(manip, 6, 1, 7, 2), false, 2);
 }
 
-TEST_CASE("forward leaves its input state alone; step_inplace gives the same steps in place", "[export]") {
+TEST_CASE("forward leaves its input state alone, step_inplace gives the same steps in place", "[export]") {
   torch::NoGradGuard no_grad;
   CecPolicy policy(small_maze("symbolic"));
   policy->eval();

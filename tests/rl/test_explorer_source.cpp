@@ -80,7 +80,7 @@ TEST_CASE("explorer source: episodes replay on a kept world, worlds in blocks, s
     if (reader.info(3 * w).success) CHECK(reader.info(3 * w + 1).length <= reader.info(3 * w).length);
 }
 
-TEST_CASE("explorer source: a resumed recording equals one written at once; noise schedule; bad options", "[rl]") {
+TEST_CASE("explorer source: a resumed recording equals one written at once, noise schedule, bad options", "[rl]") {
   const std::string whole = cec::test::fresh_path("rl", "explorer_source_whole/episodes");
   const std::string resumed = cec::test::fresh_path("rl", "explorer_source_resumed/episodes");
   ExplorerSourceOptions o = small(3);

@@ -144,7 +144,7 @@ TEST_CASE("Curriculum PPO trains its levels in order, each from the previous lev
   CHECK(learner.history().back().frames == 128 + 128 + 192);
 }
 
-TEST_CASE("PpoPolicy file round trip acts identically; bad files are input errors", "[rl][ppo]") {
+TEST_CASE("PpoPolicy file round trip acts identically, bad files are input errors", "[rl][ppo]") {
   const auto o = cec::test::tiny_ppo_options();
   const std::string dir = cec::test::fresh_dir("tests/rl_scratch", "policy");
   PpoLearner learner(o, dir, "test");
