@@ -26,11 +26,9 @@ double sum_of_squares(const torch::Tensor& t) {
 }
 
 double clip_grad_norm(const std::vector<torch::Tensor>& params, double max_norm) {
-  std::vector<double> squares;
-  for (const auto& p : params)
-    if (p.grad().defined()) squares.push_back(sum_of_squares(p.grad()));
   double total_sq = 0;
-  for (double s : squares) total_sq += s;  // in parameter order
+  for (const auto& p : params)
+    if (p.grad().defined()) total_sq += sum_of_squares(p.grad());  // in parameter order
   const double total = std::sqrt(total_sq);
   if (!std::isfinite(max_norm) || !std::isfinite(total)) return total;
   const double coef = max_norm / (total + 1e-6);

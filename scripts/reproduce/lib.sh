@@ -159,11 +159,12 @@ manip_evals() {
 train_run() {
   local name=$1 config=$2
   shift 2
-  local extra=(train.seed=$((1000 * MANIP_SEED)))
-  case "$config" in train_bc_rnn_*|train_bcq_*|train_cql_*) ;; *) extra+=(data.loader.seed=$((1000 * MANIP_SEED))) ;; esac
+  local cec=1 extra=(train.seed=$((1000 * MANIP_SEED)))
+  case "$config" in train_bc_rnn_*|train_bcq_*|train_cql_*) cec=0 ;; esac
+  [ "$cec" = 1 ] && extra+=(data.loader.seed=$((1000 * MANIP_SEED)))
   if [ "$SCALE" = smoke ]; then
     extra+=("${SMOKE_TRAIN[@]}")
-    case "$config" in train_bc_rnn_*|train_bcq_*|train_cql_*) ;; *) extra+=("${SMOKE_TRAIN_CEC[@]}") ;; esac
+    [ "$cec" = 1 ] && extra+=("${SMOKE_TRAIN_CEC[@]}")
   fi
   echo "== $(basename "$0"): training $name ($config, seed $MANIP_SEED)"
   "$CEC" train "$REPO/scripts/configs/$config" name="$name" runs_dir="$RM" \

@@ -361,7 +361,8 @@ std::string thread_dependence(const cec::models::CecPolicyOptions& po, const cec
 TEST_CASE("one training step's loss and gradients do not depend on the thread count", "[determinism]") {
   // Large enough that ATen's reductions and the band attention split work between threads: the
   // [batch, chunk, width] activations hold 16 * 48 * 64 = 49,152 values, above ATen's grain of
-  // 32,768. Low-dim observations, then the maze's symbolic view through its convolutions.
+  // 32,768. Low-dim observations, then the maze's symbolic view through its convolutions at the
+  // quickstart's shapes (batch 8 x chunks of 200, context 200, memory 400).
   auto po = tiny_policy(48, 48);
   po.txl().hidden(64).heads(4).memory_size(96);
   auto so = tiny_source(3);
