@@ -30,8 +30,10 @@ function(cec_test area)
   # A check that could not run prints "CEC-SKIPPED" (tests/skip.h): CTest reports it as skipped.
   # -w NoTests: a CTest entry whose name matches no test case fails instead of passing with
   # nothing run (a title with ';' was cut there by CMake's list splitting: 33 tests ran nothing).
+  # TIMEOUT 600: no test case takes near that; a hang (a corrupted heap once hung in malloc for
+  # CTest's default 1500 s) fails in 10 minutes, not 25.
   catch_discover_tests(test_${area} TEST_PREFIX "${area}:" DISCOVERY_MODE PRE_TEST
                        WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
                        EXTRA_ARGS -w NoTests
-                       PROPERTIES SKIP_REGULAR_EXPRESSION "CEC-SKIPPED")
+                       PROPERTIES SKIP_REGULAR_EXPRESSION "CEC-SKIPPED" TIMEOUT 600)
 endfunction()

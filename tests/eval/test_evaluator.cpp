@@ -65,8 +65,8 @@ class GuessingPolicy : public eval::EvalPolicy {
     return out;
   }
   // The env tells the test policy nothing; the test feeds the outcome back through `observe`.
-  void observe(size_t run, bool success) {
-    if (!success) guess_[run] = (guess_[run] + 1) % 4;
+  void observe(size_t slot, bool success) {
+    if (!success) guess_.at(slot) = (guess_.at(slot) + 1) % 4;
   }
   std::string name() const override { return forget_ ? "forgetful" : "guessing"; }
 
@@ -169,9 +169,10 @@ TEST_CASE("batched and one-at-a-time evaluation give the same results for the sa
 
 TEST_CASE("auto sequencing in the evaluator scores only test-level episodes, each run starts at the bottom") {
   GuessingPolicy policy(false);
-  auto make = [&](int run) { return std::make_unique<FeedbackEnv>(2, &policy, run); };
-  // 4 runs in 2 slots: runs 2 and 3 follow runs 0 and 1 in the same slot, after those reached the
-  // test level, and must start from the lowest level again (no sequencing state leaks between runs).
+  // 4 runs in 2 slots: runs 2 and 3 follow runs 0 and 1 in the same slot (run r in slot r % 2),
+  // after those reached the test level, and must start from the lowest level again (no sequencing
+  // state leaks between runs). The policy is told the outcome in the run's slot.
+  auto make = [&](int run) { return std::make_unique<FeedbackEnv>(2, &policy, run % 2); };
   auto o = options(4, 2, 1);
   o.sequencing.mode = "auto";
   o.sequencing.levels = {0.1, 0.5};
