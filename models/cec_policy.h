@@ -1,6 +1,6 @@
-// The CEC policy (DESIGN.md data flow step 4): per-key observation encoders -> [previous-action
-// embedding] -> Linear to the model width -> Transformer-XL with explicit memory -> ReLU, LN,
-// Linear, ReLU, LN (release) -> categorical or Gaussian-mixture action head.
+// The CEC policy: per-key observation encoders -> [previous-action embedding] -> Linear to the
+// model width -> Transformer-XL with explicit memory -> ReLU, LN, Linear, ReLU, LN (release) ->
+// categorical or Gaussian-mixture action head.
 #pragma once
 #include <torch/torch.h>
 

@@ -119,8 +119,9 @@ void step_linear(const Mat& m, const float* x_bi, float* y_bo, int64_t B, bool a
 }  // namespace
 
 namespace {
-// Row norms of the release's initialisation for a net of `layers` blocks (REFERENCE.md §2; the
-// 4-block values are the release's measured ones, which the tests check as literals).
+// Row norms of the release's initialisation for a net of `layers` blocks (the public CEC
+// release's fan-in init; the 4-block values are the release's measured ones, which the tests
+// check as literals).
 struct InitNorms {
   double q, k, v, proj, rel, w1, w2;
 };
@@ -165,7 +166,7 @@ TransformerXLImpl::TransformerXLImpl(TransformerXLOptions options)
     fan_in_init(L.rel, norms.rel);
     fan_in_init(L.w1, norms.w1);
     fan_in_init(L.w2, norms.w2);
-    // Basis of the relative bias: N(0, 0.2^2) (REFERENCE.md is silent; docs/transformer_xl.md).
+    // Basis of the relative bias: N(0, 0.2^2) (our choice; docs/transformer_xl.md).
     L.rel_basis_nm = register_parameter(p + "rel_basis", torch::randn({options_.n_rel_basis(), options_.max_len()}) * 0.2);
     layers_.push_back(L);
   }

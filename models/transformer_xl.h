@@ -1,4 +1,4 @@
-// Transformer-XL backbone with an explicit key/value memory (REFERENCE.md §2): the release's block
+// Transformer-XL backbone with an explicit key/value memory, as in the public CEC release: its block
 // (per block x = LN_pre(x); x += Proj(Attn(LN(x))); x += relu(W2(relu(W1(LN(x)))))), band-diagonal
 // causal attention over [memory ++ chunk], `first` resets, learned relative bias, and the release's
 // fan-in initialisation (fixed row norms, zero biases). docs/transformer_xl.md.
@@ -91,9 +91,11 @@ class TransformerXLImpl : public torch::nn::Module {
                                              const TxlState& state);
 
   // Inference fast path for one step, no autograd: x_bd [B, hidden], first_b [B] bool. Updates
-  // `state` in place (its tensors are overwritten) and returns y_bd [B, hidden]. Gives the same
-  // result as forward() with T = 1 up to the reduced-precision weights it uses (fp16 copies of the
-  // weight matrices, refreshed automatically when the parameters change; fp32 everywhere else).
+  // `state` in place (its tensors are overwritten) and returns y_bd [B, hidden]. By default all in
+  // fp32: the same result as forward() with T = 1 up to rounding. Opt-in, with CEC_FAST_KERNELS=1
+  // at batch < 8 on a CPU with AVX-512 or AVX2 + F16C, the linear layers read fp16 copies of the
+  // weight matrices instead (refreshed automatically when the parameters change), so results then
+  // differ by fp16 weight rounding.
   torch::Tensor step(const torch::Tensor& x_bd, const torch::Tensor& first_b, TxlState& state);
 
   // Reference path for tests: one pass over a whole sequence x_bLd (any length L) from an empty
@@ -103,7 +105,7 @@ class TransformerXLImpl : public torch::nn::Module {
 
   const TransformerXLOptions& options() const { return options_; }
 
-  struct InferenceCache;  // fp16 weight copies and scratch for step() (defined in the .cpp)
+  struct InferenceCache;  // step()'s fp32 weights and their fp16 copies (defined in the .cpp)
 
  private:
   struct Layer {

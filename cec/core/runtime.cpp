@@ -67,7 +67,8 @@ bool portable_kernels_requested() {
 
 void init_runtime(int threads) {
   // Keep big blocks in the heap instead of returning them to the kernel: measured 130 ms -> 1.8 ms
-  // for an elementwise op on a 16M-element tensor on this machine kind (DESIGN.md, performance).
+  // for an elementwise op on a 16M-element tensor on this machine kind (2 cores, Debian's
+  // LibTorch 1.13).
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_TOP_PAD, 256 << 20);

@@ -1,4 +1,4 @@
-// The paper's result tables (REFERENCE §4, the paper's Tables 2, 3, A.5-A.8 and Figs. 3-6).
+// The paper's result tables (the paper's Tables 2, 3, A.5-A.8 and Figs. 3-6).
 #include "cec/eval/paper_tables.h"
 
 #include <cstdio>

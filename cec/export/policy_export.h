@@ -1,4 +1,4 @@
-// TorchScript export of a trained CecPolicy (DESIGN.md §7, docs/export.md): a torch::jit::Module
+// TorchScript export of a trained CecPolicy (docs/export.md): a torch::jit::Module
 // built in C++ that holds the policy's parameters and buffers as attributes and defines its
 // one-step inference in TorchScript source, with the memory as explicit tensors and the
 // observation/action specs, preset and options stored as metadata. Loadable by torch::jit::load

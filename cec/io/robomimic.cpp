@@ -1,4 +1,4 @@
-// RoboMimic HDF5 reader and writer: the schema of REFERENCE.md §6, validated where it enters.
+// RoboMimic HDF5 reader and writer: robomimic's published dataset layout, validated where it enters.
 #include "cec/io/robomimic.h"
 
 #include <sys/stat.h>

@@ -1,5 +1,5 @@
-// RoboMimic HDF5 files (the real schema of REFERENCE.md §6): a reader for files made by robomimic's
-// tools or by h5py, and a writer whose files load in robomimic's own dataset class.
+// RoboMimic HDF5 files (robomimic's published dataset layout): a reader for files made by
+// robomimic's tools or by h5py, and a writer whose files load in robomimic's own dataset class.
 #pragma once
 #include <torch/torch.h>
 

@@ -16,7 +16,7 @@ struct TrainConfig {
   // "cec" (this config); dt, at, bc_rnn, bcq and cql are read as baselines::BaselineConfig.
   std::string method = "cec";
   // "maze" or "manip": starting values of policy, data.loader and train before the file's keys
-  // apply (REFERENCE §2); empty = the structs' own defaults (maze).
+  // apply (the paper's appendix values); empty = the structs' own defaults (maze).
   std::string preset;
   std::string source = "loader";  // "loader" (the `data` section) or "synthetic" (`synthetic`)
   // A YAML file with `curriculum:` and `loader:` (scripts/configs/curricula/*.yaml) read into

@@ -1,5 +1,5 @@
 // Hyperparameters of the imitation trainer (optimiser, schedule, clipping, logging, checkpoints),
-// with the paper's two presets: maze (RL column of REFERENCE §2) and manipulation (IL column).
+// with the paper's two presets: maze (RL column of the appendix table) and manipulation (IL column).
 #pragma once
 #include <cstdint>
 #include <string>

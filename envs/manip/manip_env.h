@@ -56,7 +56,8 @@ class ManipEnv {
   ManipEnv& operator=(const ManipEnv&) = delete;
 
   // New episode: robot at robosuite's initial configuration (joints jittered by N(0, 0.02) as
-  // robosuite's default initialisation noise), object placed at random as in REFERENCE §6.
+  // robosuite's default initialisation noise), object placed at random as robosuite does (Lift's
+  // cube: x, y within +-0.03 m, random yaw).
   ManipObs reset(core::Rng& rng);
   // One control step; the action is clipped to [-1, 1]; non-finite actions are an input error.
   ManipStep step(const Action& action);

@@ -1,5 +1,7 @@
-// Raw-pointer kernels of the Transformer-XL: fp16-weight linear layers, layer norm, attention of
-// one query over a ring-buffer memory (one-step inference), and the band softmax row of training.
+// Raw-pointer kernels of the Transformer-XL and their run-time choice of body (AVX-512, AVX2 + FMA,
+// portable): fp32 and opt-in fp16-weight linear layers, layer norm, the relative bias and the
+// attention of one query over a ring-buffer memory (one-step inference), and the band softmax row
+// of training with its backward.
 #pragma once
 #include <cstdint>
 

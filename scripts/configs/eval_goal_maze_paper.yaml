@@ -1,4 +1,4 @@
-# The paper's Goal Maze protocol (REFERENCE §3) on the re-created maze at 72x96 RGB: 20 runs of 100
+# The paper's Goal Maze protocol (§3.3, appendix) on the re-created maze at 72x96 RGB: 20 runs of 100
 # test episodes at 20 rooms, memory kept across episodes; fixed sequencing climbs 5 -> 10 -> 15
 # rooms first (3 episodes each). Use mode: auto for auto sequencing, none for the test level only.
 #   cec eval scripts/configs/eval_goal_maze_paper.yaml --checkpoint runs/<your run>

@@ -1,4 +1,4 @@
-# The paper's Irreversible Path protocol (REFERENCE §3) on the re-created task at 72x96 RGB: 20 runs of
+# The paper's Irreversible Path protocol (§3.3, appendix) on the re-created task at 72x96 RGB: 20 runs of
 # 50 test episodes at 0.9, memory kept across episodes; fixed sequencing climbs [0.1, 0.3, 0.5, 0.7]
 # first (2 episodes each; auto: promote after 2 successes). mode: auto | none.
 #   cec eval scripts/configs/eval_irreversible_path_paper.yaml --checkpoint runs/<your run>

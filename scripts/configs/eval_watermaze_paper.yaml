@@ -1,4 +1,4 @@
-# The paper's Watermaze protocol (REFERENCE §3) on the re-created task at 72x96 RGB: 20 runs of
+# The paper's Watermaze protocol (§3.3, appendix) on the re-created task at 72x96 RGB: 20 runs of
 # 100 test episodes at 580, memory kept across episodes; fixed sequencing climbs [150, 300, 450]
 # first (3 episodes each; auto: promote after 3 successes). mode: auto | none.
 #   cec eval scripts/configs/eval_watermaze_paper.yaml --checkpoint runs/<your run>

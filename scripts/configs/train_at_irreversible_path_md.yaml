@@ -1,4 +1,4 @@
-# Agentic Transformer (BASELINES.md; docs/baselines.md) on Irreversible Path, mixed-difficulty data (difficulty
+# Agentic Transformer (docs/baselines.md) on Irreversible Path, mixed-difficulty data (difficulty
 # 0.1 / 0.3 / 0.5 / 0.7, as Ours (TD)), with the release's Irreversible Path settings (its
 # `*/at_*.yaml`): chains of 1 to 3 episodes (Goal Maze and Watermaze: 1 to 4), batch 1 (there: 2),
 # a test cache of the last 2 episodes (there: 3). Width and optimiser as train_at_goal_maze_md.yaml

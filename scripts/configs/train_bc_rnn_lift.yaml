@@ -1,4 +1,4 @@
-# BC-RNN (robomimic's RNN_GMM) on Lift (BASELINES.md; docs/baselines.md), low-dim observations, on the same
+# BC-RNN (robomimic's RNN_GMM) on Lift (docs/baselines.md), low-dim observations, on the same
 # demonstrations CEC's expertise curriculum reads (the training split of the worse, okay and
 # better operators; the levels only order CEC's sequences and are all loaded here).
 # Data: data/robomimic/lift/mh/low_dim.hdf5 (robomimic's MH file, or ours):

@@ -1,4 +1,4 @@
-# BCQ (robomimic's variant) on Lift (BASELINES.md; docs/baselines.md), low-dim observations, on the same
+# BCQ (robomimic's variant) on Lift (docs/baselines.md), low-dim observations, on the same
 # demonstrations CEC's expertise curriculum reads (the training split of the worse, okay and
 # better operators; the levels only order CEC's sequences and are all loaded here).
 # Data: data/robomimic/lift/mh/low_dim.hdf5 (robomimic's MH file, or ours):
@@ -30,7 +30,7 @@ bcq:
   lr_critic: 1.0e-4
   lr_vae: 1.0e-4
   batch: 100
-  # The VAE's prior, robomimic's for MH low-dim (BASELINES.md §5): obs-conditioned GMM, 10 modes,
+  # The VAE's prior, robomimic's for MH low-dim (its paper configs): obs-conditioned GMM, 10 modes,
   # learned weights; its MLP is scaled down for CPU like the others (paper (MH) 1024, 1024).
   prior: gmm
   prior_modes: 10

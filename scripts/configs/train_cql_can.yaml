@@ -1,4 +1,4 @@
-# CQL (robomimic's variant: SAC actor, Lagrange) on Can (BASELINES.md; docs/baselines.md), low-dim observations, on the same
+# CQL (robomimic's variant: SAC actor, Lagrange) on Can (docs/baselines.md), low-dim observations, on the same
 # demonstrations CEC's expertise curriculum reads (the training split of the worse, okay and
 # better operators; the levels only order CEC's sequences and are all loaded here).
 # Data: data/robomimic/can/mh/low_dim.hdf5 (robomimic's MH file, or ours):

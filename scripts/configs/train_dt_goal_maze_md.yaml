@@ -1,4 +1,4 @@
-# Decision Transformer (BASELINES.md; docs/baselines.md) on the quickstart's goal maze, mixed-difficulty data (2 and 3 rooms, as Ours (TD)),
+# Decision Transformer (docs/baselines.md) on the quickstart's goal maze, mixed-difficulty data (2 and 3 rooms, as Ours (TD)),
 # at CPU scale: the quickstart's width (64, 2 layers, 4 heads, symbolic encoder 16/32), the
 # paper's optimiser (AdamW 5e-4, warm-up, cosine, clip 0.5) on a 2,000-step horizon.
 #   cec quickstart                                   # writes runs/quickstart/seed_0/ppo_{lp,td}

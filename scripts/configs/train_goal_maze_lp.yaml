@@ -1,6 +1,6 @@
 # CEC on Goal Maze with the learning progress curriculum (paper Fig. 3 "Ours (Learning Progress)"): the maze
 # preset (256/4/8/4, IMPALA CNN on rgb 3x72x96, AdamW 5e-4, 1000 warm-up steps, 100k cosine) with
-# Goal Maze's context 500 (memory 1000) and batch 4, 7 actions (REFERENCE §2).
+# Goal Maze's context 500 (memory 1000) and batch 4, 7 actions (paper appendix).
 # Data: the preset curricula/lp_goal_maze.yaml names (docs/curricula.md: `cec collect ppo ... --out data/goal_maze_lp`);
 # paths in this file are relative to it.
 #   cec train scripts/configs/train_goal_maze_lp.yaml

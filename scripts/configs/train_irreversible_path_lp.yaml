@@ -1,6 +1,6 @@
 # CEC on Irreversible Path with the learning progress curriculum (paper Fig. 3 "Ours (Learning Progress)"): the maze
 # preset (256/4/8/4, IMPALA CNN on rgb 3x72x96, AdamW 5e-4, 1000 warm-up steps, 100k cosine) with
-# Irreversible Path's context 1600 (memory 3200) and batch 2, 7 actions (REFERENCE §2).
+# Irreversible Path's context 1600 (memory 3200) and batch 2, 7 actions (paper appendix).
 # Data: the preset curricula/lp_irreversible_path.yaml names (docs/curricula.md: `cec collect ppo ... --out data/irreversible_path_lp`);
 # paths in this file are relative to it.
 #   cec train scripts/configs/train_irreversible_path_lp.yaml

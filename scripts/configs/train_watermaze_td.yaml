@@ -1,6 +1,6 @@
 # CEC on Watermaze with the task difficulty curriculum (paper Fig. 3 "Ours (Task Difficulty)"): the maze
 # preset (256/4/8/4, IMPALA CNN on rgb 3x72x96, AdamW 5e-4, 1000 warm-up steps, 100k cosine) with
-# Watermaze's context 500 (memory 1000) and batch 4, 15 actions (REFERENCE §2).
+# Watermaze's context 500 (memory 1000) and batch 4, 15 actions (paper appendix and release).
 # Data: the preset curricula/td_watermaze.yaml names (docs/curricula.md: `cec collect ppo ... --out data/watermaze_td`);
 # paths in this file are relative to it.
 #   cec train scripts/configs/train_watermaze_td.yaml

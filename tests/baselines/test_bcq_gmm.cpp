@@ -1,4 +1,4 @@
-// BCQ with robomimic's learned obs-conditioned GMM prior (`prior: gmm`, BASELINES.md §5): the
+// BCQ with robomimic's learned obs-conditioned GMM prior (`prior: gmm`, its MH low-dim setting): the
 // single-sample KL estimate against a hand computation (2 modes, 1-D latent, hand-set prior), the
 // log-variance clamp, draws from the prior picking modes in proportion to the weights with each
 // mode's mean and std, training steps that lower the VAE loss, the checkpoint round trip and the

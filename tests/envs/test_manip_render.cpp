@@ -1,5 +1,6 @@
-// Off-screen camera images: the right size, upright (table near the bottom of agentview), and
-// the two cameras see different things (the rollout video is tested in test_manip_rollout).
+// Off-screen camera images: both cameras give 84x84 RGB, agentview is stored upright (table near
+// the bottom), the two cameras see different things, the observation equals a direct render of
+// the same state, and an unknown camera is refused (videos: tests/eval/test_manip_eval.cpp).
 #include <catch2/catch.hpp>
 
 #include "envs/manip/manip_env.h"

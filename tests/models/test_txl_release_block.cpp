@@ -1,5 +1,5 @@
-// The release's Transformer-XL block and initialisation, pinned from first principles
-// (REFERENCE.md §2): a scalar re-implementation of the block on a tiny net is compared with every
+// The public CEC release's Transformer-XL block and initialisation, pinned from first principles:
+// a scalar re-implementation of the block on a tiny net is compared with every
 // code path of the module, variants without each release point are shown to differ, and the
 // initial row norms, zero biases and the initial attention-logit scale are checked against the
 // release's measured values.
@@ -230,7 +230,7 @@ TEST_CASE("every block starts by replacing the stream with its own LayerNorm", "
 }
 
 TEST_CASE("initialisation: the release's row norms and zero biases", "[txl][release]") {
-  // Maze preset (4 blocks): the release's measured mean row norms (REFERENCE.md §2).
+  // Maze preset (4 blocks): the mean row norms measured on the release's 4-block net.
   TransformerXL m(TransformerXLOptions{});
   const std::map<std::string, double> want = {{"q", 0.100}, {"k", 0.200}, {"v", 0.595}, {"proj", 0.595},
                                               {"rel", 0.100}, {"w1", 1.000}, {"w2", 0.354}};

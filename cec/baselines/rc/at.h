@@ -1,5 +1,6 @@
-// Agentic Transformer (chain of hindsight, section 2 of BASELINES.md) as a baseline Algorithm, and
-// its cross-episode evaluation policy in the release's ("original") and a corrected ("fixed") mode.
+// Agentic Transformer (chain of hindsight, as in the public CEC release) as a baseline Algorithm,
+// and its cross-episode evaluation policy in the release's ("original") and a corrected ("fixed")
+// mode.
 #pragma once
 #include <torch/torch.h>
 

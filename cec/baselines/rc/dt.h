@@ -1,5 +1,5 @@
-// Decision Transformer (section 1 of BASELINES.md) as a baseline Algorithm, its evaluation policy,
-// and the training / evaluation pieces Agentic Transformer (at.h) shares with it.
+// Decision Transformer (as in the public CEC release) as a baseline Algorithm, its evaluation
+// policy, and the training / evaluation pieces Agentic Transformer (at.h) shares with it.
 #pragma once
 #include <torch/torch.h>
 

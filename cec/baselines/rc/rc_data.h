@@ -1,4 +1,4 @@
-// Training samples of the return-conditioned baselines (sections 1 and 2 of BASELINES.md): DT's
+// Training samples of the return-conditioned baselines (built as the public CEC release does): DT's
 // whole trajectories with returns-to-go, AT's chains of hindsight. Pure functions of the data,
 // the options and the Rng, returning plain tensors.
 #pragma once

@@ -1,4 +1,4 @@
-// BC-RNN (robomimic's RNN_GMM, BASELINES.md §4): observation encoder -> 2-layer LSTM -> linear
+// BC-RNN (robomimic's RNN_GMM, algo/bc.py): observation encoder -> 2-layer LSTM -> linear
 // heads of a 5-mode Gaussian mixture (tanh means, softplus + 1e-4 scales), trained by maximum
 // likelihood on 10-step windows from a zero LSTM state; evaluated with the LSTM state reset at
 // every episode start and every 10 env steps, sampling the low-noise mixture.

@@ -31,8 +31,8 @@ void validate(const BcqOptions& o, const std::string& where) {
   require_widths(where, "prior_layers", o.prior_layers);
 }
 
-// BASELINES.md:132 (robomimic models/vae_nets.py:426-474): the GMM-prior KL is the single-sample
-// estimate log N(z; mu_z, sigma_z^2) - log sum_k w_k N(z; mu_k, sigma_k^2).
+// robomimic's models/vae_nets.py, its GMM-prior KL: the single-sample estimate
+// log N(z; mu_z, sigma_z^2) - log sum_k w_k N(z; mu_k, sigma_k^2).
 torch::Tensor diag_gaussian_log_prob(const torch::Tensor& mu, const torch::Tensor& logvar, const torch::Tensor& z) {
   const double log_2pi = std::log(2.0 * M_PI);
   return (-0.5 * (log_2pi + logvar + (z - mu).pow(2) * torch::exp(-logvar))).sum(-1);
@@ -67,8 +67,9 @@ BcqVaeImpl::BcqVaeImpl(const BcqOptions& o) : latent_dim_(o.latent_dim) {
   encoder_ = register_module("encoder", ObsMlp(o.encoder(), o.action_dim, o.vae_layers, 2 * o.latent_dim));
   decoder_ = register_module("decoder", ObsMlp(o.encoder(), o.latent_dim, o.vae_layers, o.action_dim));
   if (o.gmm_prior()) {
-    // BASELINES.md:126: MH low-dim's prior is obs-conditioned, a GMM of 10 modes with learned
-    // weights and an MLP (1024, 1024). Output layout: K x L means, K x L log-variances, K logits.
+    // robomimic's paper configs: MH low-dim's prior is obs-conditioned, a GMM of 10 modes with
+    // learned weights and an MLP (1024, 1024). Output layout: K x L means, K x L log-variances,
+    // K logits.
     modes_ = o.prior_modes;
     learn_weights_ = o.prior_learn_weights;
     const int64_t out = 2 * modes_ * latent_dim_ + (learn_weights_ ? modes_ : 0);
@@ -80,7 +81,7 @@ std::pair<torch::Tensor, torch::Tensor> BcqVaeImpl::encode(const ObsMap& obs, co
                                                            core::Rng* rng) {
   const auto out = encoder_->forward(obs, actions, rng);
   auto logvar = out.narrow(-1, latent_dim_, latent_dim_);
-  if (prior_) logvar = logvar.clamp(kBcqLogvarMin, kBcqLogvarMax);  // BASELINES.md:132
+  if (prior_) logvar = logvar.clamp(kBcqLogvarMin, kBcqLogvarMax);  // as robomimic's vae_nets.py
   return {out.narrow(-1, 0, latent_dim_), logvar};
 }
 
@@ -219,8 +220,8 @@ std::map<std::string, double> Bcq::update_on(const TransitionBatch& batch, core:
   std::map<std::string, double> metrics;
 
   // 1. VAE: reconstruction + beta * KL(q(z | s, a) || p(z | s)): analytic against N(0, I), the
-  // single-sample estimate at the reparameterised z against the GMM prior (BASELINES.md:132; the
-  // prior's parameters are in vae_ and step with its optimiser).
+  // single-sample estimate at the reparameterised z against the GMM prior (robomimic's
+  // vae_nets.py; the prior's parameters are in vae_ and step with its optimiser).
   const auto [mu, logvar] = vae_->encode(batch.obs, batch.actions, &rng);
   const auto z = mu + torch::exp(0.5 * logvar) * torch::randn(mu.sizes(), gen);
   const auto recon_loss = torch::mse_loss(vae_->decode(batch.obs, z, &rng), batch.actions);
@@ -241,7 +242,7 @@ std::map<std::string, double> Bcq::update_on(const TransitionBatch& batch, core:
     torch::NoGradGuard no_grad;
     vae_->eval();
     const int64_t b = batch.actions.size(0);
-    // BASELINES.md:133: the decoder takes z from the prior (gmm: drawn at s').
+    // As robomimic's algo/bcq.py: the decoder takes z from the prior (gmm: drawn at s').
     const auto noise = torch::randn({b, o.target_samples, o.noise_dim()}, gen);
     const auto next_actions = decode_proposals(vae_, batch.next_obs, vae_->prior_latents(batch.next_obs, noise, &rng), &rng);
     vae_->train();

@@ -1,4 +1,4 @@
-// BCQ, robomimic's variant for the MH datasets (BASELINES.md §5): a conditional VAE that samples
+// BCQ, robomimic's variant for the MH datasets (algo/bcq.py): a conditional VAE that samples
 // dataset-like actions (prior N(0, I) as in the image setting, or MH low-dim's learned
 // obs-conditioned GMM prior: `prior: gmm`), an ensemble of 2 critics with targets regressed on
 // y = r + (1 - done) gamma max_j [lambda min_i Q'_i + (1 - lambda) max_i Q'_i](s', a'_j) over 10
@@ -36,7 +36,7 @@ struct BcqOptions {
   int64_t target_samples = 10;    // VAE proposals per next state in the critic target
   int64_t eval_samples = 100;     // VAE proposals per state at evaluation (num_action_samples_rollout)
   int64_t batch = 100;            // transitions per update, low-dim (image: 16)
-  // The VAE's prior (BASELINES.md §5 "Prior for MH low-dim" / "MH image"): "gaussian" = N(0, I)
+  // The VAE's prior (robomimic's paper configs for MH low-dim / MH image): "gaussian" = N(0, I)
   // (MH image; the default), "gmm" = p(z | s) = sum_k w_k(s) N(mu_k(s), sigma_k(s)^2), an MLP on
   // the observation (its own encoder, like every network) with prior_modes modes, trained with the
   // VAE by its optimiser. MH low-dim: gmm, 10 modes, learned weights, (1024, 1024).
@@ -78,8 +78,8 @@ struct BcqOptions {
 // cec::InputError naming `where` and the key for any value out of range.
 void validate(const BcqOptions& options, const std::string& where);
 
-// robomimic's log-variance clamp of the GMM-prior VAE (BASELINES.md §5, VAE loss: "log-variances
-// clamped to [-8, 30]"), applied to the encoder's and the prior's log-variances with prior: gmm.
+// robomimic's log-variance clamp of the GMM-prior VAE (models/vae_nets.py: log-variances clamped
+// to [-8, 30]), applied to the encoder's and the prior's log-variances with prior: gmm.
 constexpr double kBcqLogvarMin = -8.0, kBcqLogvarMax = 30.0;
 
 // The GMM prior's parameters for N observations: K modes of an L-D diagonal Gaussian.

@@ -1,4 +1,4 @@
-// CQL, robomimic's SAC-based variant with the Lagrange weight (BASELINES.md §6): a tanh-Gaussian
+// CQL, robomimic's SAC-based variant with the Lagrange weight (algo/cql.py): a tanh-Gaussian
 // actor with automatic entropy tuning (target -|A|), 2 critics + targets with a deterministic
 // backup, and per critic the conservative term alpha' (min_q_weight (mean logsumexp over 10
 // uniform, 10 current-policy and 10 next-policy actions at s - mean Q(s, a)) - target_q_gap).

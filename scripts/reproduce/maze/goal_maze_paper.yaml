@@ -1,4 +1,4 @@
-# Goal Maze at the paper's scale (REFERENCE §2-3, the appendix's DMLab table): 72x96 RGB through
+# Goal Maze at the paper's scale (§3.3 and the appendix's DMLab table): 72x96 RGB through
 # the IMPALA CNN, Transformer-XL 256/4/8, context 500, PPO source agents at 200M frames (the
 # curriculum agent 40M per train level, 80M at the test level), 300 learning-progress
 # episodes in 9 levels, 100 task-difficulty episodes per level with C in [1, 5], 100k
