@@ -21,38 +21,13 @@
 #include "cec/io/robomimic.h"
 #include "cec/train/checkpoint.h"
 #include "cli_run.h"
+#include "maze_store_fixture.h"
 #include "tfevents_reader.h"
 
 using namespace cec;
 namespace fs = std::filesystem;
 
 namespace {
-
-// 12 goal-maze episodes at 2 rooms, symbolic planes [4, 9, 9]; the action is a function of the
-// observation, the last step of every other episode is rewarded.
-void write_maze_store(const std::string& path) {
-  io::EpisodeWriterOptions o;
-  o.fsync = false;
-  io::EpisodeWriter w(path, o);
-  torch::manual_seed(5);
-  for (int e = 0; e < 12; ++e) {
-    const int64_t T = 5 + e % 4;
-    io::Episode ep;
-    ep.info.task = "goal_maze";
-    ep.info.difficulty = 2;
-    ep.info.stage_update = e;
-    ep.obs["symbolic"] = torch::randint(0, 2, {T, 4, 9, 9}, torch::kUInt8);
-    ep.actions = ep.obs["symbolic"].select(1, 0).sum({1, 2}).remainder(7).to(torch::kInt64);
-    ep.rewards = torch::zeros({T}, torch::kFloat32);
-    if (e % 2 == 0) ep.rewards[T - 1] = 10.0f;
-    ep.info.episode_return = ep.rewards.sum().item<double>();
-    ep.info.success = e % 2 == 0;
-    ep.dones = torch::zeros({T}, torch::kBool);
-    ep.dones[T - 1] = true;
-    w.append(ep);
-  }
-  w.close();
-}
 
 // 6 Lift-like demos of low-dim observations with next_obs, sparse rewards and done_mode-2 dones.
 void write_robomimic(const std::string& path) {
@@ -288,7 +263,7 @@ TEST_CASE("cec train method dt: trains, resumes exactly, and cec eval scores it 
   const std::string root = std::string(CEC_BINARY_DIR) + "/test_cmd_train_dt";
   fs::remove_all(root);
   fs::create_directories(root);
-  write_maze_store(root + "/store");
+  test::write_maze_store(root + "/store");
   // The curriculum's sources are relative to its data_dir.
   std::ofstream(root + "/dt.yaml") << kDtConfig;
   const std::string file = root + "/dt.yaml data.curriculum.data_dir=" + root;
@@ -346,7 +321,7 @@ TEST_CASE("cec export on trained baseline runs (every method) writes a checked T
   const std::string root = std::string(CEC_BINARY_DIR) + "/test_cmd_export_baselines";
   fs::remove_all(root);
   fs::create_directories(root);
-  write_maze_store(root + "/store");
+  test::write_maze_store(root + "/store");
   write_robomimic(root + "/demos.hdf5");
   std::ofstream(root + "/dt.yaml") << kDtConfig;
   std::ofstream(root + "/bcq.yaml") << kBcqConfig;
