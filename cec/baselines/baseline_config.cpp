@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <sstream>
 
 #include "cec/baselines/dataset.h"
@@ -16,54 +17,96 @@ namespace cec::baselines {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// One entry per baseline, in the order of the paper's tables: what `cec train` needs of a method
+// beside its own section (its options type, read by BaselineConfig::fields).
+struct BaselineMethod {
+  std::string name;
+  bool transitions;  // trained on (s, a, r, s'): RoboMimic next_obs is loaded
+  std::function<void(const BaselineConfig&, const std::string&)> validate;
+  std::function<std::vector<core::ObsSpec>(const BaselineConfig&)> observations;
+  std::function<int64_t(const BaselineConfig&)> n_actions;  // > 0: discrete actions; 0: continuous
+  std::function<std::unique_ptr<Algorithm>(const BaselineConfig&, uint64_t)> make;
+};
+
+const std::vector<BaselineMethod>& baseline_methods() {
+  using C = const BaselineConfig&;
+  static const std::vector<BaselineMethod> methods{
+      {"dt", false, [](C c, const std::string& w) { rc::validate(c.dt, w); },
+       [](C c) { return c.dt.model.observations; }, [](C c) { return c.dt.model.n_actions; },
+       [](C c, uint64_t seed) { return rc::make_dt(c.dt, seed); }},
+      {"at", false, [](C c, const std::string& w) { rc::validate(c.at, w); },
+       [](C c) { return c.at.model.observations; }, [](C c) { return c.at.model.n_actions; },
+       [](C c, uint64_t seed) { return rc::make_at(c.at, seed); }},
+      {"bc_rnn", false, [](C c, const std::string& w) { robomimic::validate(c.bc_rnn, w); },
+       [](C c) { return c.bc_rnn.observations; }, [](C) { return int64_t{0}; },
+       [](C c, uint64_t seed) { return robomimic::make_bc_rnn(c.bc_rnn, seed); }},
+      {"bcq", true, [](C c, const std::string& w) { robomimic::validate(c.bcq, w); },
+       [](C c) { return c.bcq.observations; }, [](C) { return int64_t{0}; },
+       [](C c, uint64_t seed) { return robomimic::make_bcq(c.bcq, seed); }},
+      {"cql", true, [](C c, const std::string& w) { robomimic::validate(c.cql, w); },
+       [](C c) { return c.cql.observations; }, [](C) { return int64_t{0}; },
+       [](C c, uint64_t seed) { return robomimic::make_cql(c.cql, seed); }},
+  };
+  return methods;
+}
+
+const BaselineMethod* find_method(const std::string& name) {
+  for (const auto& m : baseline_methods())
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+// The configured method, or an input error listing every method `cec train` knows.
+const BaselineMethod& method_of(const BaselineConfig& config, const std::string& where) {
+  const BaselineMethod* m = find_method(config.method);
+  if (!m) fail_input(where, "method", "one of: " + train_method_choices(), "'" + config.method + "'");
+  return *m;
+}
+
+}  // namespace
+
 const std::vector<std::string>& method_names() {
-  static const std::vector<std::string> names{"dt", "at", "bc_rnn", "bcq", "cql"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& m : baseline_methods()) n.push_back(m.name);
+    return n;
+  }();
   return names;
 }
 
-bool is_baseline_method(const std::string& method) {
-  const auto& n = method_names();
-  return std::find(n.begin(), n.end(), method) != n.end();
+bool is_baseline_method(const std::string& method) { return find_method(method) != nullptr; }
+
+std::string train_method_choices() {
+  std::string allowed = "cec";
+  for (const auto& m : baseline_methods()) allowed += ", " + m.name;
+  return allowed;
 }
 
 std::string BaselineConfig::run_dir() const { return (fs::path(runs_dir) / name).string(); }
 
 void validate(const BaselineConfig& config, const std::string& where) {
-  if (!is_baseline_method(config.method)) {
-    std::string allowed = "cec";
-    for (const auto& m : method_names()) allowed += ", " + m;
-    fail_input(where, "method", "one of: " + allowed, "'" + config.method + "'");
-  }
+  const BaselineMethod& method = method_of(config, where);
   const std::string& n = config.name;
   if (n.empty() || n.find('/') != std::string::npos || n == "." || n == "..")
     fail_input(where, "name", "a run name without '/'", "'" + n + "'");
   validate(config.train, where);
-  if (config.method == "dt") rc::validate(config.dt, where);
-  if (config.method == "at") rc::validate(config.at, where);
-  if (config.method == "bc_rnn") robomimic::validate(config.bc_rnn, where);
-  if (config.method == "bcq") robomimic::validate(config.bcq, where);
-  if (config.method == "cql") robomimic::validate(config.cql, where);
+  method.validate(config, where);
 }
 
 std::vector<core::ObsSpec> observation_spec(const BaselineConfig& config) {
-  if (config.method == "dt") return config.dt.model.observations;
-  if (config.method == "at") return config.at.model.observations;
-  if (config.method == "bc_rnn") return config.bc_rnn.observations;
-  if (config.method == "bcq") return config.bcq.observations;
-  if (config.method == "cql") return config.cql.observations;
-  return {};
+  const BaselineMethod* m = find_method(config.method);
+  return m ? m->observations(config) : std::vector<core::ObsSpec>{};
 }
 
-bool needs_next_obs(const std::string& method) { return method == "bcq" || method == "cql"; }
+bool needs_next_obs(const std::string& method) {
+  const BaselineMethod* m = find_method(method);
+  return m && m->transitions;
+}
 
 std::unique_ptr<Algorithm> make_algorithm(const BaselineConfig& config) {
-  const auto seed = static_cast<uint64_t>(config.train.seed);
-  if (config.method == "dt") return rc::make_dt(config.dt, seed);
-  if (config.method == "at") return rc::make_at(config.at, seed);
-  if (config.method == "bc_rnn") return robomimic::make_bc_rnn(config.bc_rnn, seed);
-  if (config.method == "bcq") return robomimic::make_bcq(config.bcq, seed);
-  if (config.method == "cql") return robomimic::make_cql(config.cql, seed);
-  fail_input("baseline config", "method", "a baseline method", "'" + config.method + "'");
+  return method_of(config, "baseline config").make(config, static_cast<uint64_t>(config.train.seed));
 }
 
 namespace {
@@ -115,9 +158,7 @@ std::vector<Trajectory> load_training_data(const BaselineConfig& config, const s
   prep.hwc_keys = config.data.loader.hwc_keys;
   const auto curriculum = curricula::resolve_curriculum(config.data.curriculum, where);
   std::vector<Trajectory> data = load_trajectories(curriculum, prep, needs_next_obs(config.method));
-  const int64_t n_actions = config.method == "dt"   ? config.dt.model.n_actions
-                            : config.method == "at" ? config.at.model.n_actions
-                                                    : 0;
+  const int64_t n_actions = method_of(config, where).n_actions(config);
   check_data(data, spec, n_actions, config.method + " in " + where);
   return data;
 }

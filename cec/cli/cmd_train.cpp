@@ -43,11 +43,8 @@ int run_train(const std::vector<std::string>& argv) {
     cec::fail_input("command line", "arguments", "one CONFIG file and key.sub=value overrides",
                     "'" + args.positionals()[1] + "'");
   const std::string method = cec::config::train_method(file, args.overrides());
-  if (method != "cec" && !cec::baselines::is_baseline_method(method)) {
-    std::string allowed = "cec";
-    for (const auto& m : cec::baselines::method_names()) allowed += ", " + m;
-    cec::fail_input(file, "method", "one of: " + allowed, "'" + method + "'");
-  }
+  if (method != "cec" && !cec::baselines::is_baseline_method(method))
+    cec::fail_input(file, "method", "one of: " + cec::baselines::train_method_choices(), "'" + method + "'");
   if (method != "cec") {
     if (const auto job = cec::dist::env_from_process(); job && job->world_size > 1)
       cec::fail_input("environment", "WORLD_SIZE",
