@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <random>
@@ -233,15 +234,21 @@ TEST_CASE("a writer killed with SIGKILL leaves every completed episode readable 
       writer_child(dir, fds[1]);
     }
     ::close(fds[1]);
-    // Let it commit a few episodes, then kill it at a random moment of the next ones (inside an
-    // episode write, a rename or a segment merge).
-    const int wait_for = 1 + static_cast<int>(rng() % 5);
+    // Let it commit a few episodes, then kill it at a random moment of the next one (inside an
+    // episode write, a rename or a segment merge): uniform over one episode's period as measured
+    // between the last two reports, so that the kills cover the child's cycle at any speed (a
+    // sanitizer build makes building an episode several times slower than writing it).
+    const int wait_for = 2 + static_cast<int>(rng() % 4);
+    auto last = std::chrono::steady_clock::now(), before_last = last;
     for (int k = 0; k < wait_for; ++k) {
       int64_t idx = -1;
       REQUIRE(::read(fds[0], &idx, sizeof idx) == sizeof idx);
       reported = idx;
+      before_last = last;
+      last = std::chrono::steady_clock::now();
     }
-    std::this_thread::sleep_for(std::chrono::microseconds(rng() % 20000));
+    const auto period_us = std::chrono::duration_cast<std::chrono::microseconds>(last - before_last).count();
+    std::this_thread::sleep_for(std::chrono::microseconds(rng() % static_cast<uint64_t>(std::max<int64_t>(period_us, 1))));
     ::kill(pid, SIGKILL);
     int status = 0;
     ::waitpid(pid, &status, 0);
