@@ -67,15 +67,6 @@ const BaselineMethod& method_of(const BaselineConfig& config, const std::string&
 
 }  // namespace
 
-const std::vector<std::string>& method_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (const auto& m : baseline_methods()) n.push_back(m.name);
-    return n;
-  }();
-  return names;
-}
-
 bool is_baseline_method(const std::string& method) { return find_method(method) != nullptr; }
 
 std::string train_method_choices() {

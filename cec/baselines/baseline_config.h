@@ -18,8 +18,7 @@
 
 namespace cec::baselines {
 
-// The methods `cec train` knows besides CEC itself, in the order of the paper's tables.
-const std::vector<std::string>& method_names();
+// True for the methods `cec train` knows besides CEC itself (dt, at, bc_rnn, bcq, cql).
 bool is_baseline_method(const std::string& method);
 // "cec, dt, at, bc_rnn, bcq, cql": every `method` `cec train` accepts, for errors.
 std::string train_method_choices();

@@ -2,7 +2,6 @@
 // (masked NLL per valid step, as the trainer's validation computes it) of a CEC run's checkpoints
 // on its own data or on other data, e.g. the demonstrations a dataset's `valid` masks held out.
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -14,7 +13,6 @@
 #include "cec/core/json.h"
 #include "cec/train/batch_loss.h"
 #include "cec/train/checkpoint.h"
-#include "models/seeded_init.h"
 
 namespace {
 
@@ -91,23 +89,13 @@ int run_loss(const std::vector<std::string>& argv) {
   std::vector<cec::data::Batch> data;
   for (int64_t i = 0; i < batches; ++i) data.push_back(loader->make_batch(i));
 
-  cec::models::CecPolicy policy = cec::models::seeded_init(
-      static_cast<uint64_t>(config.train.seed), [&] { return cec::models::CecPolicy(config.policy); });
-  torch::NoGradGuard no_grad;
+  cec::models::CecPolicy policy(config.policy);  // the weights come from each checkpoint
   for (const auto& [step, path] : checkpoints) {
     cec::train::load_model_weights(path, *policy);
-    policy->eval();
-    double nll = 0;
-    int64_t steps = 0;
-    cec::train::EpisodeNll by_episode;
-    for (const auto& b : data) {
-      const auto bl = cec::train::batch_loss(*policy, b, config.train.cross_episodic, torch::kCPU, nullptr, &by_episode);
-      nll += bl.loss.item<double>() * static_cast<double>(bl.valid_steps);
-      steps += bl.valid_steps;
-    }
+    const auto v = cec::train::held_out_loss(*policy, batches, [&](int64_t i) { return data[static_cast<size_t>(i)]; },
+                                             config.train.cross_episodic, torch::kCPU);
     std::vector<double> per_episode;
-    for (size_t e = 0; e < by_episode.nll.size(); ++e)
-      per_episode.push_back(by_episode.steps[e] > 0 ? by_episode.nll[e] / by_episode.steps[e] : NAN);
+    for (size_t e = 0; e < v.by_episode.nll.size(); ++e) per_episode.push_back(v.by_episode.mean(e));
     std::printf("%s\n", cec::core::JsonLine()
                             .add("run", run)
                             .add("checkpoint", path)
@@ -116,8 +104,8 @@ int run_loss(const std::vector<std::string>& argv) {
                             .add("held_out", loaders.validation != nullptr)
                             .add("cross_episodic", config.train.cross_episodic)
                             .add("batches", batches)
-                            .add("valid_steps", steps)
-                            .add("nll", steps > 0 ? nll / static_cast<double>(steps) : NAN)
+                            .add("valid_steps", v.valid_steps)
+                            .add("nll", v.nll)
                             .add_raw("nll_by_episode", list_json(per_episode))
                             .str()
                             .c_str());

@@ -63,6 +63,27 @@ void EpisodeNll::add(int64_t episode, double nll_sum, double n) {
   steps[static_cast<size_t>(episode)] += n;
 }
 
+double EpisodeNll::mean(size_t e) const {
+  return e < steps.size() && steps[e] > 0 ? nll[e] / steps[e] : std::numeric_limits<double>::quiet_NaN();
+}
+
+HeldOutLoss held_out_loss(models::CecPolicyImpl& policy, int64_t count, const std::function<data::Batch(int64_t)>& batch,
+                          bool cross_episodic, torch::Device device) {
+  torch::NoGradGuard no_grad;
+  const bool was_training = policy.is_training();
+  policy.eval();
+  HeldOutLoss out;
+  double nll_sum = 0;
+  for (int64_t i = 0; i < count; ++i) {
+    const BatchLoss bl = batch_loss(policy, batch(i), cross_episodic, device, nullptr, &out.by_episode);
+    nll_sum += bl.loss.item<double>() * static_cast<double>(bl.valid_steps);
+    out.valid_steps += bl.valid_steps;
+  }
+  policy.train(was_training);
+  if (out.valid_steps > 0) out.nll = nll_sum / static_cast<double>(out.valid_steps);
+  return out;
+}
+
 BatchLoss batch_loss(models::CecPolicyImpl& policy, const data::Batch& batch, bool cross_episodic,
                      torch::Device device, core::Rng* rng, EpisodeNll* by_episode) {
   check_batch(batch);

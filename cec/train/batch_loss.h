@@ -3,6 +3,8 @@
 #pragma once
 #include <torch/torch.h>
 
+#include <functional>
+#include <limits>
 #include <vector>
 
 #include <utility>
@@ -36,6 +38,8 @@ struct BatchLoss {
 struct EpisodeNll {
   std::vector<double> nll, steps;
   void add(int64_t episode, double nll_sum, double n);
+  // Mean NLL per valid step of episode e; NaN where it has none.
+  double mean(size_t e) const;
 };
 
 // Differentiable loss of `batch` (one forward per chunk; no backward). cross_episodic = false
@@ -44,5 +48,15 @@ struct EpisodeNll {
 // (detached; what the trainer's validation writes to val_loss_by_episode.csv).
 BatchLoss batch_loss(models::CecPolicyImpl& policy, const data::Batch& batch, bool cross_episodic,
                      torch::Device device, core::Rng* rng, EpisodeNll* by_episode = nullptr);
+
+// The held-out loss of batches 0 .. count-1 of `batch` (the trainer's validation, `cec checkpoint
+// loss`): without autograd, the policy in eval mode (its mode restored after), no augmentation.
+struct HeldOutLoss {
+  double nll = std::numeric_limits<double>::quiet_NaN();  // mean NLL per valid step; NaN if none
+  int64_t valid_steps = 0;
+  EpisodeNll by_episode;
+};
+HeldOutLoss held_out_loss(models::CecPolicyImpl& policy, int64_t count, const std::function<data::Batch(int64_t)>& batch,
+                          bool cross_episodic, torch::Device device);
 
 }  // namespace cec::train

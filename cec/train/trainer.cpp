@@ -195,32 +195,21 @@ void Trainer::set_validation(std::function<data::Batch(int64_t)> batch) { valida
 
 double Trainer::validation_loss() {
   if (!validation_) return std::numeric_limits<double>::quiet_NaN();
-  torch::NoGradGuard no_grad;
-  policy_->eval();
-  double nll_sum = 0;
-  int64_t steps = 0;
-  EpisodeNll by_episode;
-  for (int64_t i = 0; i < options_.validate_batches; ++i) {
-    const data::Batch batch = validation_(i);
-    const BatchLoss bl = batch_loss(*policy_, batch, options_.cross_episodic, device_, nullptr, &by_episode);
-    nll_sum += bl.loss.item<double>() * static_cast<double>(bl.valid_steps);
-    steps += bl.valid_steps;
-  }
-  policy_->train();
+  const HeldOutLoss v = held_out_loss(*policy_, options_.validate_batches, validation_, options_.cross_episodic, device_);
   if (is_lead()) {
     // The latest validation's NLL per episode of a sequence: does the model read earlier episodes?
     std::string csv = "episode,steps,val_loss,step\n";
-    for (size_t e = 0; e < by_episode.nll.size(); ++e) {
-      if (by_episode.steps[e] <= 0) continue;
+    for (size_t e = 0; e < v.by_episode.nll.size(); ++e) {
+      if (v.by_episode.steps[e] <= 0) continue;
       char line[128];
-      std::snprintf(line, sizeof line, "%zu,%.0f,%.9g,%lld\n", e, by_episode.steps[e],
-                    by_episode.nll[e] / by_episode.steps[e], static_cast<long long>(step_));
+      std::snprintf(line, sizeof line, "%zu,%.0f,%.9g,%lld\n", e, v.by_episode.steps[e], v.by_episode.mean(e),
+                    static_cast<long long>(step_));
       csv += line;
     }
     core::ensure_dir(run_dir_);
     core::atomic_write_text(run_dir_ + "/val_loss_by_episode.csv", csv);
   }
-  return steps > 0 ? nll_sum / static_cast<double>(steps) : std::numeric_limits<double>::quiet_NaN();
+  return v.nll;
 }
 
 void Trainer::run(data::BatchSource& source, const std::function<void(const StepStats&)>& after_step) {

@@ -3,6 +3,8 @@
 // trainer's validation), other data through --data, and bad input refused naming what is wrong.
 #include <catch2/catch.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -33,18 +35,12 @@ data:
 train: {steps: 6, seed: 3, lr: 3.0e-3, log_every: 3, checkpoint_every: 3, validate_every: 3, validate_batches: 2}
 )";
 
-// The number after "key": in a JSON line.
-double json_value(const std::string& line, const std::string& key) {
-  const auto at = line.find("\"" + key + "\": ");
-  REQUIRE(at != std::string::npos);
-  return std::stod(line.substr(at + key.size() + 4));
-}
-
-std::vector<std::string> json_lines(const std::string& out) {
-  std::vector<std::string> lines;
+// The JSON lines of the command's output, parsed (a line that is not valid JSON fails).
+std::vector<nlohmann::json> json_lines(const std::string& out) {
+  std::vector<nlohmann::json> lines;
   std::istringstream in(out);
   for (std::string l; std::getline(in, l);)
-    if (!l.empty() && l[0] == '{') lines.push_back(l);
+    if (!l.empty() && l[0] == '{') lines.push_back(nlohmann::json::parse(l));
   return lines;
 }
 
@@ -79,13 +75,14 @@ TEST_CASE("cec checkpoint loss: held-out loss equals the trainer's val_loss, oth
   const auto lines = json_lines(all.output);
   REQUIRE(lines.size() == 2);
   for (const auto& [line, step] : {std::pair{lines[0], 3}, std::pair{lines[1], 6}}) {
-    CHECK(json_value(line, "step") == step);
-    CHECK_THAT(line, Catch::Contains("\"held_out\": true") && Catch::Contains("\"cross_episodic\": true"));
-    CHECK(json_value(line, "nll") == Approx(metrics_val_loss(csv, step)).epsilon(1e-7));
-    CHECK(json_value(line, "valid_steps") > 0);
+    CHECK(line.at("step").get<int64_t>() == step);
+    CHECK(line.at("held_out").get<bool>());
+    CHECK(line.at("cross_episodic").get<bool>());
+    CHECK(line.at("nll").get<double>() == Approx(metrics_val_loss(csv, step)).epsilon(1e-7));
+    CHECK(line.at("valid_steps").get<int64_t>() > 0);
   }
   // Training moved the loss: the two checkpoints differ.
-  CHECK(json_value(lines[0], "nll") != json_value(lines[1], "nll"));
+  CHECK(lines[0].at("nll").get<double>() != lines[1].at("nll").get<double>());
 
   // Other data: all 12 episodes (no holdout) instead of the quarter held out, one checkpoint.
   std::ofstream(root + "/all.yaml") << "loader: {holdout: 0}\n";
@@ -94,8 +91,8 @@ TEST_CASE("cec checkpoint loss: held-out loss equals the trainer's val_loss, oth
   REQUIRE(other.code == 0);
   const auto other_lines = json_lines(other.output);
   REQUIRE(other_lines.size() == 1);
-  CHECK_THAT(other_lines[0], Catch::Contains("\"held_out\": false"));
-  CHECK(json_value(other_lines[0], "nll") != json_value(lines[1], "nll"));
+  CHECK_FALSE(other_lines[0].at("held_out").get<bool>());
+  CHECK(other_lines[0].at("nll").get<double>() != lines[1].at("nll").get<double>());
 
   // Bad input names what is wrong.
   const auto no_run = cec::test::cec_cli("checkpoint loss " + root + "/missing");
