@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <set>
 #include <string>
 #include <type_traits>
@@ -36,6 +37,13 @@ struct is_vector : std::false_type {};
 template <class T, class A>
 struct is_vector<std::vector<T, A>> : std::true_type {};
 
+// std::optional<T>: a key that may be left out (or null) to mean "not set": the field's own
+// default rule decides (written back as null).
+template <class T>
+struct is_optional : std::false_type {};
+template <class T>
+struct is_optional<std::optional<T>> : std::true_type {};
+
 template <class T>
 std::string type_name() {
   if constexpr (std::is_same_v<T, bool>) return "a boolean (true/false)";
@@ -44,6 +52,7 @@ std::string type_name() {
   else if constexpr (std::is_same_v<T, std::string>) return "a string";
   else if constexpr (std::is_enum_v<T>) return "one of: " + core::enum_choices<T>();
   else if constexpr (is_vector<T>::value) return "a list of " + type_name<typename T::value_type>();
+  else if constexpr (is_optional<T>::value) return type_name<typename T::value_type>() + " or left out";
   else return "a mapping";
 }
 
@@ -133,6 +142,10 @@ void from_yaml(const YAML::Node& node, T& out, const std::string& path, const st
                    "'" + key + "'");
       }
     }
+  } else if constexpr (is_optional<T>::value) {
+    typename T::value_type value{};
+    from_yaml(node, value, path, source);
+    out = value;
   } else if constexpr (is_vector<T>::value) {
     if (!node.IsSequence()) fail_input(source, "config key '" + path + "'", type_name<T>(), describe_node(node));
     out.clear();
@@ -162,6 +175,8 @@ YAML::Node to_yaml(const T& value) {
     YAML::Node n(YAML::NodeType::Sequence);
     for (const auto& item : value) n.push_back(to_yaml(item));
     return n;
+  } else if constexpr (is_optional<T>::value) {
+    return value ? to_yaml(*value) : YAML::Node(YAML::NodeType::Null);
   } else if constexpr (std::is_enum_v<T>) {
     return YAML::Node(std::string(core::enum_name(value)));
   } else {

@@ -3,6 +3,7 @@
 // folder's outputs (episodes.csv, summary.json, the printed table row).
 #pragma once
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,11 +18,13 @@ struct EvalConfig {
   std::string name = "eval";  // output folder: <runs_dir>/<name>/
   std::string runs_dir = "runs";
   std::string policy = "cec";  // cec (a trained CEC/baseline run) | ppo (an RL oracle)
-  // cec only: wipe the memory at every episode start (baselines trained without cross-episodic
-  // attention); CEC keeps the memory for the whole run. A baseline run (DT, AT, BC-RNN, BCQ, CQL)
-  // refuses true (its own rules decide); a PPO policy resets its GRU at every episode start
-  // whatever this says (as it was trained).
-  bool reset_each_episode = false;
+  // Whether the policy's memory is wiped at every episode start of a run. Left out: the policy's
+  // own rule: a CEC run keeps its memory for the whole run, a PPO policy resets its GRU state at
+  // every episode start (as it was trained), a baseline run (DT, AT, BC-RNN, BCQ, CQL) follows
+  // its method's rule (docs/baselines.md). true / false: CEC and PPO do so (true for a CEC model
+  // trained without cross-episodic attention; false carries a PPO agent's GRU state across
+  // episodes); a baseline run refuses either (its rule is part of the method).
+  std::optional<bool> reset_each_episode;
   std::string label;  // method name in tables; empty = the checkpoint path
   // The table column this evaluation belongs to (`cec report`, docs/evaluation.md), for example
   // "Goal Maze (obstructed)"; empty = the task's display name (task_display_name).

@@ -5,8 +5,13 @@
 
 namespace cec::eval {
 
-PpoEvalPolicy::PpoEvalPolicy(rl::PpoPolicy policy, std::string name, bool greedy, uint64_t seed)
-    : policy_(std::move(policy)), name_(std::move(name)), greedy_(greedy), seed_(seed) {}
+PpoEvalPolicy::PpoEvalPolicy(rl::PpoPolicy policy, std::string name, bool greedy, uint64_t seed,
+                             bool reset_each_episode)
+    : policy_(std::move(policy)),
+      name_(std::move(name)),
+      greedy_(greedy),
+      seed_(seed),
+      reset_each_episode_(reset_each_episode) {}
 
 void PpoEvalPolicy::begin(int64_t runs, int64_t first_run) {
   h_rh_ = policy_.initial_state(runs);
@@ -22,7 +27,10 @@ torch::Tensor PpoEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs
     for (const auto& kv : obs_r) have += (have.empty() ? "" : ", ") + kv.first;
     fail_input(name_, "observation field", "'" + field + "' (the field the PPO agent was trained on)", have);
   }
-  rl::PolicyAct out = policy_.act(it->second, h_rh_, episode_start_r, greedy_, &rng_);
+  // begin() set the state of a run's start; without resets it runs on through episode starts.
+  const torch::Tensor first_r =
+      reset_each_episode_ ? episode_start_r : torch::zeros_like(episode_start_r, torch::kBool);
+  rl::PolicyAct out = policy_.act(it->second, h_rh_, first_r, greedy_, &rng_);
   h_rh_ = out.h_nh;
   return out.actions_n;
 }

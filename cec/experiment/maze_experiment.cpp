@@ -593,7 +593,7 @@ namespace {
 // What one evaluation row plays: which policy, how its memory is kept, which sequencing.
 struct Method {
   std::string key, label, kind, path;
-  bool reset_each_episode;
+  std::optional<bool> reset_each_episode;  // unset: the policy's own rule (PPO, DT, AT)
   std::string sequencing;
   std::vector<double> levels;
 };
@@ -613,9 +613,9 @@ Method method_of(const MazeExperimentConfig& qs, const std::map<std::string, std
   if (key == "td_fixed_wiped") return {key, label, "cec", dirs.at("cec_td"), true, "fixed", qs.train_levels};
   if (key == "lp_wiped") return {key, label, "cec", dirs.at("cec_lp"), true, "none", {}};
   if (key == "bc_expert") return {key, label, "cec", dirs.at("bc_expert"), true, "none", {}};
-  if (key == "rl_oracle") return {key, label, "ppo", qs.out + "/ppo_lp", false, "none", {}};
-  if (key == "curriculum_rl_oracle") return {key, label, "ppo", qs.out + "/ppo_td", false, "none", {}};
-  return {key, label, "cec", dirs.at(key), false, "none", {}};  // DT, AT
+  if (key == "rl_oracle") return {key, label, "ppo", qs.out + "/ppo_lp", std::nullopt, "none", {}};
+  if (key == "curriculum_rl_oracle") return {key, label, "ppo", qs.out + "/ppo_td", std::nullopt, "none", {}};
+  return {key, label, "cec", dirs.at(key), std::nullopt, "none", {}};  // DT, AT
 }
 
 // One evaluated row of one replicate: the result and its evaluation folder.

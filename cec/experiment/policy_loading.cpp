@@ -116,7 +116,7 @@ std::string resolve_policy_file(const std::string& kind, const std::string& path
 }
 
 std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, const std::string& path,
-                                                   bool reset_each_episode, const std::string& label,
+                                                   std::optional<bool> reset_each_episode, const std::string& label,
                                                    std::string* resolved_path, bool greedy, uint64_t seed,
                                                    bool gmm_mode) {
   if (kind == "cec") {
@@ -125,24 +125,27 @@ std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, cons
       (void)checkpoint;
       const fs::path config_path = run_dir / "config.yaml";
       if (fs::exists(config_path) && baselines::is_baseline_method(run_method(config_path.string()))) {
-        // A baseline's memory follows its own evaluation rules (docs/baselines.md); the CEC option
-        // would be dropped without a word.
+        // A baseline's memory follows its method's evaluation rule (docs/baselines.md); a value
+        // given here would be dropped without a word.
         if (reset_each_episode)
           fail_input(path, "reset_each_episode",
-                     "false for a baseline run (DT, AT, BC-RNN, BCQ and CQL keep their own evaluation rules)", "true");
+                     "left out for a baseline run (DT, AT, BC-RNN, BCQ and CQL keep their methods' own memory rules)",
+                     *reset_each_episode ? "true" : "false");
         return load_baseline_policy(path, baselines::EvalSettings{greedy, seed, label, gmm_mode}, resolved_path);
       }
     }
     std::string used;
     auto policy = load_cec_policy(path, &used);
     if (resolved_path) *resolved_path = used;
-    return std::make_unique<eval::CecEvalPolicy>(policy, reset_each_episode, label.empty() ? used : label, greedy,
+    return std::make_unique<eval::CecEvalPolicy>(policy, reset_each_episode.value_or(false),
+                                                  label.empty() ? used : label, greedy,
                                                   seed, gmm_mode);
   }
   if (kind == "ppo") {
     const std::string file = resolve_policy_file(kind, path);
     if (resolved_path) *resolved_path = file;
-    return std::make_unique<eval::PpoEvalPolicy>(rl::PpoPolicy::load(file), label.empty() ? file : label, greedy, seed);
+    return std::make_unique<eval::PpoEvalPolicy>(rl::PpoPolicy::load(file), label.empty() ? file : label, greedy, seed,
+                                                  reset_each_episode.value_or(true));
   }
   fail_input("eval config", "policy", "one of: cec, ppo", "'" + kind + "'");
 }

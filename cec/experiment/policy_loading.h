@@ -2,6 +2,7 @@
 // (its folder or one of its checkpoints, with the run's config.yaml) or a PPO policy file.
 #pragma once
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cec/baselines/algorithm.h"
@@ -34,9 +35,11 @@ std::unique_ptr<eval::EvalPolicy> load_baseline_policy(const std::string& run_or
 std::string resolve_policy_file(const std::string& kind, const std::string& path);
 
 // kind "cec" (run folder or checkpoint of CEC or of a baseline: config.yaml's method decides) or "ppo" (policy file, or a PPO run folder -> its final
-// policy). Errors name the path and the kind.
+// policy). Errors name the path and the kind. reset_each_episode as eval::EvalConfig's: unset = the
+// policy's own rule (CEC keeps its memory, PPO resets its GRU state, a baseline its method's rule);
+// a value is honoured by CEC and PPO and refused for a baseline run, naming the key.
 std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, const std::string& path,
-                                                   bool reset_each_episode, const std::string& label,
+                                                   std::optional<bool> reset_each_episode, const std::string& label,
                                                    std::string* resolved_path = nullptr, bool greedy = true,
                                                    uint64_t seed = 0, bool gmm_mode = false);
 

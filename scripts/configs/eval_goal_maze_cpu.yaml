@@ -8,7 +8,8 @@
 name: eval_goal_maze_cpu
 runs_dir: runs
 policy: cec
-reset_each_episode: false
+# reset_each_episode left out: each policy's own rule (a CEC run keeps its memory across a run's
+# episodes, a PPO agent resets its GRU state at each as trained, a baseline follows its method).
 label: ""
 greedy: true
 env: {task: goal_maze, observation: symbolic, horizon: 60, action_repeat: 3, difficulty: 4}

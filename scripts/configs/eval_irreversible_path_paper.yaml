@@ -6,7 +6,8 @@
 name: eval_irreversible_path_paper
 runs_dir: runs
 policy: cec
-reset_each_episode: false
+# reset_each_episode left out: each policy's own rule (a CEC run keeps its memory across a run's
+# episodes, a PPO agent resets its GRU state at each as trained, a baseline follows its method).
 label: ""
 greedy: true
 env: {task: irreversible_path, observation: rgb, difficulty: 0.9}

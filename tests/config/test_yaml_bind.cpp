@@ -115,3 +115,34 @@ TEST_CASE("enumerations are parsed by name where the config is read, the error l
   REQUIRE_THAT(text, Catch::Contains("encoder: symbolic") && Catch::Contains("head: gmm") && Catch::Contains("dtype: float32"));
   REQUIRE((policy(text).observations() == o.observations()));
 }
+
+namespace {
+struct WithOptional {
+  std::optional<bool> reset;
+  template <class V>
+  void fields(V& v) {
+    v("reset", reset);
+  }
+};
+WithOptional parse_optional(const std::string& yaml) {
+  WithOptional out;
+  cec::config::from_yaml(YAML::Load(yaml), out, "", "test.yaml");
+  return out;
+}
+}  // namespace
+
+TEST_CASE("an optional key: left out or null is unset, a value is set, written back as it was read") {
+  REQUIRE_FALSE(parse_optional("{}").reset.has_value());
+  REQUIRE_FALSE(parse_optional("reset: ~\n").reset.has_value());
+  REQUIRE(parse_optional("reset: false\n").reset == std::optional<bool>(false));
+  REQUIRE(parse_optional("reset: true\n").reset == std::optional<bool>(true));
+  REQUIRE_THROWS_WITH(parse_optional("reset: maybe\n"), Catch::Contains("test.yaml") && Catch::Contains("'reset'") &&
+                                                            Catch::Contains("a boolean (true/false)") &&
+                                                            Catch::Contains("maybe"));
+  for (const std::optional<bool> v : {std::optional<bool>{}, std::optional<bool>{false}, std::optional<bool>{true}}) {
+    WithOptional w;
+    w.reset = v;
+    const std::string text = cec::config::dump(cec::config::to_yaml(w));
+    REQUIRE(parse_optional(text).reset == v);
+  }
+}

@@ -9,6 +9,7 @@
 #include "cec/config/yaml_bind.h"
 #include "cec/core/error.h"
 #include "cec/experiment/policy_loading.h"
+#include "cec/rl/ppo_policy.h"
 #include "cec/train/checkpoint.h"
 #include "cec/train/train_run.h"
 #include "train/train_fixtures.h"
@@ -82,9 +83,12 @@ TEST_CASE("bad runs: missing paths, no checkpoints, no config, another method, a
   // config.yaml of a baseline method: a baseline run, not a CEC one.
   std::ofstream(result.run_dir + "/config.yaml") << "method: dt\n";
   CHECK(experiment::is_baseline_run(result.run_dir));
-  // reset_each_episode is CEC's: a baseline run refuses it instead of dropping it.
-  REQUIRE_THROWS_WITH(experiment::load_eval_policy("cec", result.run_dir, true, ""),
-                      Catch::Contains("reset_each_episode") && Catch::Contains("baseline"));
+  // A baseline run follows its method's memory rule: either value of reset_each_episode is refused
+  // instead of dropped.
+  for (const bool value : {true, false})
+    REQUIRE_THROWS_WITH(experiment::load_eval_policy("cec", result.run_dir, value, ""),
+                        Catch::Contains("reset_each_episode") && Catch::Contains("baseline") &&
+                            Catch::Contains(value ? "found true" : "found false"));
   REQUIRE_THROWS_WITH(experiment::load_cec_policy(result.run_dir),
                       Catch::Contains("a CEC run") && Catch::Contains("a run of dt"));
   CHECK_FALSE(experiment::is_baseline_run(root + "/absent"));
@@ -92,4 +96,56 @@ TEST_CASE("bad runs: missing paths, no checkpoints, no config, another method, a
                       Catch::Contains("policy_final.pt"));
   REQUIRE_THROWS_WITH(experiment::load_eval_policy("oracle", root + "/empty", false, ""),
                       Catch::Contains("one of: cec, ppo") && Catch::Contains("'oracle'"));
+}
+
+TEST_CASE("reset_each_episode for a PPO policy: left out or true resets its GRU state at each episode, false carries it") {
+  torch::manual_seed(3);
+  rl::PolicyArch arch;
+  arch.field = "symbolic";
+  arch.obs_shape = {4, 5, 5};
+  arch.num_actions = 6;
+  arch.hidden = 16;
+  arch.symbolic.channels({8, 8}).out_dim(16).view("raw");
+  rl::PpoPolicy net(arch, rl::build_actor_critic(arch));
+  {
+    // Weights drawn plainly (the initialisation's small actor gain gives one action everywhere),
+    // so that the carried state moves the argmax.
+    torch::NoGradGuard no_grad;
+    for (auto& p : net.net()->parameters()) p.normal_(0, 0.5);
+  }
+  const std::string root = train_test::fresh_dir("policy_loading_ppo_reset");
+  const std::string file = root + "/policy.pt";
+  net.save(file);
+
+  const int64_t n = 32;
+  std::vector<torch::Tensor> obs;
+  for (int t = 0; t < 4; ++t) obs.push_back(torch::randint(0, 4, {n, 4, 5, 5}, torch::kUInt8));
+  // Episode starts at steps 0 and 3 of every run.
+  const auto start = torch::ones({n}, torch::kBool), go_on = torch::zeros({n}, torch::kBool);
+  const std::vector<torch::Tensor> first{start, go_on, go_on, start};
+
+  // The expected actions at step 3, computed with PpoPolicy::act directly.
+  auto expected = [&](bool reset) {
+    torch::Tensor h = net.initial_state(n), a;
+    for (int t = 0; t < 4; ++t) {
+      const auto out = net.act(obs[t], h, reset ? first[t] : (t == 0 ? start : go_on), true);
+      h = out.h_nh;
+      a = out.actions_n;
+    }
+    return a;
+  };
+  const auto with_reset = expected(true), carried = expected(false);
+  // The GRU state matters here (else the test could not tell the two apart).
+  REQUIRE_FALSE(torch::equal(with_reset, carried));
+
+  auto play = [&](std::optional<bool> reset) {
+    auto policy = experiment::load_eval_policy("ppo", file, reset, "oracle");
+    policy->begin(n, 0);
+    torch::Tensor a;
+    for (int t = 0; t < 4; ++t) a = policy->act({{"symbolic", obs[t]}}, first[t]);
+    return a;
+  };
+  CHECK(torch::equal(play(std::nullopt), with_reset));  // the policy's own rule, as trained
+  CHECK(torch::equal(play(true), with_reset));
+  CHECK(torch::equal(play(false), carried));
 }
