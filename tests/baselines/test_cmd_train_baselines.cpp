@@ -281,6 +281,15 @@ TEST_CASE("cec train method dt: trains, resumes exactly, and cec eval scores it 
   CHECK_THAT(ev.output, Catch::Contains("| DT | "));
   CHECK_THAT(ev.output, Catch::Contains(" | plain | "));
   CHECK_THAT(core::read_text(root + "/ev/summary.json"), Catch::Contains("\"paper_rule\": \"plain\""));
+  // DT's memory rule is the method's: reset_each_episode is refused, naming the run and the key.
+  for (const std::string value : {"true", "false"}) {
+    const auto reset = test::cec_cli("eval " + root + "/eval.yaml --checkpoint " + root + "/a name=ev_" + value +
+                                     " reset_each_episode=" + value);
+    CHECK(reset.code != 0);
+    CHECK_THAT(reset.output, Catch::Contains(root + "/a/checkpoints/step_00000006.pt: reset_each_episode: expected left out "
+                                                "for a baseline run") &&
+                                 Catch::Contains("found " + value));
+  }
 
   // Bad configs: an unknown method, actions outside the model's range, a CEC checkpoint loader
   // pointed at a baseline run.
