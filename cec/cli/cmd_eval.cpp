@@ -72,7 +72,7 @@ int run_eval(const std::vector<std::string>& argv) {
   auto evaluate = [&](const cec::eval::EvalConfig& c, const std::string& path, const std::string& dir) {
     auto run = [&] {
       auto policy = cec::experiment::load_eval_policy(c.policy, path, c.reset_each_episode, c.label, nullptr,
-                                                      c.greedy, c.eval.seed, c.gmm_eval == "mode");
+                                                      c.greedy, c.eval.seed, c.gmm_eval == cec::eval::GmmEval::kMode);
       return cec::eval::run_evaluation(c, *policy, path, dir);
     };
     // A video asked for and missing is made again (the summary alone would not make it). An
@@ -85,7 +85,7 @@ int run_eval(const std::vector<std::string>& argv) {
     return row;
   };
 
-  if (config.checkpoints == "newest") {
+  if (config.checkpoints == cec::eval::CheckpointChoice::kNewest) {
     const auto row = evaluate(config, cec::experiment::resolve_policy_file(config.policy, checkpoint), out_dir);
     if (lead) std::printf("%s", cec::eval::markdown_table({row}).c_str());
     return 0;

@@ -48,31 +48,28 @@ void write_tensorboard(const EvalResult& result, const std::string& source, cons
 }  // namespace
 
 void validate(const EvalConfig& c, const std::string& where) {
-  if (c.suite != "maze" && c.suite != "manip") fail_input(where, "suite", "one of: maze, manip", "'" + c.suite + "'");
-  if (c.gmm_eval != "low_noise" && c.gmm_eval != "mode")
-    fail_input(where, "gmm_eval", "one of: low_noise, mode", "'" + c.gmm_eval + "'");
-  if (c.checkpoints != "newest" && c.checkpoints != "all")
-    fail_input(where, "checkpoints", "one of: newest, all", "'" + c.checkpoints + "'");
-  if (c.checkpoints == "all" && c.policy != "cec")
-    fail_input(where, "checkpoints", "'newest' for policy " + c.policy + " (only CEC runs have checkpoints)", "'all'");
+  if (c.checkpoints == CheckpointChoice::kAll && c.policy != PolicyKind::kCec)
+    fail_input(where, "checkpoints",
+               std::string("'newest' for policy ") + core::enum_name(c.policy) + " (only CEC runs have checkpoints)",
+               "'all'");
   if (c.video_size < 16 || c.video_size > 2048)
     fail_input(where, "video_size", "16..2048 pixels", std::to_string(c.video_size));
   if (c.video_episodes < 1) fail_input(where, "video_episodes", ">= 1", std::to_string(c.video_episodes));
   if (!(c.video_fps > 0)) fail_input(where, "video_fps", "> 0", std::to_string(c.video_fps));
-  if (c.suite == "manip" && c.eval.sequencing.mode != "none")
+  if (c.suite == Suite::kManip && c.eval.sequencing.mode != SequencingMode::kNone)
     fail_input(where, "eval.sequencing.mode", "none (Lift and Can have no difficulty levels)",
-               "'" + c.eval.sequencing.mode + "'");
+               std::string("'") + core::enum_name(c.eval.sequencing.mode) + "'");
   c.eval.validate(where);
-  if (c.eval.prompt_episodes > 0 && (c.suite != "maze" || c.prompt_teacher != "explorer"))
+  if (c.eval.prompt_episodes > 0 && (c.suite != Suite::kMaze || c.prompt_teacher != "explorer"))
     fail_input(where, "prompt_teacher",
                "explorer with eval.prompt_episodes > 0 (the maze suite's exploring demonstrator)",
-               "'" + c.prompt_teacher + "' (suite " + c.suite + ")");
+               "'" + c.prompt_teacher + "' (suite " + core::enum_name(c.suite) + ")");
   if (c.eval.prompt_episodes == 0 && !c.prompt_teacher.empty())
     fail_input(where, "prompt_teacher", "empty without eval.prompt_episodes", "'" + c.prompt_teacher + "'");
 }
 
 std::unique_ptr<envs::Env> make_eval_env(const EvalConfig& config, const std::string& where) {
-  if (config.suite == "manip")
+  if (config.suite == Suite::kManip)
     return std::make_unique<envs::manip::ManipTaskEnv>(config.manip.env_options(where));
   return envs::maze::make_env(config.env, where);
 }
@@ -94,7 +91,7 @@ MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const 
   double test_difficulty = config.eval.sequencing.test_difficulty;
   if (test_difficulty < 0) {
     const auto* maze = envs::maze::find_maze_env(*probe);
-    test_difficulty = config.suite == "manip" ? 0.0 : (maze ? maze->difficulty() : config.env.difficulty);
+    test_difficulty = config.suite == Suite::kManip ? 0.0 : (maze ? maze->difficulty() : config.env.difficulty);
   }
   probe.reset();
   auto make = [&](int) { return make_eval_env(config, where); };
@@ -164,10 +161,10 @@ MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const 
 
   if (lead) write_episode_csv(result, out_dir + "/episodes.csv");
   // robomimic's protocol scores every policy on Lift and Can by plain success.
-  const bool window = config.suite != "manip" && policy.scored_by_window();
+  const bool window = config.suite != Suite::kManip && policy.scored_by_window();
   MethodResult row{config.label.empty() ? source : config.label, result.score, config.eval.runs, source, result.plain,
                    window};
-  const std::string task = config.suite == "manip" ? config.manip.task : config.env.task;
+  const std::string task = config.suite == Suite::kManip ? config.manip.task : config.env.task;
   std::string scores = "[", plain = "[";
   for (size_t i = 0; i < result.run_scores.size(); ++i) {
     scores += (i ? ", " : "") + core::json_number(result.run_scores[i]);
@@ -177,11 +174,11 @@ MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const 
   core::JsonLine summary;
   summary.add("method", row.method)
       .add("source", source)
-      .add("suite", config.suite)
+      .add("suite", core::enum_name(config.suite))
       .add("task", task)
       .add("setting", config.setting.empty() ? task_display_name(task) : config.setting)
       .add("test_difficulty", test_difficulty)
-      .add("sequencing", config.eval.sequencing.mode)
+      .add("sequencing", core::enum_name(config.eval.sequencing.mode))
       .add("runs", config.eval.runs)
       .add("test_episodes", config.eval.sequencing.test_episodes)
       .add("success_mean", result.score.mean)

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cec/eval/eval_modes.h"
 #include "cec/eval/evaluator.h"
 #include "cec/eval/report.h"
 #include "envs/manip/manip_task_env.h"
@@ -17,7 +18,7 @@ namespace cec::eval {
 struct EvalConfig {
   std::string name = "eval";  // output folder: <runs_dir>/<name>/
   std::string runs_dir = "runs";
-  std::string policy = "cec";  // cec (a trained CEC/baseline run) | ppo (an RL oracle)
+  PolicyKind policy = PolicyKind::kCec;  // cec (a trained CEC/baseline run) | ppo (an RL oracle)
   // Whether the policy's memory is wiped at every episode start of a run. Left out: the policy's
   // own rule: a CEC run keeps its memory for the whole run, a PPO policy resets its GRU state at
   // every episode start (as it was trained), a baseline run (DT, AT, BC-RNN, BCQ, CQL) follows
@@ -39,17 +40,17 @@ struct EvalConfig {
   // GMM policies with greedy: "low_noise" (robomimic's evaluation: a mode drawn from the mixture,
   // its mean plus 1e-4 noise; used by every table) or "mode" (the most likely mode's mean, as the
   // exported policy and cec-run-policy act).
-  std::string gmm_eval = "low_noise";
+  GmmEval gmm_eval = GmmEval::kLowNoise;
   // "maze": the maze task of `env`; "manip": Lift or Can from `manip` (no difficulty levels: the
   // sequencing must be "none"; robomimic's protocol is runs x test_episodes, plain success).
-  std::string suite = "maze";
+  Suite suite = Suite::kMaze;
   envs::maze::MazeEnvOptions env;
   envs::manip::ManipTaskOptions manip;
   EvaluatorOptions eval;
   // cec only. "newest": the run folder's newest checkpoint; "all": every checkpoint of the run
   // folder is evaluated (into <name>/step_<N>/) and the best by plain success is the result
   // (robomimic's "maximum over training checkpoints").
-  std::string checkpoints = "newest";
+  CheckpointChoice checkpoints = CheckpointChoice::kNewest;
   // A video of run 0's first `video_episodes` episodes (.mp4 or .avi; empty = none), frames of
   // video_size pixels high (maze: map beside the first-person view; manip: the agentview camera).
   std::string video;

@@ -5,11 +5,13 @@
 #include <string>
 #include <vector>
 
+#include "cec/eval/eval_modes.h"
+
 namespace cec::eval {
 
 struct SequencingOptions {
   // none: every episode at the test level; fixed; auto.
-  std::string mode = "none";
+  SequencingMode mode = SequencingMode::kNone;
   // Lower levels climbed before the test level, easiest first (for example 5, 10, 15 rooms).
   std::vector<double> levels;
   double test_difficulty = -1.0;  // < 0: the task's test value
@@ -28,7 +30,7 @@ struct SequencingOptions {
     v("auto_successes", auto_successes);
     v("auto_cap", auto_cap);
   }
-  // Throws cec::InputError naming the key for an unknown mode or a non-positive count.
+  // Throws cec::InputError naming the key for a non-positive count.
   void validate(const std::string& where) const;
 };
 

@@ -499,8 +499,8 @@ ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& 
     for (double d : v.levels)
       if (std::find(qs.train_levels.begin(), qs.train_levels.end(), d) == qs.train_levels.end())
         fail_input(where, at + ".levels", "a subset of train_levels", format_level(d));
-    if (v.sequencing != "fixed" && v.sequencing != "auto")
-      fail_input(where, at + ".sequencing", "fixed or auto", "'" + v.sequencing + "'");
+    if (v.sequencing == eval::SequencingMode::kNone)
+      fail_input(where, at + ".sequencing", "fixed or auto", "'none'");
   }
   for (size_t i = 0; i < qs.generalisation.size(); ++i)
     if (qs.generalisation[i].setting.empty())
@@ -592,30 +592,35 @@ namespace {
 
 // What one evaluation row plays: which policy, how its memory is kept, which sequencing.
 struct Method {
-  std::string key, label, kind, path;
+  std::string key, label;
+  eval::PolicyKind kind;
+  std::string path;
   std::optional<bool> reset_each_episode;  // unset: the policy's own rule (PPO, DT, AT)
-  std::string sequencing;
+  eval::SequencingMode sequencing;
   std::vector<double> levels;
 };
 
 Method method_of(const MazeExperimentConfig& qs, const std::map<std::string, std::string>& dirs,
                  const std::string& key) {
   const std::string label = label_of(key);
-  if (key == "td_auto") return {key, label, "cec", dirs.at("cec_td"), false, "auto", qs.train_levels};
-  if (key == "td_fixed") return {key, label, "cec", dirs.at("cec_td"), false, "fixed", qs.train_levels};
-  if (key == "lp") return {key, label, "cec", dirs.at("cec_lp"), false, "none", {}};
+  using eval::SequencingMode;
+  constexpr auto Cec = eval::PolicyKind::kCec, Ppo = eval::PolicyKind::kPpo;
+  constexpr auto None = SequencingMode::kNone, Fixed = SequencingMode::kFixed, Auto = SequencingMode::kAuto;
+  if (key == "td_auto") return {key, label, Cec, dirs.at("cec_td"), false, Auto, qs.train_levels};
+  if (key == "td_fixed") return {key, label, Cec, dirs.at("cec_td"), false, Fixed, qs.train_levels};
+  if (key == "lp") return {key, label, Cec, dirs.at("cec_lp"), false, None, {}};
   if (key == "td_no_cross")
-    return {key, label, "cec", dirs.at("cec_td_no_cross_episodic"), true, "fixed", qs.train_levels};
+    return {key, label, Cec, dirs.at("cec_td_no_cross_episodic"), true, Fixed, qs.train_levels};
   if (key == "td_no_cross_kept")
-    return {key, label, "cec", dirs.at("cec_td_no_cross_episodic"), false, "fixed", qs.train_levels};
-  if (key == "lp_no_cross") return {key, label, "cec", dirs.at("cec_lp_no_cross_episodic"), true, "none", {}};
-  if (key == "lp_no_cross_kept") return {key, label, "cec", dirs.at("cec_lp_no_cross_episodic"), false, "none", {}};
-  if (key == "td_fixed_wiped") return {key, label, "cec", dirs.at("cec_td"), true, "fixed", qs.train_levels};
-  if (key == "lp_wiped") return {key, label, "cec", dirs.at("cec_lp"), true, "none", {}};
-  if (key == "bc_expert") return {key, label, "cec", dirs.at("bc_expert"), true, "none", {}};
-  if (key == "rl_oracle") return {key, label, "ppo", qs.out + "/ppo_lp", std::nullopt, "none", {}};
-  if (key == "curriculum_rl_oracle") return {key, label, "ppo", qs.out + "/ppo_td", std::nullopt, "none", {}};
-  return {key, label, "cec", dirs.at(key), std::nullopt, "none", {}};  // DT, AT
+    return {key, label, Cec, dirs.at("cec_td_no_cross_episodic"), false, Fixed, qs.train_levels};
+  if (key == "lp_no_cross") return {key, label, Cec, dirs.at("cec_lp_no_cross_episodic"), true, None, {}};
+  if (key == "lp_no_cross_kept") return {key, label, Cec, dirs.at("cec_lp_no_cross_episodic"), false, None, {}};
+  if (key == "td_fixed_wiped") return {key, label, Cec, dirs.at("cec_td"), true, Fixed, qs.train_levels};
+  if (key == "lp_wiped") return {key, label, Cec, dirs.at("cec_lp"), true, None, {}};
+  if (key == "bc_expert") return {key, label, Cec, dirs.at("bc_expert"), true, None, {}};
+  if (key == "rl_oracle") return {key, label, Ppo, qs.out + "/ppo_lp", std::nullopt, None, {}};
+  if (key == "curriculum_rl_oracle") return {key, label, Ppo, qs.out + "/ppo_td", std::nullopt, None, {}};
+  return {key, label, Cec, dirs.at(key), std::nullopt, None, {}};  // DT, AT
 }
 
 // One evaluated row of one replicate: the result and its evaluation folder.
@@ -640,7 +645,7 @@ Evaluated evaluate(const Replicate& rep, const Method& m, const std::string& eva
   ec.eval = qs.eval;
   if (qs.eval.prompt_episodes > 0) ec.prompt_teacher = "explorer";  // lp_source explorer only (checked)
   ec.eval.sequencing.mode = m.sequencing;
-  ec.eval.sequencing.levels = m.sequencing == "none" ? std::vector<double>{} : m.levels;
+  ec.eval.sequencing.levels = m.sequencing == eval::SequencingMode::kNone ? std::vector<double>{} : m.levels;
   ec.eval.sequencing.test_difficulty = test_difficulty;
   // Evaluations resume like the other stages (evaluation_reuse.h, docs/quickstart.md).
   const std::string dir = qs.out + "/" + ec.name;
@@ -973,9 +978,9 @@ void run_maze_experiment(const ExperimentPlan& plan) {
       std::vector<Evaluated> rows;
       for (size_t i = 0; i < qs.td_variants.size(); ++i) {
         const TdVariant& v = qs.td_variants[i];
-        const Method m{"variant", v.row, "cec", dirs[r].at(reps[r].variant_runs[i]), false, v.sequencing,
+        const Method m{"variant", v.row, eval::PolicyKind::kCec, dirs[r].at(reps[r].variant_runs[i]), false, v.sequencing,
                        v.levels.empty() ? qs.train_levels : v.levels};
-        rows.push_back(evaluate(reps[r], m, "eval_" + reps[r].variant_runs[i] + "_" + v.sequencing, qs.env,
+        rows.push_back(evaluate(reps[r], m, "eval_" + reps[r].variant_runs[i] + "_" + core::enum_name(v.sequencing), qs.env,
                                 qs.test_difficulty, qs.setting));
       }
       t.per_seed.push_back(rows);

@@ -74,7 +74,7 @@ struct TdVariant {
   std::vector<double> levels;       // a subset of train_levels; empty: all of them
   int64_t episodes_per_level = 0;   // 0: td_episodes_per_level (keep the total: scale it up)
   int64_t context_len = 0;          // 0: the policy's; memory_size follows at twice the context
-  std::string sequencing = "fixed";
+  eval::SequencingMode sequencing = eval::SequencingMode::kFixed;
 
   template <class V>
   void fields(V& v) {

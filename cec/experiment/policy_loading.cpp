@@ -105,21 +105,18 @@ models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::str
   return policy;
 }
 
-std::string resolve_policy_file(const std::string& kind, const std::string& path) {
-  if (kind == "cec") return run_and_checkpoint(path, "a run folder or checkpoint file").second;
-  if (kind == "ppo") {
-    const std::string file = fs::is_directory(path) ? (fs::path(path) / "policy_final.pt").string() : path;
-    if (!fs::exists(file)) fail_input(path, "policy", "a PPO policy file or run folder with policy_final.pt", "none");
-    return file;
-  }
-  fail_input("eval config", "policy", "one of: cec, ppo", "'" + kind + "'");
+std::string resolve_policy_file(eval::PolicyKind kind, const std::string& path) {
+  if (kind == eval::PolicyKind::kCec) return run_and_checkpoint(path, "a run folder or checkpoint file").second;
+  const std::string file = fs::is_directory(path) ? (fs::path(path) / "policy_final.pt").string() : path;
+  if (!fs::exists(file)) fail_input(path, "policy", "a PPO policy file or run folder with policy_final.pt", "none");
+  return file;
 }
 
-std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, const std::string& path,
+std::unique_ptr<eval::EvalPolicy> load_eval_policy(eval::PolicyKind kind, const std::string& path,
                                                    std::optional<bool> reset_each_episode, const std::string& label,
                                                    std::string* resolved_path, bool greedy, uint64_t seed,
                                                    bool gmm_mode) {
-  if (kind == "cec") {
+  if (kind == eval::PolicyKind::kCec) {
     if (fs::exists(path)) {
       const auto [run_dir, checkpoint] = run_and_checkpoint(path, "a run folder or checkpoint file");
       (void)checkpoint;
@@ -141,13 +138,10 @@ std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, cons
                                                   label.empty() ? used : label, greedy,
                                                   seed, gmm_mode);
   }
-  if (kind == "ppo") {
-    const std::string file = resolve_policy_file(kind, path);
-    if (resolved_path) *resolved_path = file;
-    return std::make_unique<eval::PpoEvalPolicy>(rl::PpoPolicy::load(file), label.empty() ? file : label, greedy, seed,
-                                                  reset_each_episode.value_or(true));
-  }
-  fail_input("eval config", "policy", "one of: cec, ppo", "'" + kind + "'");
+  const std::string file = resolve_policy_file(kind, path);
+  if (resolved_path) *resolved_path = file;
+  return std::make_unique<eval::PpoEvalPolicy>(rl::PpoPolicy::load(file), label.empty() ? file : label, greedy, seed,
+                                                reset_each_episode.value_or(true));
 }
 
 }  // namespace cec::experiment

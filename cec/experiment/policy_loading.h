@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cec/baselines/algorithm.h"
+#include "cec/eval/eval_modes.h"
 #include "cec/eval/eval_policy.h"
 #include "models/cec_policy.h"
 
@@ -32,13 +33,13 @@ std::unique_ptr<eval::EvalPolicy> load_baseline_policy(const std::string& run_or
 // The file load_eval_policy(kind, path) reads: a CEC or baseline run folder's newest checkpoint,
 // a checkpoint file itself, a PPO run folder's policy_final.pt or a policy file. Reads no weights;
 // the same input errors as loading.
-std::string resolve_policy_file(const std::string& kind, const std::string& path);
+std::string resolve_policy_file(eval::PolicyKind kind, const std::string& path);
 
 // kind "cec" (run folder or checkpoint of CEC or of a baseline: config.yaml's method decides) or "ppo" (policy file, or a PPO run folder -> its final
 // policy). Errors name the path and the kind. reset_each_episode as eval::EvalConfig's: unset = the
 // policy's own rule (CEC keeps its memory, PPO resets its GRU state, a baseline its method's rule);
 // a value is honoured by CEC and PPO and refused for a baseline run, naming the key.
-std::unique_ptr<eval::EvalPolicy> load_eval_policy(const std::string& kind, const std::string& path,
+std::unique_ptr<eval::EvalPolicy> load_eval_policy(eval::PolicyKind kind, const std::string& path,
                                                    std::optional<bool> reset_each_episode, const std::string& label,
                                                    std::string* resolved_path = nullptr, bool greedy = true,
                                                    uint64_t seed = 0, bool gmm_mode = false);

@@ -174,7 +174,7 @@ TEST_CASE("auto sequencing in the evaluator scores only test-level episodes, eac
   // state leaks between runs). The policy is told the outcome in the run's slot.
   auto make = [&](int run) { return std::make_unique<FeedbackEnv>(2, &policy, run % 2); };
   auto o = options(4, 2, 1);
-  o.sequencing.mode = "auto";
+  o.sequencing.mode = eval::SequencingMode::kAuto;
   o.sequencing.levels = {0.1, 0.5};
   o.sequencing.auto_successes = 2;
   o.sequencing.test_episodes = 8;

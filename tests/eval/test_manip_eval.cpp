@@ -114,7 +114,7 @@ TEST_CASE("manip evaluation: cec eval's video of run 0 has one frame per state o
   std::filesystem::remove_all(dir);
   eval::EvalConfig c;
   c.name = "idle";
-  c.suite = "manip";
+  c.suite = eval::Suite::kManip;
   c.manip.horizon = 6;
   c.eval = protocol(2, 2, 3);
   c.video = dir + "/run0.avi";
@@ -133,7 +133,7 @@ TEST_CASE("manip evaluation: cec eval's video of run 0 has one frame per state o
   c.video = dir + "/run0.gif";
   CHECK_THROWS_AS(eval::run_evaluation(c, up, "constant", dir), cec::InputError);
   c.video = "";
-  c.eval.sequencing.mode = "fixed";
+  c.eval.sequencing.mode = eval::SequencingMode::kFixed;
   CHECK_THROWS_AS(eval::run_evaluation(c, up, "constant", dir), cec::InputError);  // no levels on Lift
 }
 
@@ -170,7 +170,7 @@ TEST_CASE("manip evaluation: summary.json has the setting and the paper's rule i
   std::filesystem::remove_all(dir);
   eval::EvalConfig c;
   c.name = "rule";
-  c.suite = "manip";
+  c.suite = eval::Suite::kManip;
   c.manip.horizon = 3;
   c.eval = protocol(1, 1, 1);
   c.label = "Ours";

@@ -1,6 +1,7 @@
 // Fixed and auto sequencing: promotion rules, the cap, and only test-level episodes counted.
 #include <catch2/catch.hpp>
 
+#include "cec/config/yaml_bind.h"
 #include "cec/core/error.h"
 #include "cec/eval/sequencing.h"
 
@@ -9,7 +10,7 @@ using namespace cec::eval;
 namespace {
 SequencingOptions opts(const std::string& mode) {
   SequencingOptions o;
-  o.mode = mode;
+  o.mode = *cec::core::enum_from_name<SequencingMode>(mode);
   o.levels = {5, 10, 15};
   o.test_episodes = 4;
   o.fixed_episodes = 2;
@@ -67,6 +68,14 @@ TEST_CASE("mode none plays only the test level") {
 }
 
 TEST_CASE("bad sequencing options are named") {
-  auto o = opts("sometimes");
-  REQUIRE_THROWS_WITH(o.validate("eval.yaml"), Catch::Contains("sequencing.mode") && Catch::Contains("sometimes"));
+  // An unknown mode is refused where the config is read, with the accepted names.
+  SequencingOptions read;
+  REQUIRE_THROWS_WITH(cec::config::from_yaml(YAML::Load("mode: sometimes\n"), read, "eval.sequencing", "eval.yaml"),
+                      Catch::Contains("eval.yaml") && Catch::Contains("eval.sequencing.mode") &&
+                          Catch::Contains("one of: none, fixed, auto") && Catch::Contains("sometimes"));
+  cec::config::from_yaml(YAML::Load("mode: auto\n"), read, "eval.sequencing", "eval.yaml");
+  REQUIRE(read.mode == SequencingMode::kAuto);
+  auto o = opts("fixed");
+  o.fixed_episodes = 0;
+  REQUIRE_THROWS_WITH(o.validate("eval.yaml"), Catch::Contains("sequencing.fixed_episodes") && Catch::Contains("0"));
 }

@@ -202,9 +202,10 @@ TEST_CASE("task-difficulty variants: the main model itself, or one more run on a
                       Catch::Contains("td_variants[1].levels") && Catch::Contains("a subset of train_levels") &&
                           Catch::Contains("5"));
   auto bad_sequencing = c;
-  bad_sequencing.td_variants[0].sequencing = "sometimes";
+  bad_sequencing.td_variants[0].sequencing = eval::SequencingMode::kNone;
   REQUIRE_THROWS_WITH(plan_maze_experiment(bad_sequencing, "exp.yaml"),
-                      Catch::Contains("td_variants[0].sequencing") && Catch::Contains("fixed or auto"));
+                      Catch::Contains("td_variants[0].sequencing") && Catch::Contains("fixed or auto") &&
+                          Catch::Contains("'none'"));
   auto no_row = c;
   no_row.td_variants[2].row.clear();
   REQUIRE_THROWS_WITH(plan_maze_experiment(no_row, "exp.yaml"), Catch::Contains("td_variants[2].row"));

@@ -8,6 +8,7 @@
 
 #include "cec/config/yaml_bind.h"
 #include "cec/core/error.h"
+#include "cec/eval/eval_run.h"
 #include "cec/experiment/policy_loading.h"
 #include "cec/rl/ppo_policy.h"
 #include "cec/train/checkpoint.h"
@@ -57,11 +58,11 @@ TEST_CASE("a CEC run folder loads its newest checkpoint, the checkpoint file loa
   CHECK_FALSE(experiment::is_baseline_run(result.run_dir));
 
   std::string resolved;
-  auto policy = experiment::load_eval_policy("cec", result.run_dir, false, "", &resolved);
+  auto policy = experiment::load_eval_policy(eval::PolicyKind::kCec, result.run_dir, false, "", &resolved);
   CHECK(resolved == newest);
   CHECK(policy->name() == newest);  // no label: the checkpoint
   CHECK(policy->scored_by_window());
-  CHECK(experiment::load_eval_policy("cec", result.run_dir, false, "Ours")->name() == "Ours");
+  CHECK(experiment::load_eval_policy(eval::PolicyKind::kCec, result.run_dir, false, "Ours")->name() == "Ours");
 
   // The same folder read as a baseline's run is refused by config.yaml's method.
   REQUIRE_THROWS_WITH(experiment::load_baseline_algorithm(result.run_dir),
@@ -86,16 +87,19 @@ TEST_CASE("bad runs: missing paths, no checkpoints, no config, another method, a
   // A baseline run follows its method's memory rule: either value of reset_each_episode is refused
   // instead of dropped.
   for (const bool value : {true, false})
-    REQUIRE_THROWS_WITH(experiment::load_eval_policy("cec", result.run_dir, value, ""),
+    REQUIRE_THROWS_WITH(experiment::load_eval_policy(eval::PolicyKind::kCec, result.run_dir, value, ""),
                         Catch::Contains("reset_each_episode") && Catch::Contains("baseline") &&
                             Catch::Contains(value ? "found true" : "found false"));
   REQUIRE_THROWS_WITH(experiment::load_cec_policy(result.run_dir),
                       Catch::Contains("a CEC run") && Catch::Contains("a run of dt"));
   CHECK_FALSE(experiment::is_baseline_run(root + "/absent"));
-  REQUIRE_THROWS_WITH(experiment::load_eval_policy("ppo", root + "/empty", false, ""),
+  REQUIRE_THROWS_WITH(experiment::load_eval_policy(eval::PolicyKind::kPpo, root + "/empty", false, ""),
                       Catch::Contains("policy_final.pt"));
-  REQUIRE_THROWS_WITH(experiment::load_eval_policy("oracle", root + "/empty", false, ""),
-                      Catch::Contains("one of: cec, ppo") && Catch::Contains("'oracle'"));
+  // An unknown policy kind is refused where the eval config is read.
+  eval::EvalConfig read;
+  REQUIRE_THROWS_WITH(config::from_yaml(YAML::Load("policy: oracle\n"), read, "", "eval.yaml"),
+                      Catch::Contains("eval.yaml") && Catch::Contains("'policy'") &&
+                          Catch::Contains("one of: cec, ppo") && Catch::Contains("oracle"));
 }
 
 TEST_CASE("reset_each_episode for a PPO policy: left out or true resets its GRU state at each episode, false carries it") {
@@ -139,7 +143,7 @@ TEST_CASE("reset_each_episode for a PPO policy: left out or true resets its GRU 
   REQUIRE_FALSE(torch::equal(with_reset, carried));
 
   auto play = [&](std::optional<bool> reset) {
-    auto policy = experiment::load_eval_policy("ppo", file, reset, "oracle");
+    auto policy = experiment::load_eval_policy(eval::PolicyKind::kPpo, file, reset, "oracle");
     policy->begin(n, 0);
     torch::Tensor a;
     for (int t = 0; t < 4; ++t) a = policy->act({{"symbolic", obs[t]}}, first[t]);
