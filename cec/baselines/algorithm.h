@@ -18,8 +18,8 @@ namespace cec::baselines {
 
 // How the evaluator's policy acts. greedy: the method's evaluation action (DT/AT argmax, BC-RNN
 // low-noise GMM, BCQ best of N proposals, CQL tanh(mean)); false: a full sample where the method
-// has one. Per-run randomness comes from core::Rng(mix_seed(mix_seed(seed, 0x5a3e), run)) for the
-// evaluation's global run index, so a run's actions do not depend on the batching of runs.
+// has one. Per-run randomness comes from eval::run_rngs (the evaluation's one rule, shared with
+// CEC), so a run's actions do not depend on the batching of runs.
 struct EvalSettings {
   bool greedy = true;
   uint64_t seed = 0;
@@ -61,8 +61,5 @@ class Algorithm {
 // A generator for LibTorch's samplers (torch::randn(..., gen)) seeded from rng: the method's
 // randomness stays on the step's own generator, never on the process-wide one.
 at::Generator torch_generator(core::Rng& rng);
-
-// The per-run generators of EvalSettings: runs first_run .. first_run + runs - 1.
-std::vector<core::Rng> eval_run_rngs(uint64_t seed, int64_t runs, int64_t first_run);
 
 }  // namespace cec::baselines

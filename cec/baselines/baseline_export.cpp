@@ -91,7 +91,7 @@ double first_step_check(Algorithm& algorithm, torch::jit::Module& module) {
   const auto reward = torch::zeros({1}, torch::kFloat32);
   torch::Tensor noise;
   if (script.method == "bcq") {
-    auto rngs = eval_run_rngs(0, 1, 0);
+    auto rngs = eval::run_rngs(0, 1, 0);
     noise = robomimic::bcq_eval_latents(rngs, script.noise_shape[0], script.noise_shape[1]);
   }
   const auto native_action = native->act(obs, start);

@@ -19,9 +19,7 @@ void CecEvalPolicy::begin(int64_t runs, int64_t first_run) {
   // -1: "no previous action" at the start of a run, as at the start of a training sequence.
   prev_action_r_ = torch::full({runs}, -1, torch::kInt64);
   run_start_ = true;
-  rngs_.clear();
-  for (int64_t r = 0; r < runs; ++r)
-    rngs_.emplace_back(core::mix_seed(core::mix_seed(seed_, 0x5a3e), static_cast<uint64_t>(first_run + r)));
+  rngs_ = run_rngs(seed_, runs, first_run);
 }
 
 torch::Tensor CecEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs_r,

@@ -17,8 +17,8 @@ class CecEvalPolicy : public EvalPolicy {
   // data" and "w/o cross-episodic attention" are trained; CEC itself keeps it for the whole run.
   // greedy: argmax actions (the release's evaluation) or the GMM's low-noise evaluation (robomimic's
   // low_noise_eval: a mode drawn from the mixture, its mean plus 1e-4 noise); false: full samples.
-  // Every draw of run r comes from its own generator seeded with mix_seed(seed, r), so a run's
-  // actions do not depend on the batch it was evaluated in.
+  // Every draw of run r comes from its own generator (eval::run_rngs, the evaluation's one rule),
+  // so a run's actions do not depend on the batch it was evaluated in.
   // gmm_mode (GMM head, greedy): the mean of the most likely mode instead of the low-noise draw,
   // as the exported policy acts (so `cec eval` and `cec-run-policy` can be compared episode by
   // episode); the tables use the low-noise draw.

@@ -5,8 +5,18 @@
 
 #include <map>
 #include <string>
+#include <vector>
+
+#include "cec/core/rng.h"
 
 namespace cec::eval {
+
+// The evaluation's one rule for a policy's own random draws (GMM low-noise modes, sampled actions,
+// BCQ's proposals): run r of an evaluation with seed `seed` draws from
+// core::Rng(mix_seed(mix_seed(seed, 0x5a3e), r)), r the global run index, so a run's actions do
+// not depend on the batch it was evaluated in. Returns the generators of runs first_run ..
+// first_run + runs - 1. (The envs' episodes follow their own rule, EvaluatorOptions.)
+std::vector<core::Rng> run_rngs(uint64_t seed, int64_t runs, int64_t first_run);
 
 class EvalPolicy {
  public:

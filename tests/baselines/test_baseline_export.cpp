@@ -111,7 +111,7 @@ Compared side_by_side(Algorithm& alg, int64_t B, int64_t steps, double p_done, i
   auto native = alg.make_eval_policy(export_eval_settings(seed));
   core::Rng rng(seed);
   native->begin(B, 0);
-  auto noise_rngs = eval_run_rngs(seed, B, 0);
+  auto noise_rngs = eval::run_rngs(seed, B, 0);
   c10::IValue state = module.run_method("initial_state", B);
   auto start = torch::ones({B}, torch::kBool), first = torch::ones({B}, torch::kBool);
   auto reward = torch::zeros({B});
@@ -120,7 +120,7 @@ Compared side_by_side(Algorithm& alg, int64_t B, int64_t steps, double p_done, i
   for (int64_t t = 0; t < steps; ++t) {
     if (t == restart) {
       native->begin(B, 0);
-      noise_rngs = eval_run_rngs(seed, B, 0);
+      noise_rngs = eval::run_rngs(seed, B, 0);
       first.fill_(true);
       start.fill_(true);
     }

@@ -99,7 +99,7 @@ TEST_CASE("bcq acts with the proposal Q_1 scores highest, the latents drawn from
   REQUIRE(action.sizes() == torch::IntArrayRef({2, 1}));
 
   // Second path: run r's 20 proposals from its own generator, scored one by one.
-  auto rngs = eval_run_rngs(seed, 2, 5);
+  auto rngs = eval::run_rngs(seed, 2, 5);
   auto vae = algo.vae();
   vae->eval();
   torch::NoGradGuard no_grad;

@@ -257,7 +257,7 @@ DtEvalPolicy::DtEvalPolicy(RcModel model, double target_return, std::string mode
 
 void DtEvalPolicy::begin(int64_t runs, int64_t first_run) {
   runs_.assign(static_cast<size_t>(runs), Run{});
-  rngs_ = eval_run_rngs(settings_.seed, runs, first_run);
+  rngs_ = eval::run_rngs(settings_.seed, runs, first_run);
   last_logits_ = torch::Tensor();
 }
 

@@ -66,7 +66,7 @@ class BcRnnEvalPolicy : public eval::EvalPolicy {
     const auto& o = net_->options();
     state_ = {torch::zeros({o.rnn_layers, runs, o.rnn_hidden}), torch::zeros({o.rnn_layers, runs, o.rnn_hidden})};
     counter_.assign(static_cast<size_t>(runs), 0);
-    rngs_ = eval_run_rngs(settings_.seed, runs, first_run);
+    rngs_ = eval::run_rngs(settings_.seed, runs, first_run);
   }
 
   torch::Tensor act(const std::map<std::string, torch::Tensor>& obs_r, const torch::Tensor& episode_start_r) override {

@@ -73,7 +73,7 @@ class CqlEvalPolicy : public eval::EvalPolicy {
     actor_->eval();
   }
 
-  void begin(int64_t runs, int64_t first_run) override { rngs_ = eval_run_rngs(settings_.seed, runs, first_run); }
+  void begin(int64_t runs, int64_t first_run) override { rngs_ = eval::run_rngs(settings_.seed, runs, first_run); }
 
   torch::Tensor act(const std::map<std::string, torch::Tensor>& obs_r, const torch::Tensor&) override {
     torch::NoGradGuard no_grad;
