@@ -160,9 +160,7 @@ BaselineRunResult run_baseline_training(const BaselineConfig& config, bool resum
   BaselineRunResult result;
   result.run_dir = config.run_dir();
   const std::string ckpt_dir = (fs::path(result.run_dir) / "checkpoints").string();
-  if (!resume && !train::list_checkpoints(ckpt_dir).empty())
-    fail_input(where, "name", "a new run name, or --resume to continue the run",
-               "'" + config.name + "' whose folder " + result.run_dir + " already holds checkpoints");
+  train::require_new_run(result.run_dir, config.name, resume, where);
   const std::vector<Trajectory> data = load_training_data(config, where);
   spdlog::info("{}: {}", config.method, describe(data));
   core::ensure_dir(result.run_dir);

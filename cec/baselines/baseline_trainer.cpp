@@ -24,8 +24,7 @@ void validate(const BaselineTrainOptions& o, const std::string& where) {
   if (o.log_every <= 0) fail_input(where, "train.log_every", "a positive count", std::to_string(o.log_every));
   if (o.checkpoint_every <= 0)
     fail_input(where, "train.checkpoint_every", "a positive count", std::to_string(o.checkpoint_every));
-  if (o.keep_checkpoints < 0)
-    fail_input(where, "train.keep_checkpoints", "0 (keep all) or a positive count", std::to_string(o.keep_checkpoints));
+  train::check_keep_checkpoints(o.keep_checkpoints, where);
 }
 
 void save_baseline_checkpoint(const std::string& path, const Algorithm& algorithm, const BaselineCheckpoint& meta) {
@@ -99,10 +98,7 @@ void BaselineTrainer::save(const std::string& method) {
   core::ensure_dir(checkpoint_dir());
   BaselineCheckpoint meta{step_, elapsed_s(), method};
   save_baseline_checkpoint(train::checkpoint_path(checkpoint_dir(), step_), algorithm_, meta);
-  if (options_.keep_checkpoints > 0) {
-    auto all = train::list_checkpoints(checkpoint_dir());
-    for (size_t i = 0; i + options_.keep_checkpoints < all.size(); ++i) std::filesystem::remove(all[i].second);
-  }
+  train::prune_checkpoints(checkpoint_dir(), options_.keep_checkpoints);
 }
 
 void BaselineTrainer::run(const std::vector<Trajectory>& data,

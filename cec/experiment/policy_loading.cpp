@@ -117,19 +117,14 @@ std::unique_ptr<eval::EvalPolicy> load_eval_policy(eval::PolicyKind kind, const 
                                                    std::string* resolved_path, bool greedy, uint64_t seed,
                                                    bool gmm_mode) {
   if (kind == eval::PolicyKind::kCec) {
-    if (fs::exists(path)) {
-      const auto [run_dir, checkpoint] = run_and_checkpoint(path, "a run folder or checkpoint file");
-      (void)checkpoint;
-      const fs::path config_path = run_dir / "config.yaml";
-      if (fs::exists(config_path) && baselines::is_baseline_method(run_method(config_path.string()))) {
-        // A baseline's memory follows its method's evaluation rule (docs/baselines.md); a value
-        // given here would be dropped without a word.
-        if (reset_each_episode)
-          fail_input(path, "reset_each_episode",
-                     "left out for a baseline run (DT, AT, BC-RNN, BCQ and CQL keep their methods' own memory rules)",
-                     *reset_each_episode ? "true" : "false");
-        return load_baseline_policy(path, baselines::EvalSettings{greedy, seed, label, gmm_mode}, resolved_path);
-      }
+    if (is_baseline_run(path)) {
+      // A baseline's memory follows its method's evaluation rule (docs/baselines.md); a value
+      // given here would be dropped without a word.
+      if (reset_each_episode)
+        fail_input(path, "reset_each_episode",
+                   "left out for a baseline run (DT, AT, BC-RNN, BCQ and CQL keep their methods' own memory rules)",
+                   *reset_each_episode ? "true" : "false");
+      return load_baseline_policy(path, baselines::EvalSettings{greedy, seed, label, gmm_mode}, resolved_path);
     }
     std::string used;
     auto policy = load_cec_policy(path, &used);

@@ -121,6 +121,22 @@ std::vector<std::pair<int64_t, std::string>> list_checkpoints(const std::string&
   return out;
 }
 
+void check_keep_checkpoints(int64_t keep, const std::string& where) {
+  if (keep < 0) fail_input(where, "train.keep_checkpoints", "an integer >= 0 (0 = keep all)", std::to_string(keep));
+}
+
+void prune_checkpoints(const std::string& dir, int64_t keep) {
+  if (keep <= 0) return;
+  const auto all = list_checkpoints(dir);
+  for (size_t i = 0; i + static_cast<size_t>(keep) < all.size(); ++i) std::filesystem::remove(all[i].second);
+}
+
+void require_new_run(const std::string& run_dir, const std::string& name, bool resume, const std::string& where) {
+  if (!resume && !list_checkpoints((std::filesystem::path(run_dir) / "checkpoints").string()).empty())
+    fail_input(where, "name", "a new run name, or --resume to continue the run",
+               "'" + name + "' whose folder " + run_dir + " already holds checkpoints");
+}
+
 std::optional<std::string> latest_checkpoint(const std::string& dir) {
   const auto all = list_checkpoints(dir);
   if (all.empty()) return std::nullopt;

@@ -27,6 +27,15 @@ std::string checkpoint_path(const std::string& dir, int64_t step);
 std::vector<std::pair<int64_t, std::string>> list_checkpoints(const std::string& dir);
 std::optional<std::string> latest_checkpoint(const std::string& dir);
 
+// The run-folder rules every trainer (CEC and the baselines) follows, in one place:
+// `train.keep_checkpoints` is 0 (keep all) or a positive count (errors name `where` and the key);
+void check_keep_checkpoints(int64_t keep, const std::string& where);
+// after a checkpoint is written, all but the newest `keep` of `dir` are removed (0 keeps all);
+void prune_checkpoints(const std::string& dir, int64_t keep);
+// a run starts in a folder without checkpoints unless it resumes (errors name the run `name`,
+// its folder and --resume).
+void require_new_run(const std::string& run_dir, const std::string& name, bool resume, const std::string& where);
+
 // Atomic: a kill at any moment leaves either no file or the complete one.
 void save_checkpoint(const std::string& path, const torch::nn::Module& model, const torch::optim::Optimizer& optimizer,
                      const CheckpointMeta& meta);

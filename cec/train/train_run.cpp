@@ -45,9 +45,7 @@ RunResult run_training(const TrainConfig& config_in, bool resume, const std::str
   std::string problem;
   if (lead) {
     try {
-      if (!resume && !list_checkpoints(ckpt_dir).empty())
-        fail_input(where, "name", "a new run name, or --resume to continue the run",
-                   "'" + config.name + "' whose folder " + result.run_dir + " already holds checkpoints");
+      require_new_run(result.run_dir, config.name, resume, where);
       core::ensure_dir(result.run_dir);
       core::atomic_write_text((std::filesystem::path(result.run_dir) / "config.yaml").string(), resolved_yaml);
     } catch (const std::exception& e) {

@@ -185,10 +185,7 @@ void Trainer::save_checkpoint(const data::BatchSource& source) {
   meta.torch_rng_state = torch_rng_state();
   meta.elapsed_s = elapsed_s();
   train::save_checkpoint(checkpoint_path(checkpoint_dir(), step_), *policy_, *optimizer_, meta);
-  if (options_.keep_checkpoints > 0) {
-    auto all = list_checkpoints(checkpoint_dir());
-    for (size_t i = 0; i + options_.keep_checkpoints < all.size(); ++i) std::filesystem::remove(all[i].second);
-  }
+  prune_checkpoints(checkpoint_dir(), options_.keep_checkpoints);
 }
 
 void Trainer::set_validation(std::function<data::Batch(int64_t)> batch) { validation_ = std::move(batch); }

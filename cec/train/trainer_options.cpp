@@ -5,6 +5,7 @@
 
 #include "cec/core/device.h"
 #include "cec/core/error.h"
+#include "cec/train/checkpoint.h"
 
 namespace cec::train {
 
@@ -44,8 +45,7 @@ void validate(const TrainerOptions& o, const std::string& where) {
     fail_input(where, "train.validate_every", "an integer >= 0 (0 = never)", std::to_string(o.validate_every));
   if (o.validate_batches <= 0)
     fail_input(where, "train.validate_batches", "an integer > 0", std::to_string(o.validate_batches));
-  if (o.keep_checkpoints < 0)
-    fail_input(where, "train.keep_checkpoints", "an integer >= 0 (0 = keep all)", std::to_string(o.keep_checkpoints));
+  check_keep_checkpoints(o.keep_checkpoints, where);
   if (o.dist.check_every < 0)
     fail_input(where, "train.dist.check_every", "an integer >= 0 (0 = at start and resume only)",
                std::to_string(o.dist.check_every));

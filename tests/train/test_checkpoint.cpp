@@ -89,6 +89,34 @@ TEST_CASE("checkpoints are listed by step and temporaries are ignored") {
   REQUIRE_FALSE(latest_checkpoint(dir + "/missing").has_value());
 }
 
+TEST_CASE("the run-folder rules of every trainer: keep the newest N checkpoints, a new run needs an empty folder") {
+  const std::string run = cec::test::fresh_dir("test_tmp/train", "checkpoint_rules");
+  const std::string dir = run + "/checkpoints";
+  fs::create_directories(dir);
+  // No checkpoints yet: a new run may start; resuming is allowed either way.
+  require_new_run(run, "r", false, "test");
+  Net net(2);
+  torch::optim::AdamW opt(net->parameters());
+  for (int64_t s : {10, 20, 30, 40}) save_checkpoint(checkpoint_path(dir, s), *net, opt, CheckpointMeta{s, s});
+  std::ofstream(checkpoint_path(dir, 50) + ".tmp") << "half written";
+  REQUIRE_THROWS_WITH(require_new_run(run, "r", false, "test"),
+                      Catch::Contains("test") && Catch::Contains("name") && Catch::Contains("--resume") &&
+                          Catch::Contains("'r' whose folder " + run + " already holds checkpoints"));
+  require_new_run(run, "r", true, "test");
+  prune_checkpoints(dir, 0);  // 0 keeps all
+  REQUIRE(list_checkpoints(dir).size() == 4);
+  prune_checkpoints(dir, 2);
+  const auto kept = list_checkpoints(dir);
+  REQUIRE(kept.size() == 2);
+  CHECK(kept[0].first == 30);
+  CHECK(kept[1].first == 40);
+  CHECK(fs::exists(checkpoint_path(dir, 50) + ".tmp"));  // not a checkpoint: left alone
+  check_keep_checkpoints(0, "test");
+  REQUIRE_THROWS_WITH(check_keep_checkpoints(-1, "cfg.yaml"), Catch::Contains("cfg.yaml") &&
+                                                                  Catch::Contains("train.keep_checkpoints") &&
+                                                                  Catch::Contains("-1"));
+}
+
 TEST_CASE("loading a checkpoint into another architecture or from a non-checkpoint fails clearly") {
   const std::string dir = cec::test::fresh_dir("test_tmp/train", "checkpoint_errors");
   Net net(4);
