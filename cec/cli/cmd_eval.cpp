@@ -70,17 +70,11 @@ int run_eval(const std::vector<std::string>& argv) {
   // Not in a distributed job, whose ranks must all take part in the evaluation's collectives.
   const bool may_reuse = !group && !args.has("--fresh");
   auto evaluate = [&](const cec::eval::EvalConfig& c, const std::string& path, const std::string& dir) {
-    auto run = [&] {
-      auto policy = cec::experiment::load_eval_policy(c.policy, path, c.reset_each_episode, c.label, nullptr,
-                                                      c.greedy, c.eval.seed, c.gmm_eval == cec::eval::GmmEval::kMode);
-      return cec::eval::run_evaluation(c, *policy, path, dir);
-    };
     // A video asked for and missing is made again (the summary alone would not make it). An
     // evaluation that is not reused still replaces the folder's evaluated.yaml.
     const bool allow = may_reuse && (c.video.empty() || cec::core::file_exists(c.video));
     bool reused = false;
-    auto row = cec::experiment::evaluate_or_reuse(dir, cec::experiment::evaluation_key(c, path), run, allow, lead,
-                                                  &reused);
+    auto row = cec::experiment::evaluate_config(c, path, dir, allow, lead, &reused);
     if (reused) spdlog::info("eval: reusing {} (the same config and policy file; --fresh evaluates again)", dir);
     return row;
   };

@@ -5,6 +5,7 @@
 #include "cec/config/yaml_bind.h"
 #include "cec/core/fs.h"
 #include "cec/eval/summary.h"
+#include "cec/experiment/policy_loading.h"
 
 namespace cec::experiment {
 
@@ -34,6 +35,18 @@ eval::MethodResult evaluate_or_reuse(const std::string& dir, const std::string& 
   eval::MethodResult row = evaluate();
   if (write_key) core::atomic_write_text(marker, key);
   return row;
+}
+
+eval::MethodResult evaluate_config(const eval::EvalConfig& config, const std::string& path, const std::string& dir,
+                                   bool allow_reuse, bool write_key, bool* reused) {
+  return evaluate_or_reuse(
+      dir, evaluation_key(config, resolve_policy_file(config.policy, path)),
+      [&] {
+        auto policy = load_eval_policy(config.policy, path, config.reset_each_episode, config.label, nullptr,
+                                       config.greedy, config.eval.seed, config.gmm_eval == eval::GmmEval::kMode);
+        return eval::run_evaluation(config, *policy, path, dir);
+      },
+      allow_reuse, write_key, reused);
 }
 
 }  // namespace cec::experiment

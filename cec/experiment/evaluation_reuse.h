@@ -21,4 +21,12 @@ eval::MethodResult evaluate_or_reuse(const std::string& dir, const std::string& 
                                      const std::function<eval::MethodResult()>& evaluate, bool allow_reuse = true,
                                      bool write_key = true, bool* reused = nullptr);
 
+// One evaluation as `cec eval` and the experiment runner perform it: the policy at `path` (of
+// config.policy's kind: a run folder, a checkpoint, a PPO policy file or run folder) loaded with
+// the config's memory rule, label, greedy, seed and GMM settings (load_eval_policy) and evaluated
+// into DIR (eval::run_evaluation, `path` as the summary's source), or DIR's earlier result reused
+// (evaluate_or_reuse, keyed by the config and the policy file `path` resolves to).
+eval::MethodResult evaluate_config(const eval::EvalConfig& config, const std::string& path, const std::string& dir,
+                                   bool allow_reuse = true, bool write_key = true, bool* reused = nullptr);
+
 }  // namespace cec::experiment

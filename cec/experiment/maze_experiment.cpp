@@ -650,13 +650,7 @@ Evaluated evaluate(const Replicate& rep, const Method& m, const std::string& eva
   // Evaluations resume like the other stages (evaluation_reuse.h, docs/quickstart.md).
   const std::string dir = qs.out + "/" + ec.name;
   bool reused = false;
-  const eval::MethodResult row = evaluate_or_reuse(
-      dir, evaluation_key(ec, resolve_policy_file(m.kind, m.path)),
-      [&] {
-        auto policy = load_eval_policy(m.kind, m.path, m.reset_each_episode, m.label, nullptr, ec.greedy, ec.eval.seed);
-        return eval::run_evaluation(ec, *policy, m.path, dir);
-      },
-      true, true, &reused);
+  const eval::MethodResult row = evaluate_config(ec, m.path, dir, true, true, &reused);
   if (reused) spdlog::info("quickstart: reusing {}", dir);
   spdlog::info("quickstart: seed {}: {}{}: {:.1f} +- {:.1f}", rep.seed, m.label, setting.empty() ? "" : " on " + setting,
                100 * row.paper_score().mean, 100 * row.paper_score().std);
