@@ -32,7 +32,7 @@ struct EvalSettings {
 class Algorithm {
  public:
   virtual ~Algorithm() = default;
-  virtual std::string method() const = 0;  // "dt", "at", "bc_rnn", "bcq", "cql"
+  virtual std::string method() const = 0;  // its name in the method table (kDtMethod, ...)
 
   // Called once before the first update with the whole training set (and again after a resume):
   // statistics the method keeps from its data (e.g. DT's evaluation target return) are taken here

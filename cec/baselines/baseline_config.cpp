@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "cec/baselines/dataset.h"
+#include "cec/baselines/rc/rc_script.h"
+#include "cec/baselines/robomimic/robomimic_script.h"
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/train/checkpoint.h"
@@ -19,8 +21,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// One entry per baseline, in the order of the paper's tables: what `cec train` needs of a method
-// beside its own section (its options type, read by BaselineConfig::fields).
+// One entry per baseline, in the order of the paper's tables: what `cec train` and `cec export`
+// need of a method beside its own section (its options type, read by BaselineConfig::fields).
 struct BaselineMethod {
   std::string name;
   bool transitions;  // trained on (s, a, r, s'): RoboMimic next_obs is loaded
@@ -28,26 +30,39 @@ struct BaselineMethod {
   std::function<std::vector<core::ObsSpec>(const BaselineConfig&)> observations;
   std::function<int64_t(const BaselineConfig&)> n_actions;  // > 0: discrete actions; 0: continuous
   std::function<std::unique_ptr<Algorithm>(const BaselineConfig&, uint64_t)> make;
+  // The trained method's TorchScript export (its algorithm is the one `make` builds).
+  std::function<BaselineScript(Algorithm&)> script;
 };
+
+// The algorithm `make` built, as its own type (the method table pairs the two).
+template <class T>
+T& as(Algorithm& algorithm) {
+  return dynamic_cast<T&>(algorithm);
+}
 
 const std::vector<BaselineMethod>& baseline_methods() {
   using C = const BaselineConfig&;
   static const std::vector<BaselineMethod> methods{
-      {"dt", false, [](C c, const std::string& w) { rc::validate(c.dt, w); },
+      {rc::kDtMethod, false, [](C c, const std::string& w) { rc::validate(c.dt, w); },
        [](C c) { return c.dt.model.observations; }, [](C c) { return c.dt.model.n_actions; },
-       [](C c, uint64_t seed) { return rc::make_dt(c.dt, seed); }},
-      {"at", false, [](C c, const std::string& w) { rc::validate(c.at, w); },
+       [](C c, uint64_t seed) { return rc::make_dt(c.dt, seed); },
+       [](Algorithm& a) { return rc::dt_script(as<rc::Dt>(a)); }},
+      {rc::kAtMethod, false, [](C c, const std::string& w) { rc::validate(c.at, w); },
        [](C c) { return c.at.model.observations; }, [](C c) { return c.at.model.n_actions; },
-       [](C c, uint64_t seed) { return rc::make_at(c.at, seed); }},
-      {"bc_rnn", false, [](C c, const std::string& w) { robomimic::validate(c.bc_rnn, w); },
+       [](C c, uint64_t seed) { return rc::make_at(c.at, seed); },
+       [](Algorithm& a) { return rc::at_script(as<rc::At>(a)); }},
+      {robomimic::kBcRnnMethod, false, [](C c, const std::string& w) { robomimic::validate(c.bc_rnn, w); },
        [](C c) { return c.bc_rnn.observations; }, [](C) { return int64_t{0}; },
-       [](C c, uint64_t seed) { return robomimic::make_bc_rnn(c.bc_rnn, seed); }},
-      {"bcq", true, [](C c, const std::string& w) { robomimic::validate(c.bcq, w); },
+       [](C c, uint64_t seed) { return robomimic::make_bc_rnn(c.bc_rnn, seed); },
+       [](Algorithm& a) { return robomimic::bc_rnn_script(as<robomimic::BcRnn>(a)); }},
+      {robomimic::kBcqMethod, true, [](C c, const std::string& w) { robomimic::validate(c.bcq, w); },
        [](C c) { return c.bcq.observations; }, [](C) { return int64_t{0}; },
-       [](C c, uint64_t seed) { return robomimic::make_bcq(c.bcq, seed); }},
-      {"cql", true, [](C c, const std::string& w) { robomimic::validate(c.cql, w); },
+       [](C c, uint64_t seed) { return robomimic::make_bcq(c.bcq, seed); },
+       [](Algorithm& a) { return robomimic::bcq_script(as<robomimic::Bcq>(a)); }},
+      {robomimic::kCqlMethod, true, [](C c, const std::string& w) { robomimic::validate(c.cql, w); },
        [](C c) { return c.cql.observations; }, [](C) { return int64_t{0}; },
-       [](C c, uint64_t seed) { return robomimic::make_cql(c.cql, seed); }},
+       [](C c, uint64_t seed) { return robomimic::make_cql(c.cql, seed); },
+       [](Algorithm& a) { return robomimic::cql_script(as<robomimic::Cql>(a)); }},
   };
   return methods;
 }
@@ -68,6 +83,13 @@ const BaselineMethod& method_of(const BaselineConfig& config, const std::string&
 }  // namespace
 
 bool is_baseline_method(const std::string& method) { return find_method(method) != nullptr; }
+
+BaselineScript method_script(Algorithm& algorithm) {
+  const std::string method = algorithm.method();
+  const BaselineMethod* m = find_method(method);
+  if (!m) fail_input("export", "method", "one of: " + train_method_choices(), "'" + method + "'");
+  return m->script(algorithm);
+}
 
 std::string train_method_choices() {
   std::string allowed = "cec";

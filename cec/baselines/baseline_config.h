@@ -1,4 +1,4 @@
-// What `cec train CONFIG` reads when CONFIG has `method: dt|at|bc_rnn|bcq|cql`: the run's name and
+// What `cec train CONFIG` reads when CONFIG names a baseline's method (DT, AT, BC-RNN, BCQ, CQL): the run's name and
 // folder, the data (a curriculum, as CEC's `data:` section, whose episodes are all loaded), the
 // loop's options and the chosen method's section. One file per method under scripts/configs/.
 #pragma once
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cec/baselines/algorithm.h"
+#include "cec/baselines/baseline_script.h"
 #include "cec/baselines/baseline_trainer.h"
 #include "cec/baselines/rc/at.h"
 #include "cec/baselines/rc/dt.h"
@@ -18,15 +19,17 @@
 
 namespace cec::baselines {
 
-// True for the methods `cec train` knows besides CEC itself (dt, at, bc_rnn, bcq, cql).
+// True for the methods `cec train` knows besides CEC itself (the method table's names).
 bool is_baseline_method(const std::string& method);
 // "cec, dt, at, bc_rnn, bcq, cql": every `method` `cec train` accepts, for errors.
 std::string train_method_choices();
+// A trained baseline's TorchScript export, by its method's entry in the method table.
+BaselineScript method_script(Algorithm& algorithm);
 
 struct BaselineConfig {
   std::string name = "baseline";  // run folder: <runs_dir>/<name>/
   std::string runs_dir = "runs";
-  std::string method;             // dt | at | bc_rnn | bcq | cql
+  std::string method;             // a name of the method table (baseline_config.cpp)
   // A curriculum preset (scripts/configs/curricula/*.yaml) read into `data` before this file's own
   // data keys, as for CEC. Every episode of every level is loaded (levels matter to AT's chains,
   // which never mix levels); of the loader keys only obs_keys and hwc_keys apply (the rest are CEC's
@@ -50,11 +53,11 @@ struct BaselineConfig {
     v("data_file", data_file);
     v("data", data);
     v("train", train);
-    v("dt", dt);
-    v("at", at);
-    v("bc_rnn", bc_rnn);
-    v("bcq", bcq);
-    v("cql", cql);
+    v(rc::kDtMethod, dt);
+    v(rc::kAtMethod, at);
+    v(robomimic::kBcRnnMethod, bc_rnn);
+    v(robomimic::kBcqMethod, bcq);
+    v(robomimic::kCqlMethod, cql);
   }
 };
 

@@ -4,21 +4,13 @@
 
 #include <algorithm>
 
-#include "cec/baselines/rc/rc_script.h"
+#include "cec/baselines/baseline_config.h"
 #include "cec/baselines/robomimic/robomimic_script.h"
 #include "cec/core/error.h"
 
 namespace cec::baselines {
 
-BaselineScript baseline_script(Algorithm& algorithm) {
-  const std::string method = algorithm.method();
-  if (auto* dt = dynamic_cast<rc::Dt*>(&algorithm)) return rc::dt_script(*dt);
-  if (auto* at = dynamic_cast<rc::At*>(&algorithm)) return rc::at_script(*at);
-  if (auto* bc = dynamic_cast<robomimic::BcRnn*>(&algorithm)) return robomimic::bc_rnn_script(*bc);
-  if (auto* bcq = dynamic_cast<robomimic::Bcq*>(&algorithm)) return robomimic::bcq_script(*bcq);
-  if (auto* cql = dynamic_cast<robomimic::Cql*>(&algorithm)) return robomimic::cql_script(*cql);
-  fail_input("export", "method", "one of: dt, at, bc_rnn, bcq, cql", "\"" + method + "\"");
-}
+BaselineScript baseline_script(Algorithm& algorithm) { return method_script(algorithm); }
 
 torch::jit::Module export_baseline(Algorithm& algorithm, const exporting::ExportOptions& options) {
   return package_baseline(baseline_script(algorithm), options);
@@ -90,7 +82,7 @@ double first_step_check(Algorithm& algorithm, torch::jit::Module& module) {
   const auto start = torch::ones({1}, torch::kBool);
   const auto reward = torch::zeros({1}, torch::kFloat32);
   torch::Tensor noise;
-  if (script.method == "bcq") {
+  if (script.stochastic) {  // BCQ: its proposals' latents, drawn as its native evaluation draws them
     auto rngs = eval::run_rngs(0, 1, 0);
     noise = robomimic::bcq_eval_latents(rngs, script.noise_shape[0], script.noise_shape[1]);
   }

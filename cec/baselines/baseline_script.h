@@ -30,7 +30,7 @@ void step_input_check_method(exporting::script::Writer& W, const std::vector<cor
 
 // A method's export before packaging.
 struct BaselineScript {
-  std::string method;  // "dt", "at", "bc_rnn", "bcq", "cql"
+  std::string method;  // the method's name (Algorithm::method)
   std::string source;  // TorchScript source of every method
   // The networks whose weights the source reads, each under its prefix (Writer::add_weights).
   std::vector<std::pair<std::string, const torch::nn::Module*>> weights;

@@ -223,7 +223,7 @@ baselines::BaselineConfig baseline_config(const MazeExperimentConfig& qs, const 
                                           const curricula::CurriculumSpec& curriculum,
                                           const std::vector<std::string>& obs_keys, int64_t n_actions,
                                           int64_t horizon, int64_t seed) {
-  const bool dt = key.rfind("dt", 0) == 0;
+  const bool dt = key.rfind(baselines::rc::kDtMethod, 0) == 0;
   const std::string& file = dt ? qs.dt_config : qs.at_config;
   const std::string field = dt ? "dt_config" : "at_config";
   if (file.empty())

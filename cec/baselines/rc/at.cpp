@@ -33,7 +33,7 @@ void validate(const AtOptions& o, const std::string& where) {
 }
 
 At::At(const AtOptions& options, uint64_t init_seed)
-    : RcAlgorithm("at", options.model, options.optim, options.target_return, init_seed), options_(options) {}
+    : RcAlgorithm(kAtMethod, options.model, options.optim, options.target_return, init_seed), options_(options) {}
 
 RcBatch At::sample(const std::vector<Trajectory>& data, core::Rng& rng) const {
   return sample_at_batch(data, options_.batch_size, model()->state_key(), options_.chain, rng);

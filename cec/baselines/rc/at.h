@@ -14,6 +14,9 @@
 
 namespace cec::baselines::rc {
 
+// The method's name: `method:` in configs, its config section, its runs' and exports' method.
+inline constexpr const char* kAtMethod = "at";
+
 struct AtOptions {
   RcModelOptions model = RcModelOptions::at();
   int64_t batch_size = 2;  // Irreversible Path: 1

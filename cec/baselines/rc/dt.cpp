@@ -187,7 +187,7 @@ void validate(const DtOptions& o, const std::string& where) {
 }
 
 Dt::Dt(const DtOptions& options, uint64_t init_seed)
-    : RcAlgorithm("dt", options.model, options.optim, options.target_return, init_seed), options_(options) {}
+    : RcAlgorithm(kDtMethod, options.model, options.optim, options.target_return, init_seed), options_(options) {}
 
 RcBatch Dt::sample(const std::vector<Trajectory>& data, core::Rng& rng) const {
   return sample_dt_batch(data, options_.batch_size, model()->state_key(), rng);

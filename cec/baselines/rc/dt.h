@@ -83,6 +83,9 @@ class RcAlgorithm : public Algorithm {
   std::unique_ptr<torch::optim::AdamW> optimizer_;
 };
 
+// The method's name: `method:` in configs, its config section, its runs' and exports' method.
+inline constexpr const char* kDtMethod = "dt";
+
 struct DtOptions {
   RcModelOptions model = RcModelOptions::dt();
   int64_t batch_size = 16;

@@ -15,6 +15,9 @@
 
 namespace cec::baselines::robomimic {
 
+// The method's name: `method:` in configs, its config section, its runs' and exports' method.
+inline constexpr const char* kBcRnnMethod = "bc_rnn";
+
 struct BcRnnOptions {
   std::vector<core::ObsSpec> observations = lift_low_dim_observations();
   models::ResNetSpatialSoftmaxOptions camera;  // for 3-D keys (image setting)
@@ -77,7 +80,7 @@ class BcRnn : public Algorithm {
   // Builds the network inside models::seeded_init(init_seed, ...); options must be valid.
   BcRnn(const BcRnnOptions& options, uint64_t init_seed);
 
-  std::string method() const override { return "bc_rnn"; }
+  std::string method() const override { return kBcRnnMethod; }
   void prepare(const std::vector<Trajectory>& data) override;
   // Metrics: loss (= -mean log-likelihood of the window's actions).
   std::map<std::string, double> update(const std::vector<Trajectory>& data, core::Rng& rng) override;

@@ -16,6 +16,9 @@
 
 namespace cec::baselines::robomimic {
 
+// The method's name: `method:` in configs, its config section, its runs' and exports' method.
+inline constexpr const char* kBcqMethod = "bcq";
+
 struct BcqOptions {
   std::vector<core::ObsSpec> observations = lift_low_dim_observations();
   models::ResNetSpatialSoftmaxOptions camera;  // for 3-D keys (image setting)
@@ -153,7 +156,7 @@ class Bcq : public Algorithm {
   // options must be valid.
   Bcq(const BcqOptions& options, uint64_t init_seed);
 
-  std::string method() const override { return "bcq"; }
+  std::string method() const override { return kBcqMethod; }
   void prepare(const std::vector<Trajectory>& data) override;
   // Per batch: the VAE step, then every critic on the target computed with the VAE in eval mode,
   // then the soft target update. Metrics: loss (VAE loss + the critics' losses), vae_loss,

@@ -19,6 +19,9 @@
 
 namespace cec::baselines::robomimic {
 
+// The method's name: `method:` in configs, its config section, its runs' and exports' method.
+inline constexpr const char* kCqlMethod = "cql";
+
 struct CqlOptions {
   std::vector<core::ObsSpec> observations = lift_low_dim_observations();
   models::ResNetSpatialSoftmaxOptions camera;  // for 3-D keys (image setting)
@@ -108,7 +111,7 @@ class Cql : public Algorithm {
   // options must be valid.
   Cql(const CqlOptions& options, uint64_t init_seed);
 
-  std::string method() const override { return "cql"; }
+  std::string method() const override { return kCqlMethod; }
   void prepare(const std::vector<Trajectory>& data) override;
   // Metrics: loss (actor loss + the critics' losses), actor_loss, alpha (before its step),
   // alpha_loss, log_prob (mean of the actor-loss sample), alpha_prime (the Lagrange weight the
