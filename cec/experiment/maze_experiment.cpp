@@ -249,7 +249,7 @@ baselines::BaselineConfig baseline_config(const MazeExperimentConfig& qs, const 
   if (horizon > 0) {
     const int64_t episodes = dt ? 1 : bc.at.chain.episodes_max;
     const int64_t tokens = (dt ? 3 : 5) * horizon * episodes;
-    const int64_t steps = (!dt && bc.at.chain.timesteps == "chain") ? horizon * episodes : horizon;
+    const int64_t steps = (!dt && bc.at.chain.timesteps == baselines::rc::ChainTimesteps::kChain) ? horizon * episodes : horizon;
     if (model.n_positions < tokens || model.max_ep_len < steps)
       spdlog::info("quickstart: {}: n_positions {} -> {}, max_ep_len {} -> {} (horizon {} of the task)", key,
                    model.n_positions, std::max(model.n_positions, tokens), model.max_ep_len,

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <set>
 
+#include "cec/config/yaml_bind.h"
 #include "cec/baselines/rc/at.h"
 #include "cec/core/error.h"
 #include "rc_fixtures.h"
@@ -58,7 +59,7 @@ TEST_CASE("at chain: sorted by return, R* - reward so far, d at the ends, chain 
   REQUIRE(torch::equal(s.mask[1], torch::tensor({true, true, true, true, false, false})));
   REQUIRE(torch::equal(b.loss_mask[1], torch::tensor({false, false, false, true, false, false})));
 
-  chain.timesteps = "episode";
+  chain.timesteps = ChainTimesteps::kEpisode;
   const auto e = at_batch(data, {{0, 1, 2}}, kToyKey, chain);
   REQUIRE(torch::equal(e.steps.timesteps[0], longs({0, 1, 2, 0, 0, 1})));
 
@@ -235,9 +236,9 @@ TEST_CASE("at eval fixed: R* - reward so far, final triples kept, chain timestep
   std::vector<Trajectory> data{make_traj({0, 1}, rng), make_traj({0.5f}, rng)};
   for (const std::string timesteps : {"chain", "episode"}) {
     auto o = tiny_at();
-    o.mode = "fixed";
+    o.mode = ReturnMode::kFixed;
     o.eval_context_episodes = 2;
-    o.chain.timesteps = timesteps;
+    o.chain.timesteps = *cec::core::enum_from_name<ChainTimesteps>(timesteps);
     auto algo = make_at(o, 19);
     algo->prepare(data);
     const double target = as_at(algo).target_return();
@@ -314,12 +315,17 @@ TEST_CASE("at options: errors name the key, the Irreversible Path preset", "[rc]
   o = tiny_at();
   o.eval_context_episodes = -1;
   REQUIRE_THROWS_WITH(make_at(o, 0), Catch::Contains("eval_context_episodes"));
+  // Modes are refused by name where the config is read, listing the accepted names.
   o = tiny_at();
-  o.chain.timesteps = "global";
-  REQUIRE_THROWS_WITH(make_at(o, 0), Catch::Contains("timesteps"));
-  o = tiny_at();
-  o.mode = "hindsight";
-  REQUIRE_THROWS_WITH(make_at(o, 0), Catch::Contains("mode"));
+  REQUIRE_THROWS_WITH(cec::config::from_yaml(YAML::Load("timesteps: global\n"), o, "at", "at.yaml"),
+                      Catch::Contains("at.yaml") && Catch::Contains("at.timesteps") &&
+                          Catch::Contains("one of: chain, episode") && Catch::Contains("global"));
+  REQUIRE_THROWS_WITH(cec::config::from_yaml(YAML::Load("mode: hindsight\n"), o, "at", "at.yaml"),
+                      Catch::Contains("at.mode") && Catch::Contains("one of: original, fixed") &&
+                          Catch::Contains("hindsight"));
+  cec::config::from_yaml(YAML::Load("mode: fixed\ntimesteps: episode\n"), o, "at", "at.yaml");
+  REQUIRE(o.mode == ReturnMode::kFixed);
+  REQUIRE(o.chain.timesteps == ChainTimesteps::kEpisode);
   const auto ip = AtOptions::irreversible_path();
   REQUIRE(ip.batch_size == 1);
   REQUIRE(ip.chain.episodes_max == 3);

@@ -53,7 +53,7 @@ std::unique_ptr<Algorithm> tiny_dt(const std::string& mode, int64_t n_positions)
   rc::DtOptions o;
   o.model = tiny_rc("dt");
   o.model.n_positions = n_positions;
-  o.mode = mode;
+  o.mode = *core::enum_from_name<rc::ReturnMode>(mode);
   o.target_return = 2.5;
   return rc::make_dt(o, 11);
 }
@@ -218,7 +218,7 @@ TEST_CASE("exported AT refuses mode fixed", "[export][baselines]") {
   rc::AtOptions o;
   o.model = tiny_rc("at");
   o.target_return = 1.0;
-  o.mode = "fixed";
+  o.mode = rc::ReturnMode::kFixed;
   auto alg = rc::make_at(o, 1);
   try {
     export_baseline(*alg);

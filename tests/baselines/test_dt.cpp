@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "cec/config/yaml_bind.h"
 #include "cec/baselines/rc/dt.h"
 #include "cec/core/error.h"
 #include "rc_fixtures.h"
@@ -167,7 +168,10 @@ TEST_CASE("dt options and inputs: errors name the key", "[rc][dt]") {
     return o;
   };
   REQUIRE_THROWS_WITH(make_dt(bad([](DtOptions& o) { o.batch_size = 0; }), 0), Catch::Contains("batch_size"));
-  REQUIRE_THROWS_WITH(make_dt(bad([](DtOptions& o) { o.mode = "greedy"; }), 0), Catch::Contains("mode"));
+  DtOptions read;
+  REQUIRE_THROWS_WITH(cec::config::from_yaml(YAML::Load("mode: greedy\n"), read, "dt", "dt.yaml"),
+                      Catch::Contains("dt.mode") && Catch::Contains("one of: original, fixed") &&
+                          Catch::Contains("greedy"));
   REQUIRE_THROWS_WITH(make_dt(bad([](DtOptions& o) { o.model.tokens = "at"; }), 0), Catch::Contains("model.tokens"));
   REQUIRE_THROWS_WITH(make_dt(bad([](DtOptions& o) { o.model.heads = 3; }), 0), Catch::Contains("model.heads"));
   REQUIRE_THROWS_WITH(make_dt(bad([](DtOptions& o) { o.target_return = INFINITY; }), 0),
@@ -259,7 +263,7 @@ TEST_CASE("dt eval policy: original keeps R constant, fixed decrements it, equal
   const std::vector<float> rewards{0.f, 1.f, 0.f, 0.5f};
   for (const std::string mode : {"original", "fixed"}) {
     auto o = tiny_dt();
-    o.mode = mode;
+    o.mode = *cec::core::enum_from_name<ReturnMode>(mode);
     auto algo = make_dt(o, 41);
     algo->prepare(data);
     const double target = as_dt(algo).target_return();

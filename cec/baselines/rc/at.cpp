@@ -29,7 +29,6 @@ void validate(const AtOptions& o, const std::string& where) {
     fail_input(where, "target_return", "a finite number, or NaN (= the data's best return)", std::to_string(o.target_return));
   if (o.eval_context_episodes < 0)
     fail_input(where, "eval_context_episodes", "an integer >= 0", std::to_string(o.eval_context_episodes));
-  if (o.mode != "original" && o.mode != "fixed") fail_input(where, "mode", "one of: original, fixed", "\"" + o.mode + "\"");
 }
 
 At::At(const AtOptions& options, uint64_t init_seed)
@@ -61,18 +60,14 @@ std::unique_ptr<Algorithm> make_at(const AtOptions& options, uint64_t init_seed)
 // ---------------------------------------------------------------------------------------------
 // AtEvalPolicy
 
-AtEvalPolicy::AtEvalPolicy(RcModel model, double target_return, std::string mode, int64_t context_episodes,
-                           std::string timesteps, EvalSettings settings)
+AtEvalPolicy::AtEvalPolicy(RcModel model, double target_return, ReturnMode mode, int64_t context_episodes,
+                           ChainTimesteps timesteps, EvalSettings settings)
     : model_(std::move(model)),
       target_(target_return),
-      mode_(std::move(mode)),
+      mode_(mode),
       context_episodes_(context_episodes),
-      timesteps_(std::move(timesteps)),
+      timesteps_(timesteps),
       settings_(std::move(settings)) {
-  if (mode_ != "original" && mode_ != "fixed")
-    fail_input("AtEvalPolicy", "mode", "one of: original, fixed", "\"" + mode_ + "\"");
-  if (timesteps_ != "chain" && timesteps_ != "episode")
-    fail_input("AtEvalPolicy", "timesteps", "one of: chain, episode", "\"" + timesteps_ + "\"");
   check(context_episodes_ >= 0, "AtEvalPolicy: context_episodes must be >= 0");
   check(model_->options().tokens == "at", "AtEvalPolicy: the model must have AT's tokens");
   model_->eval();
@@ -87,7 +82,7 @@ void AtEvalPolicy::begin(int64_t runs, int64_t first_run) {
 void AtEvalPolicy::start_episode(Run& run) {
   run.cache = GptCache{};
   run.offset = 0;
-  if (mode_ == "original") {
+  if (mode_ == ReturnMode::kOriginal) {
     run.cache = GptCache::concat(std::vector<GptCache>(run.finished_caches.begin(), run.finished_caches.end()));
   } else if (!run.finished.empty()) {
     // Re-encode the context as one training chain: full steps, the final (a, r, d) included.
@@ -96,7 +91,7 @@ void AtEvalPolicy::start_episode(Run& run) {
     for (const auto& e : run.finished) {
       const int64_t T = e.length();
       const double ret = std::accumulate(e.rewards.begin(), e.rewards.end(), 0.0);
-      const int64_t base = timesteps_ == "chain" ? run.offset : 0;
+      const int64_t base = timesteps_ == ChainTimesteps::kChain ? run.offset : 0;
       features.push_back(torch::stack(e.features));
       returns.push_back(torch::tensor(e.returns, torch::kDouble).to(torch::kFloat));
       actions.push_back(torch::tensor(e.actions, torch::kLong));
@@ -107,7 +102,7 @@ void AtEvalPolicy::start_episode(Run& run) {
       timesteps.push_back((torch::arange(T, torch::kLong) + base).clamp_max(last_row));
       run.offset += T;
     }
-    if (timesteps_ != "chain") run.offset = 0;
+    if (timesteps_ != ChainTimesteps::kChain) run.offset = 0;
     RcSteps ctx;
     ctx.returns = torch::cat(returns).unsqueeze(0);
     ctx.actions = torch::cat(actions).unsqueeze(0);
@@ -134,7 +129,7 @@ void AtEvalPolicy::start_episode(Run& run) {
 
 void AtEvalPolicy::finish_episode(Run& run) {
   if (run.t > 0) {
-    if (mode_ == "original") {
+    if (mode_ == ReturnMode::kOriginal) {
       run.finished_caches.push_back(run.cache.drop_front(run.episode_from));
       while (static_cast<int64_t>(run.finished_caches.size()) > context_episodes_) run.finished_caches.pop_front();
     } else {
@@ -167,7 +162,7 @@ torch::Tensor AtEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs_
       if (!run.ended) finish_episode(run);
       start_episode(run);
     }
-    const double ret = mode_ == "original" ? target_ : target_ - run.episode_reward;
+    const double ret = mode_ == ReturnMode::kOriginal ? target_ : target_ - run.episode_reward;
     const int64_t ts = run.offset + run.t;
     std::vector<torch::Tensor> tokens;
     if (run.prev_action >= 0) {
@@ -186,7 +181,7 @@ torch::Tensor AtEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs_
     last_logits_[r].copy_(logits);
     const int64_t a = choose_action(logits, settings_.greedy, rngs_[static_cast<size_t>(r)]);
     actions[r] = a;
-    if (mode_ == "fixed") {
+    if (mode_ == ReturnMode::kFixed) {
       run.current.features.push_back(feature_w.clone());
       run.current.returns.push_back(ret);
       run.current.actions.push_back(a);
@@ -211,10 +206,10 @@ void AtEvalPolicy::observe(const torch::Tensor& reward_r, const torch::Tensor& d
     const double reward = rewards[r].item<double>();
     run.episode_reward += reward;
     run.prev_reward = reward;
-    if (mode_ == "fixed" && run.current.rewards.size() < run.current.actions.size()) run.current.rewards.push_back(reward);
+    if (mode_ == ReturnMode::kFixed && run.current.rewards.size() < run.current.actions.size()) run.current.rewards.push_back(reward);
     // The release feeds d = 1[return so far >= target] after every step; training only marks an
     // episode's last step, which the fixed mode writes when the episode is re-encoded.
-    run.prev_done = mode_ == "original" && run.episode_reward >= target_ ? 1 : 0;
+    run.prev_done = mode_ == ReturnMode::kOriginal && run.episode_reward >= target_ ? 1 : 0;
     if (dones[r].item<bool>()) finish_episode(run);
   }
 }

@@ -22,7 +22,7 @@ struct AtOptions {
   int64_t batch_size = 2;  // Irreversible Path: 1
   RcOptimOptions optim;
   // Chains: episodes_min .. episodes_max trajectories (Irreversible Path 1..3) and the timestep
-  // scheme ("chain" = the release, "episode"), flat keys of this struct.
+  // scheme (chain = the release, episode), flat keys of this struct.
   ChainOptions chain;
   // The constant evaluation return (the R* of the evaluation); NaN = the data's best return,
   // taken in prepare() and saved with the checkpoint (see DtOptions::target_return).
@@ -30,7 +30,7 @@ struct AtOptions {
   // Finished episodes kept in the evaluation context (release: 3; Irreversible Path 2).
   int64_t eval_context_episodes = 3;
   // Evaluation conditioning, see AtEvalPolicy.
-  std::string mode = "original";
+  ReturnMode mode = ReturnMode::kOriginal;
 
   // The Irreversible Path settings: batch 1, chains of 1..3, 2 context episodes.
   static AtOptions irreversible_path();
@@ -89,8 +89,8 @@ std::unique_ptr<Algorithm> make_at(const AtOptions& options, uint64_t init_seed)
 // clamped to it.
 class AtEvalPolicy : public eval::EvalPolicy {
  public:
-  AtEvalPolicy(RcModel model, double target_return, std::string mode, int64_t context_episodes,
-               std::string timesteps, EvalSettings settings);
+  AtEvalPolicy(RcModel model, double target_return, ReturnMode mode, int64_t context_episodes,
+               ChainTimesteps timesteps, EvalSettings settings);
   void begin(int64_t runs, int64_t first_run) override;
   torch::Tensor act(const std::map<std::string, torch::Tensor>& obs_r, const torch::Tensor& episode_start_r) override;
   void observe(const torch::Tensor& reward_r, const torch::Tensor& done_r) override;
@@ -131,9 +131,9 @@ class AtEvalPolicy : public eval::EvalPolicy {
 
   RcModel model_;
   double target_;
-  std::string mode_;
+  ReturnMode mode_;
   int64_t context_episodes_;
-  std::string timesteps_;
+  ChainTimesteps timesteps_;
   EvalSettings settings_;
   std::vector<Run> runs_;
   std::vector<core::Rng> rngs_;

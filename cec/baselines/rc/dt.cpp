@@ -18,10 +18,6 @@ void validate_target(double target, const std::string& where) {
   if (std::isinf(target)) fail_input(where, "target_return", "a finite number, or NaN (= the data's best return)", num(target));
 }
 
-void validate_mode(const std::string& mode, const std::string& where) {
-  if (mode != "original" && mode != "fixed") fail_input(where, "mode", "one of: original, fixed", "\"" + mode + "\"");
-}
-
 // Reads one entry of an archive, turning LibTorch's error into one naming the entry.
 template <class Read>
 void read_entry(const std::string& method, const std::string& entry, Read&& read) {
@@ -183,7 +179,6 @@ void validate(const DtOptions& o, const std::string& where) {
   if (o.batch_size < 1) fail_input(where, "batch_size", "an integer >= 1", std::to_string(o.batch_size));
   validate(o.optim, where, "optim.");
   validate_target(o.target_return, where);
-  validate_mode(o.mode, where);
 }
 
 Dt::Dt(const DtOptions& options, uint64_t init_seed)
@@ -249,9 +244,8 @@ torch::Tensor timestep_11(const RcModel& model, int64_t t) {
 // ---------------------------------------------------------------------------------------------
 // DtEvalPolicy
 
-DtEvalPolicy::DtEvalPolicy(RcModel model, double target_return, std::string mode, EvalSettings settings)
-    : model_(std::move(model)), target_(target_return), mode_(std::move(mode)), settings_(std::move(settings)) {
-  validate_mode(mode_, "DtEvalPolicy");
+DtEvalPolicy::DtEvalPolicy(RcModel model, double target_return, ReturnMode mode, EvalSettings settings)
+    : model_(std::move(model)), target_(target_return), mode_(mode), settings_(std::move(settings)) {
   model_->eval();
 }
 
@@ -276,7 +270,7 @@ torch::Tensor DtEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs_
   for (int64_t r = 0; r < R; ++r) {
     Run& run = runs_[static_cast<size_t>(r)];
     if (start[r].item<bool>()) run = Run{};
-    const double ret = mode_ == "original" ? target_ : target_ - run.episode_reward;
+    const double ret = mode_ == ReturnMode::kOriginal ? target_ : target_ - run.episode_reward;
     const auto ret_11 = torch::full({1, 1}, static_cast<float>(ret));
     std::vector<torch::Tensor> tokens;
     if (run.prev_action >= 0)

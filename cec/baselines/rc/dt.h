@@ -94,9 +94,9 @@ struct DtOptions {
   // taken in prepare() and saved with the checkpoint. (The release's 4.82 / 0.9869 / 5 are
   // DeepMind Lab's returns and do not carry over to our tasks.)
   double target_return = std::numeric_limits<double>::quiet_NaN();
-  // "original" (the release): the R token is target_return at every step, never decremented.
-  // "fixed": R_t = target_return - reward received so far in the episode (training's semantics).
-  std::string mode = "original";
+  // original (the release): the R token is target_return at every step, never decremented.
+  // fixed: R_t = target_return - reward received so far in the episode (training's semantics).
+  ReturnMode mode = ReturnMode::kOriginal;
 
   template <class V>
   void fields(V& v) {
@@ -135,7 +135,7 @@ std::unique_ptr<Algorithm> make_dt(const DtOptions& options, uint64_t init_seed)
 // timesteps beyond max_ep_len - 1 are clamped to it.
 class DtEvalPolicy : public eval::EvalPolicy {
  public:
-  DtEvalPolicy(RcModel model, double target_return, std::string mode, EvalSettings settings);
+  DtEvalPolicy(RcModel model, double target_return, ReturnMode mode, EvalSettings settings);
   void begin(int64_t runs, int64_t first_run) override;
   torch::Tensor act(const std::map<std::string, torch::Tensor>& obs_r, const torch::Tensor& episode_start_r) override;
   void observe(const torch::Tensor& reward_r, const torch::Tensor& done_r) override;
@@ -157,7 +157,7 @@ class DtEvalPolicy : public eval::EvalPolicy {
   };
   RcModel model_;
   double target_;
-  std::string mode_;
+  ReturnMode mode_;
   EvalSettings settings_;
   std::vector<Run> runs_;
   std::vector<core::Rng> rngs_;

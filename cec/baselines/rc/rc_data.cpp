@@ -132,8 +132,6 @@ void validate(const ChainOptions& o, const std::string& where) {
   if (o.episodes_max < o.episodes_min)
     fail_input(where, "episodes_max", "an integer >= episodes_min (" + std::to_string(o.episodes_min) + ")",
                std::to_string(o.episodes_max));
-  if (o.timesteps != "chain" && o.timesteps != "episode")
-    fail_input(where, "timesteps", "one of: chain, episode", "\"" + o.timesteps + "\"");
 }
 
 std::vector<LevelRange> level_ranges(const std::vector<Trajectory>& data) {
@@ -198,7 +196,7 @@ RcBatch at_batch(const std::vector<Trajectory>& data, const std::vector<std::vec
       auto d = torch::zeros({T}, torch::kLong);
       d[T - 1] = returns[order[k]] >= best ? 1 : 0;
       dones.push_back(d);
-      timesteps.push_back(torch::arange(T, torch::kLong) + (o.timesteps == "chain" ? offset : 0));
+      timesteps.push_back(torch::arange(T, torch::kLong) + (o.timesteps == ChainTimesteps::kChain ? offset : 0));
       loss_mask.push_back(torch::full({T}, k + 1 == order.size(), torch::kBool));
       offset += T;
     }

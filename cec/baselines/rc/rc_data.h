@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cec/baselines/rc/rc_model.h"
+#include "cec/baselines/rc/rc_modes.h"
 #include "cec/baselines/trajectory.h"
 #include "cec/core/rng.h"
 
@@ -37,9 +38,9 @@ struct ChainOptions {
   // n ~ U{episodes_min .. episodes_max} trajectories per chain (AT: 1..4; Irreversible Path 1..3).
   int64_t episodes_min = 1;
   int64_t episodes_max = 4;
-  // "chain" (the release): timesteps count over the whole chain; "episode": they restart at 0 in
+  // chain (the release): timesteps count over the whole chain; episode: they restart at 0 in
   // each trajectory, as at evaluation.
-  std::string timesteps = "chain";
+  ChainTimesteps timesteps = ChainTimesteps::kChain;
 
   template <class V>
   void fields(V& v) {

@@ -13,8 +13,8 @@ namespace cec::baselines::rc {
 // What the evaluation step of DT or AT needs besides the model.
 struct RcScriptOptions {
   double target_return = 0;
-  // DT: "original" (R = target) or "fixed" (R = target - reward so far); AT: "original" only.
-  std::string mode = "original";
+  // DT: original (R = target) or fixed (R = target - reward so far); AT: original only.
+  ReturnMode mode = ReturnMode::kOriginal;
   // Finished episodes kept as context (AT's eval_context_episodes; DT: 0, every episode alone).
   int64_t context_episodes = 0;
 };

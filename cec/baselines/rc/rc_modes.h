@@ -1,0 +1,34 @@
+// The return-conditioned baselines' modes, as enumerations with their config-file names (read and
+// written by name through core::EnumNames).
+#pragma once
+#include <utility>
+#include <vector>
+
+#include "cec/core/enum_names.h"
+
+namespace cec::baselines::rc {
+
+// How the evaluation sets the return-to-go token R: "original" (the release: R = target_return at
+// every step, never decremented) or "fixed" (training's semantics: R_t = target_return minus the
+// reward received so far in the episode).
+enum class ReturnMode { kOriginal, kFixed };
+// AT's timestep scheme: "chain" (the release: timesteps count over the whole chain) or "episode"
+// (they restart at 0 in each trajectory).
+enum class ChainTimesteps { kChain, kEpisode };
+
+}  // namespace cec::baselines::rc
+
+namespace cec::core {
+template <>
+struct EnumNames<baselines::rc::ReturnMode> {
+  static std::vector<std::pair<baselines::rc::ReturnMode, const char*>> values() {
+    return {{baselines::rc::ReturnMode::kOriginal, "original"}, {baselines::rc::ReturnMode::kFixed, "fixed"}};
+  }
+};
+template <>
+struct EnumNames<baselines::rc::ChainTimesteps> {
+  static std::vector<std::pair<baselines::rc::ChainTimesteps, const char*>> values() {
+    return {{baselines::rc::ChainTimesteps::kChain, "chain"}, {baselines::rc::ChainTimesteps::kEpisode, "episode"}};
+  }
+};
+}  // namespace cec::core
