@@ -20,16 +20,8 @@ inline constexpr int kConfigKinds = 4;
 inline void read_config(int kind, const std::string& file, const std::vector<std::string>& overrides) {
   switch (kind) {
     case 0: {
-      const std::string method = config::train_method(file, overrides);
-      if (method != "cec" && baselines::is_baseline_method(method)) {
-        const auto c = config::load_baseline_config(file, overrides);
-        baselines::validate(c, file);
-        (void)config::dump(config::to_yaml(c));
-      } else if (method == "cec") {
-        const auto c = config::load_train_config(file, overrides);
-        train::validate(c, file);
-        (void)config::dump(config::to_yaml(c));
-      }
+      const auto any = config::load_any_train_config(file, overrides);
+      (void)config::dump(any.cec ? config::to_yaml(*any.cec) : config::to_yaml(*any.baseline));
       break;
     }
     case 1: {

@@ -14,6 +14,7 @@
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/train/checkpoint.h"
+#include "cec/train/train_config.h"
 
 namespace cec::baselines {
 
@@ -92,7 +93,7 @@ BaselineScript method_script(Algorithm& algorithm) {
 }
 
 std::string train_method_choices() {
-  std::string allowed = "cec";
+  std::string allowed = train::kCecMethod;
   for (const auto& m : baseline_methods()) allowed += ", " + m.name;
   return allowed;
 }

@@ -19,7 +19,7 @@ torch::jit::Module export_baseline(Algorithm& algorithm, const exporting::Export
 bool is_exported_baseline(const torch::jit::Module& module) {
   if (!module.hasattr("method")) return false;
   const auto m = module.attr("method").toStringRef();
-  return m != "cec";
+  return m != train::kCecMethod;
 }
 
 EvalSettings export_eval_settings(uint64_t seed) {

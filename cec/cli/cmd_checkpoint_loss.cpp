@@ -53,7 +53,7 @@ int run_loss(const std::vector<std::string>& argv) {
   if (!std::filesystem::is_regular_file(config_file))
     cec::fail_input(run, "config.yaml", "a run folder written by `cec train`", "no config.yaml");
   const std::string method = cec::config::train_method(config_file, {});
-  if (method != "cec")
+  if (method != cec::train::kCecMethod)
     cec::fail_input(config_file, "method", "cec (the loss of a baseline run is its own method's)", "'" + method + "'");
   cec::train::TrainConfig config = cec::config::load_train_config(config_file, {});
   if (config.source != "loader")

@@ -25,7 +25,7 @@ CEC_COMMAND("dataset sequences", "the curricular sequences a training config's l
               args.allow_only({"--count", "--json"});
               const std::string file = args.positional(0, "CONFIG (a cec train config)");
               const std::string method = cec::config::train_method(file, args.overrides());
-              if (method != "cec")
+              if (method != cec::train::kCecMethod)
                 cec::fail_input(file, "method",
                                 "cec (curricular sequences are CEC's; the baselines load every episode of the "
                                 "curriculum as trajectories)",

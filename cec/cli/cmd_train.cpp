@@ -42,22 +42,20 @@ int run_train(const std::vector<std::string>& argv) {
   if (args.positionals().size() > 1)
     cec::fail_input("command line", "arguments", "one CONFIG file and key.sub=value overrides",
                     "'" + args.positionals()[1] + "'");
-  const std::string method = cec::config::train_method(file, args.overrides());
-  if (method != "cec" && !cec::baselines::is_baseline_method(method))
-    cec::fail_input(file, "method", "one of: " + cec::baselines::train_method_choices(), "'" + method + "'");
-  if (method != "cec") {
+  const auto any = cec::config::load_any_train_config(file, args.overrides());
+  if (any.baseline) {
+    const auto& config = *any.baseline;
     if (const auto job = cec::dist::env_from_process(); job && job->world_size > 1)
       cec::fail_input("environment", "WORLD_SIZE",
-                      "1 for method " + method + " (data-parallel training covers method cec; docs/distributed.md)",
+                      "1 for method " + config.method + " (data-parallel training covers method cec; docs/distributed.md)",
                       std::to_string(job->world_size));
-    const auto config = cec::config::load_baseline_config(file, args.overrides());
     const std::string resolved = cec::config::run_config_yaml(config);
     const auto result = cec::baselines::run_baseline_training(config, args.has("--resume"), resolved, file);
     std::printf("trained %s (%s): steps %lld -> %lld\n", result.run_dir.c_str(), config.method.c_str(),
                 static_cast<long long>(result.start_step), static_cast<long long>(result.steps_done));
     return 0;
   }
-  const cec::train::TrainConfig config = cec::config::load_train_config(file, args.overrides());
+  const cec::train::TrainConfig& config = *any.cec;
   const std::string resolved = cec::config::run_config_yaml(config);
   const auto result = cec::train::run_training(config, args.has("--resume"), resolved, file);
   if (const auto group = cec::dist::world(); group && !group->is_lead()) return 0;

@@ -56,9 +56,24 @@ train::TrainConfig load_train_config(const std::string& file, const std::vector<
 
 std::string train_method(const std::string& file, const std::vector<std::string>& overrides) {
   const YAML::Node root = load_with_overrides(file, overrides);
-  std::string method = "cec";
+  std::string method = train::kCecMethod;
   if (root["method"]) from_yaml(root["method"], method, "method", file);
   return method;
+}
+
+AnyTrainConfig load_any_train_config(const std::string& file, const std::vector<std::string>& overrides) {
+  const std::string method = train_method(file, overrides);
+  AnyTrainConfig out;
+  if (method == train::kCecMethod) {
+    out.cec = load_train_config(file, overrides);
+    train::validate(*out.cec, file);
+    return out;
+  }
+  if (!baselines::is_baseline_method(method))
+    fail_input(file, "method", "one of: " + baselines::train_method_choices(), "'" + method + "'");
+  out.baseline = load_baseline_config(file, overrides);
+  baselines::validate(*out.baseline, file);
+  return out;
 }
 
 baselines::BaselineConfig load_baseline_config(const std::string& file, const std::vector<std::string>& overrides,

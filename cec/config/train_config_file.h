@@ -1,6 +1,7 @@
 // Reads a `cec train` config file as the command does: the preset's starting values, then the
 // curriculum file named by data_file, then the file's own keys and the key=value overrides.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,15 @@ std::string train_method(const std::string& file, const std::vector<std::string>
 // run_folder = true, a run folder's config.yaml (runs written before this check kept every key).
 baselines::BaselineConfig load_baseline_config(const std::string& file, const std::vector<std::string>& overrides,
                                                bool run_folder = false);
+
+// A `cec train` config of either kind, as the command reads it: `method` decides (absent: cec; a
+// name outside the method table is an input error listing every method), then that kind's
+// loader and its validation (train::validate / baselines::validate). Exactly one member is set.
+struct AnyTrainConfig {
+  std::optional<train::TrainConfig> cec;
+  std::optional<baselines::BaselineConfig> baseline;
+};
+AnyTrainConfig load_any_train_config(const std::string& file, const std::vector<std::string>& overrides);
 
 // The YAML a run folder keeps (config.yaml): the config with its input paths (data_file,
 // data.curriculum.data_dir) made absolute against the working directory, so that `cec train

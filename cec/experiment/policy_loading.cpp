@@ -96,7 +96,7 @@ models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::str
   const auto [run_dir, checkpoint] = run_and_checkpoint(run_or_checkpoint, "a CEC run folder or checkpoint file");
   const std::string config_path = run_config_path(run_or_checkpoint, run_dir);
   const std::string method = run_method(config_path);
-  if (method != "cec")
+  if (method != train::kCecMethod)
     fail_input(run_or_checkpoint, "config.yaml method", "a CEC run", "a run of " + method);
   const auto config = config::load_options<train::TrainConfig>(config_path, {});
   models::CecPolicy policy(config.policy);

@@ -28,7 +28,7 @@ TrainConfig TrainConfig::from_preset(const std::string& preset, const std::strin
 void validate(const TrainConfig& c, const std::string& where) {
   if (c.name.empty() || c.name.find('/') != std::string::npos || c.name == "." || c.name == "..")
     fail_input(where, "name", "a run name without '/'", "'" + c.name + "'");
-  if (c.method != "cec")
+  if (c.method != kCecMethod)
     fail_input(where, "method", "cec for a CEC training config (baselines are read by their own loader)",
                "'" + c.method + "'");
   if (c.source != "loader" && c.source != "synthetic")

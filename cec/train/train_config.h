@@ -10,11 +10,14 @@
 
 namespace cec::train {
 
+// CEC's method name: `method:` of a training config (the default), its runs' config.yaml.
+inline constexpr const char* kCecMethod = "cec";
+
 struct TrainConfig {
   std::string name = "train";    // run folder: <runs_dir>/<name>/
   std::string runs_dir = "runs";
-  // "cec" (this config); dt, at, bc_rnn, bcq and cql are read as baselines::BaselineConfig.
-  std::string method = "cec";
+  // kCecMethod (this config); the baselines' methods are read as baselines::BaselineConfig.
+  std::string method = kCecMethod;
   // "maze" or "manip": starting values of policy, data.loader and train before the file's keys
   // apply (the paper's appendix values); empty = the structs' own defaults (maze).
   std::string preset;

@@ -72,10 +72,9 @@ TEST_CASE("every shipped config parses and validates from outside the checkout",
       CHECK(fs::path(data.curriculum.data_dir).is_absolute());
       CHECK(inside_checkout(data.curriculum.data_dir));
     } else if (name.rfind("train_", 0) == 0) {
-      const std::string method = config::train_method(file, {});
-      if (method == "cec") {
-        const auto tc = config::load_train_config(file, {});
-        REQUIRE_NOTHROW(train::validate(tc, file));
+      const auto any = config::load_any_train_config(file, {});
+      if (any.cec) {
+        const auto& tc = *any.cec;
         if (!tc.data_file.empty()) {
           CHECK(fs::exists(tc.data_file));
           CHECK(inside_checkout(tc.data.curriculum.data_dir));
@@ -89,8 +88,8 @@ TEST_CASE("every shipped config parses and validates from outside the checkout",
           CHECK(envs::maze::make_env(env, file)->spec().action.num_actions == tc.policy.categorical().n_actions());
         }
       } else {
-        const auto bc = config::load_baseline_config(file, {});
-        REQUIRE_NOTHROW(baselines::validate(bc, file));
+        REQUIRE(any.baseline);
+        const auto& bc = *any.baseline;
         CHECK(fs::exists(bc.data_file));
         CHECK(inside_checkout(bc.data.curriculum.data_dir));
       }
