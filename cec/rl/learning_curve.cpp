@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 
 #include "cec/core/error.h"
@@ -39,9 +40,13 @@ std::vector<UpdateStats> read_metrics_csv(const std::string& path) {
     std::vector<double> v;
     std::istringstream row(line);
     for (std::string cell; std::getline(row, cell, ',');) {
+      if (cell.empty()) {  // core::csv_number's NaN
+        v.push_back(std::numeric_limits<double>::quiet_NaN());
+        continue;
+      }
       char* end = nullptr;
       v.push_back(std::strtod(cell.c_str(), &end));
-      if (cell.empty() || *end != 0) v.clear(), row.setstate(std::ios::failbit);
+      if (*end != 0) v.clear(), row.setstate(std::ios::failbit);
     }
     if (v.size() != UpdateStats::columns())
       fail_input(path, "line " + std::to_string(n), std::to_string(UpdateStats::columns()) + " numbers separated by commas",

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "cec/core/csv.h"
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/core/zip_check.h"
@@ -38,10 +39,15 @@ std::string UpdateStats::csv_header() {
 }
 
 std::string UpdateStats::csv() const {
-  std::ostringstream o;
-  const char* sep = "";
-  fields([&](const char*, const auto& x, Scalar) { o << sep << x, sep = ","; });
-  return o.str();
+  std::string o;
+  fields([&](const char*, const auto& x, Scalar) {
+    if (!o.empty()) o += ",";
+    if constexpr (std::is_floating_point_v<std::decay_t<decltype(x)>>)
+      o += core::csv_number(x);
+    else
+      o += std::to_string(x);
+  });
+  return o;
 }
 
 std::vector<double> UpdateStats::values() const {

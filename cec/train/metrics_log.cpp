@@ -7,6 +7,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "cec/core/csv.h"
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/core/tensorboard.h"
@@ -51,12 +52,10 @@ void MetricsLog::write_line(const std::string& line) {
 }
 
 void MetricsLog::append(const MetricsRow& r) {
-  char val[32] = "";
-  if (!std::isnan(r.val_loss)) std::snprintf(val, sizeof val, "%.9g", r.val_loss);
-  char line[256];
-  std::snprintf(line, sizeof line, "%lld,%.9g,%.9g,%.9g,%.6g,%.3f,%s\n", static_cast<long long>(r.step), r.loss, r.lr,
-                r.grad_norm, r.tokens_per_s, r.elapsed_s, val);
-  write_line(line);
+  std::string line = std::to_string(r.step);
+  for (const double v : {r.loss, r.lr, r.grad_norm, r.tokens_per_s, r.elapsed_s, r.val_loss})
+    line += "," + core::csv_number(v);
+  write_line(line + "\n");
   if (!tensorboard_) return;
   std::vector<std::pair<std::string, double>> scalars = {
       {"train/loss", r.loss}, {"train/lr", r.lr}, {"train/grad_norm", r.grad_norm}, {"train/tokens_per_s", r.tokens_per_s}};
@@ -69,12 +68,7 @@ void MetricsLog::append_values(int64_t step, const std::vector<double>& values) 
   check(static_cast<int64_t>(values.size()) == columns,
         path_ + ": " + std::to_string(values.size()) + " values for the " + std::to_string(columns) + " columns after step");
   std::string line = std::to_string(step);
-  char buf[32];
-  for (const double v : values) {
-    buf[0] = '\0';
-    if (!std::isnan(v)) std::snprintf(buf, sizeof buf, "%.9g", v);
-    line += std::string(",") + buf;
-  }
+  for (const double v : values) line += "," + core::csv_number(v);
   write_line(line + "\n");
   if (!tensorboard_) return;
   // train/<column> for every column after "step" (the header's names), NaN fields left out.

@@ -7,6 +7,7 @@
 #include <limits>
 #include <unistd.h>
 
+#include "cec/core/csv.h"
 #include "cec/core/error.h"
 #include "cec/core/grad_norm.h"
 #include "cec/core/fs.h"
@@ -198,10 +199,8 @@ double Trainer::validation_loss() {
     std::string csv = "episode,steps,val_loss,step\n";
     for (size_t e = 0; e < v.by_episode.nll.size(); ++e) {
       if (v.by_episode.steps[e] <= 0) continue;
-      char line[128];
-      std::snprintf(line, sizeof line, "%zu,%.0f,%.9g,%lld\n", e, v.by_episode.steps[e], v.by_episode.mean(e),
-                    static_cast<long long>(step_));
-      csv += line;
+      csv += std::to_string(e) + "," + std::to_string(static_cast<int64_t>(v.by_episode.steps[e])) + "," +
+             core::csv_number(v.by_episode.mean(e)) + "," + std::to_string(step_) + "\n";
     }
     core::ensure_dir(run_dir_);
     core::atomic_write_text(run_dir_ + "/val_loss_by_episode.csv", csv);

@@ -21,7 +21,8 @@ TEST_CASE("metrics.csv columns: names, order and number format of an update", "[
   s.success_rate = 0.25, s.mean_return = -0.125, s.mean_length = 33.5, s.policy_loss = 1e-7;
   s.value_loss = 2.5, s.entropy = 1.0 / 3.0, s.approx_kl = 0.0625, s.clip_fraction = 0.5, s.fps = 1234.5678;
   s.env_seconds = 9;  // not a column
-  CHECK(s.csv() == "3,12345678901,2,1.5,7,0.25,-0.125,33.5,1e-07,2.5,0.333333,0.0625,0.5,1234.57");
+  // core::csv_number: 9 significant digits (1/3 -> 0.333333333), integers as integers.
+  CHECK(s.csv() == "3,12345678901,2,1.5,7,0.25,-0.125,33.5,1e-07,2.5,0.333333333,0.0625,0.5,1234.5678");
   const auto v = s.values();
   REQUIRE(v.size() == rl::UpdateStats::columns());
   CHECK(v.size() == 14);

@@ -40,7 +40,7 @@ std::vector<std::pair<int64_t, double>> csv_column(const std::string& path, cons
   return out;
 }
 
-// The csv's doubles (%.9g; tokens_per_s %.6g) and the events' floats agree to the coarser precision.
+// The csv's doubles (core::csv_number, %.9g) and the events' floats agree to float precision.
 void check_same(const std::vector<std::pair<int64_t, float>>& events,
                 const std::vector<std::pair<int64_t, double>>& csv, double epsilon = 1e-6) {
   REQUIRE(events.size() == csv.size());
@@ -72,7 +72,7 @@ TEST_CASE("cec train writes TensorBoard scalars equal to metrics.csv, across a r
   for (const char* col : {"lr", "grad_norm", "tokens_per_s"}) {
     INFO(col);
     check_same(cec::test::tfevents_scalars(files, std::string("train/") + col), csv_column(dir + "/metrics.csv", col),
-               std::string(col) == "tokens_per_s" ? 1e-5 : 1e-6);
+               1e-6);
   }
 
   // A kill after step 20 but before its checkpoint, as far as the run folder tells: the resume
