@@ -8,6 +8,7 @@
 #include <functional>
 #include <sstream>
 
+#include "cec/baselines/baseline_export.h"
 #include "cec/baselines/dataset.h"
 #include "cec/baselines/rc/rc_script.h"
 #include "cec/baselines/robomimic/robomimic_script.h"
@@ -74,22 +75,25 @@ const BaselineMethod* find_method(const std::string& name) {
   return nullptr;
 }
 
-// The configured method, or an input error listing every method `cec train` knows.
-const BaselineMethod& method_of(const BaselineConfig& config, const std::string& where) {
-  const BaselineMethod* m = find_method(config.method);
-  if (!m) fail_input(where, "method", "one of: " + train_method_choices(), "'" + config.method + "'");
+// The method of that name, or an input error naming `where` and listing every method `cec train`
+// knows.
+const BaselineMethod& method_named(const std::string& name, const std::string& where) {
+  const BaselineMethod* m = find_method(name);
+  if (!m) fail_input(where, "method", "one of: " + train_method_choices(), "'" + name + "'");
   return *m;
+}
+
+const BaselineMethod& method_of(const BaselineConfig& config, const std::string& where) {
+  return method_named(config.method, where);
 }
 
 }  // namespace
 
 bool is_baseline_method(const std::string& method) { return find_method(method) != nullptr; }
 
-BaselineScript method_script(Algorithm& algorithm) {
-  const std::string method = algorithm.method();
-  const BaselineMethod* m = find_method(method);
-  if (!m) fail_input("export", "method", "one of: " + train_method_choices(), "'" + method + "'");
-  return m->script(algorithm);
+// Declared in baseline_export.h; defined here, beside the method table that owns each export.
+BaselineScript baseline_script(Algorithm& algorithm) {
+  return method_named(algorithm.method(), "export").script(algorithm);
 }
 
 std::string train_method_choices() {

@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "cec/baselines/algorithm.h"
-#include "cec/baselines/baseline_script.h"
 #include "cec/baselines/baseline_trainer.h"
 #include "cec/baselines/rc/at.h"
 #include "cec/baselines/rc/dt.h"
@@ -23,8 +22,6 @@ namespace cec::baselines {
 bool is_baseline_method(const std::string& method);
 // "cec, dt, at, bc_rnn, bcq, cql": every `method` `cec train` accepts, for errors.
 std::string train_method_choices();
-// A trained baseline's TorchScript export, by its method's entry in the method table.
-BaselineScript method_script(Algorithm& algorithm);
 
 struct BaselineConfig {
   std::string name = "baseline";  // run folder: <runs_dir>/<name>/

@@ -4,13 +4,11 @@
 
 #include <algorithm>
 
-#include "cec/baselines/baseline_config.h"
 #include "cec/baselines/robomimic/robomimic_script.h"
 #include "cec/core/error.h"
+#include "cec/train/train_config.h"
 
 namespace cec::baselines {
-
-BaselineScript baseline_script(Algorithm& algorithm) { return method_script(algorithm); }
 
 torch::jit::Module export_baseline(Algorithm& algorithm, const exporting::ExportOptions& options) {
   return package_baseline(baseline_script(algorithm), options);
