@@ -51,7 +51,7 @@ add_library(cec_pch OBJECT cmake/pch.cpp)
 target_link_libraries(cec_pch PUBLIC ${TORCH_LIBRARIES} spdlog::spdlog)
 target_precompile_headers(cec_pch PUBLIC cmake/pch.h)
 
-cec_library(cec_core     cec/core    ${TORCH_LIBRARIES} spdlog::spdlog Threads::Threads protobuf::libprotobuf ZLIB::ZLIB)
+cec_library(cec_core     cec/core    ${TORCH_LIBRARIES} yaml-cpp spdlog::spdlog Threads::Threads protobuf::libprotobuf ZLIB::ZLIB)
 # TensorBoard's Event messages (cec/core/tensorboard_event.proto) as C++, generated at build time
 # into build/proto/cec/core/; only cec/core/tensorboard.cpp includes them. The full libprotobuf:
 # LibTorch loads it already, and lite code runs on it.
@@ -76,10 +76,14 @@ cec_library(cec_config   cec/config  yaml-cpp cec_train cec_rl cec_eval cec_expo
             cec_baselines)
 cec_library(cec_experiment cec/experiment cec_config)
 
+# The commands as objects (each registers itself with CEC_COMMAND), linked whole into `cec` and
+# into the test binary cec-toy (tests/CMakeLists.txt: the CLI with a method registered from outside).
 file(GLOB CEC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cec/cli/*.cpp)
-add_executable(cec ${CEC_CLI_SOURCES})
+add_library(cec_cli OBJECT ${CEC_CLI_SOURCES})
+target_link_libraries(cec_cli PUBLIC cec_experiment)
+target_precompile_headers(cec_cli REUSE_FROM cec_pch)
+add_executable(cec $<TARGET_OBJECTS:cec_cli>)
 target_link_libraries(cec PRIVATE cec_experiment)
-target_precompile_headers(cec REUSE_FROM cec_pch)
 
 file(GLOB CEC_RUNNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cec/export/runner/*.cpp)
 if(CEC_RUNNER_SOURCES)

@@ -5,7 +5,7 @@
 
 #include "cec/baselines/baseline_config.h"
 #include "cec/config/train_config_file.h"
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/eval/eval_run.h"
 #include "cec/rl/ppo_options.h"
 #include "cec/train/train_config.h"

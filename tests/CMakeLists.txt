@@ -5,6 +5,13 @@ add_library(cec_test_main OBJECT main.cpp)
 target_link_libraries(cec_test_main PUBLIC cec_core Catch2::Catch2)
 target_precompile_headers(cec_test_main REUSE_FROM cec_pch)
 
+# The CLI with one method registered from outside the library (tests/toy_method/: its folder and
+# its CEC_REGISTER_METHOD line), as a researcher adds one; run by tests/baselines/test_toy_method.cpp.
+file(GLOB CEC_TOY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/toy_method/*.cpp)
+add_executable(cec-toy $<TARGET_OBJECTS:cec_cli> ${CEC_TOY_SOURCES})
+target_link_libraries(cec-toy PRIVATE cec_experiment)
+target_precompile_headers(cec-toy REUSE_FROM cec_pch)
+
 cec_test(core      cec_core)
 cec_test(config    cec_config)
 cec_test(io        cec_io)

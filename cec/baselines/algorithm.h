@@ -29,10 +29,18 @@ struct EvalSettings {
   bool gmm_mode = false;
 };
 
+// A discrete-action evaluation policy that keeps its last act()'s logits [R, n_actions] (DT, AT):
+// `cec export` compares an export's logits with them (first_step_check, baseline_export.h).
+class LogitsPolicy {
+ public:
+  virtual ~LogitsPolicy() = default;
+  virtual const torch::Tensor& last_logits() const = 0;
+};
+
 class Algorithm {
  public:
   virtual ~Algorithm() = default;
-  virtual std::string method() const = 0;  // its name in the method table (kDtMethod, ...)
+  virtual std::string method() const = 0;  // its name in the method registry (kDtMethod, ...)
 
   // Called once before the first update with the whole training set (and again after a resume):
   // statistics the method keeps from its data (e.g. DT's evaluation target return) are taken here

@@ -1,17 +1,14 @@
-// The baselines' training config, the method registry and the training run.
+// The baselines' training config and the training run.
 #include "cec/baselines/baseline_config.h"
 
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <filesystem>
-#include <functional>
 #include <sstream>
 
 #include "cec/baselines/baseline_export.h"
 #include "cec/baselines/dataset.h"
-#include "cec/baselines/rc/rc_script.h"
-#include "cec/baselines/robomimic/robomimic_script.h"
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/train/checkpoint.h"
@@ -23,67 +20,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// One entry per baseline, in the order of the paper's tables: what `cec train` and `cec export`
-// need of a method beside its own section (its options type, read by BaselineConfig::fields).
-struct BaselineMethod {
-  std::string name;
-  bool transitions;  // trained on (s, a, r, s'): RoboMimic next_obs is loaded
-  std::function<void(const BaselineConfig&, const std::string&)> validate;
-  std::function<std::vector<core::ObsSpec>(const BaselineConfig&)> observations;
-  std::function<int64_t(const BaselineConfig&)> n_actions;  // > 0: discrete actions; 0: continuous
-  std::function<std::unique_ptr<Algorithm>(const BaselineConfig&, uint64_t)> make;
-  // The trained method's TorchScript export (its algorithm is the one `make` builds).
-  std::function<BaselineScript(Algorithm&)> script;
-};
-
-// The algorithm `make` built, as its own type (the method table pairs the two).
-template <class T>
-T& as(Algorithm& algorithm) {
-  return dynamic_cast<T&>(algorithm);
-}
-
-const std::vector<BaselineMethod>& baseline_methods() {
-  using C = const BaselineConfig&;
-  static const std::vector<BaselineMethod> methods{
-      {rc::kDtMethod, false, [](C c, const std::string& w) { rc::validate(c.dt, w); },
-       [](C c) { return c.dt.model.observations; }, [](C c) { return c.dt.model.n_actions; },
-       [](C c, uint64_t seed) { return rc::make_dt(c.dt, seed); },
-       [](Algorithm& a) { return rc::dt_script(as<rc::Dt>(a)); }},
-      {rc::kAtMethod, false, [](C c, const std::string& w) { rc::validate(c.at, w); },
-       [](C c) { return c.at.model.observations; }, [](C c) { return c.at.model.n_actions; },
-       [](C c, uint64_t seed) { return rc::make_at(c.at, seed); },
-       [](Algorithm& a) { return rc::at_script(as<rc::At>(a)); }},
-      {robomimic::kBcRnnMethod, false, [](C c, const std::string& w) { robomimic::validate(c.bc_rnn, w); },
-       [](C c) { return c.bc_rnn.observations; }, [](C) { return int64_t{0}; },
-       [](C c, uint64_t seed) { return robomimic::make_bc_rnn(c.bc_rnn, seed); },
-       [](Algorithm& a) { return robomimic::bc_rnn_script(as<robomimic::BcRnn>(a)); }},
-      {robomimic::kBcqMethod, true, [](C c, const std::string& w) { robomimic::validate(c.bcq, w); },
-       [](C c) { return c.bcq.observations; }, [](C) { return int64_t{0}; },
-       [](C c, uint64_t seed) { return robomimic::make_bcq(c.bcq, seed); },
-       [](Algorithm& a) { return robomimic::bcq_script(as<robomimic::Bcq>(a)); }},
-      {robomimic::kCqlMethod, true, [](C c, const std::string& w) { robomimic::validate(c.cql, w); },
-       [](C c) { return c.cql.observations; }, [](C) { return int64_t{0}; },
-       [](C c, uint64_t seed) { return robomimic::make_cql(c.cql, seed); },
-       [](Algorithm& a) { return robomimic::cql_script(as<robomimic::Cql>(a)); }},
-  };
-  return methods;
-}
-
-const BaselineMethod* find_method(const std::string& name) {
-  for (const auto& m : baseline_methods())
-    if (m.name == name) return &m;
-  return nullptr;
-}
-
 // The method of that name, or an input error naming `where` and listing every method `cec train`
 // knows.
-const BaselineMethod& method_named(const std::string& name, const std::string& where) {
-  const BaselineMethod* m = find_method(name);
+const MethodEntry& method_named(const std::string& name, const std::string& where) {
+  const MethodEntry* m = find_method(name);
   if (!m) fail_input(where, "method", "one of: " + train_method_choices(), "'" + name + "'");
   return *m;
 }
 
-const BaselineMethod& method_of(const BaselineConfig& config, const std::string& where) {
+const MethodEntry& method_of(const BaselineConfig& config, const std::string& where) {
   return method_named(config.method, where);
 }
 
@@ -91,40 +36,41 @@ const BaselineMethod& method_of(const BaselineConfig& config, const std::string&
 
 bool is_baseline_method(const std::string& method) { return find_method(method) != nullptr; }
 
-// Declared in baseline_export.h; defined here, beside the method table that owns each export.
+// Declared in baseline_export.h; each method's entry owns its export.
 BaselineScript baseline_script(Algorithm& algorithm) {
   return method_named(algorithm.method(), "export").script(algorithm);
 }
 
 std::string train_method_choices() {
   std::string allowed = train::kCecMethod;
-  for (const auto& m : baseline_methods()) allowed += ", " + m.name;
+  for (const auto& m : registered_methods()) allowed += ", " + m.name;
   return allowed;
 }
 
 std::string BaselineConfig::run_dir() const { return (fs::path(runs_dir) / name).string(); }
 
 void validate(const BaselineConfig& config, const std::string& where) {
-  const BaselineMethod& method = method_of(config, where);
+  const MethodEntry& method = method_of(config, where);
   const std::string& n = config.name;
   if (n.empty() || n.find('/') != std::string::npos || n == "." || n == "..")
     fail_input(where, "name", "a run name without '/'", "'" + n + "'");
   validate(config.train, where);
-  method.validate(config, where);
+  method.validate(config.sections.at(method.name), where);
 }
 
 std::vector<core::ObsSpec> observation_spec(const BaselineConfig& config) {
-  const BaselineMethod* m = find_method(config.method);
-  return m ? m->observations(config) : std::vector<core::ObsSpec>{};
+  const MethodEntry* m = find_method(config.method);
+  return m ? m->observations(config.sections.at(m->name)) : std::vector<core::ObsSpec>{};
 }
 
 bool needs_next_obs(const std::string& method) {
-  const BaselineMethod* m = find_method(method);
+  const MethodEntry* m = find_method(method);
   return m && m->transitions;
 }
 
 std::unique_ptr<Algorithm> make_algorithm(const BaselineConfig& config) {
-  return method_of(config, "baseline config").make(config, static_cast<uint64_t>(config.train.seed));
+  const MethodEntry& m = method_of(config, "baseline config");
+  return m.make(config.sections.at(m.name), static_cast<uint64_t>(config.train.seed));
 }
 
 namespace {
@@ -176,7 +122,8 @@ std::vector<Trajectory> load_training_data(const BaselineConfig& config, const s
   prep.hwc_keys = config.data.loader.hwc_keys;
   const auto curriculum = curricula::resolve_curriculum(config.data.curriculum, where);
   std::vector<Trajectory> data = load_trajectories(curriculum, prep, needs_next_obs(config.method));
-  const int64_t n_actions = method_of(config, where).n_actions(config);
+  const MethodEntry& method = method_of(config, where);
+  const int64_t n_actions = method.n_actions(config.sections.at(method.name));
   check_data(data, spec, n_actions, config.method + " in " + where);
   return data;
 }

@@ -8,17 +8,13 @@
 
 #include "cec/baselines/algorithm.h"
 #include "cec/baselines/baseline_trainer.h"
-#include "cec/baselines/rc/at.h"
-#include "cec/baselines/rc/dt.h"
-#include "cec/baselines/robomimic/bc_rnn.h"
-#include "cec/baselines/robomimic/bcq.h"
-#include "cec/baselines/robomimic/cql.h"
+#include "cec/baselines/method_registry.h"
 #include "cec/data/sequence_loader.h"
 #include "models/obs_spec.h"
 
 namespace cec::baselines {
 
-// True for the methods `cec train` knows besides CEC itself (the method table's names).
+// True for the methods `cec train` knows besides CEC itself (the registry's names).
 bool is_baseline_method(const std::string& method);
 // "cec, dt, at, bc_rnn, bcq, cql": every `method` `cec train` accepts, for errors.
 std::string train_method_choices();
@@ -26,7 +22,7 @@ std::string train_method_choices();
 struct BaselineConfig {
   std::string name = "baseline";  // run folder: <runs_dir>/<name>/
   std::string runs_dir = "runs";
-  std::string method;             // a name of the method table (baseline_config.cpp)
+  std::string method;             // a registered method's name (method_registry.h)
   // A curriculum preset (scripts/configs/curricula/*.yaml) read into `data` before this file's own
   // data keys, as for CEC. Every episode of every level is loaded (levels matter to AT's chains,
   // which never mix levels); of the loader keys only obs_keys and hwc_keys apply (the rest are CEC's
@@ -34,13 +30,20 @@ struct BaselineConfig {
   std::string data_file;
   data::DataOptions data;
   BaselineTrainOptions train;
-  rc::DtOptions dt;
-  rc::AtOptions at;
-  robomimic::BcRnnOptions bc_rnn;
-  robomimic::BcqOptions bcq;
-  robomimic::CqlOptions cql;
+  // Every registered method's section under the method's name (its options type); `method` says
+  // which one trains.
+  MethodSections sections;
 
   std::string run_dir() const;
+  // The section of options type O (e.g. options<rc::DtOptions>()).
+  template <class O>
+  O& options() {
+    return sections.get<O>();
+  }
+  template <class O>
+  const O& options() const {
+    return sections.get<O>();
+  }
 
   template <class V>
   void fields(V& v) {
@@ -50,11 +53,7 @@ struct BaselineConfig {
     v("data_file", data_file);
     v("data", data);
     v("train", train);
-    v(rc::kDtMethod, dt);
-    v(rc::kAtMethod, at);
-    v(robomimic::kBcRnnMethod, bc_rnn);
-    v(robomimic::kBcqMethod, bcq);
-    v(robomimic::kCqlMethod, cql);
+    sections.visit(v);
   }
 };
 

@@ -90,9 +90,9 @@ double first_step_check(Algorithm& algorithm, torch::jit::Module& module) {
     const auto params = runner.distribution(obs, reward, start, start);
     const auto action = runner.step(obs, reward, start, start);
     torch::Tensor native_logits;
-    if (auto* dt = dynamic_cast<rc::DtEvalPolicy*>(native.get())) native_logits = dt->last_logits();
-    if (auto* at = dynamic_cast<rc::AtEvalPolicy*>(native.get())) native_logits = at->last_logits();
-    check(native_logits.defined(), "first_step_check: no native logits for " + script.method);
+    if (auto* logits = dynamic_cast<LogitsPolicy*>(native.get())) native_logits = logits->last_logits();
+    check(native_logits.defined(), "first_step_check: the native evaluation policy of " + script.method +
+                                       " keeps no logits (baselines::LogitsPolicy)");
     if (!action.equal(native_action.to(torch::kInt64)))
       throw Error("export check: the exported action " + std::to_string(action[0].item<int64_t>()) +
                   " differs from the native one " + std::to_string(native_action[0].item<int64_t>()));

@@ -19,7 +19,7 @@ namespace cec::baselines {
 
 // The method's export before packaging (dispatch on algorithm.method()). Errors: a method without
 // an export, AT in mode "fixed" (cec::InputError naming the key).
-BaselineScript baseline_script(Algorithm& algorithm);  // by the method table (baseline_config.cpp)
+BaselineScript baseline_script(Algorithm& algorithm);  // the method's own export (method_registry.h)
 torch::jit::Module export_baseline(Algorithm& algorithm, const exporting::ExportOptions& options = {});
 
 // True for a module export_baseline() made (its `method` attribute is a baseline's).

@@ -8,7 +8,7 @@
 
 #include "cec/cli/command.h"
 #include "cec/config/train_config_file.h"
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/core/error.h"
 #include "cec/core/json.h"
 #include "cec/train/batch_loss.h"

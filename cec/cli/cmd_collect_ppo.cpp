@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "cec/cli/command.h"
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/core/progress.h"

@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "cec/cli/command.h"
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/core/error.h"
 #include "cec/core/rng.h"
 #include "envs/maze/map_render.h"

@@ -1,10 +1,10 @@
 // `cec quickstart [CONFIG] [key=value ...] [--check]`: the README's main job with the embedded
-// defaults, and the maze experiment runner of the reproduction scripts with a CONFIG
-// (cec/experiment/maze_experiment.h runs it).
+// defaults; `cec experiment CONFIG [key=value ...] [--check]`: the maze experiment a CONFIG
+// describes (the reproduction scripts' runner). Both run cec/experiment/maze_experiment.h.
 #include <cstdio>
 
 #include "cec/cli/command.h"
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/core/args.h"
 #include "cec/experiment/maze_experiment.h"
 
@@ -13,7 +13,7 @@ namespace {
 using namespace cec;
 
 const char* kQuickstartHelp =
-    "cec quickstart [CONFIG] [key.sub=value ...]\n"
+    "cec quickstart [CONFIG] [key.sub=value ...] [--check]\n"
     "\n"
     "Runs the whole pipeline on the goal maze at CPU scale (docs/quickstart.md), with the embedded\n"
     "defaults unless CONFIG or overrides change them, once per training seed (seeds: [0, 1, 2],\n"
@@ -28,30 +28,63 @@ const char* kQuickstartHelp =
     "  4. the table over seeds (means, 95% t-intervals, paired differences, success by quarter of\n"
     "     the test run) on stdout, <out>/report.md, <out>/success.png, and each seed's report.md.\n"
     "Every stage resumes: a second run reuses the collected data and trained checkpoints.\n"
-    "\n"
-    "It is also the maze experiment runner of scripts/reproduce/ (docs/reproducing.md): a CONFIG\n"
-    "sets the task (env.task, test_difficulty, train_levels) and chooses\n"
-    "  methods: [td_auto, td_fixed, lp, dt_md, dt_sd, at_md, at_sd, bc_expert, rl_oracle,\n"
-    "            curriculum_rl_oracle, td_no_cross, td_no_cross_kept, lp_no_cross,\n"
-    "            lp_no_cross_kept] or [all] (default: the nine of the quickstart);\n"
-    "            diagnostics, not in [all]: td_fixed_wiped, lp_wiped (the trained agent with its\n"
-    "            memory wiped at every episode start)\n"
-    "            DT/AT read their model from dt_config / at_config (a `cec train` baseline config)\n"
-    "  seeds: [S, ...]  training seeds (replicate S adds 1000 * S to every configured seed)\n"
-    "  layout: release | stage_bins; lp_episodes, lp_sequence_episodes, td_episodes_per_level,\n"
-    "            td_c_max   the curricula's sizes\n"
-    "  generalisation: [{setting: COLUMN, task:, test_difficulty:, action_repeat:}]  probes\n"
-    "  td_variants: [{row: ROW, levels:, episodes_per_level:, context_len:, sequencing:}]\n"
-    "            more task-difficulty models (curriculum granularity, context length)\n"
-    "  setting: COLUMN   the main evaluations' column for `cec report` (default: the task's name).\n"
-    "Every evaluation folder <out>/seed_<s>/eval_*/summary.json is what `cec report` reads (it\n"
-    "averages the seeds of a row).\n"
+    "With a CONFIG it is `cec experiment CONFIG` (its keys: `cec experiment --help`).\n"
     "Results are on the project's re-created maze, not DeepMind Lab.";
 
-int run_quickstart(const std::vector<std::string>& argv) {
-  const core::Args args(argv, {"--check"});
-  args.allow_only({"--check"});
-  const std::string file = args.positionals().empty() ? "" : args.positionals()[0];
+// The rows `methods:` accepts, from the runner's table (maze_experiment.h: method_infos()).
+std::string rows_help() {
+  std::string text = "  methods: [", diagnostics;
+  size_t col = text.size();
+  bool first = true;
+  for (const auto& m : experiment::method_infos()) {
+    const std::string key = m.key;
+    if (!m.in_all) {
+      diagnostics += (diagnostics.empty() ? "" : ", ") + key;
+      continue;
+    }
+    if (!first) text += ",";
+    if (col + key.size() + 2 > 96) {
+      text += "\n            ";
+      col = 12;
+    } else if (!first) {
+      text += " ";
+      col += 2;
+    }
+    text += key;
+    col += key.size();
+    first = false;
+  }
+  return text + "]\n            or [all] (default: the nine of the quickstart);\n"
+                "            diagnostics, not in [all]: " + diagnostics + " (the trained agent with\n"
+                "            its memory wiped at every episode start)\n";
+}
+
+std::string experiment_help() {
+  return "cec experiment CONFIG [key.sub=value ...] [--check]\n"
+         "\n"
+         "Runs the maze experiment CONFIG describes, once per training seed (each replicate in\n"
+         "<out>/seed_<s>/): PPO source agents, the training runs its rows read, their evaluations with\n"
+         "memory across episodes and the table over seeds (the stages of `cec quickstart --help`, which\n"
+         "runs the embedded default of this runner). The reproduction scripts' runner (scripts/reproduce/,\n"
+         "docs/reproducing.md). CONFIG sets the task (env.task, test_difficulty, train_levels) and chooses\n" +
+         rows_help() +
+         "            (each row names the run it evaluates, its memory rule and sequencing;\n"
+         "            DT/AT read their model from dt_config / at_config, a `cec train` baseline config)\n"
+         "  seeds: [S, ...]  training seeds (replicate S adds 1000 * S to every configured seed)\n"
+         "  layout: release | stage_bins; lp_episodes, lp_sequence_episodes, td_episodes_per_level,\n"
+         "            td_c_max   the curricula's sizes\n"
+         "  generalisation: [{setting: COLUMN, task:, test_difficulty:, action_repeat:}]  probes\n"
+         "  td_variants: [{row: ROW, levels:, episodes_per_level:, context_len:, sequencing:}]\n"
+         "            more task-difficulty models (curriculum granularity, context length)\n"
+         "  setting: COLUMN   the main evaluations' column for `cec report` (default: the task's name).\n"
+         "  --check  validates the config and prints what it would train and evaluate.\n"
+         "Every evaluation folder <out>/seed_<s>/eval_*/summary.json is what `cec report` reads (it\n"
+         "averages the seeds of a row). Every stage resumes. Results are on the project's re-created\n"
+         "maze, not DeepMind Lab.";
+}
+
+// The embedded default (file empty) or a CONFIG, with the overrides; --check only plans.
+int run_experiment_file(const core::Args& args, const std::string& file) {
   const std::string where = file.empty() ? "quickstart" : file;
   experiment::MazeExperimentConfig config;
   config::from_yaml(config::load_with_overrides(file, args.overrides(), {"dt_config", "at_config"}), config, "", where);
@@ -64,7 +97,21 @@ int run_quickstart(const std::vector<std::string>& argv) {
   return 0;
 }
 
+int run_quickstart(const std::vector<std::string>& argv) {
+  const core::Args args(argv, {"--check"});
+  args.allow_only({"--check"});
+  return run_experiment_file(args, args.positionals().empty() ? "" : args.positionals()[0]);
+}
+
+int run_experiment(const std::vector<std::string>& argv) {
+  const core::Args args(argv, {"--check"});
+  args.allow_only({"--check"});
+  return run_experiment_file(args, args.positional(0, "CONFIG (a maze experiment config, e.g. scripts/reproduce/maze/goal_maze_cpu.yaml)"));
+}
+
 }  // namespace
 
 CEC_COMMAND("quickstart", "the main job: a small end-to-end CEC experiment on the goal maze (CPU scale)", kQuickstartHelp,
             run_quickstart);
+CEC_COMMAND("experiment", "run the maze experiment a CONFIG describes (the reproduction scripts' runner)",
+            experiment_help(), run_experiment);

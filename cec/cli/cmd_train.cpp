@@ -5,7 +5,7 @@
 #include "cec/baselines/baseline_config.h"
 #include "cec/cli/command.h"
 #include "cec/config/train_config_file.h"
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/core/args.h"
 #include "cec/core/error.h"
 #include "cec/dist/group.h"

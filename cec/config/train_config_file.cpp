@@ -3,7 +3,7 @@
 
 #include <filesystem>
 
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/core/error.h"
 
 namespace cec::config {

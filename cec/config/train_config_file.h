@@ -26,7 +26,7 @@ baselines::BaselineConfig load_baseline_config(const std::string& file, const st
                                                bool run_folder = false);
 
 // A `cec train` config of either kind, as the command reads it: `method` decides (absent: cec; a
-// name outside the method table is an input error listing every method), then that kind's
+// name outside the method registry is an input error listing every method), then that kind's
 // loader and its validation (train::validate / baselines::validate). Exactly one member is set.
 struct AnyTrainConfig {
   std::optional<train::TrainConfig> cec;

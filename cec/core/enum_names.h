@@ -2,7 +2,7 @@
 //
 //   template <> struct EnumNames<DType> { static std::vector<std::pair<DType, const char*>> values(); };
 //
-// lists every value with its name. The YAML reader (cec/config/yaml_bind.h) accepts exactly those
+// lists every value with its name. The YAML reader (cec/core/yaml_bind.h) accepts exactly those
 // names for a field of that enum type and lists them all in its error; the YAML and JSON writers
 // write the names back.
 #pragma once

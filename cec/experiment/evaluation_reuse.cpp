@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/core/fs.h"
 #include "cec/eval/summary.h"
 #include "cec/experiment/policy_loading.h"

@@ -16,8 +16,10 @@
 #include <sstream>
 
 #include "cec/baselines/baseline_config.h"
+#include "cec/baselines/rc/at.h"
+#include "cec/baselines/rc/dt.h"
 #include "cec/config/train_config_file.h"
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/core/plot.h"
@@ -37,23 +39,34 @@
 namespace cec::experiment {
 
 const std::vector<MethodInfo>& method_infos() {
+  constexpr auto Cec = eval::PolicyKind::kCec, Ppo = eval::PolicyKind::kPpo;
+  constexpr auto None = eval::SequencingMode::kNone, Fixed = eval::SequencingMode::kFixed,
+                 Auto = eval::SequencingMode::kAuto;
+  const std::optional<bool> wiped = true, kept = false, own = std::nullopt;
+  // key, label, in all, in probes, probe label, run, kind, memory, sequencing, over train levels
   static const std::vector<MethodInfo> infos{
-      {"td_auto", "Ours (TD, auto)", true, false},
-      {"td_fixed", "Ours (TD, fixed)"},
-      {"lp", "Ours (LP)"},
-      {"dt_md", "DT (MD)"},
-      {"dt_sd", "DT (SD)"},
-      {"at_md", "AT (MD)"},
-      {"at_sd", "AT (SD)"},
-      {"bc_expert", "BC w/ expert data"},
-      {"rl_oracle", "RL oracle"},
-      {"curriculum_rl_oracle", "Curriculum RL oracle"},
-      {"td_no_cross", "Ours (TD) w/o cross-episodic attention", true, false},
-      {"td_no_cross_kept", "Ours (TD) w/o cross-episodic attention, memory kept", true, false},
-      {"lp_no_cross", "Ours (LP) w/o cross-episodic attention", true, false},
-      {"lp_no_cross_kept", "Ours (LP) w/o cross-episodic attention, memory kept", true, false},
-      {"td_fixed_wiped", "Ours (TD, fixed), memory wiped at every episode start (diagnostic)", false, false},
-      {"lp_wiped", "Ours (LP), memory wiped at every episode start (diagnostic)", false, false},
+      {"td_auto", "Ours (TD, auto)", true, false, nullptr, "cec_td", Cec, kept, Auto, true},
+      {"td_fixed", "Ours (TD, fixed)", true, true, "Ours (TD)", "cec_td", Cec, kept, Fixed, true},
+      {"lp", "Ours (LP)", true, true, nullptr, "cec_lp", Cec, kept, None, false},
+      {"dt_md", "DT (MD)", true, true, nullptr, "dt_md", Cec, own, None, false},
+      {"dt_sd", "DT (SD)", true, true, nullptr, "dt_sd", Cec, own, None, false},
+      {"at_md", "AT (MD)", true, true, nullptr, "at_md", Cec, own, None, false},
+      {"at_sd", "AT (SD)", true, true, nullptr, "at_sd", Cec, own, None, false},
+      {"bc_expert", "BC w/ expert data", true, true, nullptr, "bc_expert", Cec, wiped, None, false},
+      {"rl_oracle", "RL oracle", true, true, nullptr, "ppo_lp", Ppo, own, None, false},
+      {"curriculum_rl_oracle", "Curriculum RL oracle", true, true, nullptr, "ppo_td", Ppo, own, None, false},
+      {"td_no_cross", "Ours (TD) w/o cross-episodic attention", true, false, nullptr, "cec_td_no_cross_episodic", Cec,
+       wiped, Fixed, true},
+      {"td_no_cross_kept", "Ours (TD) w/o cross-episodic attention, memory kept", true, false, nullptr,
+       "cec_td_no_cross_episodic", Cec, kept, Fixed, true},
+      {"lp_no_cross", "Ours (LP) w/o cross-episodic attention", true, false, nullptr, "cec_lp_no_cross_episodic", Cec,
+       wiped, None, false},
+      {"lp_no_cross_kept", "Ours (LP) w/o cross-episodic attention, memory kept", true, false, nullptr,
+       "cec_lp_no_cross_episodic", Cec, kept, None, false},
+      {"td_fixed_wiped", "Ours (TD, fixed), memory wiped at every episode start (diagnostic)", false, false, nullptr,
+       "cec_td", Cec, wiped, Fixed, true},
+      {"lp_wiped", "Ours (LP), memory wiped at every episode start (diagnostic)", false, false, nullptr, "cec_lp", Cec,
+       wiped, None, false},
   };
   return infos;
 }
@@ -238,8 +251,10 @@ baselines::BaselineConfig baseline_config(const MazeExperimentConfig& qs, const 
   bc.data_file.clear();
   bc.data.curriculum = curriculum;
   bc.data.loader.obs_keys = obs_keys;
-  auto& model = dt ? bc.dt.model : bc.at.model;
-  auto& optim = dt ? bc.dt.optim : bc.at.optim;
+  auto& dt_options = bc.options<baselines::rc::DtOptions>();
+  auto& at_options = bc.options<baselines::rc::AtOptions>();
+  auto& model = dt ? dt_options.model : at_options.model;
+  auto& optim = dt ? dt_options.optim : at_options.optim;
   model.observations = qs.policy.observations();
   model.encoder = qs.policy.encoder();  // the baseline config's own encoder widths stay
   model.n_actions = n_actions;
@@ -247,9 +262,9 @@ baselines::BaselineConfig baseline_config(const MazeExperimentConfig& qs, const 
   // up to `horizon` steps (3 tokens each), AT a chain of up to episodes_max of them (5 tokens each;
   // timesteps counted over the chain in the release's scheme). A smaller config value is raised.
   if (horizon > 0) {
-    const int64_t episodes = dt ? 1 : bc.at.chain.episodes_max;
+    const int64_t episodes = dt ? 1 : at_options.chain.episodes_max;
     const int64_t tokens = (dt ? 3 : 5) * horizon * episodes;
-    const int64_t steps = (!dt && bc.at.chain.timesteps == baselines::rc::ChainTimesteps::kChain) ? horizon * episodes : horizon;
+    const int64_t steps = (!dt && at_options.chain.timesteps == baselines::rc::ChainTimesteps::kChain) ? horizon * episodes : horizon;
     if (model.n_positions < tokens || model.max_ep_len < steps)
       spdlog::info("quickstart: {}: n_positions {} -> {}, max_ep_len {} -> {} (horizon {} of the task)", key,
                    model.n_positions, std::max(model.n_positions, tokens), model.max_ep_len,
@@ -387,7 +402,10 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
   qs.train.seed = replicate_seed(base.train.seed, seed);
   qs.loader.seed = replicate_seed(base.loader.seed, seed);
   qs.eval.seed = static_cast<uint64_t>(replicate_seed(static_cast<int64_t>(base.eval.seed), seed));
-  auto wants = [&](const std::string& key) { return std::find(methods.begin(), methods.end(), key) != methods.end(); };
+  // A training job is planned when a chosen row evaluates its run.
+  auto needs = [&](const std::string& run) {
+    return std::any_of(methods.begin(), methods.end(), [&](const std::string& k) { return find_method(k)->run == run; });
+  };
   const std::vector<std::string> obs_keys = obs_keys_of(qs.policy);
 
   // 1. Source agents.
@@ -419,12 +437,11 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
     const train::TrainConfig tc = cec_config(qs, name, d.curriculum, d.sampler, cross_episodic, context_len);
     jobs.push_back({name, tc.data, [tc] { return run_cec(tc); }});
   };
-  const bool td_needed = wants("td_auto") || wants("td_fixed") || wants("td_fixed_wiped");
-  if (td_needed) cec_job("cec_td", td_planned, true, 0);
-  if (wants("lp") || wants("lp_wiped")) cec_job("cec_lp", lp_planned, true, 0);
-  if (wants("td_no_cross") || wants("td_no_cross_kept")) cec_job("cec_td_no_cross_episodic", td_planned, false, 0);
-  if (wants("lp_no_cross") || wants("lp_no_cross_kept")) cec_job("cec_lp_no_cross_episodic", lp_planned, false, 0);
-  if (wants("bc_expert")) {
+  if (needs("cec_td")) cec_job("cec_td", td_planned, true, 0);
+  if (needs("cec_lp")) cec_job("cec_lp", lp_planned, true, 0);
+  if (needs("cec_td_no_cross_episodic")) cec_job("cec_td_no_cross_episodic", td_planned, false, 0);
+  if (needs("cec_lp_no_cross_episodic")) cec_job("cec_lp_no_cross_episodic", lp_planned, false, 0);
+  if (needs("bc_expert")) {
     // The expert's store is chosen when the job runs (it reads the recorded stores); C distinct
     // random episodes of the one level, as before the layouts (BC's memory is wiped per episode).
     const curricula::SamplerOptions bc_sampler{1, qs.td_c_max, false, false, false};
@@ -452,7 +469,7 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
     variant_runs.push_back(name);
   }
   for (const char* key : {"dt_md", "dt_sd", "at_md", "at_sd"}) {
-    if (!wants(key)) continue;
+    if (!needs(key)) continue;
     const std::string k = key;
     const auto& curriculum = k.substr(3) == "md" ? td_planned.curriculum : sd_curriculum;
     const baselines::BaselineConfig bc = baseline_config(qs, k, curriculum, obs_keys, n_actions, horizon, seed);
@@ -482,7 +499,7 @@ ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& 
           if (m.in_all) methods.push_back(m.key);
         continue;
       }
-      if (label_of(key) == key) fail_input(where, "methods", "a list of: " + allowed, "'" + key + "'");
+      if (!find_method(key)) fail_input(where, "methods", "a list of: " + allowed, "'" + key + "'");
       methods.push_back(key);
     }
     std::vector<std::string> unique;
@@ -513,12 +530,17 @@ ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& 
         fail_input(where, "seeds", "distinct seeds", std::to_string(qs.seeds[i]) + " twice");
   }
   if (qs.lp_source == LpSource::kExplorer) {
-    // The positive control trains and evaluates the learning-progress rows only.
-    const std::vector<std::string> allowed{"lp", "lp_wiped", "lp_no_cross", "lp_no_cross_kept"};
+    // The positive control trains and evaluates the learning-progress rows only (CEC's runs on
+    // the explorer's episodes).
+    auto on_explorer = [](const MethodInfo& m) {
+      return std::string(m.run) == "cec_lp" || std::string(m.run) == "cec_lp_no_cross_episodic";
+    };
+    std::string allowed;
+    for (const auto& m : method_infos())
+      if (on_explorer(m)) allowed += (allowed.empty() ? "" : ", ") + std::string(m.key);
     for (const auto& k : methods)
-      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
-        fail_input(where, "methods", "with lp_source: explorer, a list of: lp, lp_wiped, lp_no_cross, lp_no_cross_kept",
-                   "'" + k + "'");
+      if (!on_explorer(*find_method(k)))
+        fail_input(where, "methods", "with lp_source: explorer, a list of: " + allowed, "'" + k + "'");
     if (!qs.td_variants.empty() || !qs.generalisation.empty())
       fail_input(where, qs.td_variants.empty() ? "generalisation" : "td_variants",
                  "none with lp_source: explorer (no task-difficulty models)", "a list");
@@ -602,25 +624,10 @@ struct Method {
 
 Method method_of(const MazeExperimentConfig& qs, const std::map<std::string, std::string>& dirs,
                  const std::string& key) {
-  const std::string label = label_of(key);
-  using eval::SequencingMode;
-  constexpr auto Cec = eval::PolicyKind::kCec, Ppo = eval::PolicyKind::kPpo;
-  constexpr auto None = SequencingMode::kNone, Fixed = SequencingMode::kFixed, Auto = SequencingMode::kAuto;
-  if (key == "td_auto") return {key, label, Cec, dirs.at("cec_td"), false, Auto, qs.train_levels};
-  if (key == "td_fixed") return {key, label, Cec, dirs.at("cec_td"), false, Fixed, qs.train_levels};
-  if (key == "lp") return {key, label, Cec, dirs.at("cec_lp"), false, None, {}};
-  if (key == "td_no_cross")
-    return {key, label, Cec, dirs.at("cec_td_no_cross_episodic"), true, Fixed, qs.train_levels};
-  if (key == "td_no_cross_kept")
-    return {key, label, Cec, dirs.at("cec_td_no_cross_episodic"), false, Fixed, qs.train_levels};
-  if (key == "lp_no_cross") return {key, label, Cec, dirs.at("cec_lp_no_cross_episodic"), true, None, {}};
-  if (key == "lp_no_cross_kept") return {key, label, Cec, dirs.at("cec_lp_no_cross_episodic"), false, None, {}};
-  if (key == "td_fixed_wiped") return {key, label, Cec, dirs.at("cec_td"), true, Fixed, qs.train_levels};
-  if (key == "lp_wiped") return {key, label, Cec, dirs.at("cec_lp"), true, None, {}};
-  if (key == "bc_expert") return {key, label, Cec, dirs.at("bc_expert"), true, None, {}};
-  if (key == "rl_oracle") return {key, label, Ppo, qs.out + "/ppo_lp", std::nullopt, None, {}};
-  if (key == "curriculum_rl_oracle") return {key, label, Ppo, qs.out + "/ppo_td", std::nullopt, None, {}};
-  return {key, label, Cec, dirs.at(key), std::nullopt, None, {}};  // DT, AT
+  const MethodInfo& m = *find_method(key);  // keys were checked by plan_maze_experiment
+  const std::string path = m.kind == eval::PolicyKind::kPpo ? qs.out + "/" + m.run : dirs.at(m.run);
+  return {key, m.label, m.kind, path, m.reset_each_episode, m.sequencing,
+          m.over_train_levels ? qs.train_levels : std::vector<double>{}};
 }
 
 // One evaluated row of one replicate: the result and its evaluation folder.
@@ -948,7 +955,8 @@ void run_maze_experiment(const ExperimentPlan& plan) {
     for (const auto& key : methods) {
       if (!find_method(key)->in_probes) continue;  // keys were checked by plan_maze_experiment
       t.keys.push_back(key);
-      t.labels.push_back(key == "td_fixed" ? "Ours (TD)" : label_of(key));
+      const MethodInfo& m = *find_method(key);
+      t.labels.push_back(m.probe_label ? m.probe_label : m.label);
     }
     for (size_t r = 0; r < reps.size(); ++r) {
       std::vector<Evaluated> rows;

@@ -8,11 +8,13 @@
 // resumes: data, checkpoints and evaluations already in the output folder are reused.
 #pragma once
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cec/core/enum_names.h"
 #include "cec/data/sequence_loader.h"
+#include "cec/eval/eval_modes.h"
 #include "cec/eval/evaluator.h"
 #include "cec/rl/explorer_source.h"
 #include "cec/rl/ppo_learner.h"
@@ -86,18 +88,29 @@ struct TdVariant {
   }
 };
 
-// The methods the runner knows, as the paper's tables name them (cec report's row labels), and two
-// diagnostics that are no method of the paper: a trained CEC agent evaluated with its memory wiped
-// at every episode start (does its memory of earlier episodes help it?). Each ablation without
-// cross-episodic attention is evaluated under two protocols: memory wiped at every test episode
-// (trained as tested; the paper's row label) and memory kept across the run (deployed exactly like
-// CEC; "..., memory kept"). `all` is the paper's methods and both protocols, not the diagnostics. The generalisation probes evaluate the paper's probe rows: one
+// The rows the runner can evaluate, as the paper's tables name them (cec report's row labels),
+// and two diagnostics that are no method of the paper: a trained CEC agent evaluated with its
+// memory wiped at every episode start (does its memory of earlier episodes help it?). Each
+// ablation without cross-episodic attention is evaluated under two protocols: memory wiped at
+// every test episode (trained as tested; the paper's row label) and memory kept across the run
+// (deployed exactly like CEC; "..., memory kept"). `all` is the paper's methods and both
+// protocols, not the diagnostics. The generalisation probes evaluate the paper's probe rows: one
 // task-difficulty agent (fixed sequencing), no ablations or diagnostics.
+//
+// A row is data: the run it evaluates (one of the replicate's training jobs, named as its run
+// folder, or a PPO source agent's folder), how the policy's memory is kept and how the test run is
+// sequenced. The training jobs a plan holds are the ones its rows read.
 struct MethodInfo {
   const char* key;
   const char* label;
-  bool in_all = true;
-  bool in_probes = true;
+  bool in_all;     // part of `methods: [all]`
+  bool in_probes;  // evaluated by the generalisation probes too
+  const char* probe_label;  // its label in a probe's table (nullptr: label)
+  const char* run;          // the run folder it evaluates: cec_td, cec_lp, ..., dt_md, ppo_lp, ppo_td
+  eval::PolicyKind kind;    // kCec: a trained run of `cec train` (CEC, BC, DT, AT); kPpo: a source agent
+  std::optional<bool> reset_each_episode;  // unset: the policy's own rule (PPO, DT, AT)
+  eval::SequencingMode sequencing;
+  bool over_train_levels;  // the test run's sequencing spans the train levels (task difficulty)
 };
 const std::vector<MethodInfo>& method_infos();
 

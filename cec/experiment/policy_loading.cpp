@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "cec/config/train_config_file.h"
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/core/error.h"
 #include "cec/eval/cec_eval_policy.h"
 #include "cec/eval/ppo_eval_policy.h"

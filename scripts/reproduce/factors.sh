@@ -23,7 +23,7 @@ cell() {
   local name=$1
   shift
   echo "== $(basename "$0"): $name ($SCALE scale) -> $OUT/factors/$name"
-  "$CEC" quickstart "$CONFIG" out="$OUT/factors/$name" "${SIZE[@]}" "$@"
+  "$CEC" experiment "$CONFIG" out="$OUT/factors/$name" "${SIZE[@]}" "$@"
 }
 
 cell rooms4_kept

@@ -75,7 +75,7 @@ parse_args() {
 # The config of a scale: the cpu files serve the smoke runs, with SMOKE_* overrides on top.
 config_scale() { [ "$SCALE" = paper ] && echo paper || echo cpu; }
 
-# Toy sizes for the maze experiment runner (`cec quickstart`): a few PPO updates, a few training
+# Toy sizes for the maze experiment runner (`cec experiment`): a few PPO updates, a few training
 # steps, two runs of two test episodes, every method. Exercises every stage, measures nothing.
 SMOKE_MAZE=(methods=[all] lp_frames=2048 td_frames_per_level=1024 ppo.num_envs=4 ppo.rollout=64 ppo.bptt=16 ppo.minibatches=2
   ppo.checkpoint_every=1000 env.horizon=16 seeds=[0] lp_episodes=24 lp_sequence_episodes=3 td_episodes_per_level=6 bc_episodes=6
@@ -93,7 +93,7 @@ maze_experiment() {
   [ "$SCALE" = smoke ] && extra=("${SMOKE_MAZE[@]}")
   [ -n "$SEEDS_ARG" ] && extra+=("seeds=[$SEEDS_ARG]")
   echo "== $(basename "$0"): $task ($SCALE scale) -> $OUT/maze/$task"
-  "$CEC" quickstart "$REPO/scripts/reproduce/maze/${task}_$(config_scale).yaml" out="$OUT/maze/$task" \
+  "$CEC" experiment "$REPO/scripts/reproduce/maze/${task}_$(config_scale).yaml" out="$OUT/maze/$task" \
     "${extra[@]}" "$@"
 }
 

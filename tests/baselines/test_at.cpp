@@ -7,7 +7,7 @@
 #include <cmath>
 #include <set>
 
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/baselines/rc/at.h"
 #include "cec/core/error.h"
 #include "rc_fixtures.h"

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/baselines/rc/dt.h"
 #include "cec/core/error.h"
 #include "rc_fixtures.h"

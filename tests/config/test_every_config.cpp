@@ -9,7 +9,7 @@
 
 #include "cec/baselines/rc/at.h"
 #include "cec/config/train_config_file.h"
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/eval/eval_run.h"
 #include "cec/rl/ppo_options.h"
 #include "cli_run.h"
@@ -137,10 +137,10 @@ TEST_CASE("the reproduction scripts' experiment configs pass the runner's --chec
   const auto ip_at = config::load_baseline_config(
       (kSource / "scripts/configs/train_at_irreversible_path_md.yaml").string(), {});
   const auto release = baselines::rc::AtOptions::irreversible_path();
-  CHECK(ip_at.at.batch_size == release.batch_size);
-  CHECK(ip_at.at.chain.episodes_min == release.chain.episodes_min);
-  CHECK(ip_at.at.chain.episodes_max == release.chain.episodes_max);
-  CHECK(ip_at.at.eval_context_episodes == release.eval_context_episodes);
+  CHECK(ip_at.options<baselines::rc::AtOptions>().batch_size == release.batch_size);
+  CHECK(ip_at.options<baselines::rc::AtOptions>().chain.episodes_min == release.chain.episodes_min);
+  CHECK(ip_at.options<baselines::rc::AtOptions>().chain.episodes_max == release.chain.episodes_max);
+  CHECK(ip_at.options<baselines::rc::AtOptions>().eval_context_episodes == release.eval_context_episodes);
   const auto ip_own = test::cec_cli("quickstart scripts/reproduce/maze/irreversible_path_cpu.yaml --check methods=[at_md]");
   CHECK(ip_own.code == 0);
   CHECK_THAT(ip_own.output, !Catch::Contains("at_md: n_positions"));

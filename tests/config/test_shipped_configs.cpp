@@ -5,8 +5,13 @@
 
 #include <filesystem>
 
+#include "cec/baselines/rc/at.h"
+#include "cec/baselines/rc/dt.h"
+#include "cec/baselines/robomimic/bc_rnn.h"
+#include "cec/baselines/robomimic/bcq.h"
+#include "cec/baselines/robomimic/cql.h"
 #include "cec/config/train_config_file.h"
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/eval/eval_run.h"
 #include "test_paths.h"
 
@@ -97,11 +102,11 @@ TEST_CASE("baseline train configs load, validate, and read what their eval env g
       CHECK(env->spec().observations[f].shape == k.shape);
       CHECK(env->spec().observations[f].dtype == k.dtype);
     }
-    if (config.method == "dt") CHECK(env->spec().action.num_actions == config.dt.model.n_actions);
-    if (config.method == "at") CHECK(env->spec().action.num_actions == config.at.model.n_actions);
-    if (config.method == "bc_rnn") CHECK(env->spec().action.dim == config.bc_rnn.action_dim);
-    if (config.method == "bcq") CHECK(env->spec().action.dim == config.bcq.action_dim);
-    if (config.method == "cql") CHECK(env->spec().action.dim == config.cql.action_dim);
+    if (config.method == "dt") CHECK(env->spec().action.num_actions == config.options<baselines::rc::DtOptions>().model.n_actions);
+    if (config.method == "at") CHECK(env->spec().action.num_actions == config.options<baselines::rc::AtOptions>().model.n_actions);
+    if (config.method == "bc_rnn") CHECK(env->spec().action.dim == config.options<baselines::robomimic::BcRnnOptions>().action_dim);
+    if (config.method == "bcq") CHECK(env->spec().action.dim == config.options<baselines::robomimic::BcqOptions>().action_dim);
+    if (config.method == "cql") CHECK(env->spec().action.dim == config.options<baselines::robomimic::CqlOptions>().action_dim);
     // The models fit the data the config names: the curriculum's sources are the quickstart's
     // stores or the MH files, which tests do not ship; the networks must still build.
     REQUIRE_NOTHROW(baselines::make_algorithm(config));

@@ -4,7 +4,11 @@
 #include <cmath>
 #include <limits>
 
-#include "cec/config/yaml_bind.h"
+#include "cec/baselines/baseline_config.h"
+#include "cec/baselines/rc/at.h"
+#include "cec/baselines/rc/dt.h"
+#include "cec/baselines/robomimic/cql.h"
+#include "cec/core/yaml_bind.h"
 #include "models/cec_policy.h"
 
 namespace {
@@ -145,4 +149,37 @@ TEST_CASE("an optional key: left out or null is unset, a value is set, written b
     const std::string text = cec::config::dump(cec::config::to_yaml(w));
     REQUIRE(parse_optional(text).reset == v);
   }
+}
+
+TEST_CASE("a baseline config's method sections are read and written as their methods' own types and copied deeply") {
+  using cec::baselines::BaselineConfig;
+  using cec::baselines::rc::AtOptions;
+  using cec::baselines::rc::DtOptions;
+  BaselineConfig c;
+  cec::config::from_yaml(YAML::Load("{name: x, method: at, at: {batch_size: 5}, dt: {batch_size: 3}}"), c, "", "t.yaml");
+  CHECK(c.options<AtOptions>().batch_size == 5);
+  CHECK(c.options<DtOptions>().batch_size == 3);
+  CHECK(c.options<cec::baselines::robomimic::CqlOptions>().batch == cec::baselines::robomimic::CqlOptions().batch);
+  // A section's keys are checked against its own type, with the section's path.
+  REQUIRE_THROWS_WITH(cec::config::from_yaml(YAML::Load("{at: {batch_sizee: 1}}"), c, "", "t.yaml"),
+                      Catch::Contains("t.yaml: unknown config key 'at.batch_sizee'") &&
+                          Catch::Contains("one of: observations"));
+  REQUIRE_THROWS_WITH(cec::config::from_yaml(YAML::Load("{at: {batch_size: many}}"), c, "", "t.yaml"),
+                      Catch::Contains("'at.batch_size'") && Catch::Contains("an integer"));
+  // Written back under the methods' names, in the registry's order after the common keys, each as
+  // its own type writes itself.
+  const YAML::Node out = cec::config::to_yaml(c);
+  std::string keys;
+  for (const auto& kv : out) keys += kv.first.as<std::string>() + " ";
+  CHECK(keys == "name runs_dir method data_file data train dt at bc_rnn bcq cql ");
+  CHECK(cec::config::dump(out["at"]) == cec::config::dump(cec::config::to_yaml(c.options<AtOptions>())));
+  CHECK(out["at"]["batch_size"].as<int>() == 5);
+  // Copies own their sections.
+  BaselineConfig d = c;
+  d.options<AtOptions>().batch_size = 9;
+  CHECK(c.options<AtOptions>().batch_size == 5);
+  c = d;
+  CHECK(c.options<AtOptions>().batch_size == 9);
+  d.options<AtOptions>().batch_size = 1;
+  CHECK(c.options<AtOptions>().batch_size == 9);
 }

@@ -1,7 +1,7 @@
 // Fixed and auto sequencing: promotion rules, the cap, and only test-level episodes counted.
 #include <catch2/catch.hpp>
 
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/core/error.h"
 #include "cec/eval/sequencing.h"
 

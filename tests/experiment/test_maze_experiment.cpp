@@ -7,6 +7,7 @@
 
 #include "cec/core/error.h"
 #include "cec/experiment/maze_experiment.h"
+#include "cli_run.h"
 #include "test_paths.h"
 
 using namespace cec;
@@ -178,6 +179,35 @@ TEST_CASE("methods: [all] is every method once in table order, unknown names lis
   REQUIRE_THROWS_WITH(plan_maze_experiment(none, "exp.yaml"), Catch::Contains("at least one method"));
 }
 
+TEST_CASE("each row of the runner's table plans exactly the training run it evaluates, PPO rows none") {
+  for (const auto& m : experiment::method_infos()) {
+    INFO(m.key);
+    auto c = with_baselines();
+    c.methods = {m.key};
+    const auto names = job_names(plan_maze_experiment(c, "test"));
+    if (m.kind == eval::PolicyKind::kPpo) {
+      CHECK(names.empty());  // the source agents are recorded for every plan; nothing is trained for the row
+      CHECK(std::string(m.run).rfind("ppo_", 0) == 0);
+    } else {
+      CHECK(names == std::vector<std::string>{m.run});
+    }
+    // Rows sequenced over the train levels are the task-difficulty ones; learning-progress rows run
+    // without sequencing.
+    CHECK(m.over_train_levels == (m.sequencing != eval::SequencingMode::kNone));
+  }
+  // The rows that read one run share its training: three rows of cec_td, one job.
+  auto c = with_baselines();
+  c.methods = {"td_auto", "td_fixed", "td_fixed_wiped"};
+  CHECK(job_names(plan_maze_experiment(c, "test")) == std::vector<std::string>{"cec_td"});
+  // The positive control's rows are the ones trained on learning-progress data, listed from the table.
+  MazeExperimentConfig pc;
+  pc.lp_source = experiment::LpSource::kExplorer;
+  pc.methods = {"lp", "td_fixed"};
+  REQUIRE_THROWS_WITH(plan_maze_experiment(pc, "pc.yaml"),
+                      Catch::Contains("with lp_source: explorer, a list of: lp, lp_no_cross, lp_no_cross_kept, lp_wiped") &&
+                          Catch::Contains("'td_fixed'"));
+}
+
 TEST_CASE("task-difficulty variants: the main model itself, or one more run on a subset of the levels") {
   MazeExperimentConfig c;
   c.methods = {};
@@ -218,4 +248,22 @@ TEST_CASE("a policy key the env does not emit is an input error naming the key")
   c.policy.observations(obs);
   REQUIRE_THROWS_WITH(plan_maze_experiment(c, "exp.yaml"),
                       Catch::Contains("exp.yaml") && Catch::Contains("policy.observations") && Catch::Contains("'rgb'"));
+}
+
+TEST_CASE("cec experiment CONFIG runs the maze experiment a config describes, its help lists the table's rows", "[cli]") {
+  const auto help = test::cec_cli("experiment --help");
+  REQUIRE(help.code == 0);
+  for (const auto& m : experiment::method_infos()) CHECK_THAT(help.output, Catch::Contains(m.key));
+  const auto none = test::cec_cli("experiment");
+  CHECK(none.code != 0);
+  CHECK_THAT(none.output, Catch::Contains("CONFIG"));
+  // The same plan as `cec quickstart CONFIG` prints (the quickstart is this runner's embedded default).
+  const std::string file = "scripts/reproduce/maze/goal_maze_cpu.yaml";
+  const auto ex = test::cec_cli("experiment " + file + " --check");
+  INFO(ex.output);
+  REQUIRE(ex.code == 0);
+  CHECK_THAT(ex.output, Catch::Contains(file + ": valid."));
+  const auto qs = test::cec_cli("quickstart " + file + " --check");
+  REQUIRE(qs.code == 0);
+  CHECK(qs.output == ex.output);
 }

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/core/error.h"
 #include "cec/eval/eval_run.h"
 #include "cec/experiment/policy_loading.h"

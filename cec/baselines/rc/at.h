@@ -87,7 +87,7 @@ std::unique_ptr<Algorithm> make_at(const AtOptions& options, uint64_t init_seed)
 //   are those of the chain the model would see in training.
 // Beyond n_positions tokens the oldest tokens are dropped; timesteps beyond max_ep_len - 1 are
 // clamped to it.
-class AtEvalPolicy : public eval::EvalPolicy {
+class AtEvalPolicy : public eval::EvalPolicy, public LogitsPolicy {
  public:
   AtEvalPolicy(RcModel model, double target_return, ReturnMode mode, int64_t context_episodes,
                ChainTimesteps timesteps, EvalSettings settings);
@@ -99,7 +99,7 @@ class AtEvalPolicy : public eval::EvalPolicy {
   // For tests and diagnostics: the logits of the last act() [R, n_actions]; the tokens of each
   // finished episode run r keeps (oldest first); the tokens in run r's cache; the R token and
   // the timestep of run r's last state token.
-  const torch::Tensor& last_logits() const { return last_logits_; }
+  const torch::Tensor& last_logits() const override { return last_logits_; }
   std::vector<int64_t> context_episode_tokens(int64_t run) const;
   int64_t cache_length(int64_t run) const;
   double last_return_token(int64_t run) const;

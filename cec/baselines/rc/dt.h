@@ -133,7 +133,7 @@ std::unique_ptr<Algorithm> make_dt(const DtOptions& options, uint64_t init_seed)
 // run's Rng. Every episode starts with an empty cache (episode_start). R per DtOptions::mode.
 // Beyond n_positions tokens the oldest cached tokens are dropped (their keys/values as computed);
 // timesteps beyond max_ep_len - 1 are clamped to it.
-class DtEvalPolicy : public eval::EvalPolicy {
+class DtEvalPolicy : public eval::EvalPolicy, public LogitsPolicy {
  public:
   DtEvalPolicy(RcModel model, double target_return, ReturnMode mode, EvalSettings settings);
   void begin(int64_t runs, int64_t first_run) override;
@@ -143,7 +143,7 @@ class DtEvalPolicy : public eval::EvalPolicy {
 
   // For tests and diagnostics: the logits of the last act() [R, n_actions], the R token it fed
   // and the tokens in run r's cache.
-  const torch::Tensor& last_logits() const { return last_logits_; }
+  const torch::Tensor& last_logits() const override { return last_logits_; }
   double last_return_token(int64_t run) const;
   int64_t cache_length(int64_t run) const;
 

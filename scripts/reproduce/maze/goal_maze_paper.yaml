@@ -3,7 +3,7 @@
 # curriculum agent 40M per train level, 80M at the test level), 300 learning-progress
 # episodes in 9 levels, 100 task-difficulty episodes per level with C in [1, 5], 100k
 # updates, 20 runs x 100 test episodes. Days of compute on a GPU machine; on this 2-core CPU
-# it does not finish (docs/reproducing.md). Run by `cec quickstart FILE out=DIR`.
+# it does not finish (docs/reproducing.md). Run by `cec experiment FILE out=DIR`.
 title: "Reproduction (paper scale): Goal Maze"
 env: {task: goal_maze, observation: rgb, height: 72, width: 96, horizon: 900, action_repeat: 1}
 test_difficulty: 20

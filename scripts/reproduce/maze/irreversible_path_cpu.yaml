@@ -3,7 +3,7 @@
 # action repeat 3, and the release's IP sequencing (2 episodes per lower level; auto: promote
 # after 2 successes). PPO at 0.9 from scratch does not learn at this budget (docs/ppo.md: 5.9 % ->
 # 8.0 % in 300k frames): the curriculum agent is the one to watch. Run by
-# `cec quickstart FILE out=DIR`; paths in this file are relative to it.
+# `cec experiment FILE out=DIR`; paths in this file are relative to it.
 title: "Reproduction: Irreversible Path"
 env: {task: irreversible_path, horizon: 200}
 test_difficulty: 0.9

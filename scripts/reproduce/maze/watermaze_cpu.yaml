@@ -1,7 +1,7 @@
 # Watermaze at CPU scale (docs/reproducing.md): the paper's spawn radii (150 -> 300 -> 450 train,
 # 580 test) with the quickstart's agent and budget; a 100-decision horizon at action repeat 3, on
 # which PPO at 580 went from 15.6 % to 58.3 % success in 300k frames (docs/ppo.md). Run by
-# `cec quickstart FILE out=DIR`; paths in this file are relative to it.
+# `cec experiment FILE out=DIR`; paths in this file are relative to it.
 title: "Reproduction: Watermaze"
 env: {task: watermaze, horizon: 100}
 test_difficulty: 580

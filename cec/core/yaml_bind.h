@@ -32,6 +32,16 @@ template <class T>
 struct has_fields<T, std::void_t<decltype(std::declval<T&>().fields(std::declval<FieldProbe&>()))>>
     : std::true_type {};
 
+// A type that reads and writes its own node (a type-erased options section, e.g. a registered
+// method's: cec/baselines/method_registry.h): read_yaml(node, path, source), to_yaml_node().
+template <class T, class = void>
+struct has_yaml_io : std::false_type {};
+template <class T>
+struct has_yaml_io<T, std::void_t<decltype(std::declval<T&>().read_yaml(std::declval<const YAML::Node&>(),
+                                                                          std::declval<const std::string&>(),
+                                                                          std::declval<const std::string&>())),
+                                  decltype(std::declval<const T&>().to_yaml_node())>> : std::true_type {};
+
 template <class T>
 struct is_vector : std::false_type {};
 template <class T, class A>
@@ -123,7 +133,9 @@ struct Reader {
 
 template <class T>
 void from_yaml(const YAML::Node& node, T& out, const std::string& path, const std::string& source) {
-  if constexpr (has_fields<T>::value) {
+  if constexpr (has_yaml_io<T>::value) {
+    out.read_yaml(node, path, source);
+  } else if constexpr (has_fields<T>::value) {
     if (!node.IsMap())
       fail_input(source, "config key '" + (path.empty() ? std::string("<root>") : path) + "'", "a mapping",
                  describe_node(node));
@@ -167,7 +179,9 @@ struct Writer {
 
 template <class T>
 YAML::Node to_yaml(const T& value) {
-  if constexpr (has_fields<T>::value) {
+  if constexpr (has_yaml_io<T>::value) {
+    return value.to_yaml_node();
+  } else if constexpr (has_fields<T>::value) {
     Writer w{YAML::Node(YAML::NodeType::Map)};
     const_cast<T&>(value).fields(w);
     return w.node;

@@ -1,5 +1,5 @@
 // YAML <-> typed options structs: the non-template parts.
-#include "cec/config/yaml_bind.h"
+#include "cec/core/yaml_bind.h"
 
 #include <filesystem>
 #include <fstream>
