@@ -53,9 +53,8 @@ double self_check(const std::string& path, cec::models::CecPolicyImpl& policy) {
 
 // A baseline run: the method's export, checked against its native evaluation policy's first step
 // (logits for DT / AT, actions for the continuous methods; BCQ with the native latents).
-int export_baseline_run(const std::string& source, const std::string& out, const std::string& preset) {
-  std::string checkpoint;
-  auto algorithm = cec::experiment::load_baseline_algorithm(source, &checkpoint);
+int export_baseline_run(cec::baselines::Algorithm* algorithm, const std::string& checkpoint, const std::string& out,
+                        const std::string& preset) {
   auto module = cec::baselines::export_baseline(*algorithm, {preset, checkpoint});
   cec::exporting::save_exported(module, out);
   auto loaded = cec::exporting::load_exported(out);
@@ -88,9 +87,11 @@ int run_export(const std::vector<std::string>& argv) {
   const std::string source = args.positional(0, "RUN_OR_CHECKPOINT (a CEC or baseline run folder or checkpoint file)");
   if (!args.has("--out")) cec::fail_input("cec export", "--out", "the path of the file to write (policy.pt)", "none");
   const std::string out = args.get("--out");
-  if (cec::experiment::is_baseline_run(source)) return export_baseline_run(source, out, args.get("--preset", ""));
-  std::string checkpoint;
-  auto policy = cec::experiment::load_cec_policy(source, &checkpoint);
+  // One loader for every method's run: config.yaml's method decides what is exported.
+  auto run = cec::experiment::load_run(source);
+  const std::string& checkpoint = run.files.checkpoint;
+  if (run.baseline) return export_baseline_run(run.baseline.get(), checkpoint, out, args.get("--preset", ""));
+  auto& policy = *run.cec;
   policy->eval();
   auto module = cec::exporting::export_policy(*policy, {args.get("--preset", ""), checkpoint});
   cec::exporting::save_exported(module, out);

@@ -60,49 +60,52 @@ class BaselinePolicy : public eval::EvalPolicy {
 
 }  // namespace
 
+RunFiles find_run(const std::string& run_or_checkpoint) {
+  const auto [run_dir, checkpoint] = run_and_checkpoint(run_or_checkpoint, "a training run folder or checkpoint file");
+  RunFiles f;
+  f.run_dir = run_dir.string();
+  f.checkpoint = checkpoint;
+  f.config = run_config_path(run_or_checkpoint, run_dir);
+  f.method = run_method(f.config);
+  return f;
+}
+
+TrainedRun load_run(const RunFiles& files) {
+  TrainedRun run;
+  run.files = files;
+  if (files.method == train::kCecMethod) {
+    const auto config = config::load_options<train::TrainConfig>(files.config, {});
+    run.cec.emplace(config.policy);
+    train::load_model_weights(files.checkpoint, **run.cec);
+    return run;
+  }
+  if (!baselines::is_baseline_method(files.method))
+    fail_input(files.config, "method", "one of: " + baselines::train_method_choices() + " (the methods this binary has)",
+               "'" + files.method + "'");
+  const auto config = config::load_baseline_config(files.config, {}, true);
+  baselines::validate(config, files.config);
+  run.baseline = baselines::make_algorithm(config);
+  baselines::load_baseline_checkpoint(files.checkpoint, *run.baseline);
+  return run;
+}
+
 std::unique_ptr<baselines::Algorithm> load_baseline_algorithm(const std::string& run_or_checkpoint,
                                                               std::string* checkpoint_used) {
-  const auto [run_dir, checkpoint] = run_and_checkpoint(run_or_checkpoint, "a baseline run folder or checkpoint file");
-  const std::string config_path = run_config_path(run_or_checkpoint, run_dir);
-  const auto config = config::load_baseline_config(config_path, {}, true);
-  baselines::validate(config, config_path);
-  auto algorithm = baselines::make_algorithm(config);
-  baselines::load_baseline_checkpoint(checkpoint, *algorithm);
-  if (checkpoint_used) *checkpoint_used = checkpoint;
-  return algorithm;
-}
-
-bool is_baseline_run(const std::string& path) {
-  if (!fs::exists(path)) return false;
-  const auto [run_dir, checkpoint] = run_and_checkpoint(path, "a run folder or checkpoint file");
-  (void)checkpoint;
-  const fs::path config_path = run_dir / "config.yaml";
-  return fs::exists(config_path) && baselines::is_baseline_method(run_method(config_path.string()));
-}
-
-std::unique_ptr<eval::EvalPolicy> load_baseline_policy(const std::string& run_or_checkpoint,
-                                                       const baselines::EvalSettings& settings,
-                                                       std::string* checkpoint_used) {
-  std::string checkpoint;
-  auto algorithm = load_baseline_algorithm(run_or_checkpoint, &checkpoint);
-  if (checkpoint_used) *checkpoint_used = checkpoint;
-  baselines::EvalSettings s = settings;
-  if (s.label.empty()) s.label = checkpoint;
-  auto policy = algorithm->make_eval_policy(s);
-  return std::make_unique<BaselinePolicy>(std::move(algorithm), std::move(policy));
+  const RunFiles files = find_run(run_or_checkpoint);
+  if (files.method == train::kCecMethod)
+    fail_input(files.config, "method", "a baseline's run", "a run of " + files.method);
+  TrainedRun run = load_run(files);
+  if (checkpoint_used) *checkpoint_used = files.checkpoint;
+  return std::move(run.baseline);
 }
 
 models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::string* checkpoint_used) {
-  const auto [run_dir, checkpoint] = run_and_checkpoint(run_or_checkpoint, "a CEC run folder or checkpoint file");
-  const std::string config_path = run_config_path(run_or_checkpoint, run_dir);
-  const std::string method = run_method(config_path);
-  if (method != train::kCecMethod)
-    fail_input(run_or_checkpoint, "config.yaml method", "a CEC run", "a run of " + method);
-  const auto config = config::load_options<train::TrainConfig>(config_path, {});
-  models::CecPolicy policy(config.policy);
-  train::load_model_weights(checkpoint, *policy);
-  if (checkpoint_used) *checkpoint_used = checkpoint;
-  return policy;
+  const RunFiles files = find_run(run_or_checkpoint);
+  if (files.method != train::kCecMethod)
+    fail_input(run_or_checkpoint, "config.yaml method", "a CEC run", "a run of " + files.method);
+  TrainedRun run = load_run(files);
+  if (checkpoint_used) *checkpoint_used = files.checkpoint;
+  return *run.cec;
 }
 
 std::string resolve_policy_file(eval::PolicyKind kind, const std::string& path) {
@@ -117,21 +120,21 @@ std::unique_ptr<eval::EvalPolicy> load_eval_policy(eval::PolicyKind kind, const 
                                                    std::string* resolved_path, bool greedy, uint64_t seed,
                                                    bool gmm_mode) {
   if (kind == eval::PolicyKind::kCec) {
-    if (is_baseline_run(path)) {
-      // A baseline's memory follows its method's evaluation rule (docs/baselines.md); a value
-      // given here would be dropped without a word.
-      if (reset_each_episode)
-        fail_input(path, "reset_each_episode",
-                   "left out for a baseline run (DT, AT, BC-RNN, BCQ and CQL keep their methods' own memory rules)",
-                   *reset_each_episode ? "true" : "false");
-      return load_baseline_policy(path, baselines::EvalSettings{greedy, seed, label, gmm_mode}, resolved_path);
-    }
-    std::string used;
-    auto policy = load_cec_policy(path, &used);
-    if (resolved_path) *resolved_path = used;
-    return std::make_unique<eval::CecEvalPolicy>(policy, reset_each_episode.value_or(false),
-                                                  label.empty() ? used : label, greedy,
-                                                  seed, gmm_mode);
+    const RunFiles files = find_run(path);
+    // A baseline's memory follows its method's evaluation rule (docs/baselines.md); a value given
+    // here would be dropped without a word.
+    if (files.method != train::kCecMethod && reset_each_episode)
+      fail_input(files.checkpoint, "reset_each_episode",
+                 "left out for a baseline run (DT, AT, BC-RNN, BCQ and CQL keep their methods' own memory rules)",
+                 *reset_each_episode ? "true" : "false");
+    TrainedRun run = load_run(files);
+    if (resolved_path) *resolved_path = files.checkpoint;
+    const std::string name = label.empty() ? files.checkpoint : label;
+    if (run.cec)
+      return std::make_unique<eval::CecEvalPolicy>(*run.cec, reset_each_episode.value_or(false), name, greedy, seed,
+                                                    gmm_mode);
+    auto policy = run.baseline->make_eval_policy(baselines::EvalSettings{greedy, seed, name, gmm_mode});
+    return std::make_unique<BaselinePolicy>(std::move(run.baseline), std::move(policy));
   }
   const std::string file = resolve_policy_file(kind, path);
   if (resolved_path) *resolved_path = file;

@@ -1,5 +1,6 @@
-// Loads a trained policy for evaluation from what the other commands write: a CEC training run
-// (its folder or one of its checkpoints, with the run's config.yaml) or a PPO policy file.
+// Loads a trained policy for evaluation and export from what the other commands write: a training
+// run of `cec train` (its folder or one of its checkpoints, with the run's config.yaml: CEC or any
+// registered method) or a PPO policy file.
 #pragma once
 #include <memory>
 #include <optional>
@@ -12,6 +13,28 @@
 
 namespace cec::experiment {
 
+// A training run of `cec train`, of any method: the one loader of run folders, used by `cec eval`,
+// `cec export` and the experiment runner. config.yaml's `method` decides what is built: CEC's
+// policy, or the registered method's Algorithm (baselines/method_registry.h) with its checkpoint.
+struct RunFiles {
+  std::string run_dir;
+  std::string checkpoint;  // a folder's newest checkpoint, or the checkpoint given
+  std::string config;      // <run_dir>/config.yaml
+  std::string method;      // its method (cec when absent)
+};
+struct TrainedRun {
+  RunFiles files;
+  std::optional<models::CecPolicy> cec;            // method cec
+  std::unique_ptr<baselines::Algorithm> baseline;  // any other (registered) method
+};
+// A run folder -> its newest checkpoint; a checkpoint file -> itself; reads config.yaml's method
+// only. Errors name the path: no such path, no checkpoint, no config.yaml beside checkpoints/.
+RunFiles find_run(const std::string& run_or_checkpoint);
+// The run's model from its checkpoint. Errors name the file: a method this binary has not
+// registered, a checkpoint that does not match the configured networks.
+TrainedRun load_run(const RunFiles& files);
+inline TrainedRun load_run(const std::string& run_or_checkpoint) { return load_run(find_run(run_or_checkpoint)); }
+
 // A CEC run folder -> its newest checkpoint; a checkpoint file -> itself. The policy options come
 // from <run>/config.yaml. Errors name the path.
 models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::string* checkpoint_used = nullptr);
@@ -21,22 +44,14 @@ models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::str
 std::unique_ptr<baselines::Algorithm> load_baseline_algorithm(const std::string& run_or_checkpoint,
                                                               std::string* checkpoint_used = nullptr);
 
-// True when `path` is a run folder or checkpoint whose run's config.yaml names a baseline method.
-bool is_baseline_run(const std::string& path);
-
-// A baseline's training run (config.yaml with method dt, at, bc_rnn, bcq or cql) -> its policy with
-// the method's own evaluation rules (docs/baselines.md), scored by plain success.
-std::unique_ptr<eval::EvalPolicy> load_baseline_policy(const std::string& run_or_checkpoint,
-                                                       const baselines::EvalSettings& settings,
-                                                       std::string* checkpoint_used = nullptr);
 
 // The file load_eval_policy(kind, path) reads: a CEC or baseline run folder's newest checkpoint,
 // a checkpoint file itself, a PPO run folder's policy_final.pt or a policy file. Reads no weights;
 // the same input errors as loading.
 std::string resolve_policy_file(eval::PolicyKind kind, const std::string& path);
 
-// kind "cec" (run folder or checkpoint of CEC or of a baseline: config.yaml's method decides) or "ppo" (policy file, or a PPO run folder -> its final
-// policy). Errors name the path and the kind. reset_each_episode as eval::EvalConfig's: unset = the
+// kind "cec" (a training run of any method, load_run) or "ppo" (policy file, or a PPO run folder
+// -> its final policy). Errors name the path and the kind. reset_each_episode as eval::EvalConfig's: unset = the
 // policy's own rule (CEC keeps its memory, PPO resets its GRU state, a baseline its method's rule);
 // a value is honoured by CEC and PPO and refused for a baseline run, naming the key.
 std::unique_ptr<eval::EvalPolicy> load_eval_policy(eval::PolicyKind kind, const std::string& path,

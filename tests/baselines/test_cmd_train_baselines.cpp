@@ -370,9 +370,9 @@ TEST_CASE("cec export on trained baseline runs (every method) writes a checked T
     const bool maze = method == "dt" || method == "at";
     CHECK_THAT(meta, Catch::Contains(maze ? "\"preset\": \"maze\"" : "\"preset\": \"manip\""));
   }
-  // A CEC loader error stays the CEC one for a path that is not a run.
+  // A path that is no run: the one run loader's error, whatever the method.
   const auto missing = test::cec_cli("export " + root + "/missing --out " + root + "/x.pt");
   CHECK(missing.code != 0);
-  CHECK_THAT(missing.output, Catch::Contains("missing: expected a CEC run folder or checkpoint file"));
+  CHECK_THAT(missing.output, Catch::Contains("missing: expected a training run folder or checkpoint file"));
   fs::remove_all(root);
 }

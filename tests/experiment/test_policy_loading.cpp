@@ -55,7 +55,13 @@ TEST_CASE("a CEC run folder loads its newest checkpoint, the checkpoint file loa
   auto from_older = experiment::load_cec_policy(older, &used);
   CHECK(used == older);
   CHECK_FALSE(train_test::same_parameters(*from_run, *from_older));  // four steps vs two
-  CHECK_FALSE(experiment::is_baseline_run(result.run_dir));
+  // The one run loader: the method from config.yaml, the newest checkpoint, CEC's policy.
+  const auto run = experiment::load_run(result.run_dir);
+  CHECK(run.files.method == "cec");
+  CHECK(run.files.checkpoint == newest);
+  REQUIRE(run.cec);
+  CHECK_FALSE(run.baseline);
+  CHECK(train_test::same_parameters(**run.cec, *from_run));
 
   std::string resolved;
   auto policy = experiment::load_eval_policy(eval::PolicyKind::kCec, result.run_dir, false, "", &resolved);
@@ -83,7 +89,7 @@ TEST_CASE("bad runs: missing paths, no checkpoints, no config, another method, a
   REQUIRE_THROWS_WITH(experiment::load_cec_policy(result.run_dir), Catch::Contains("config.yaml"));
   // config.yaml of a baseline method: a baseline run, not a CEC one.
   std::ofstream(result.run_dir + "/config.yaml") << "method: dt\n";
-  CHECK(experiment::is_baseline_run(result.run_dir));
+  CHECK(experiment::find_run(result.run_dir).method == "dt");
   // A baseline run follows its method's memory rule: either value of reset_each_episode is refused
   // instead of dropped.
   for (const bool value : {true, false})
@@ -92,7 +98,13 @@ TEST_CASE("bad runs: missing paths, no checkpoints, no config, another method, a
                             Catch::Contains(value ? "found true" : "found false"));
   REQUIRE_THROWS_WITH(experiment::load_cec_policy(result.run_dir),
                       Catch::Contains("a CEC run") && Catch::Contains("a run of dt"));
-  CHECK_FALSE(experiment::is_baseline_run(root + "/absent"));
+  REQUIRE_THROWS_WITH(experiment::find_run(root + "/absent"), Catch::Contains("no such file or folder"));
+  // A method no binary registered (here: a toy's run read by a binary without it) names the
+  // config and lists the methods this binary has.
+  std::ofstream(result.run_dir + "/config.yaml") << "method: toy_linear\n";
+  REQUIRE_THROWS_WITH(experiment::load_run(result.run_dir),
+                      Catch::Contains(result.run_dir + "/config.yaml: method: expected one of: cec, dt, at, bc_rnn, bcq, "
+                                                       "cql (the methods this binary has), found 'toy_linear'"));
   REQUIRE_THROWS_WITH(experiment::load_eval_policy(eval::PolicyKind::kPpo, root + "/empty", false, ""),
                       Catch::Contains("policy_final.pt"));
   // An unknown policy kind is refused where the eval config is read.

@@ -39,6 +39,6 @@ TEST_CASE("`cec export` writes a trained run's policy", "[export][cli]") {
   CHECK(m.attr("memory_slots").toInt() == 16);
   CHECK(std::system((cec_bin.string() + " export " + (dir / "missing").string() + " --out " + out + " > " + log + " 2>&1")
                         .c_str()) != 0);
-  CHECK_THAT(read_text(log), Catch::Contains("missing: expected a CEC run folder or checkpoint file"));
+  CHECK_THAT(read_text(log), Catch::Contains("missing: expected a training run folder or checkpoint file"));
   fs::remove_all(dir);
 }
