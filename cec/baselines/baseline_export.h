@@ -18,7 +18,7 @@
 namespace cec::baselines {
 
 // The method's export before packaging (dispatch on algorithm.method()). Errors: a method without
-// an export, AT in mode "fixed" (cec::InputError naming the key).
+// an export, AT in mode "corrected" (cec::InputError naming the key).
 BaselineScript baseline_script(Algorithm& algorithm);  // the method's own export (method_registry.h)
 torch::jit::Module export_baseline(Algorithm& algorithm, const exporting::ExportOptions& options = {});
 

@@ -29,10 +29,21 @@ const char* enum_name(E e) {
   return "unknown";
 }
 
+// An enumeration may also list the names it had before a rename, `static ... former()` in the
+// same form as values(): read as the value they name (configs and run folders written before the
+// rename keep working), never written and not listed among the choices.
+template <class E, class = void>
+struct has_former_names : std::false_type {};
+template <class E>
+struct has_former_names<E, std::void_t<decltype(EnumNames<E>::former())>> : std::true_type {};
+
 template <class E>
 std::optional<E> enum_from_name(const std::string& s) {
   for (const auto& [v, name] : EnumNames<E>::values())
     if (s == name) return v;
+  if constexpr (has_former_names<E>::value)
+    for (const auto& [v, name] : EnumNames<E>::former())
+      if (s == name) return v;
   return std::nullopt;
 }
 

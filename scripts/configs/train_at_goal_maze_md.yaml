@@ -29,4 +29,4 @@ at:
   episodes_max: 4
   timesteps: chain      # the release: timesteps run over the whole chain
   eval_context_episodes: 3
-  mode: original        # the release's evaluation (docs/baselines.md; fixed: train/test mismatches removed)
+  mode: release         # the release's evaluation (docs/baselines.md; corrected: train/test mismatches removed)

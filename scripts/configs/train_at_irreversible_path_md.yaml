@@ -38,4 +38,4 @@ at:
   episodes_max: 3
   timesteps: chain      # the release: timesteps run over the whole chain
   eval_context_episodes: 2
-  mode: original        # the release's evaluation (docs/baselines.md; fixed: train/test mismatches removed)
+  mode: release         # the release's evaluation (docs/baselines.md; corrected: train/test mismatches removed)

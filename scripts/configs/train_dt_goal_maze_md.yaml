@@ -25,4 +25,4 @@ dt:
     max_ep_len: 64
     n_positions: 256
   optim: {lr: 5.0e-4, warmup_steps: 100, total_steps: 2000}
-  mode: original        # the release's evaluation: constant target return (fixed: decremented)
+  mode: release         # the release's evaluation: constant target return (corrected: decremented)

@@ -170,7 +170,7 @@ TEST_CASE("at layout: 5 tokens per step, logits_t see R_t, s_t and (a, r, d)_{<t
   REQUIRE(loss == Approx(sum / n).margin(1e-5));
 }
 
-TEST_CASE("at eval original: constant R, d = 1[return so far >= R], final triple dropped, last k kept",
+TEST_CASE("at eval release: constant R, d = 1[return so far >= R], final triple dropped, last k kept",
           "[rc][at]") {
   cec::core::Rng rng(6);
   std::vector<Trajectory> data{make_traj({0, 1}, rng), make_traj({0.5f}, rng)};
@@ -230,13 +230,13 @@ TEST_CASE("at eval original: constant R, d = 1[return so far >= R], final triple
   REQUIRE(at.cache_length(0) == 17 + 2 + 2);
 }
 
-TEST_CASE("at eval fixed: R* - reward so far, final triples kept, chain timesteps = a training chain's forward",
+TEST_CASE("at eval corrected: R* - reward so far, final triples kept, chain timesteps = a training chain's forward",
           "[rc][at]") {
   cec::core::Rng rng(7);
   std::vector<Trajectory> data{make_traj({0, 1}, rng), make_traj({0.5f}, rng)};
   for (const std::string timesteps : {"chain", "episode"}) {
     auto o = tiny_at();
-    o.mode = ReturnMode::kFixed;
+    o.mode = ReturnMode::kCorrected;
     o.eval_context_episodes = 2;
     o.chain.timesteps = *cec::core::enum_from_name<ChainTimesteps>(timesteps);
     auto algo = make_at(o, 19);
@@ -321,10 +321,18 @@ TEST_CASE("at options: errors name the key, the Irreversible Path preset", "[rc]
                       Catch::Contains("at.yaml") && Catch::Contains("at.timesteps") &&
                           Catch::Contains("one of: chain, episode") && Catch::Contains("global"));
   REQUIRE_THROWS_WITH(cec::config::from_yaml(YAML::Load("mode: hindsight\n"), o, "at", "at.yaml"),
-                      Catch::Contains("at.mode") && Catch::Contains("one of: original, fixed") &&
+                      Catch::Contains("at.mode") && Catch::Contains("one of: release, corrected,") &&
                           Catch::Contains("hindsight"));
-  cec::config::from_yaml(YAML::Load("mode: fixed\ntimesteps: episode\n"), o, "at", "at.yaml");
-  REQUIRE(o.mode == ReturnMode::kFixed);
+  cec::config::from_yaml(YAML::Load("mode: corrected\ntimesteps: episode\n"), o, "at", "at.yaml");
+  REQUIRE(o.mode == ReturnMode::kCorrected);
+  // The names before the rename (original, fixed) still read, as the values they named, and are
+  // written back by the new names.
+  cec::config::from_yaml(YAML::Load("mode: original\n"), o, "at", "at.yaml");
+  REQUIRE(o.mode == ReturnMode::kRelease);
+  CHECK(cec::config::to_yaml(o)["mode"].as<std::string>() == "release");
+  cec::config::from_yaml(YAML::Load("mode: fixed\n"), o, "at", "at.yaml");
+  REQUIRE(o.mode == ReturnMode::kCorrected);
+  CHECK(cec::config::to_yaml(o)["mode"].as<std::string>() == "corrected");
   REQUIRE(o.chain.timesteps == ChainTimesteps::kEpisode);
   const auto ip = AtOptions::irreversible_path();
   REQUIRE(ip.batch_size == 1);

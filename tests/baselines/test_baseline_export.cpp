@@ -175,8 +175,8 @@ Compared side_by_side(Algorithm& alg, int64_t B, int64_t steps, double p_done, i
 
 }  // namespace
 
-TEST_CASE("exported DT reproduces the native evaluation policy (original and fixed)", "[export][baselines]") {
-  for (const std::string mode : {"original", "fixed"}) {
+TEST_CASE("exported DT reproduces the native evaluation policy (release and corrected)", "[export][baselines]") {
+  for (const std::string mode : {"release", "corrected"}) {
     INFO("mode " << mode);
     // 30 tokens: episodes of more than 10 steps reach n_positions and drop their oldest tokens.
     auto alg = tiny_dt(mode, 30);
@@ -214,17 +214,17 @@ TEST_CASE("exported AT reproduces the native evaluation policy, context and toke
   }
 }
 
-TEST_CASE("exported AT refuses mode fixed", "[export][baselines]") {
+TEST_CASE("exported AT refuses mode corrected", "[export][baselines]") {
   rc::AtOptions o;
   o.model = tiny_rc("at");
   o.target_return = 1.0;
-  o.mode = rc::ReturnMode::kFixed;
+  o.mode = rc::ReturnMode::kCorrected;
   auto alg = rc::make_at(o, 1);
   try {
     export_baseline(*alg);
     FAIL("no error");
   } catch (const InputError& e) {
-    CHECK_THAT(std::string(e.what()), Catch::Contains("at: mode: expected original"));
+    CHECK_THAT(std::string(e.what()), Catch::Contains("at: mode: expected release"));
   }
 }
 
@@ -358,7 +358,7 @@ TEST_CASE("exported baselines: archive round trip, metadata and input errors", "
   const fs::path dir = fs::path(CEC_BINARY_DIR) / "test_baseline_export_io";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  auto alg = tiny_dt("original", 100);
+  auto alg = tiny_dt("release", 100);
   sharpen(dynamic_cast<rc::RcAlgorithm&>(*alg));
   auto m = export_baseline(*alg, {"", "runs/x/checkpoints/step_00000010.pt"});
   const std::string path = (dir / "dt.pt").string();
@@ -508,7 +508,7 @@ TEST_CASE("Python's torch.jit.load runs exported baselines with the same actions
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::vector<std::unique_ptr<Algorithm>> algs;
-  algs.push_back(tiny_dt("fixed", 40));
+  algs.push_back(tiny_dt("corrected", 40));
   algs.push_back(tiny_at(60, 2));
   for (auto& a : algs) sharpen(dynamic_cast<rc::RcAlgorithm&>(*a));
   robomimic::BcRnnOptions bc;

@@ -170,7 +170,7 @@ TEST_CASE("dt options and inputs: errors name the key", "[rc][dt]") {
   REQUIRE_THROWS_WITH(make_dt(bad([](DtOptions& o) { o.batch_size = 0; }), 0), Catch::Contains("batch_size"));
   DtOptions read;
   REQUIRE_THROWS_WITH(cec::config::from_yaml(YAML::Load("mode: greedy\n"), read, "dt", "dt.yaml"),
-                      Catch::Contains("dt.mode") && Catch::Contains("one of: original, fixed") &&
+                      Catch::Contains("dt.mode") && Catch::Contains("one of: release, corrected,") &&
                           Catch::Contains("greedy"));
   REQUIRE_THROWS_WITH(make_dt(bad([](DtOptions& o) { o.model.tokens = "at"; }), 0), Catch::Contains("model.tokens"));
   REQUIRE_THROWS_WITH(make_dt(bad([](DtOptions& o) { o.model.heads = 3; }), 0), Catch::Contains("model.heads"));
@@ -257,11 +257,11 @@ TEST_CASE("dt checkpoint: round trip, the target saved, mismatches name the entr
   REQUIRE_THROWS_WITH(make_dt(tiny_dt(), 0)->load(empty), Catch::Contains("'model'"));
 }
 
-TEST_CASE("dt eval policy: original keeps R constant, fixed decrements it, equal to a full forward", "[rc][dt]") {
+TEST_CASE("dt eval policy: release keeps R constant, corrected decrements it, equal to a full forward", "[rc][dt]") {
   cec::core::Rng rng(7);
   std::vector<Trajectory> data{make_traj({0, 1, 0}, rng), make_traj({0, 0, 3}, rng)};
   const std::vector<float> rewards{0.f, 1.f, 0.f, 0.5f};
-  for (const std::string mode : {"original", "fixed"}) {
+  for (const std::string mode : {"release", "corrected"}) {
     auto o = tiny_dt();
     o.mode = *cec::core::enum_from_name<ReturnMode>(mode);
     auto algo = make_dt(o, 41);
@@ -283,14 +283,14 @@ TEST_CASE("dt eval policy: original keeps R constant, fixed decrements it, equal
       const auto a = dt.act({{kToyKey, obs.select(1, t)}}, torch::full({R}, t == 0, torch::kBool));
       taken.select(1, t).copy_(a);
       REQUIRE(dt.cache_length(0) == (t == 0 ? 2 : 3 * t + 2));
-      // The same steps as a training sequence: R constant (original) or target minus the reward
+      // The same steps as a training sequence: R constant (release) or target minus the reward
       // received so far (fixed); a_t itself does not reach logits_t.
       RcSteps s;
       s.obs[kToyKey] = obs.slice(1, 0, t + 1);
       double got = 0;
       std::vector<float> ret;
       for (int64_t k = 0; k <= t; ++k) {
-        ret.push_back(static_cast<float>(mode == "original" ? target : target - got));
+        ret.push_back(static_cast<float>(mode == "release" ? target : target - got));
         got += rewards[k];
       }
       s.returns = torch::tensor(ret).view({1, t + 1}).expand({R, t + 1}).contiguous();

@@ -163,7 +163,7 @@ TEST_CASE("a baseline config's method sections are read and written as their met
   // A section's keys are checked against its own type, with the section's path.
   REQUIRE_THROWS_WITH(cec::config::from_yaml(YAML::Load("{at: {batch_sizee: 1}}"), c, "", "t.yaml"),
                       Catch::Contains("t.yaml: unknown config key 'at.batch_sizee'") &&
-                          Catch::Contains("one of: observations"));
+                          Catch::Contains("one of: model, batch_size"));
   REQUIRE_THROWS_WITH(cec::config::from_yaml(YAML::Load("{at: {batch_size: many}}"), c, "", "t.yaml"),
                       Catch::Contains("'at.batch_size'") && Catch::Contains("an integer"));
   // Written back under the methods' names, in the registry's order after the common keys, each as

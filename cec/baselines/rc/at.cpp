@@ -82,7 +82,7 @@ void AtEvalPolicy::begin(int64_t runs, int64_t first_run) {
 void AtEvalPolicy::start_episode(Run& run) {
   run.cache = GptCache{};
   run.offset = 0;
-  if (mode_ == ReturnMode::kOriginal) {
+  if (mode_ == ReturnMode::kRelease) {
     run.cache = GptCache::concat(std::vector<GptCache>(run.finished_caches.begin(), run.finished_caches.end()));
   } else if (!run.finished.empty()) {
     // Re-encode the context as one training chain: full steps, the final (a, r, d) included.
@@ -129,7 +129,7 @@ void AtEvalPolicy::start_episode(Run& run) {
 
 void AtEvalPolicy::finish_episode(Run& run) {
   if (run.t > 0) {
-    if (mode_ == ReturnMode::kOriginal) {
+    if (mode_ == ReturnMode::kRelease) {
       run.finished_caches.push_back(run.cache.drop_front(run.episode_from));
       while (static_cast<int64_t>(run.finished_caches.size()) > context_episodes_) run.finished_caches.pop_front();
     } else {
@@ -162,7 +162,7 @@ torch::Tensor AtEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs_
       if (!run.ended) finish_episode(run);
       start_episode(run);
     }
-    const double ret = mode_ == ReturnMode::kOriginal ? target_ : target_ - run.episode_reward;
+    const double ret = mode_ == ReturnMode::kRelease ? target_ : target_ - run.episode_reward;
     const int64_t ts = run.offset + run.t;
     std::vector<torch::Tensor> tokens;
     if (run.prev_action >= 0) {
@@ -181,7 +181,7 @@ torch::Tensor AtEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs_
     last_logits_[r].copy_(logits);
     const int64_t a = choose_action(logits, settings_.greedy, rngs_[static_cast<size_t>(r)]);
     actions[r] = a;
-    if (mode_ == ReturnMode::kFixed) {
+    if (mode_ == ReturnMode::kCorrected) {
       run.current.features.push_back(feature_w.clone());
       run.current.returns.push_back(ret);
       run.current.actions.push_back(a);
@@ -206,10 +206,10 @@ void AtEvalPolicy::observe(const torch::Tensor& reward_r, const torch::Tensor& d
     const double reward = rewards[r].item<double>();
     run.episode_reward += reward;
     run.prev_reward = reward;
-    if (mode_ == ReturnMode::kFixed && run.current.rewards.size() < run.current.actions.size()) run.current.rewards.push_back(reward);
+    if (mode_ == ReturnMode::kCorrected && run.current.rewards.size() < run.current.actions.size()) run.current.rewards.push_back(reward);
     // The release feeds d = 1[return so far >= target] after every step; training only marks an
     // episode's last step, which the fixed mode writes when the episode is re-encoded.
-    run.prev_done = mode_ == ReturnMode::kOriginal && run.episode_reward >= target_ ? 1 : 0;
+    run.prev_done = mode_ == ReturnMode::kRelease && run.episode_reward >= target_ ? 1 : 0;
     if (dones[r].item<bool>()) finish_episode(run);
   }
 }

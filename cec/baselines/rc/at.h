@@ -1,5 +1,5 @@
 // Agentic Transformer (chain of hindsight, as in the public CEC release) as a baseline Algorithm,
-// and its cross-episode evaluation policy in the release's ("original") and a corrected ("fixed")
+// and its cross-episode evaluation policy in the release's ("release") and a corrected ("corrected")
 // mode.
 #pragma once
 #include <torch/torch.h>
@@ -30,7 +30,7 @@ struct AtOptions {
   // Finished episodes kept in the evaluation context (release: 3; Irreversible Path 2).
   int64_t eval_context_episodes = 3;
   // Evaluation conditioning, see AtEvalPolicy.
-  ReturnMode mode = ReturnMode::kOriginal;
+  ReturnMode mode = ReturnMode::kRelease;
 
   // The Irreversible Path settings: batch 1, chains of 1..3, 2 context episodes.
   static AtOptions irreversible_path();
@@ -72,13 +72,13 @@ std::unique_ptr<Algorithm> make_at(const AtOptions& options, uint64_t init_seed)
 // (R, s_0)); the action is read at s_t (argmax, or a softmax sample from the run's Rng). The
 // context of an episode is the run's last eval_context_episodes finished episodes, oldest first.
 //
-// mode "original" (the release, section 2 evaluation):
+// mode "release" (the release, section 2 evaluation):
 //   R = target_return at every step; d = 1[reward so far in the episode >= target_return];
 //   timesteps restart at 0 every episode; each finished episode's keys/values are kept as they
 //   were computed (with the context of their time) and prepended to the next episodes; the final
 //   (a, r, d) of an episode is never fed (pitfall (c)), so a finished episode of T steps holds
 //   5T - 3 tokens.
-// mode "fixed" (the training semantics):
+// mode "corrected" (the training semantics):
 //   R_t = target_return - reward so far in the episode; d = 0 except at an episode's last step,
 //   d = 1[episode return >= target_return]; the final (a, r, d) is part of the context (5T
 //   tokens per episode); timesteps continue over the context episodes (oldest at 0) as in
@@ -106,7 +106,7 @@ class AtEvalPolicy : public eval::EvalPolicy, public LogitsPolicy {
   int64_t last_timestep(int64_t run) const;
 
  private:
-  // The inputs of one episode's steps, for re-encoding ("fixed").
+  // The inputs of one episode's steps, for re-encoding ("corrected").
   struct Episode {
     std::vector<torch::Tensor> features;  // [width] per step
     std::vector<double> returns, rewards;
@@ -114,8 +114,8 @@ class AtEvalPolicy : public eval::EvalPolicy, public LogitsPolicy {
     int64_t length() const { return static_cast<int64_t>(actions.size()); }
   };
   struct Run {
-    std::deque<GptCache> finished_caches;  // "original"
-    std::deque<Episode> finished;          // "fixed"
+    std::deque<GptCache> finished_caches;  // "release"
+    std::deque<Episode> finished;          // "corrected"
     Episode current;
     GptCache cache;            // context + the current episode
     int64_t episode_from = 0;  // where the current episode starts in `cache`

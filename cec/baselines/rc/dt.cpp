@@ -270,7 +270,7 @@ torch::Tensor DtEvalPolicy::act(const std::map<std::string, torch::Tensor>& obs_
   for (int64_t r = 0; r < R; ++r) {
     Run& run = runs_[static_cast<size_t>(r)];
     if (start[r].item<bool>()) run = Run{};
-    const double ret = mode_ == ReturnMode::kOriginal ? target_ : target_ - run.episode_reward;
+    const double ret = mode_ == ReturnMode::kRelease ? target_ : target_ - run.episode_reward;
     const auto ret_11 = torch::full({1, 1}, static_cast<float>(ret));
     std::vector<torch::Tensor> tokens;
     if (run.prev_action >= 0)

@@ -96,7 +96,7 @@ struct DtOptions {
   double target_return = std::numeric_limits<double>::quiet_NaN();
   // original (the release): the R token is target_return at every step, never decremented.
   // fixed: R_t = target_return - reward received so far in the episode (training's semantics).
-  ReturnMode mode = ReturnMode::kOriginal;
+  ReturnMode mode = ReturnMode::kRelease;
 
   template <class V>
   void fields(V& v) {

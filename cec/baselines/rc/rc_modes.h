@@ -8,10 +8,12 @@
 
 namespace cec::baselines::rc {
 
-// How the evaluation sets the return-to-go token R: "original" (the release: R = target_return at
-// every step, never decremented) or "fixed" (training's semantics: R_t = target_return minus the
-// reward received so far in the episode).
-enum class ReturnMode { kOriginal, kFixed };
+// How the evaluation sets the return-to-go token R: "release" (the public release: R =
+// target_return at every step, never decremented) or "corrected" (training's semantics: R_t =
+// target_return minus the reward received so far in the episode; for AT also the other train/test
+// mismatches removed, at.h). Named "original" and "fixed" before 2026-12-25; those names are still
+// read.
+enum class ReturnMode { kRelease, kCorrected };
 // AT's timestep scheme: "chain" (the release: timesteps count over the whole chain) or "episode"
 // (they restart at 0 in each trajectory).
 enum class ChainTimesteps { kChain, kEpisode };
@@ -22,7 +24,10 @@ namespace cec::core {
 template <>
 struct EnumNames<baselines::rc::ReturnMode> {
   static std::vector<std::pair<baselines::rc::ReturnMode, const char*>> values() {
-    return {{baselines::rc::ReturnMode::kOriginal, "original"}, {baselines::rc::ReturnMode::kFixed, "fixed"}};
+    return {{baselines::rc::ReturnMode::kRelease, "release"}, {baselines::rc::ReturnMode::kCorrected, "corrected"}};
+  }
+  static std::vector<std::pair<baselines::rc::ReturnMode, const char*>> former() {
+    return {{baselines::rc::ReturnMode::kRelease, "original"}, {baselines::rc::ReturnMode::kCorrected, "fixed"}};
   }
 };
 template <>

@@ -1,5 +1,5 @@
 // TorchScript source of the DT / AT evaluation step (dt.cpp DtEvalPolicy, at.cpp AtEvalPolicy
-// "original"), batched: every row is one run, its tokens in a shared [B, P] layout where a row's
+// "release"), batched: every row is one run, its tokens in a shared [B, P] layout where a row's
 // absent tokens are masked (a masked key gets no weight, so a row's action depends on its own
 // tokens only, as the native per-run caches).
 #include "cec/baselines/rc/rc_script.h"
@@ -42,7 +42,7 @@ std::vector<RowKey> row_keys(bool at) {
 std::string rc_policy_source(const RcModelImpl& model, const RcScriptOptions& so) {
   const auto& o = model.options();
   const bool at = o.tokens == "at";
-  check(!at || so.mode == ReturnMode::kOriginal, "rc_policy_source: AT exports only mode original");
+  check(!at || so.mode == ReturnMode::kRelease, "rc_policy_source: AT exports only mode release");
   const int64_t K = o.tokens_per_step(), w = o.width, nh = o.heads, hd = w / nh, L = o.layers;
   const auto& skey = o.observations.front();
   Writer W(model);
@@ -135,7 +135,7 @@ std::string rc_policy_source(const RcModelImpl& model, const RcScriptOptions& so
                 ") at t - 1 (absent at an episode's first step), then (R, s) at t.");
   W.line(1, "ts = t.clamp(0, " + last_t + ")");
   W.line(1, "ts_prev = (t - 1).clamp(0, " + last_t + ")");
-  if (so.mode == ReturnMode::kOriginal) W.line(1, "ret = torch.full([B], " + target + ", dtype=" + code(kFloat64) + ", device=t.device)");
+  if (so.mode == ReturnMode::kRelease) W.line(1, "ret = torch.full([B], " + target + ", dtype=" + code(kFloat64) + ", device=t.device)");
   else W.line(1, "ret = " + target + " - episode_reward");
   W.line(1, "has_prev = prev >= 0");
   W.line(1, "a_tok = torch.embedding(" + W.w("embed_action.weight") + ", prev.clamp(0)) + " + temb("ts_prev"));
@@ -246,12 +246,12 @@ BaselineScript dt_script(const Dt& dt) {
 }
 
 BaselineScript at_script(const At& at) {
-  if (at.options().mode != ReturnMode::kOriginal)
-    fail_input("at", "mode", "original (the exported AT reproduces the release's evaluation; docs/export.md)",
+  if (at.options().mode != ReturnMode::kRelease)
+    fail_input("at", "mode", "release (the exported AT reproduces the release's evaluation; docs/export.md)",
                std::string("\"") + core::enum_name(at.options().mode) + "\"");
   RcScriptOptions so;
   so.target_return = at.target_return();
-  so.mode = ReturnMode::kOriginal;
+  so.mode = ReturnMode::kRelease;
   so.context_episodes = at.options().eval_context_episodes;
   return rc_script(at, exporting::fields_json(at.options()), so);
 }

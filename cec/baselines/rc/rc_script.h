@@ -1,5 +1,5 @@
 // The TorchScript twin of the DT / AT evaluation policies (DtEvalPolicy, AtEvalPolicy in mode
-// "original"), for cec/baselines/baseline_export.h: RcModel's embeddings and read-out (rc_model.h)
+// "release"), for cec/baselines/baseline_export.h: RcModel's embeddings and read-out (rc_model.h)
 // around the GPT twin (gpt_script.h), with each run's KV cache and bookkeeping as explicit state.
 #pragma once
 #include <string>
@@ -13,8 +13,8 @@ namespace cec::baselines::rc {
 // What the evaluation step of DT or AT needs besides the model.
 struct RcScriptOptions {
   double target_return = 0;
-  // DT: original (R = target) or fixed (R = target - reward so far); AT: original only.
-  ReturnMode mode = ReturnMode::kOriginal;
+  // DT: release (R = target) or corrected (R = target - reward so far); AT: release only.
+  ReturnMode mode = ReturnMode::kRelease;
   // Finished episodes kept as context (AT's eval_context_episodes; DT: 0, every episode alone).
   int64_t context_episodes = 0;
 };
@@ -23,7 +23,7 @@ struct RcScriptOptions {
 std::string rc_policy_source(const RcModelImpl& model, const RcScriptOptions& options);
 
 // The exports of a trained DT / AT (weights of model(), target_return(), the method's options).
-// AT in mode "fixed" (re-encoding the context at every episode start) is refused: cec::InputError
+// AT in mode "corrected" (re-encoding the context at every episode start) is refused: cec::InputError
 // naming at.mode.
 BaselineScript dt_script(const Dt& dt);
 BaselineScript at_script(const At& at);
