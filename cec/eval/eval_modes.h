@@ -9,9 +9,10 @@
 
 namespace cec::eval {
 
-// What `policy` names: a trained run of CEC or of a baseline (config.yaml's method decides), or a
-// PPO source agent (an RL oracle).
-enum class PolicyKind { kCec, kPpo };
+// What `policy` names: "trained", a training run of `cec train` of any method (CEC, a baseline:
+// config.yaml's method decides), or "ppo", a PPO source agent (an RL oracle). "trained" was named
+// "cec" before 2026-12-25; that name is still read.
+enum class PolicyKind { kTrained, kPpo };
 // Which env family: the maze tasks (`env`) or Lift/Can (`manip`).
 enum class Suite { kMaze, kManip };
 // A GMM head's greedy action: robomimic's low-noise draw, or the most likely mode's mean.
@@ -28,8 +29,9 @@ namespace cec::core {
 template <>
 struct EnumNames<eval::PolicyKind> {
   static std::vector<std::pair<eval::PolicyKind, const char*>> values() {
-    return {{eval::PolicyKind::kCec, "cec"}, {eval::PolicyKind::kPpo, "ppo"}};
+    return {{eval::PolicyKind::kTrained, "trained"}, {eval::PolicyKind::kPpo, "ppo"}};
   }
+  static std::vector<std::pair<eval::PolicyKind, const char*>> former() { return {{eval::PolicyKind::kTrained, "cec"}}; }
 };
 template <>
 struct EnumNames<eval::Suite> {

@@ -48,7 +48,7 @@ void write_tensorboard(const EvalResult& result, const std::string& source, cons
 }  // namespace
 
 void validate(const EvalConfig& c, const std::string& where) {
-  if (c.checkpoints == CheckpointChoice::kAll && c.policy != PolicyKind::kCec)
+  if (c.checkpoints == CheckpointChoice::kAll && c.policy != PolicyKind::kTrained)
     fail_input(where, "checkpoints",
                std::string("'newest' for policy ") + core::enum_name(c.policy) + " (only CEC runs have checkpoints)",
                "'all'");

@@ -18,7 +18,7 @@ namespace cec::eval {
 struct EvalConfig {
   std::string name = "eval";  // output folder: <runs_dir>/<name>/
   std::string runs_dir = "runs";
-  PolicyKind policy = PolicyKind::kCec;  // cec (a trained CEC/baseline run) | ppo (an RL oracle)
+  PolicyKind policy = PolicyKind::kTrained;  // cec (a trained CEC/baseline run) | ppo (an RL oracle)
   // Whether the policy's memory is wiped at every episode start of a run. Left out: the policy's
   // own rule: a CEC run keeps its memory for the whole run, a PPO policy resets its GRU state at
   // every episode start (as it was trained), a baseline run (DT, AT, BC-RNN, BCQ, CQL) follows

@@ -21,12 +21,27 @@ std::string evaluation_key(const eval::EvalConfig& config, const std::string& po
   return config::dump(n);
 }
 
+namespace {
+// A marker written before a rename of the eval config's names describes the same evaluation:
+// `policy: cec` (PolicyKind's former name) reads as `policy: trained`.
+std::string with_current_names(std::string marker) {
+  for (const auto& [kind, former] : core::EnumNames<eval::PolicyKind>::former()) {
+    const std::string old_line = std::string("policy: ") + former + "\n";
+    const std::string new_line = std::string("policy: ") + core::enum_name(kind) + "\n";
+    if (marker.rfind(old_line, 0) == 0) marker.replace(0, old_line.size(), new_line);
+    const size_t at = marker.find("\n" + old_line);
+    if (at != std::string::npos) marker.replace(at + 1, old_line.size(), new_line);
+  }
+  return marker;
+}
+}  // namespace
+
 eval::MethodResult evaluate_or_reuse(const std::string& dir, const std::string& key,
                                      const std::function<eval::MethodResult()>& evaluate, bool allow_reuse,
                                      bool write_key, bool* reused) {
   const std::string summary = dir + "/summary.json", marker = dir + "/evaluated.yaml";
   const bool same =
-      allow_reuse && core::file_exists(summary) && core::file_exists(marker) && core::read_text(marker) == key;
+      allow_reuse && core::file_exists(summary) && core::file_exists(marker) && with_current_names(core::read_text(marker)) == key;
   if (reused) *reused = same;
   if (same) return eval::read_summary(summary).result();
   // The old marker goes first: it must not outlive the summary it described (this evaluation

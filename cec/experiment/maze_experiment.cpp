@@ -39,33 +39,33 @@
 namespace cec::experiment {
 
 const std::vector<MethodInfo>& method_infos() {
-  constexpr auto Cec = eval::PolicyKind::kCec, Ppo = eval::PolicyKind::kPpo;
+  constexpr auto Run = eval::PolicyKind::kTrained, Ppo = eval::PolicyKind::kPpo;
   constexpr auto None = eval::SequencingMode::kNone, Fixed = eval::SequencingMode::kFixed,
                  Auto = eval::SequencingMode::kAuto;
   const std::optional<bool> wiped = true, kept = false, own = std::nullopt;
   // key, label, in all, in probes, probe label, run, kind, memory, sequencing, over train levels
   static const std::vector<MethodInfo> infos{
-      {"td_auto", "Ours (TD, auto)", true, false, nullptr, "cec_td", Cec, kept, Auto, true},
-      {"td_fixed", "Ours (TD, fixed)", true, true, "Ours (TD)", "cec_td", Cec, kept, Fixed, true},
-      {"lp", "Ours (LP)", true, true, nullptr, "cec_lp", Cec, kept, None, false},
-      {"dt_md", "DT (MD)", true, true, nullptr, "dt_md", Cec, own, None, false},
-      {"dt_sd", "DT (SD)", true, true, nullptr, "dt_sd", Cec, own, None, false},
-      {"at_md", "AT (MD)", true, true, nullptr, "at_md", Cec, own, None, false},
-      {"at_sd", "AT (SD)", true, true, nullptr, "at_sd", Cec, own, None, false},
-      {"bc_expert", "BC w/ expert data", true, true, nullptr, "bc_expert", Cec, wiped, None, false},
+      {"td_auto", "Ours (TD, auto)", true, false, nullptr, "cec_td", Run, kept, Auto, true},
+      {"td_fixed", "Ours (TD, fixed)", true, true, "Ours (TD)", "cec_td", Run, kept, Fixed, true},
+      {"lp", "Ours (LP)", true, true, nullptr, "cec_lp", Run, kept, None, false},
+      {"dt_md", "DT (MD)", true, true, nullptr, "dt_md", Run, own, None, false},
+      {"dt_sd", "DT (SD)", true, true, nullptr, "dt_sd", Run, own, None, false},
+      {"at_md", "AT (MD)", true, true, nullptr, "at_md", Run, own, None, false},
+      {"at_sd", "AT (SD)", true, true, nullptr, "at_sd", Run, own, None, false},
+      {"bc_expert", "BC w/ expert data", true, true, nullptr, "bc_expert", Run, wiped, None, false},
       {"rl_oracle", "RL oracle", true, true, nullptr, "ppo_lp", Ppo, own, None, false},
       {"curriculum_rl_oracle", "Curriculum RL oracle", true, true, nullptr, "ppo_td", Ppo, own, None, false},
-      {"td_no_cross", "Ours (TD) w/o cross-episodic attention", true, false, nullptr, "cec_td_no_cross_episodic", Cec,
+      {"td_no_cross", "Ours (TD) w/o cross-episodic attention", true, false, nullptr, "cec_td_no_cross_episodic", Run,
        wiped, Fixed, true},
       {"td_no_cross_kept", "Ours (TD) w/o cross-episodic attention, memory kept", true, false, nullptr,
-       "cec_td_no_cross_episodic", Cec, kept, Fixed, true},
-      {"lp_no_cross", "Ours (LP) w/o cross-episodic attention", true, false, nullptr, "cec_lp_no_cross_episodic", Cec,
+       "cec_td_no_cross_episodic", Run, kept, Fixed, true},
+      {"lp_no_cross", "Ours (LP) w/o cross-episodic attention", true, false, nullptr, "cec_lp_no_cross_episodic", Run,
        wiped, None, false},
       {"lp_no_cross_kept", "Ours (LP) w/o cross-episodic attention, memory kept", true, false, nullptr,
-       "cec_lp_no_cross_episodic", Cec, kept, None, false},
+       "cec_lp_no_cross_episodic", Run, kept, None, false},
       {"td_fixed_wiped", "Ours (TD, fixed), memory wiped at every episode start (diagnostic)", false, false, nullptr,
-       "cec_td", Cec, wiped, Fixed, true},
-      {"lp_wiped", "Ours (LP), memory wiped at every episode start (diagnostic)", false, false, nullptr, "cec_lp", Cec,
+       "cec_td", Run, wiped, Fixed, true},
+      {"lp_wiped", "Ours (LP), memory wiped at every episode start (diagnostic)", false, false, nullptr, "cec_lp", Run,
        wiped, None, false},
   };
   return infos;
@@ -980,7 +980,7 @@ void run_maze_experiment(const ExperimentPlan& plan) {
       std::vector<Evaluated> rows;
       for (size_t i = 0; i < qs.td_variants.size(); ++i) {
         const TdVariant& v = qs.td_variants[i];
-        const Method m{"variant", v.row, eval::PolicyKind::kCec, dirs[r].at(reps[r].variant_runs[i]), false, v.sequencing,
+        const Method m{"variant", v.row, eval::PolicyKind::kTrained, dirs[r].at(reps[r].variant_runs[i]), false, v.sequencing,
                        v.levels.empty() ? qs.train_levels : v.levels};
         rows.push_back(evaluate(reps[r], m, "eval_" + reps[r].variant_runs[i] + "_" + core::enum_name(v.sequencing), qs.env,
                                 qs.test_difficulty, qs.setting));

@@ -107,7 +107,7 @@ struct MethodInfo {
   bool in_probes;  // evaluated by the generalisation probes too
   const char* probe_label;  // its label in a probe's table (nullptr: label)
   const char* run;          // the run folder it evaluates: cec_td, cec_lp, ..., dt_md, ppo_lp, ppo_td
-  eval::PolicyKind kind;    // kCec: a trained run of `cec train` (CEC, BC, DT, AT); kPpo: a source agent
+  eval::PolicyKind kind;    // kTrained: a run of `cec train` (CEC, BC, DT, AT); kPpo: a source agent
   std::optional<bool> reset_each_episode;  // unset: the policy's own rule (PPO, DT, AT)
   eval::SequencingMode sequencing;
   bool over_train_levels;  // the test run's sequencing spans the train levels (task difficulty)

@@ -109,7 +109,7 @@ models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::str
 }
 
 std::string resolve_policy_file(eval::PolicyKind kind, const std::string& path) {
-  if (kind == eval::PolicyKind::kCec) return run_and_checkpoint(path, "a run folder or checkpoint file").second;
+  if (kind == eval::PolicyKind::kTrained) return run_and_checkpoint(path, "a run folder or checkpoint file").second;
   const std::string file = fs::is_directory(path) ? (fs::path(path) / "policy_final.pt").string() : path;
   if (!fs::exists(file)) fail_input(path, "policy", "a PPO policy file or run folder with policy_final.pt", "none");
   return file;
@@ -119,7 +119,7 @@ std::unique_ptr<eval::EvalPolicy> load_eval_policy(eval::PolicyKind kind, const 
                                                    std::optional<bool> reset_each_episode, const std::string& label,
                                                    std::string* resolved_path, bool greedy, uint64_t seed,
                                                    bool gmm_mode) {
-  if (kind == eval::PolicyKind::kCec) {
+  if (kind == eval::PolicyKind::kTrained) {
     const RunFiles files = find_run(path);
     // A baseline's memory follows its method's evaluation rule (docs/baselines.md); a value given
     // here would be dropped without a word.

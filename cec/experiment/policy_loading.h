@@ -50,7 +50,7 @@ std::unique_ptr<baselines::Algorithm> load_baseline_algorithm(const std::string&
 // the same input errors as loading.
 std::string resolve_policy_file(eval::PolicyKind kind, const std::string& path);
 
-// kind "cec" (a training run of any method, load_run) or "ppo" (policy file, or a PPO run folder
+// kind "trained" (a training run of any method, load_run) or "ppo" (policy file, or a PPO run folder
 // -> its final policy). Errors name the path and the kind. reset_each_episode as eval::EvalConfig's: unset = the
 // policy's own rule (CEC keeps its memory, PPO resets its GRU state, a baseline its method's rule);
 // a value is honoured by CEC and PPO and refused for a baseline run, naming the key.

@@ -8,7 +8,7 @@
 # A policy with cameras: manip.cameras=true (the run's observation keys must match the env's).
 name: eval_can
 runs_dir: runs
-policy: cec
+policy: trained
 # reset_each_episode left out: each policy's own rule (a CEC run keeps its memory across a run's
 # episodes, a PPO agent resets its GRU state at each as trained, a baseline follows its method).
 label: ""

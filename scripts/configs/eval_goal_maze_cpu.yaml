@@ -7,7 +7,7 @@
 # Sampled instead of argmax actions (a diagnostic; the tables are greedy): greedy=false.
 name: eval_goal_maze_cpu
 runs_dir: runs
-policy: cec
+policy: trained
 # reset_each_episode left out: each policy's own rule (a CEC run keeps its memory across a run's
 # episodes, a PPO agent resets its GRU state at each as trained, a baseline follows its method).
 label: ""

@@ -4,7 +4,7 @@
 #   cec eval scripts/configs/eval_goal_maze_paper.yaml --checkpoint runs/<your run>
 name: eval_goal_maze_paper
 runs_dir: runs
-policy: cec
+policy: trained
 # reset_each_episode left out: each policy's own rule (a CEC run keeps its memory across a run's
 # episodes, a PPO agent resets its GRU state at each as trained, a baseline follows its method).
 label: ""

@@ -5,7 +5,7 @@
 # An RL oracle: policy=ppo; trained without cross-episodic attention: reset_each_episode=true.
 name: eval_irreversible_path_paper
 runs_dir: runs
-policy: cec
+policy: trained
 # reset_each_episode left out: each policy's own rule (a CEC run keeps its memory across a run's
 # episodes, a PPO agent resets its GRU state at each as trained, a baseline follows its method).
 label: ""

@@ -270,7 +270,7 @@ TEST_CASE("cec train method dt: trains, resumes exactly, and cec eval scores it 
   check_resume(root, file, 6);
 
   std::ofstream(root + "/eval.yaml") << "name: ev\nruns_dir: " << root
-                                     << "\npolicy: cec\nlabel: DT\n"
+                                     << "\npolicy: trained\nlabel: DT\n"
                                         "env: {task: goal_maze, observation: symbolic, symbolic_size: 9, "
                                         "difficulty: 2, horizon: 12}\n"
                                         "eval: {runs: 2, batch: 2, threads: 1, seed: 3, "
@@ -314,7 +314,7 @@ TEST_CASE("cec train method bcq on a RoboMimic file: resumes exactly and evaluat
   const std::string file = root + "/bcq.yaml data.curriculum.data_dir=" + root;
   check_resume(root, file, 4);
   std::ofstream(root + "/eval.yaml") << "name: ev\nruns_dir: " << root
-                                     << "\npolicy: cec\nlabel: BCQ\nsuite: manip\n"
+                                     << "\npolicy: trained\nlabel: BCQ\nsuite: manip\n"
                                         "manip: {task: lift, horizon: 10}\n"
                                         "eval: {runs: 1, batch: 1, threads: 1, seed: 3, "
                                         "sequencing: {mode: none, test_episodes: 1}}\n";

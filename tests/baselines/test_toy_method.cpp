@@ -89,7 +89,7 @@ TEST_CASE("a method registered outside the library trains, resumes, evaluates an
 
   // Evaluated by `cec eval` as a baseline: plain success, its own label.
   std::ofstream(root + "/eval.yaml") << "name: ev\nruns_dir: " << root
-                                     << "\npolicy: cec\nlabel: Toy\n"
+                                     << "\npolicy: trained\nlabel: Toy\n"
                                         "env: {task: goal_maze, observation: symbolic, symbolic_size: 9, "
                                         "difficulty: 2, horizon: 12}\n"
                                         "eval: {runs: 2, batch: 2, threads: 1, seed: 3, "

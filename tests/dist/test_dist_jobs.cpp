@@ -187,7 +187,7 @@ TEST_CASE("cec eval sharded over 2 ranks writes the episodes and prints the tabl
   fresh_root("eval");
   const std::string dir = root() + "/evalrun";
   test::write_hand_checkpoint(dir, 1, 5);
-  std::ofstream(root() + "/eval.yaml") << "runs_dir: " << root() << "\npolicy: cec\nlabel: hand\n"
+  std::ofstream(root() + "/eval.yaml") << "runs_dir: " << root() << "\npolicy: trained\nlabel: hand\n"
                                           "env: {task: goal_maze, observation: symbolic, symbolic_size: 9, "
                                           "difficulty: 1, horizon: 30}\n"
                                           "eval: {runs: 5, threads: 1, seed: 3, "

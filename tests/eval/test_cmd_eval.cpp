@@ -106,6 +106,17 @@ TEST_CASE("cec eval --all-checkpoints evaluates every checkpoint and reports the
   REQUIRE(newest_again.code == 0);
   CHECK_THAT(newest_again.output, Catch::Contains("reusing " + root + "/newest"));
   CHECK(json_number(core::read_text(root + "/newest/summary.json"), "plain_success_mean") == Approx(plain[2]));
+  // This config says `policy: cec`, the former name of `policy: trained`: read as it, recorded by
+  // the new name, and an evaluation recorded under the former name (before the rename) is reused.
+  const std::string marker = root + "/newest/evaluated.yaml";
+  std::string recorded = core::read_text(marker);
+  const std::string now = "\npolicy: trained\n", before = "\npolicy: cec\n";
+  REQUIRE(recorded.find(now) != std::string::npos);
+  recorded.replace(recorded.find(now), now.size(), before);
+  core::atomic_write_text(marker, recorded);
+  const auto migrated = test::cec_cli(newest);
+  REQUIRE(migrated.code == 0);
+  CHECK_THAT(migrated.output, Catch::Contains("reusing " + root + "/newest"));
 
   // A checkpoint file (not a run folder) cannot be swept; a PPO policy has no checkpoints.
   const auto bad = test::cec_cli("eval " + root + "/eval.yaml --checkpoint " + run +

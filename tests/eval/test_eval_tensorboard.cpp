@@ -30,7 +30,7 @@ TEST_CASE("cec eval writes eval/* TensorBoard scalars at the checkpoint's step",
   test::write_hand_checkpoint(run, 40, 3);
   // Fixed sequencing: two episodes at difficulty 1, then the test level 2: levels 0 and 1.
   std::ofstream(root + "/eval.yaml") << "name: ev\nruns_dir: " << root
-                                     << "\npolicy: cec\nlabel: hand\n"
+                                     << "\npolicy: trained\nlabel: hand\n"
                                         "env: {task: goal_maze, observation: symbolic, symbolic_size: 9, "
                                         "difficulty: 2, horizon: 30}\n"
                                         "eval: {runs: 3, batch: 3, threads: 1, seed: 3, "

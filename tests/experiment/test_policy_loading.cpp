@@ -64,11 +64,11 @@ TEST_CASE("a CEC run folder loads its newest checkpoint, the checkpoint file loa
   CHECK(train_test::same_parameters(**run.cec, *from_run));
 
   std::string resolved;
-  auto policy = experiment::load_eval_policy(eval::PolicyKind::kCec, result.run_dir, false, "", &resolved);
+  auto policy = experiment::load_eval_policy(eval::PolicyKind::kTrained, result.run_dir, false, "", &resolved);
   CHECK(resolved == newest);
   CHECK(policy->name() == newest);  // no label: the checkpoint
   CHECK(policy->scored_by_window());
-  CHECK(experiment::load_eval_policy(eval::PolicyKind::kCec, result.run_dir, false, "Ours")->name() == "Ours");
+  CHECK(experiment::load_eval_policy(eval::PolicyKind::kTrained, result.run_dir, false, "Ours")->name() == "Ours");
 
   // The same folder read as a baseline's run is refused by config.yaml's method.
   REQUIRE_THROWS_WITH(experiment::load_baseline_algorithm(result.run_dir),
@@ -93,7 +93,7 @@ TEST_CASE("bad runs: missing paths, no checkpoints, no config, another method, a
   // A baseline run follows its method's memory rule: either value of reset_each_episode is refused
   // instead of dropped.
   for (const bool value : {true, false})
-    REQUIRE_THROWS_WITH(experiment::load_eval_policy(eval::PolicyKind::kCec, result.run_dir, value, ""),
+    REQUIRE_THROWS_WITH(experiment::load_eval_policy(eval::PolicyKind::kTrained, result.run_dir, value, ""),
                         Catch::Contains("reset_each_episode") && Catch::Contains("baseline") &&
                             Catch::Contains(value ? "found true" : "found false"));
   REQUIRE_THROWS_WITH(experiment::load_cec_policy(result.run_dir),
