@@ -23,6 +23,10 @@
 
 namespace cec::models {
 
+// CEC's method name: `method:` of a training config (the default) and its runs' config.yaml, the
+// `method` attribute of its TorchScript export. The one spelling (train::kCecMethod is this).
+inline constexpr const char* kCecMethod = "cec";
+
 namespace script {
 class Writer;
 }  // namespace script

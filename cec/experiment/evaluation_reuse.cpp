@@ -23,14 +23,14 @@ std::string evaluation_key(const eval::EvalConfig& config, const std::string& po
 
 namespace {
 // A marker written before a rename of the eval config's names describes the same evaluation:
-// `policy: cec` (PolicyKind's former name) reads as `policy: trained`.
+// `policy: cec` (PolicyKind's former name) reads as `policy: trained`. The marker holds the
+// config under `eval:` (evaluation_key), so the key is the one line "  policy: <name>".
 std::string with_current_names(std::string marker) {
   for (const auto& [kind, former] : core::EnumNames<eval::PolicyKind>::former()) {
-    const std::string old_line = std::string("policy: ") + former + "\n";
-    const std::string new_line = std::string("policy: ") + core::enum_name(kind) + "\n";
-    if (marker.rfind(old_line, 0) == 0) marker.replace(0, old_line.size(), new_line);
-    const size_t at = marker.find("\n" + old_line);
-    if (at != std::string::npos) marker.replace(at + 1, old_line.size(), new_line);
+    const std::string old_line = std::string("\n  policy: ") + former + "\n";
+    const size_t at = marker.find(old_line);
+    if (at != std::string::npos)
+      marker.replace(at, old_line.size(), std::string("\n  policy: ") + core::enum_name(kind) + "\n");
   }
   return marker;
 }

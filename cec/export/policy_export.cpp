@@ -130,7 +130,7 @@ torch::jit::Module export_policy(CecPolicyImpl& policy, const ExportOptions& opt
   copy_weights(m, policy, "", used);
   const std::string preset = options.preset.empty() ? default_preset(o) : options.preset;
   register_common_attributes(m, kFormatVersion, preset, options.source, policy.observation_spec(), policy.action_spec());
-  m.register_attribute("method", c10::StringType::get(), std::string("cec"));
+  m.register_attribute("method", c10::StringType::get(), std::string(models::kCecMethod));
   m.register_attribute("uses_prev_action", c10::BoolType::get(), o.use_prev_action());
   m.register_attribute("memory_slots", c10::IntType::get(), o.txl().max_len());
   m.register_attribute("layers", c10::IntType::get(), o.txl().layers());
@@ -143,14 +143,14 @@ torch::jit::Module export_policy(CecPolicyImpl& policy, const ExportOptions& opt
 
 std::string metadata_json(const torch::jit::Module& module) {
   auto str = [&](const char* name) { return module.attr(name).toStringRef(); };
-  const std::string method = module.hasattr("method") ? str("method") : std::string("cec");
+  const std::string method = module.hasattr("method") ? str("method") : std::string(models::kCecMethod);
   core::JsonLine j;
   j.add("format", "cec exported policy").add("cec_format_version", module.attr("cec_format_version").toInt());
   j.add("framework_version", str("framework_version")).add("method", method);
   j.add("preset", str("preset")).add("source", str("source"));
   j.add_raw("observation_spec", str("observation_spec_json"));
   j.add_raw("action_spec", str("action_spec_json"));
-  if (method == "cec") {
+  if (method == models::kCecMethod) {
     j.add("uses_prev_action", module.attr("uses_prev_action").toBool());
     j.add("memory_slots", module.attr("memory_slots").toInt());
   } else {

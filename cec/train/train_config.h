@@ -10,8 +10,8 @@
 
 namespace cec::train {
 
-// CEC's method name: `method:` of a training config (the default), its runs' config.yaml.
-inline constexpr const char* kCecMethod = "cec";
+// CEC's method name (models/cec_policy.h).
+inline constexpr const char* kCecMethod = models::kCecMethod;
 
 struct TrainConfig {
   std::string name = "train";    // run folder: <runs_dir>/<name>/

@@ -110,7 +110,7 @@ TEST_CASE("cec eval --all-checkpoints evaluates every checkpoint and reports the
   // the new name, and an evaluation recorded under the former name (before the rename) is reused.
   const std::string marker = root + "/newest/evaluated.yaml";
   std::string recorded = core::read_text(marker);
-  const std::string now = "\npolicy: trained\n", before = "\npolicy: cec\n";
+  const std::string now = "\n  policy: trained\n", before = "\n  policy: cec\n";
   REQUIRE(recorded.find(now) != std::string::npos);
   recorded.replace(recorded.find(now), now.size(), before);
   core::atomic_write_text(marker, recorded);

@@ -111,7 +111,7 @@ TEST_CASE("bad runs: missing paths, no checkpoints, no config, another method, a
   eval::EvalConfig read;
   REQUIRE_THROWS_WITH(config::from_yaml(YAML::Load("policy: oracle\n"), read, "", "eval.yaml"),
                       Catch::Contains("eval.yaml") && Catch::Contains("'policy'") &&
-                          Catch::Contains("one of: cec, ppo") && Catch::Contains("oracle"));
+                          Catch::Contains("one of: trained, ppo,") && Catch::Contains("oracle"));
 }
 
 TEST_CASE("reset_each_episode for a PPO policy: left out or true resets its GRU state at each episode, false carries it") {
