@@ -70,6 +70,9 @@ std::string experiment_help() {
          rows_help() +
          "            (each row names the run it evaluates, its memory rule and sequencing;\n"
          "            DT/AT read their model from dt_config / at_config, a `cec train` baseline config)\n"
+         "  rows: [{key:, label:, run:, reset_each_episode:, sequencing:, in_probes:}]  rows of your own:\n"
+         "            one of the runs above (cec_td, cec_lp, ..., dt_md, ppo_lp, ppo_td) evaluated another\n"
+         "            way, chosen in methods by its key\n"
          "  seeds: [S, ...]  training seeds (replicate S adds 1000 * S to every configured seed)\n"
          "  layout: release | stage_bins; lp_episodes, lp_sequence_episodes, td_episodes_per_level,\n"
          "            td_c_max   the curricula's sizes\n"

@@ -45,27 +45,27 @@ const std::vector<MethodInfo>& method_infos() {
   const std::optional<bool> wiped = true, kept = false, own = std::nullopt;
   // key, label, in all, in probes, probe label, run, kind, memory, sequencing, over train levels
   static const std::vector<MethodInfo> infos{
-      {"td_auto", "Ours (TD, auto)", true, false, nullptr, "cec_td", Run, kept, Auto, true},
+      {"td_auto", "Ours (TD, auto)", true, false, "", "cec_td", Run, kept, Auto, true},
       {"td_fixed", "Ours (TD, fixed)", true, true, "Ours (TD)", "cec_td", Run, kept, Fixed, true},
-      {"lp", "Ours (LP)", true, true, nullptr, "cec_lp", Run, kept, None, false},
-      {"dt_md", "DT (MD)", true, true, nullptr, "dt_md", Run, own, None, false},
-      {"dt_sd", "DT (SD)", true, true, nullptr, "dt_sd", Run, own, None, false},
-      {"at_md", "AT (MD)", true, true, nullptr, "at_md", Run, own, None, false},
-      {"at_sd", "AT (SD)", true, true, nullptr, "at_sd", Run, own, None, false},
-      {"bc_expert", "BC w/ expert data", true, true, nullptr, "bc_expert", Run, wiped, None, false},
-      {"rl_oracle", "RL oracle", true, true, nullptr, "ppo_lp", Ppo, own, None, false},
-      {"curriculum_rl_oracle", "Curriculum RL oracle", true, true, nullptr, "ppo_td", Ppo, own, None, false},
-      {"td_no_cross", "Ours (TD) w/o cross-episodic attention", true, false, nullptr, "cec_td_no_cross_episodic", Run,
+      {"lp", "Ours (LP)", true, true, "", "cec_lp", Run, kept, None, false},
+      {"dt_md", "DT (MD)", true, true, "", "dt_md", Run, own, None, false},
+      {"dt_sd", "DT (SD)", true, true, "", "dt_sd", Run, own, None, false},
+      {"at_md", "AT (MD)", true, true, "", "at_md", Run, own, None, false},
+      {"at_sd", "AT (SD)", true, true, "", "at_sd", Run, own, None, false},
+      {"bc_expert", "BC w/ expert data", true, true, "", "bc_expert", Run, wiped, None, false},
+      {"rl_oracle", "RL oracle", true, true, "", "ppo_lp", Ppo, own, None, false},
+      {"curriculum_rl_oracle", "Curriculum RL oracle", true, true, "", "ppo_td", Ppo, own, None, false},
+      {"td_no_cross", "Ours (TD) w/o cross-episodic attention", true, false, "", "cec_td_no_cross_episodic", Run,
        wiped, Fixed, true},
-      {"td_no_cross_kept", "Ours (TD) w/o cross-episodic attention, memory kept", true, false, nullptr,
+      {"td_no_cross_kept", "Ours (TD) w/o cross-episodic attention, memory kept", true, false, "",
        "cec_td_no_cross_episodic", Run, kept, Fixed, true},
-      {"lp_no_cross", "Ours (LP) w/o cross-episodic attention", true, false, nullptr, "cec_lp_no_cross_episodic", Run,
+      {"lp_no_cross", "Ours (LP) w/o cross-episodic attention", true, false, "", "cec_lp_no_cross_episodic", Run,
        wiped, None, false},
-      {"lp_no_cross_kept", "Ours (LP) w/o cross-episodic attention, memory kept", true, false, nullptr,
+      {"lp_no_cross_kept", "Ours (LP) w/o cross-episodic attention, memory kept", true, false, "",
        "cec_lp_no_cross_episodic", Run, kept, None, false},
-      {"td_fixed_wiped", "Ours (TD, fixed), memory wiped at every episode start (diagnostic)", false, false, nullptr,
+      {"td_fixed_wiped", "Ours (TD, fixed), memory wiped at every episode start (diagnostic)", false, false, "",
        "cec_td", Run, wiped, Fixed, true},
-      {"lp_wiped", "Ours (LP), memory wiped at every episode start (diagnostic)", false, false, nullptr, "cec_lp", Run,
+      {"lp_wiped", "Ours (LP), memory wiped at every episode start (diagnostic)", false, false, "", "cec_lp", Run,
        wiped, None, false},
   };
   return infos;
@@ -312,16 +312,35 @@ std::string format_level(double d) {
   return buf;
 }
 
-// The method of `key`; nullptr for a key the runner does not know.
-const MethodInfo* find_method(const std::string& key) {
-  for (const auto& m : method_infos())
-    if (key == m.key) return &m;
-  return nullptr;
+// The runs a row may evaluate: the training jobs a replicate can hold, and the PPO source agents.
+const std::vector<std::string>& trained_runs() {
+  static const std::vector<std::string> runs{"cec_td", "cec_lp", "cec_td_no_cross_episodic", "cec_lp_no_cross_episodic",
+                                             "bc_expert", "dt_md", "dt_sd", "at_md", "at_sd"};
+  return runs;
+}
+bool is_ppo_run(const std::string& run) { return run == "ppo_lp" || run == "ppo_td"; }
+
+MethodInfo row_info(const ExtraRow& r) {
+  return {r.key,
+          r.label,
+          false,
+          r.in_probes,
+          "",
+          r.run,
+          is_ppo_run(r.run) ? eval::PolicyKind::kPpo : eval::PolicyKind::kTrained,
+          r.reset_each_episode,
+          r.sequencing,
+          r.sequencing != eval::SequencingMode::kNone};
 }
 
-std::string label_of(const std::string& key) {
-  const MethodInfo* m = find_method(key);
-  return m ? m->label : key;
+// The row of `key` (the table's, then the config's rows); nullptr for a key the runner does not
+// know.
+std::optional<MethodInfo> find_method(const MazeExperimentConfig& qs, const std::string& key) {
+  for (const auto& m : method_infos())
+    if (key == m.key) return m;
+  for (const auto& r : qs.rows)
+    if (key == r.key) return row_info(r);
+  return std::nullopt;
 }
 
 // A curriculum of a replicate (learning progress or task difficulty, as its SequenceLayout builds
@@ -404,7 +423,8 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
   qs.eval.seed = static_cast<uint64_t>(replicate_seed(static_cast<int64_t>(base.eval.seed), seed));
   // A training job is planned when a chosen row evaluates its run.
   auto needs = [&](const std::string& run) {
-    return std::any_of(methods.begin(), methods.end(), [&](const std::string& k) { return find_method(k)->run == run; });
+    return std::any_of(methods.begin(), methods.end(),
+                       [&](const std::string& k) { return find_method(qs, k)->run == run; });
   };
   const std::vector<std::string> obs_keys = obs_keys_of(qs.policy);
 
@@ -488,18 +508,35 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
 }  // namespace
 
 ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& where) {
-  // The methods, checked and expanded ("all": every one, in table order).
+  // The config's rows: a key of their own, a label, a run a replicate can hold.
+  for (size_t i = 0; i < qs.rows.size(); ++i) {
+    const ExtraRow& r = qs.rows[i];
+    const std::string at = "rows[" + std::to_string(i) + "]";
+    bool taken = r.key == "all";
+    for (const auto& m : method_infos()) taken = taken || m.key == r.key;
+    for (size_t j = 0; j < i; ++j) taken = taken || qs.rows[j].key == r.key;
+    if (r.key.empty() || taken) fail_input(where, at + ".key", "a key no other row has (nor all)", "'" + r.key + "'");
+    if (r.label.empty()) fail_input(where, at + ".label", "the row's label", "nothing");
+    const auto& runs = trained_runs();
+    if (!is_ppo_run(r.run) && std::find(runs.begin(), runs.end(), r.run) == runs.end()) {
+      std::string choices;
+      for (const auto& run : runs) choices += run + ", ";
+      fail_input(where, at + ".run", "one of: " + choices + "ppo_lp, ppo_td", "'" + r.run + "'");
+    }
+  }
+  // The methods, checked and expanded ("all": every one of the table, in its order).
   std::vector<std::string> methods;
   {
     std::string allowed = "all";
-    for (const auto& m : method_infos()) allowed += std::string(", ") + m.key;
+    for (const auto& m : method_infos()) allowed += ", " + m.key;
+    for (const auto& r : qs.rows) allowed += ", " + r.key;
     for (const auto& key : qs.methods) {
       if (key == "all") {
         for (const auto& m : method_infos())
           if (m.in_all) methods.push_back(m.key);
         continue;
       }
-      if (!find_method(key)) fail_input(where, "methods", "a list of: " + allowed, "'" + key + "'");
+      if (!find_method(qs, key)) fail_input(where, "methods", "a list of: " + allowed, "'" + key + "'");
       methods.push_back(key);
     }
     std::vector<std::string> unique;
@@ -532,14 +569,12 @@ ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& 
   if (qs.lp_source == LpSource::kExplorer) {
     // The positive control trains and evaluates the learning-progress rows only (CEC's runs on
     // the explorer's episodes).
-    auto on_explorer = [](const MethodInfo& m) {
-      return std::string(m.run) == "cec_lp" || std::string(m.run) == "cec_lp_no_cross_episodic";
-    };
+    auto on_explorer = [](const MethodInfo& m) { return m.run == "cec_lp" || m.run == "cec_lp_no_cross_episodic"; };
     std::string allowed;
     for (const auto& m : method_infos())
-      if (on_explorer(m)) allowed += (allowed.empty() ? "" : ", ") + std::string(m.key);
+      if (on_explorer(m)) allowed += (allowed.empty() ? "" : ", ") + m.key;
     for (const auto& k : methods)
-      if (!on_explorer(*find_method(k)))
+      if (!on_explorer(*find_method(qs, k)))
         fail_input(where, "methods", "with lp_source: explorer, a list of: " + allowed, "'" + k + "'");
     if (!qs.td_variants.empty() || !qs.generalisation.empty())
       fail_input(where, qs.td_variants.empty() ? "generalisation" : "td_variants",
@@ -624,7 +659,7 @@ struct Method {
 
 Method method_of(const MazeExperimentConfig& qs, const std::map<std::string, std::string>& dirs,
                  const std::string& key) {
-  const MethodInfo& m = *find_method(key);  // keys were checked by plan_maze_experiment
+  const MethodInfo m = *find_method(qs, key);  // keys were checked by plan_maze_experiment
   const std::string path = m.kind == eval::PolicyKind::kPpo ? qs.out + "/" + m.run : dirs.at(m.run);
   return {key, m.label, m.kind, path, m.reset_each_episode, m.sequencing,
           m.over_train_levels ? qs.train_levels : std::vector<double>{}};
@@ -933,7 +968,7 @@ void run_maze_experiment(const ExperimentPlan& plan) {
     SeedTable t;
     for (const auto& key : methods) {
       t.keys.push_back(key);
-      t.labels.push_back(label_of(key));
+      t.labels.push_back(find_method(qs, key)->label);
     }
     for (size_t r = 0; r < reps.size(); ++r) {
       std::vector<Evaluated> rows;
@@ -953,10 +988,10 @@ void run_maze_experiment(const ExperimentPlan& plan) {
     t.title = probe.setting;
     // The paper's generalisation rows: one task-difficulty agent (fixed sequencing), no ablations.
     for (const auto& key : methods) {
-      if (!find_method(key)->in_probes) continue;  // keys were checked by plan_maze_experiment
+      if (!find_method(qs, key)->in_probes) continue;  // keys were checked by plan_maze_experiment
       t.keys.push_back(key);
-      const MethodInfo& m = *find_method(key);
-      t.labels.push_back(m.probe_label ? m.probe_label : m.label);
+      const MethodInfo m = *find_method(qs, key);
+      t.labels.push_back(m.probe_label.empty() ? m.label : m.probe_label);
     }
     for (size_t r = 0; r < reps.size(); ++r) {
       std::vector<Evaluated> rows;

@@ -101,18 +101,42 @@ struct TdVariant {
 // folder, or a PPO source agent's folder), how the policy's memory is kept and how the test run is
 // sequenced. The training jobs a plan holds are the ones its rows read.
 struct MethodInfo {
-  const char* key;
-  const char* label;
-  bool in_all;     // part of `methods: [all]`
-  bool in_probes;  // evaluated by the generalisation probes too
-  const char* probe_label;  // its label in a probe's table (nullptr: label)
-  const char* run;          // the run folder it evaluates: cec_td, cec_lp, ..., dt_md, ppo_lp, ppo_td
+  std::string key;
+  std::string label;
+  bool in_all;              // part of `methods: [all]`
+  bool in_probes;           // evaluated by the generalisation probes too
+  std::string probe_label;  // its label in a probe's table (empty: label)
+  std::string run;          // the run folder it evaluates: cec_td, cec_lp, ..., dt_md, ppo_lp, ppo_td
   eval::PolicyKind kind;    // kTrained: a run of `cec train` (CEC, BC, DT, AT); kPpo: a source agent
   std::optional<bool> reset_each_episode;  // unset: the policy's own rule (PPO, DT, AT)
   eval::SequencingMode sequencing;
   bool over_train_levels;  // the test run's sequencing spans the train levels (task difficulty)
 };
 const std::vector<MethodInfo>& method_infos();
+
+// A row a config adds to the table (`rows:`), chosen in `methods:` by its key: one of the
+// replicate's runs evaluated another way. Its policy kind follows the run (ppo_lp, ppo_td: the PPO
+// source agents; any other: a training run of `cec train`), and a sequenced test run spans the
+// train levels.
+struct ExtraRow {
+  std::string key;
+  std::string label;  // its row label (cec report's)
+  std::string run;    // cec_td, cec_lp, cec_td_no_cross_episodic, cec_lp_no_cross_episodic, bc_expert,
+                      // dt_md, dt_sd, at_md, at_sd, ppo_lp or ppo_td
+  std::optional<bool> reset_each_episode;  // unset: the policy's own rule
+  eval::SequencingMode sequencing = eval::SequencingMode::kNone;
+  bool in_probes = false;  // evaluated by the generalisation probes too
+
+  template <class V>
+  void fields(V& v) {
+    v("key", key);
+    v("label", label);
+    v("run", run);
+    v("reset_each_episode", reset_each_episode);
+    v("sequencing", sequencing);
+    v("in_probes", in_probes);
+  }
+};
 
 // Every number of the experiment, with the CPU-scale defaults that finish in about 20 minutes on
 // 2 cores (docs/quickstart.md explains each choice and how it scales down the paper's protocol).
@@ -152,6 +176,8 @@ struct MazeExperimentConfig {
   eval::EvaluatorOptions eval;
   // What is trained and evaluated (method_infos() keys, in table order). The default is the main
   // job's nine rows (both ablations under both protocols); "all" stands for every method.
+  // Rows added to the table (ExtraRow): more evaluations of the runs the table's rows read.
+  std::vector<ExtraRow> rows;
   std::vector<std::string> methods{"td_fixed",    "lp",         "td_no_cross",         "td_no_cross_kept",
                                    "lp_no_cross", "lp_no_cross_kept", "bc_expert", "rl_oracle",
                                    "curriculum_rl_oracle"};
@@ -196,6 +222,7 @@ struct MazeExperimentConfig {
     v("train", train);
     v("eval", eval);
     v("methods", methods);
+    v("rows", rows);
     v("setting", setting);
     v("main_evaluation", main_evaluation);
     v("generalisation", generalisation);

@@ -4,8 +4,12 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 
 #include "cec/core/error.h"
+#include "cec/core/fs.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/experiment/maze_experiment.h"
 #include "cli_run.h"
 #include "test_paths.h"
@@ -266,4 +270,64 @@ TEST_CASE("cec experiment CONFIG runs the maze experiment a config describes, it
   const auto qs = test::cec_cli("quickstart " + file + " --check");
   REQUIRE(qs.code == 0);
   CHECK(qs.output == ex.output);
+}
+
+TEST_CASE("rows a config adds to the table: a run evaluated another way, chosen in methods, checked") {
+  MazeExperimentConfig c;
+  config::from_yaml(YAML::Load("methods: [mine, lp]\n"
+                               "rows:\n"
+                               "  - {key: mine, label: Mine, run: cec_td, reset_each_episode: true, sequencing: auto}\n"
+                               "  - {key: oracle_again, label: Oracle again, run: ppo_td}\n"),
+                    c, "", "exp.yaml");
+  const auto p = plan_maze_experiment(c, "exp.yaml");
+  CHECK(p.methods == std::vector<std::string>{"mine", "lp"});
+  CHECK(job_names(p) == std::vector<std::string>{"cec_td", "cec_lp"});  // the runs its rows read
+  CHECK_THAT(experiment::describe_plan(p), Catch::Contains("2 main rows"));
+  c.methods = {"oracle_again"};
+  CHECK(job_names(plan_maze_experiment(c, "exp.yaml")).empty());  // a PPO source agent: nothing to train
+  auto all = with_baselines();
+  all.rows = c.rows;
+  all.methods = {"all"};
+  CHECK(plan_maze_experiment(all, "exp.yaml").methods.size() == 14);  // [all] is the table's rows
+  // Bad rows name their key; an unknown method lists the config's rows too.
+  auto bad = c;
+  bad.rows[1].key = "lp";
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"),
+                      Catch::Contains("exp.yaml: rows[1].key: expected a key no other row has") && Catch::Contains("'lp'"));
+  bad = c;
+  bad.rows[0].run = "cec_tdd";
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"),
+                      Catch::Contains("rows[0].run: expected one of: cec_td, cec_lp,") && Catch::Contains("ppo_td, found 'cec_tdd'"));
+  bad = c;
+  bad.rows[0].label.clear();
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"), Catch::Contains("rows[0].label"));
+  bad = c;
+  bad.methods = {"minee"};
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"), Catch::Contains("mine, oracle_again, found 'minee'"));
+}
+
+TEST_CASE("cec experiment evaluates a config's row as the table's row of the same settings (toy size)", "[cli]") {
+  const std::string root = std::string(CEC_BINARY_DIR) + "/test_experiment_rows";
+  std::filesystem::remove_all(root);
+  std::filesystem::create_directories(root);
+  // Two rows that evaluate cec_lp exactly as the table's lp and lp_wiped do.
+  std::ofstream(root + "/exp.yaml")
+      << "out: " << root << "/exp\nseeds: [0]\nmethods: [lp, lp_wiped, mine, mine_wiped]\n"
+      << "rows:\n  - {key: mine, label: Mine, run: cec_lp, reset_each_episode: false}\n"
+         "  - {key: mine_wiped, label: Mine wiped, run: cec_lp, reset_each_episode: true}\n"
+         "lp_frames: 2048\ntd_frames_per_level: 1024\n"
+         "ppo: {num_envs: 4, rollout: 64, bptt: 16, minibatches: 2, checkpoint_every: 1000}\n"
+         "env: {horizon: 16}\nlp_episodes: 24\nlp_sequence_episodes: 3\ntd_episodes_per_level: 6\n"
+         "train: {steps: 3, total_steps: 3, warmup_steps: 1, checkpoint_every: 3, log_every: 1}\n"
+         "loader: {chunk_len: 32, max_chunks: 2, batch_size: 2}\n"
+         "policy: {txl: {context_len: 32, memory_size: 64}}\n"
+         "eval: {runs: 2, batch: 2, sequencing: {test_episodes: 2}}\n";
+  const auto r = test::cec_cli("experiment " + root + "/exp.yaml");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.output, Catch::Contains("| Mine |") && Catch::Contains("| Mine wiped |"));
+  const std::string seed0 = root + "/exp/seed_0/";
+  CHECK(core::read_text(seed0 + "eval_mine/episodes.csv") == core::read_text(seed0 + "eval_lp/episodes.csv"));
+  CHECK(core::read_text(seed0 + "eval_mine_wiped/episodes.csv") == core::read_text(seed0 + "eval_lp_wiped/episodes.csv"));
+  std::filesystem::remove_all(root);
 }
