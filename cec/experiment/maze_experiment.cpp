@@ -115,10 +115,10 @@ namespace {
 
 void run_ppo(const rl::PpoOptions& options, const std::string& dir) {
   if (core::file_exists(dir + "/policy_final.pt")) {
-    spdlog::info("quickstart: reusing {}", dir);
+    spdlog::info("experiment: reusing {}", dir);
     return;
   }
-  spdlog::info("quickstart: collecting PPO data into {}", dir);
+  spdlog::info("experiment: collecting PPO data into {}", dir);
   core::ensure_dir(dir);
   core::atomic_write_text(dir + "/config.yaml", config::dump(config::to_yaml(options)));
   rl::PpoLearner learner(options, dir, "quickstart");
@@ -148,7 +148,7 @@ void run_explorer(const MazeExperimentConfig& qs) {
   core::ensure_dir(dir);
   const rl::ExplorerSourceOptions o = explorer_options(qs);
   core::atomic_write_text(dir + "/config.yaml", config::dump(config::to_yaml(o)));
-  spdlog::info("quickstart: recording the exploring demonstrator into {}", dir);
+  spdlog::info("experiment: recording the exploring demonstrator into {}", dir);
   rl::record_explorer(o, dir + "/episodes", dir);
 }
 
@@ -194,10 +194,10 @@ std::string run_cec(const train::TrainConfig& tc) {
   const std::string dir = tc.run_dir();
   const auto done = train::list_checkpoints(dir + "/checkpoints");
   if (!done.empty() && done.back().first >= tc.train.steps_to_train()) {
-    spdlog::info("quickstart: reusing {}", dir);
+    spdlog::info("experiment: reusing {}", dir);
     return dir;
   }
-  spdlog::info("quickstart: training {}", dir);
+  spdlog::info("experiment: training {}", dir);
   train::run_training(tc, /*resume=*/true, config::run_config_yaml(tc), "quickstart " + tc.name);
   return dir;
 }
@@ -220,14 +220,14 @@ curricula::CurriculumSpec expert_curriculum(const MazeExperimentConfig& qs) {
     double wins = 0;
     for (const auto& e : resolved.levels[0].episodes) wins += e.success;
     const double rate = wins / std::max<size_t>(1, resolved.levels[0].episodes.size());
-    spdlog::info("quickstart: {} last {} episodes at the test level: success {:.3f}", store, qs.bc_episodes, rate);
+    spdlog::info("experiment: {} last {} episodes at the test level: success {:.3f}", store, qs.bc_episodes, rate);
     if (rate > expert_success) {
       expert_success = rate;
       expert_store = store;
       bc.levels = {l};
     }
   }
-  spdlog::info("quickstart: BC w/ expert data trains on {}", expert_store);
+  spdlog::info("experiment: BC w/ expert data trains on {}", expert_store);
   return bc;
 }
 
@@ -266,7 +266,7 @@ baselines::BaselineConfig baseline_config(const MazeExperimentConfig& qs, const 
     const int64_t tokens = (dt ? 3 : 5) * horizon * episodes;
     const int64_t steps = (!dt && at_options.chain.timesteps == baselines::rc::ChainTimesteps::kChain) ? horizon * episodes : horizon;
     if (model.n_positions < tokens || model.max_ep_len < steps)
-      spdlog::info("quickstart: {}: n_positions {} -> {}, max_ep_len {} -> {} (horizon {} of the task)", key,
+      spdlog::info("experiment: {}: n_positions {} -> {}, max_ep_len {} -> {} (horizon {} of the task)", key,
                    model.n_positions, std::max(model.n_positions, tokens), model.max_ep_len,
                    std::max(model.max_ep_len, steps), horizon);
     model.n_positions = std::max(model.n_positions, tokens);
@@ -287,10 +287,10 @@ std::string run_baseline(const baselines::BaselineConfig& bc) {
   const std::string dir = bc.run_dir();
   const auto done = train::list_checkpoints(dir + "/checkpoints");
   if (!done.empty() && done.back().first >= bc.train.steps) {
-    spdlog::info("quickstart: reusing {}", dir);
+    spdlog::info("experiment: reusing {}", dir);
     return dir;
   }
-  spdlog::info("quickstart: training {}", dir);
+  spdlog::info("experiment: training {}", dir);
   baselines::run_baseline_training(bc, /*resume=*/true, config::run_config_yaml(bc), "quickstart " + bc.name);
   return dir;
 }
@@ -693,8 +693,8 @@ Evaluated evaluate(const Replicate& rep, const Method& m, const std::string& eva
   const std::string dir = qs.out + "/" + ec.name;
   bool reused = false;
   const eval::MethodResult row = evaluate_config(ec, m.path, dir, true, true, &reused);
-  if (reused) spdlog::info("quickstart: reusing {}", dir);
-  spdlog::info("quickstart: seed {}: {}{}: {:.1f} +- {:.1f}", rep.seed, m.label, setting.empty() ? "" : " on " + setting,
+  if (reused) spdlog::info("experiment: reusing {}", dir);
+  spdlog::info("experiment: seed {}: {}{}: {:.1f} +- {:.1f}", rep.seed, m.label, setting.empty() ? "" : " on " + setting,
                100 * row.paper_score().mean, 100 * row.paper_score().std);
   return {row, dir};
 }
@@ -919,7 +919,7 @@ void run_maze_experiment(const ExperimentPlan& plan) {
   const auto t0 = std::chrono::steady_clock::now();
   auto stage_done = [&, last = t0](const char* stage) mutable {
     const auto now = std::chrono::steady_clock::now();
-    spdlog::info("quickstart: {} done in {:.1f} min ({:.1f} min in all)", stage,
+    spdlog::info("experiment: {} done in {:.1f} min ({:.1f} min in all)", stage,
                  std::chrono::duration<double>(now - last).count() / 60.0,
                  std::chrono::duration<double>(now - t0).count() / 60.0);
     last = now;

@@ -57,10 +57,10 @@ cp "$OUT/report_main/report.md" "$OUT/report_main.first.md"
 "$HERE/scripts/reproduce/main_results.sh" --scale smoke --out "$OUT" --cec "$CEC" > "$OUT/again2.log" 2>&1 ||
   { tail -30 "$OUT/again2.log" >&2; fail "the second main_results.sh run exited non-zero"; }
 S0=seed_0
-expect "$OUT/again2.log" "quickstart: reusing $OUT/maze/goal_maze/$S0/ppo_lp" \
-  "quickstart: reusing $OUT/maze/irreversible_path/$S0/at_sd" "quickstart: reusing $OUT/maze/goal_maze/$S0/eval_td_auto" \
-  "quickstart: reusing $OUT/maze/irreversible_path/$S0/eval_at_sd"
-if grep -qF "quickstart: reusing $OUT/maze/goal_maze/$S0/eval_rl_oracle" "$OUT/again2.log"; then
+expect "$OUT/again2.log" "experiment: reusing $OUT/maze/goal_maze/$S0/ppo_lp" \
+  "experiment: reusing $OUT/maze/irreversible_path/$S0/at_sd" "experiment: reusing $OUT/maze/goal_maze/$S0/eval_td_auto" \
+  "experiment: reusing $OUT/maze/irreversible_path/$S0/eval_at_sd"
+if grep -qF "experiment: reusing $OUT/maze/goal_maze/$S0/eval_rl_oracle" "$OUT/again2.log"; then
   fail "eval_rl_oracle reused although its policy file changed"
 fi
 expect "$OUT/again2.log" "eval RL oracle"
@@ -70,7 +70,7 @@ cmp -s "$OUT/report_main/report.md" "$OUT/report_main.first.md" || fail "report_
 expect "$OUT/factors.log" "Factor study: Ours (LP) minus its ablation" "-- rooms4_fresh" "-- rooms3_kept" \
   "| Ours (LP) − Ours (LP) w/o cross-episodic attention |"
 expect "$OUT/factors/rooms4_prompt/report.md" "Demonstration prompt: every test run starts with 1"
-expect "$OUT/factors.log" "quickstart: reusing $OUT/factors/rooms4_prompt/seed_0/cec_lp"
+expect "$OUT/factors.log" "experiment: reusing $OUT/factors/rooms4_prompt/seed_0/cec_lp"
 # A bad scale is a clear error.
 if "$HERE/scripts/reproduce/main_results.sh" --scale huge --cec "$CEC" > "$OUT/bad.log" 2>&1; then fail "--scale huge accepted"; fi
 expect "$OUT/bad.log" "expected smoke, cpu or paper, found 'huge'"
