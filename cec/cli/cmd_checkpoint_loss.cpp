@@ -56,8 +56,9 @@ int run_loss(const std::vector<std::string>& argv) {
   if (method != cec::train::kCecMethod)
     cec::fail_input(config_file, "method", "cec (the loss of a baseline run is its own method's)", "'" + method + "'");
   cec::train::TrainConfig config = cec::config::load_train_config(config_file, {});
-  if (config.source != "loader")
-    cec::fail_input(config_file, "source", "loader (a run trained on recorded episodes)", "'" + config.source + "'");
+  if (config.source != cec::train::DataSource::kLoader)
+    cec::fail_input(config_file, "source", "loader (a run trained on recorded episodes)",
+                    std::string("'") + cec::core::enum_name(config.source) + "'");
   if (args.has("--data")) {
     const std::string file = args.get("--data", "");
     const YAML::Node node = cec::config::load_with_overrides(file, {}, {"curriculum.data_dir"});

@@ -31,12 +31,10 @@ void validate(const TrainConfig& c, const std::string& where) {
   if (c.method != kCecMethod)
     fail_input(where, "method", "cec for a CEC training config (baselines are read by their own loader)",
                "'" + c.method + "'");
-  if (c.source != "loader" && c.source != "synthetic")
-    fail_input(where, "source", "one of: loader, synthetic", "'" + c.source + "'");
   validate(c.train, where);
   const int64_t context = c.policy.txl().context_len();
   const auto actions = c.policy.action_spec();
-  if (c.source == "loader") {
+  if (c.source == DataSource::kLoader) {
     if (c.data.loader.chunk_len > context)
       fail_input(where, "data.loader.chunk_len", "at most policy.txl.context_len (" + std::to_string(context) + ")",
                  std::to_string(c.data.loader.chunk_len));

@@ -2,7 +2,10 @@
 // curricular loader, or synthetic sequences for smoke runs), and the trainer options.
 #pragma once
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "cec/core/enum_names.h"
 #include "cec/data/sequence_loader.h"
 #include "cec/train/synthetic_source.h"
 #include "cec/train/trainer_options.h"
@@ -13,6 +16,10 @@ namespace cec::train {
 // CEC's method name (models/cec_policy.h).
 inline constexpr const char* kCecMethod = models::kCecMethod;
 
+// Where a run's batches come from: the `data` section's curricular sequences (loader) or
+// generated ones (`synthetic`: smoke runs, trainer benchmarks).
+enum class DataSource { kLoader, kSynthetic };
+
 struct TrainConfig {
   std::string name = "train";    // run folder: <runs_dir>/<name>/
   std::string runs_dir = "runs";
@@ -21,7 +28,7 @@ struct TrainConfig {
   // "maze" or "manip": starting values of policy, data.loader and train before the file's keys
   // apply (the paper's appendix values); empty = the structs' own defaults (maze).
   std::string preset;
-  std::string source = "loader";  // "loader" (the `data` section) or "synthetic" (`synthetic`)
+  DataSource source = DataSource::kLoader;
   // A YAML file with `curriculum:` and `loader:` (scripts/configs/curricula/*.yaml) read into
   // `data` before this config's own `data` keys apply; empty = none.
   std::string data_file;
@@ -57,3 +64,12 @@ struct TrainConfig {
 void validate(const TrainConfig& config, const std::string& where);
 
 }  // namespace cec::train
+
+namespace cec::core {
+template <>
+struct EnumNames<train::DataSource> {
+  static std::vector<std::pair<train::DataSource, const char*>> values() {
+    return {{train::DataSource::kLoader, "loader"}, {train::DataSource::kSynthetic, "synthetic"}};
+  }
+};
+}  // namespace cec::core

@@ -27,7 +27,7 @@ RunResult run_training(const TrainConfig& config_in, bool resume, const std::str
   const std::shared_ptr<dist::Group> group = dist::world();
   const bool lead = !group || group->is_lead();
   if (group) {
-    const bool synthetic = config.source == "synthetic";
+    const bool synthetic = config.source == DataSource::kSynthetic;
     const int64_t B = synthetic ? config.synthetic.batch_size : config.data.loader.batch_size;
     if (B % group->world_size() != 0)
       fail_input(where, synthetic ? "synthetic.batch_size" : "data.loader.batch_size",
@@ -60,7 +60,7 @@ RunResult run_training(const TrainConfig& config_in, bool resume, const std::str
 
   std::unique_ptr<data::BatchSource> source;
   std::unique_ptr<data::SequenceLoader> validation;
-  if (config.source == "synthetic") {
+  if (config.source == DataSource::kSynthetic) {
     source = std::make_unique<SyntheticSource>(config.synthetic);
   } else {
     auto loaders = data::make_loaders(config.data, where);
@@ -77,7 +77,7 @@ RunResult run_training(const TrainConfig& config_in, bool resume, const std::str
   if (group) {
     trainer.set_group(group);
     if (lead) spdlog::info("data-parallel training: {} ranks, {} sequences per rank and step", group->world_size(),
-                           config.source == "synthetic" ? config.synthetic.row_end - config.synthetic.row_begin
+                           config.source == DataSource::kSynthetic ? config.synthetic.row_end - config.synthetic.row_begin
                                                         : config.data.loader.row_end - config.data.loader.row_begin);
   }
   if (validation) trainer.set_validation([&validation](int64_t i) { return validation->make_batch(i); });

@@ -323,7 +323,7 @@ TEST_CASE("exported BCQ with the GMM prior reproduces the native proposals given
     o.latent_dim = 4;
     o.eval_samples = 20;
     o.batch = 4;
-    o.prior = "gmm";
+    o.prior = robomimic::BcqPrior::kGmm;
     o.prior_modes = 3;
     o.prior_layers = {8};
     o.prior_learn_weights = learn_weights;
@@ -525,7 +525,7 @@ TEST_CASE("Python's torch.jit.load runs exported baselines with the same actions
   bcq.latent_dim = 3;
   bcq.eval_samples = 6;
   algs.push_back(std::make_unique<robomimic::Bcq>(bcq, 2));
-  bcq.prior = "gmm";  // the GMM prior's mode draw and latents under Python's torch too
+  bcq.prior = robomimic::BcqPrior::kGmm;  // the GMM prior's mode draw and latents under Python's torch too
   bcq.prior_modes = 3;
   bcq.prior_layers = {8};
   algs.push_back(std::make_unique<robomimic::Bcq>(bcq, 3));

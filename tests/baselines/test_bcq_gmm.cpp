@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cec/baselines/robomimic/bcq.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/core/error.h"
 #include "robomimic_fixtures.h"
 
@@ -25,7 +26,7 @@ BcqOptions tiny_gmm() {
   o.vae_layers = {8};
   o.latent_dim = 1;
   o.batch = 8;
-  o.prior = "gmm";
+  o.prior = BcqPrior::kGmm;
   o.prior_modes = 2;
   o.prior_layers = {};  // one linear layer: hand-set below
   return o;
@@ -168,7 +169,7 @@ TEST_CASE("bcq gmm prior: training lowers the VAE loss, checkpoints restore the 
   }
   // A prior: gaussian checkpoint (no prior entries) does not load into prior: gmm.
   auto gauss = o;
-  gauss.prior = "gaussian";
+  gauss.prior = BcqPrior::kGaussian;
   Bcq g(gauss, 1), g2(gauss, 2), gm(o, 1);
   torch::serialize::OutputArchive gout;
   g.save(gout);
@@ -184,8 +185,12 @@ TEST_CASE("bcq gmm prior: training lowers the VAE loss, checkpoints restore the 
   CHECK_NOTHROW(g2.load(gin2));
 
   auto bad = o;
-  bad.prior = "mog";
-  CHECK_THROWS_WITH(make_bcq(bad, 0), Catch::Contains("prior") && Catch::Contains("gaussian, gmm"));
+  CHECK_THROWS_WITH(cec::config::from_yaml(YAML::Load("prior: mog\n"), bad, "bcq", "bcq.yaml"),
+                    Catch::Contains("bcq.yaml") && Catch::Contains("'bcq.prior'") && Catch::Contains("one of: gaussian, gmm") &&
+                        Catch::Contains("mog"));
+  cec::config::from_yaml(YAML::Load("prior: gmm\n"), bad, "bcq", "bcq.yaml");
+  CHECK(bad.prior == BcqPrior::kGmm);
+  CHECK(cec::config::to_yaml(bad)["prior"].as<std::string>() == "gmm");
   bad = o;
   bad.prior_modes = 0;
   CHECK_THROWS_WITH(make_bcq(bad, 0), Catch::Contains("prior_modes"));

@@ -24,7 +24,7 @@ train::TrainConfig tiny_run(const std::string& runs_dir) {
   train::TrainConfig c;
   c.name = "tiny";
   c.runs_dir = runs_dir;
-  c.source = "synthetic";
+  c.source = train::DataSource::kSynthetic;
   c.synthetic = train_test::tiny_source();
   c.policy = train_test::tiny_policy();
   c.synthetic.obs_dim = 4;

@@ -25,8 +25,6 @@ void validate(const BcqOptions& o, const std::string& where) {
   require_int(where, "target_samples", o.target_samples, 1);
   require_int(where, "eval_samples", o.eval_samples, 1);
   require_int(where, "batch", o.batch, 1);
-  if (o.prior != "gaussian" && o.prior != "gmm")
-    fail_input(where, "prior", "one of: gaussian, gmm", "\"" + o.prior + "\"");
   require_int(where, "prior_modes", o.prior_modes, 1);
   require_widths(where, "prior_layers", o.prior_layers);
 }

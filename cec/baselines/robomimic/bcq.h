@@ -12,12 +12,16 @@
 #include <vector>
 
 #include "cec/baselines/algorithm.h"
+#include "cec/core/enum_names.h"
 #include "cec/baselines/robomimic/obs_encoder.h"
 
 namespace cec::baselines::robomimic {
 
 // The method's name: `method:` in configs, its config section, its runs' and exports' method.
 inline constexpr const char* kBcqMethod = "bcq";
+
+// The VAE's prior: N(0, I) ("gaussian") or a state-conditioned mixture ("gmm"), BcqOptions::prior.
+enum class BcqPrior { kGaussian, kGmm };
 
 struct BcqOptions {
   std::vector<core::ObsSpec> observations = lift_low_dim_observations();
@@ -43,7 +47,7 @@ struct BcqOptions {
   // (MH image; the default), "gmm" = p(z | s) = sum_k w_k(s) N(mu_k(s), sigma_k(s)^2), an MLP on
   // the observation (its own encoder, like every network) with prior_modes modes, trained with the
   // VAE by its optimiser. MH low-dim: gmm, 10 modes, learned weights, (1024, 1024).
-  std::string prior = "gaussian";
+  BcqPrior prior = BcqPrior::kGaussian;
   int64_t prior_modes = 10;
   std::vector<int64_t> prior_layers = {1024, 1024};
   bool prior_learn_weights = true;  // false: uniform weights 1 / prior_modes
@@ -71,7 +75,7 @@ struct BcqOptions {
     v("prior_layers", prior_layers);
     v("prior_learn_weights", prior_learn_weights);
   }
-  bool gmm_prior() const { return prior == "gmm"; }
+  bool gmm_prior() const { return prior == BcqPrior::kGmm; }
   // Standard-normal noise values per prior latent draw: latent_dim (gaussian), latent_dim + 1
   // (gmm: the extra one picks the mode, see sample_gmm_prior).
   int64_t noise_dim() const { return latent_dim + (gmm_prior() ? 1 : 0); }
@@ -194,3 +198,12 @@ class Bcq : public Algorithm {
 std::unique_ptr<Algorithm> make_bcq(const BcqOptions& options, uint64_t init_seed);
 
 }  // namespace cec::baselines::robomimic
+
+namespace cec::core {
+template <>
+struct EnumNames<baselines::robomimic::BcqPrior> {
+  static std::vector<std::pair<baselines::robomimic::BcqPrior, const char*>> values() {
+    return {{baselines::robomimic::BcqPrior::kGaussian, "gaussian"}, {baselines::robomimic::BcqPrior::kGmm, "gmm"}};
+  }
+};
+}  // namespace cec::core

@@ -108,7 +108,7 @@ BaselineScript bcq_script(Bcq& bcq) {
           .add("action", "best of eval_samples VAE proposals under Q_1")
           .add("eval_samples", o.eval_samples)
           .add("latent_dim", o.latent_dim)
-          .add("prior", o.prior)
+          .add("prior", core::enum_name(o.prior))
           .add("noise", o.gmm_prior()
                             ? "forward_noise(..., noise [B, eval_samples, latent_dim + 1] ~ N(0, I)): column latent_dim "
                               "picks the GMM prior's mode (inverse CDF of the weights at Phi(x)), the others are "
