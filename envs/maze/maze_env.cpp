@@ -20,9 +20,7 @@ MazeEnv::MazeEnv(const MazeEnvOptions& o, const std::string& where)
     fail_input(where, "height/width", "image sides in [8, 1024]", std::to_string(o.height) + "x" + std::to_string(o.width));
   if (sym && (o.symbolic_size < 3 || o.symbolic_size % 2 == 0 || o.symbolic_size > 63))
     fail_input(where, "symbolic_size", "an odd integer in [3, 63]", std::to_string(o.symbolic_size));
-  if (o.symbolic_view != "see_through" && o.symbolic_view != "occluded")
-    fail_input(where, "symbolic_view", "one of: see_through, occluded", "'" + o.symbolic_view + "'");
-  occluded_ = sym && o.symbolic_view == "occluded";
+  occluded_ = sym && o.symbolic_view == SymbolicView::kOccluded;
   if (occluded_ && (o.height < 8 || o.width < 8 || o.height > 1024 || o.width > 1024))
     fail_input(where, "height/width", "camera sides in [8, 1024] (the occluded symbolic view sees what it sees)",
                std::to_string(o.height) + "x" + std::to_string(o.width));

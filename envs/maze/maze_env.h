@@ -3,7 +3,10 @@
 #pragma once
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "cec/core/enum_names.h"
 
 #include "envs/env.h"
 #include "envs/maze/renderer.h"
@@ -11,6 +14,9 @@
 #include "envs/maze/world.h"
 
 namespace cec::envs::maze {
+
+// What the symbolic grid shows (MazeEnvOptions::symbolic_view).
+enum class SymbolicView { kSeeThrough, kOccluded };
 
 struct MazeEnvOptions {
   // goal_maze | obstructed_goal_maze | watermaze | irreversible_path
@@ -29,7 +35,7 @@ struct MazeEnvOptions {
   // see_through: the symbolic grid shows every cell of its window (walls do not hide what is
   // behind them); occluded: only the cells the ego camera (height x width, 90 degree field of
   // view) sees from the pose, the others kUnseen (envs/maze/renderer.h, docs/maze.md).
-  std::string symbolic_view = "see_through";
+  SymbolicView symbolic_view = SymbolicView::kSeeThrough;
   // Episode length limit in agent steps (after action repeat); 0 = task default (docs/maze.md).
   int horizon = 0;
   int action_repeat = 1;        // > 1 wraps the env in ActionRepeat (generalisation probe)
@@ -121,3 +127,12 @@ std::vector<double> paper_difficulties(const std::string& task);
 std::unique_ptr<Env> make_env(const MazeEnvOptions& options, const std::string& where = "maze env options");
 
 }  // namespace cec::envs::maze
+
+namespace cec::core {
+template <>
+struct EnumNames<envs::maze::SymbolicView> {
+  static std::vector<std::pair<envs::maze::SymbolicView, const char*>> values() {
+    return {{envs::maze::SymbolicView::kSeeThrough, "see_through"}, {envs::maze::SymbolicView::kOccluded, "occluded"}};
+  }
+};
+}  // namespace cec::core

@@ -310,7 +310,7 @@ TEST_CASE("at eval corrected: R* - reward so far, final triples kept, chain time
 
 TEST_CASE("at options: errors name the key, the Irreversible Path preset", "[rc][at]") {
   auto o = tiny_at();
-  o.model.tokens = "dt";
+  o.model.tokens = RcTokens::kDt;
   REQUIRE_THROWS_WITH(make_at(o, 0), Catch::Contains("model.tokens"));
   o = tiny_at();
   o.eval_context_episodes = -1;
@@ -341,7 +341,7 @@ TEST_CASE("at options: errors name the key, the Irreversible Path preset", "[rc]
   const AtOptions def;
   REQUIRE(def.model.max_ep_len == 2400);
   REQUIRE(def.model.n_positions == 12000);
-  REQUIRE(def.model.tokens == "at");
+  REQUIRE(def.model.tokens == RcTokens::kAt);
   REQUIRE(std::isnan(def.target_return));
 }
 

@@ -172,7 +172,7 @@ TEST_CASE("dt options and inputs: errors name the key", "[rc][dt]") {
   REQUIRE_THROWS_WITH(cec::config::from_yaml(YAML::Load("mode: greedy\n"), read, "dt", "dt.yaml"),
                       Catch::Contains("dt.mode") && Catch::Contains("one of: release, corrected,") &&
                           Catch::Contains("greedy"));
-  REQUIRE_THROWS_WITH(make_dt(bad([](DtOptions& o) { o.model.tokens = "at"; }), 0), Catch::Contains("model.tokens"));
+  REQUIRE_THROWS_WITH(make_dt(bad([](DtOptions& o) { o.model.tokens = RcTokens::kAt; }), 0), Catch::Contains("model.tokens"));
   REQUIRE_THROWS_WITH(make_dt(bad([](DtOptions& o) { o.model.heads = 3; }), 0), Catch::Contains("model.heads"));
   REQUIRE_THROWS_WITH(make_dt(bad([](DtOptions& o) { o.target_return = INFINITY; }), 0),
                       Catch::Contains("target_return"));

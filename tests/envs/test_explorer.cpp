@@ -19,7 +19,7 @@ namespace explorer_test {
 
 MazeEnvOptions occluded_maze(int world_episodes, int horizon = 400) {
   MazeEnvOptions o = maze_options("goal_maze", 4);
-  o.symbolic_view = "occluded";
+  o.symbolic_view = cec::envs::maze::SymbolicView::kOccluded;
   o.horizon = horizon;
   o.world_episodes = world_episodes;
   return o;

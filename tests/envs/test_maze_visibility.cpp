@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 
+#include "cec/core/yaml_bind.h"
 #include "envs/maze/maze_env.h"
 #include "envs/maze/renderer.h"
 
@@ -181,9 +182,9 @@ TEST_CASE("occluded view: unseen cells carry the unseen value, the env emits the
   o.task = "goal_maze";
   o.difficulty = 4;
   o.observation = "symbolic";
-  o.symbolic_view = "occluded";
+  o.symbolic_view = cec::envs::maze::SymbolicView::kOccluded;
   MazeEnv occluded(o, "test");
-  o.symbolic_view = "see_through";
+  o.symbolic_view = cec::envs::maze::SymbolicView::kSeeThrough;
   MazeEnv through(o, "test");
   const auto& a = occluded.reset({11});
   const auto& b = through.reset({11});
@@ -211,8 +212,10 @@ TEST_CASE("occluded view: unseen cells carry the unseen value, the env emits the
   CHECK(unseen > 0);            // a 90 degree camera never sees the whole 9 x 9 window
   CHECK(unseen + same == P);    // seen cells hold the see-through values
   CHECK(oa[(S / 2) * S + S / 2] != kUnseen);  // the agent's cell
-  o.symbolic_view = "x-ray";
-  CHECK_THROWS_WITH(MazeEnv(o, "cfg.yaml"), Catch::Contains("symbolic_view") && Catch::Contains("occluded"));
+  // A view by another name is refused where the config is read, listing the names.
+  CHECK_THROWS_WITH(cec::config::from_yaml(YAML::Load("symbolic_view: x-ray\n"), o, "env", "cfg.yaml"),
+                    Catch::Contains("cfg.yaml") && Catch::Contains("'env.symbolic_view'") &&
+                        Catch::Contains("one of: see_through, occluded") && Catch::Contains("x-ray"));
 }
 
 TEST_CASE("occluded view on the arena and the sky maze: the field of view, platforms that paint") {
@@ -220,7 +223,7 @@ TEST_CASE("occluded view on the arena and the sky maze: the field of view, platf
     MazeEnvOptions o;
     o.task = task;
     o.observation = "rgb+symbolic";
-    o.symbolic_view = "occluded";
+    o.symbolic_view = cec::envs::maze::SymbolicView::kOccluded;
     MazeEnv env(o, "test");
     env.reset({5});
     Renderer r(72, 96);

@@ -25,7 +25,7 @@ ExplorerSourceOptions small(int64_t worlds) {
   o.env.task = "goal_maze";
   o.env.difficulty = 3;
   o.env.observation = "symbolic";
-  o.env.symbolic_view = "occluded";
+  o.env.symbolic_view = cec::envs::maze::SymbolicView::kOccluded;
   o.env.horizon = 60;
   o.env.action_repeat = 3;
   o.worlds = worlds;

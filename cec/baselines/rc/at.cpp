@@ -20,8 +20,9 @@ AtOptions AtOptions::irreversible_path() {
 
 void validate(const AtOptions& o, const std::string& where) {
   validate(o.model, where, "model.");
-  if (o.model.tokens != "at")
-    fail_input(where, "model.tokens", "at (Agentic Transformer's R, s, a, r, d)", "\"" + o.model.tokens + "\"");
+  if (o.model.tokens != RcTokens::kAt)
+    fail_input(where, "model.tokens", "at (Agentic Transformer's R, s, a, r, d)",
+               std::string("\"") + core::enum_name(o.model.tokens) + "\"");
   if (o.batch_size < 1) fail_input(where, "batch_size", "an integer >= 1", std::to_string(o.batch_size));
   validate(o.optim, where, "optim.");
   validate(o.chain, where);
@@ -69,7 +70,7 @@ AtEvalPolicy::AtEvalPolicy(RcModel model, double target_return, ReturnMode mode,
       timesteps_(timesteps),
       settings_(std::move(settings)) {
   check(context_episodes_ >= 0, "AtEvalPolicy: context_episodes must be >= 0");
-  check(model_->options().tokens == "at", "AtEvalPolicy: the model must have AT's tokens");
+  check(model_->options().tokens == RcTokens::kAt, "AtEvalPolicy: the model must have AT's tokens");
   model_->eval();
 }
 

@@ -175,7 +175,9 @@ RcModel RcAlgorithm::eval_snapshot() const {
 
 void validate(const DtOptions& o, const std::string& where) {
   validate(o.model, where, "model.");
-  if (o.model.tokens != "dt") fail_input(where, "model.tokens", "dt (Decision Transformer's R, s, a)", "\"" + o.model.tokens + "\"");
+  if (o.model.tokens != RcTokens::kDt)
+    fail_input(where, "model.tokens", "dt (Decision Transformer's R, s, a)",
+               std::string("\"") + core::enum_name(o.model.tokens) + "\"");
   if (o.batch_size < 1) fail_input(where, "batch_size", "an integer >= 1", std::to_string(o.batch_size));
   validate(o.optim, where, "optim.");
   validate_target(o.target_return, where);

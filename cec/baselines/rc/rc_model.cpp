@@ -25,7 +25,7 @@ RcModelOptions RcModelOptions::at() {
   RcModelOptions o;
   o.max_ep_len = 2400;
   o.n_positions = 12000;
-  o.tokens = "at";
+  o.tokens = RcTokens::kAt;
   return o;
 }
 
@@ -54,7 +54,6 @@ void validate(const RcModelOptions& o, const std::string& where, const std::stri
   if (o.encoder == models::EncoderKind::kManip)
     fail_input(where, key("encoder"), "one of: impala, symbolic", core::enum_name(o.encoder));
   if (o.encoder == models::EncoderKind::kSymbolic) (void)models::symbolic_plane_norm(o.symbolic.view(), s.shape[0]);
-  if (o.tokens != "dt" && o.tokens != "at") fail_input(where, key("tokens"), "one of: dt, at", "\"" + o.tokens + "\"");
   if (o.n_actions < 1) fail_input(where, key("n_actions"), "an integer >= 1", std::to_string(o.n_actions));
   if (o.width < 1) fail_input(where, key("width"), "an integer >= 1", std::to_string(o.width));
   if (o.layers < 1) fail_input(where, key("layers"), "an integer >= 1", std::to_string(o.layers));
@@ -83,7 +82,7 @@ RcModelImpl::RcModelImpl(const RcModelOptions& options) : options_(options) {
   embed_timestep_ = register_module("embed_timestep", torch::nn::Embedding(options_.max_ep_len, w));
   embed_return_ = register_module("embed_return", torch::nn::Linear(1, w));
   embed_action_ = register_module("embed_action", torch::nn::Embedding(options_.n_actions, w));
-  if (options_.tokens == "at") {
+  if (options_.tokens == RcTokens::kAt) {
     embed_reward_ = register_module("embed_reward", torch::nn::Linear(1, w));
     embed_done_ = register_module("embed_done", torch::nn::Embedding(2, w));
   }

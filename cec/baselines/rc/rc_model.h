@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cec/baselines/rc/gpt.h"
+#include "cec/baselines/rc/rc_modes.h"
 #include "cec/baselines/trajectory.h"
 #include "models/impala_cnn.h"
 #include "models/obs_spec.h"
@@ -30,11 +31,11 @@ struct RcModelOptions {
   double dropout = 0.1;
   int64_t max_ep_len = 4096;   // rows of the timestep embedding (DT 4096, AT 2400)
   int64_t n_positions = 4096;  // longest token sequence (DT 4096, AT 12000)
-  std::string tokens = "dt";   // "dt": (R, s, a) per step; "at": (R, s, a, r, d)
+  RcTokens tokens = RcTokens::kDt;  // dt: (R, s, a) per step; at: (R, s, a, r, d)
 
   static RcModelOptions dt() { return RcModelOptions{}; }
   static RcModelOptions at();
-  int64_t tokens_per_step() const { return tokens == "at" ? 5 : 3; }
+  int64_t tokens_per_step() const { return tokens == RcTokens::kAt ? 5 : 3; }
   GptOptions gpt() const;
 
   template <class V>

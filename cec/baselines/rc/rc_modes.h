@@ -14,6 +14,8 @@ namespace cec::baselines::rc {
 // mismatches removed, at.h). Named "original" and "fixed" before 2026-12-25; those names are still
 // read.
 enum class ReturnMode { kRelease, kCorrected };
+// The tokens of one step: DT's (R, s, a) or AT's (R, s, a, r, d).
+enum class RcTokens { kDt, kAt };
 // AT's timestep scheme: "chain" (the release: timesteps count over the whole chain) or "episode"
 // (they restart at 0 in each trajectory).
 enum class ChainTimesteps { kChain, kEpisode };
@@ -28,6 +30,12 @@ struct EnumNames<baselines::rc::ReturnMode> {
   }
   static std::vector<std::pair<baselines::rc::ReturnMode, const char*>> former() {
     return {{baselines::rc::ReturnMode::kRelease, "original"}, {baselines::rc::ReturnMode::kCorrected, "fixed"}};
+  }
+};
+template <>
+struct EnumNames<baselines::rc::RcTokens> {
+  static std::vector<std::pair<baselines::rc::RcTokens, const char*>> values() {
+    return {{baselines::rc::RcTokens::kDt, "dt"}, {baselines::rc::RcTokens::kAt, "at"}};
   }
 };
 template <>

@@ -41,7 +41,7 @@ std::vector<RowKey> row_keys(bool at) {
 
 std::string rc_policy_source(const RcModelImpl& model, const RcScriptOptions& so) {
   const auto& o = model.options();
-  const bool at = o.tokens == "at";
+  const bool at = o.tokens == RcTokens::kAt;
   check(!at || so.mode == ReturnMode::kRelease, "rc_policy_source: AT exports only mode release");
   const int64_t K = o.tokens_per_step(), w = o.width, nh = o.heads, hd = w / nh, L = o.layers;
   const auto& skey = o.observations.front();
