@@ -28,10 +28,12 @@ inline Run shell(const std::string& script) {
   return r;
 }
 
-inline Run cec_cli(const std::string& args) {
-  const std::string exe = std::string(CEC_BINARY_DIR) + "/cec";
-  REQUIRE(cec::core::file_exists(exe));  // built by scripts/test.sh (the `cec` target)
+// A built binary of the project run from the source folder with CEC_THREADS=1.
+inline Run run_binary(const std::string& exe, const std::string& args) {
+  REQUIRE(cec::core::file_exists(exe));  // built by scripts/test.sh
   return shell("CEC_THREADS=1 " + exe + " " + args);
 }
+
+inline Run cec_cli(const std::string& args) { return run_binary(std::string(CEC_BINARY_DIR) + "/cec", args); }
 
 }  // namespace cec::test

@@ -53,14 +53,14 @@ double self_check(const std::string& path, cec::models::CecPolicyImpl& policy) {
 
 // A baseline run: the method's export, checked against its native evaluation policy's first step
 // (logits for DT / AT, actions for the continuous methods; BCQ with the native latents).
-int export_baseline_run(cec::baselines::Algorithm* algorithm, const std::string& checkpoint, const std::string& out,
+int export_baseline_run(cec::baselines::Algorithm& algorithm, const std::string& checkpoint, const std::string& out,
                         const std::string& preset) {
-  auto module = cec::baselines::export_baseline(*algorithm, {preset, checkpoint});
+  auto module = cec::baselines::export_baseline(algorithm, {preset, checkpoint});
   cec::exporting::save_exported(module, out);
   auto loaded = cec::exporting::load_exported(out);
-  const double check_diff = cec::baselines::first_step_check(*algorithm, loaded);
+  const double check_diff = cec::baselines::first_step_check(algorithm, loaded);
   if (!(check_diff < 1e-4))
-    throw cec::Error("cec export: " + out + " does not reproduce the " + algorithm->method() +
+    throw cec::Error("cec export: " + out + " does not reproduce the " + algorithm.method() +
                      " policy: its first step differs by " + std::to_string(check_diff) +
                      " (tolerance 1e-4) from the native evaluation policy");
   int64_t params = 0;
@@ -68,7 +68,7 @@ int export_baseline_run(cec::baselines::Algorithm* algorithm, const std::string&
   std::printf("%s\n", cec::core::JsonLine()
                           .add("exported", out)
                           .add("checkpoint", checkpoint)
-                          .add("method", algorithm->method())
+                          .add("method", algorithm.method())
                           .add("preset", module.attr("preset").toStringRef())
                           .add("parameters", params)
                           .add("check_max_abs_diff", check_diff)
@@ -90,7 +90,7 @@ int run_export(const std::vector<std::string>& argv) {
   // One loader for every method's run: config.yaml's method decides what is exported.
   auto run = cec::experiment::load_run(source);
   const std::string& checkpoint = run.files.checkpoint;
-  if (run.baseline) return export_baseline_run(run.baseline.get(), checkpoint, out, args.get("--preset", ""));
+  if (run.baseline) return export_baseline_run(*run.baseline, checkpoint, out, args.get("--preset", ""));
   auto& policy = *run.cec;
   policy->eval();
   auto module = cec::exporting::export_policy(*policy, {args.get("--preset", ""), checkpoint});

@@ -37,7 +37,7 @@ std::string rows_help() {
   size_t col = text.size();
   bool first = true;
   for (const auto& m : experiment::method_infos()) {
-    const std::string key = m.key;
+    const std::string& key = m.key;
     if (!m.in_all) {
       diagnostics += (diagnostics.empty() ? "" : ", ") + key;
       continue;

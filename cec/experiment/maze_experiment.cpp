@@ -43,30 +43,30 @@ const std::vector<MethodInfo>& method_infos() {
   constexpr auto None = eval::SequencingMode::kNone, Fixed = eval::SequencingMode::kFixed,
                  Auto = eval::SequencingMode::kAuto;
   const std::optional<bool> wiped = true, kept = false, own = std::nullopt;
-  // key, label, in all, in probes, probe label, run, kind, memory, sequencing, over train levels
+  // key, label, in all, in probes, probe label, run, kind, memory, sequencing
   static const std::vector<MethodInfo> infos{
-      {"td_auto", "Ours (TD, auto)", true, false, "", "cec_td", Run, kept, Auto, true},
-      {"td_fixed", "Ours (TD, fixed)", true, true, "Ours (TD)", "cec_td", Run, kept, Fixed, true},
-      {"lp", "Ours (LP)", true, true, "", "cec_lp", Run, kept, None, false},
-      {"dt_md", "DT (MD)", true, true, "", "dt_md", Run, own, None, false},
-      {"dt_sd", "DT (SD)", true, true, "", "dt_sd", Run, own, None, false},
-      {"at_md", "AT (MD)", true, true, "", "at_md", Run, own, None, false},
-      {"at_sd", "AT (SD)", true, true, "", "at_sd", Run, own, None, false},
-      {"bc_expert", "BC w/ expert data", true, true, "", "bc_expert", Run, wiped, None, false},
-      {"rl_oracle", "RL oracle", true, true, "", "ppo_lp", Ppo, own, None, false},
-      {"curriculum_rl_oracle", "Curriculum RL oracle", true, true, "", "ppo_td", Ppo, own, None, false},
+      {"td_auto", "Ours (TD, auto)", true, false, "", "cec_td", Run, kept, Auto},
+      {"td_fixed", "Ours (TD, fixed)", true, true, "Ours (TD)", "cec_td", Run, kept, Fixed},
+      {"lp", "Ours (LP)", true, true, "", "cec_lp", Run, kept, None},
+      {"dt_md", "DT (MD)", true, true, "", "dt_md", Run, own, None},
+      {"dt_sd", "DT (SD)", true, true, "", "dt_sd", Run, own, None},
+      {"at_md", "AT (MD)", true, true, "", "at_md", Run, own, None},
+      {"at_sd", "AT (SD)", true, true, "", "at_sd", Run, own, None},
+      {"bc_expert", "BC w/ expert data", true, true, "", "bc_expert", Run, wiped, None},
+      {"rl_oracle", "RL oracle", true, true, "", "ppo_lp", Ppo, own, None},
+      {"curriculum_rl_oracle", "Curriculum RL oracle", true, true, "", "ppo_td", Ppo, own, None},
       {"td_no_cross", "Ours (TD) w/o cross-episodic attention", true, false, "", "cec_td_no_cross_episodic", Run,
-       wiped, Fixed, true},
+       wiped, Fixed},
       {"td_no_cross_kept", "Ours (TD) w/o cross-episodic attention, memory kept", true, false, "",
-       "cec_td_no_cross_episodic", Run, kept, Fixed, true},
+       "cec_td_no_cross_episodic", Run, kept, Fixed},
       {"lp_no_cross", "Ours (LP) w/o cross-episodic attention", true, false, "", "cec_lp_no_cross_episodic", Run,
-       wiped, None, false},
+       wiped, None},
       {"lp_no_cross_kept", "Ours (LP) w/o cross-episodic attention, memory kept", true, false, "",
-       "cec_lp_no_cross_episodic", Run, kept, None, false},
+       "cec_lp_no_cross_episodic", Run, kept, None},
       {"td_fixed_wiped", "Ours (TD, fixed), memory wiped at every episode start (diagnostic)", false, false, "",
-       "cec_td", Run, wiped, Fixed, true},
+       "cec_td", Run, wiped, Fixed},
       {"lp_wiped", "Ours (LP), memory wiped at every episode start (diagnostic)", false, false, "", "cec_lp", Run,
-       wiped, None, false},
+       wiped, None},
   };
   return infos;
 }
@@ -312,25 +312,18 @@ std::string format_level(double d) {
   return buf;
 }
 
-// The runs a row may evaluate: the training jobs a replicate can hold, and the PPO source agents.
-const std::vector<std::string>& trained_runs() {
-  static const std::vector<std::string> runs{"cec_td", "cec_lp", "cec_td_no_cross_episodic", "cec_lp_no_cross_episodic",
-                                             "bc_expert", "dt_md", "dt_sd", "at_md", "at_sd"};
-  return runs;
+// The table's first row that reads `run`: the runs a config's row may read are the table's (the
+// training jobs a replicate can hold and the PPO source agents), of that row's policy kind.
+const MethodInfo* table_row_reading(const std::string& run) {
+  for (const auto& m : method_infos())
+    if (m.run == run) return &m;
+  return nullptr;
 }
-bool is_ppo_run(const std::string& run) { return run == "ppo_lp" || run == "ppo_td"; }
 
+// A config's row as a row of the table (its run was checked by plan_maze_experiment).
 MethodInfo row_info(const ExtraRow& r) {
-  return {r.key,
-          r.label,
-          false,
-          r.in_probes,
-          "",
-          r.run,
-          is_ppo_run(r.run) ? eval::PolicyKind::kPpo : eval::PolicyKind::kTrained,
-          r.reset_each_episode,
-          r.sequencing,
-          r.sequencing != eval::SequencingMode::kNone};
+  return {r.key, r.label, false, r.in_probes, "", r.run, table_row_reading(r.run)->kind, r.reset_each_episode,
+          r.sequencing};
 }
 
 // The row of `key` (the table's, then the config's rows); nullptr for a key the runner does not
@@ -517,11 +510,11 @@ ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& 
     for (size_t j = 0; j < i; ++j) taken = taken || qs.rows[j].key == r.key;
     if (r.key.empty() || taken) fail_input(where, at + ".key", "a key no other row has (nor all)", "'" + r.key + "'");
     if (r.label.empty()) fail_input(where, at + ".label", "the row's label", "nothing");
-    const auto& runs = trained_runs();
-    if (!is_ppo_run(r.run) && std::find(runs.begin(), runs.end(), r.run) == runs.end()) {
+    if (!table_row_reading(r.run)) {
       std::string choices;
-      for (const auto& run : runs) choices += run + ", ";
-      fail_input(where, at + ".run", "one of: " + choices + "ppo_lp, ppo_td", "'" + r.run + "'");
+      for (const auto& m : method_infos())
+        if (table_row_reading(m.run) == &m) choices += (choices.empty() ? "" : ", ") + m.run;
+      fail_input(where, at + ".run", "one of: " + choices, "'" + r.run + "'");
     }
   }
   // The methods, checked and expanded ("all": every one of the table, in its order).
@@ -661,8 +654,9 @@ Method method_of(const MazeExperimentConfig& qs, const std::map<std::string, std
                  const std::string& key) {
   const MethodInfo m = *find_method(qs, key);  // keys were checked by plan_maze_experiment
   const std::string path = m.kind == eval::PolicyKind::kPpo ? qs.out + "/" + m.run : dirs.at(m.run);
+  // A sequenced test run walks the train levels (the task-difficulty rows).
   return {key, m.label, m.kind, path, m.reset_each_episode, m.sequencing,
-          m.over_train_levels ? qs.train_levels : std::vector<double>{}};
+          m.sequencing != eval::SequencingMode::kNone ? qs.train_levels : std::vector<double>{}};
 }
 
 // One evaluated row of one replicate: the result and its evaluation folder.
@@ -988,9 +982,9 @@ void run_maze_experiment(const ExperimentPlan& plan) {
     t.title = probe.setting;
     // The paper's generalisation rows: one task-difficulty agent (fixed sequencing), no ablations.
     for (const auto& key : methods) {
-      if (!find_method(qs, key)->in_probes) continue;  // keys were checked by plan_maze_experiment
+      const MethodInfo m = *find_method(qs, key);  // keys were checked by plan_maze_experiment
+      if (!m.in_probes) continue;
       t.keys.push_back(key);
-      const MethodInfo m = *find_method(qs, key);
       t.labels.push_back(m.probe_label.empty() ? m.label : m.probe_label);
     }
     for (size_t r = 0; r < reps.size(); ++r) {

@@ -109,14 +109,13 @@ struct MethodInfo {
   std::string run;          // the run folder it evaluates: cec_td, cec_lp, ..., dt_md, ppo_lp, ppo_td
   eval::PolicyKind kind;    // kTrained: a run of `cec train` (CEC, BC, DT, AT); kPpo: a source agent
   std::optional<bool> reset_each_episode;  // unset: the policy's own rule (PPO, DT, AT)
-  eval::SequencingMode sequencing;
-  bool over_train_levels;  // the test run's sequencing spans the train levels (task difficulty)
+  eval::SequencingMode sequencing;  // fixed / auto: the test run walks the train levels first
 };
 const std::vector<MethodInfo>& method_infos();
 
-// A row a config adds to the table (`rows:`), chosen in `methods:` by its key: one of the
-// replicate's runs evaluated another way. Its policy kind follows the run (ppo_lp, ppo_td: the PPO
-// source agents; any other: a training run of `cec train`), and a sequenced test run spans the
+// A row a config adds to the table (`rows:`), chosen in `methods:` by its key: one of the runs the
+// table's rows read, evaluated another way. Its policy kind is the run's (ppo_lp, ppo_td: the PPO
+// source agents; any other: a training run of `cec train`), and a sequenced test run walks the
 // train levels.
 struct ExtraRow {
   std::string key;

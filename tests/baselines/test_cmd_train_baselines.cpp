@@ -22,6 +22,7 @@
 #include "cec/train/checkpoint.h"
 #include "cli_run.h"
 #include "maze_store_fixture.h"
+#include "metric_rows.h"
 #include "tfevents_reader.h"
 
 using namespace cec;
@@ -93,17 +94,6 @@ bcq:
   target_samples: 3
   eval_samples: 5
 )";
-
-// The metrics rows without the wall-time columns (samples_per_s, elapsed_s: the last two).
-std::vector<std::string> metric_rows(const std::string& run_dir) {
-  std::istringstream in(core::read_text(run_dir + "/metrics.csv"));
-  std::vector<std::string> rows;
-  for (std::string line; std::getline(in, line);) {
-    for (int k = 0; k < 2; ++k) line = line.substr(0, line.rfind(','));
-    rows.push_back(line);
-  }
-  return rows;
-}
 
 // Every entry of two archives, recursively: tensors equal exactly, other values equal as printed
 // (the optimisers' per-parameter entries, keyed by address, as a multiset).
@@ -244,7 +234,7 @@ void check_resume(const std::string& root, const std::string& file, int64_t step
   const auto meta_b = baselines::load_baseline_checkpoint(*train::latest_checkpoint(root + "/b/checkpoints"), *alg_b);
   CHECK(meta_b.step == steps);
   CHECK(same_contents(*alg_a, *alg_b) > 0);
-  const auto rows_a = metric_rows(root + "/a"), rows_b = metric_rows(root + "/b");
+  const auto rows_a = test::metric_rows(root + "/a"), rows_b = test::metric_rows(root + "/b");
   CHECK(rows_a.size() == static_cast<size_t>(steps + 1));
   CHECK(rows_a == rows_b);
   check_tensorboard_equals_metrics(root + "/a");

@@ -8,7 +8,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "cec/baselines/baseline_export.h"
 #include "cec/baselines/method_registry.h"
@@ -16,6 +15,7 @@
 #include "cec/export/policy_export.h"
 #include "cli_run.h"
 #include "maze_store_fixture.h"
+#include "metric_rows.h"
 
 using namespace cec;
 namespace fs = std::filesystem;
@@ -33,21 +33,8 @@ train: {steps: 8, seed: 5, log_every: 1, checkpoint_every: 4}
 toy_linear: {n_actions: 7, batch: 8, lr: 0.01}
 )";
 
-test::Run cec_toy(const std::string& args) {
-  const std::string exe = std::string(CEC_BINARY_DIR) + "/tests/cec-toy";
-  REQUIRE(core::file_exists(exe));  // built with the suite (tests/CMakeLists.txt)
-  return test::shell("CEC_THREADS=1 " + exe + " " + args);
-}
-
-std::string metrics_without_times(const std::string& run_dir) {
-  std::istringstream in(core::read_text(run_dir + "/metrics.csv"));
-  std::string rows;
-  for (std::string line; std::getline(in, line);) {
-    for (int k = 0; k < 2; ++k) line = line.substr(0, line.rfind(','));
-    rows += line + "\n";
-  }
-  return rows;
-}
+// The CLI with the toy method registered (built with the suite, tests/CMakeLists.txt).
+test::Run cec_toy(const std::string& args) { return test::run_binary(std::string(CEC_BINARY_DIR) + "/tests/cec-toy", args); }
 
 }  // namespace
 
@@ -85,7 +72,7 @@ TEST_CASE("a method registered outside the library trains, resumes, evaluates an
   INFO(resumed.output);
   REQUIRE(resumed.code == 0);
   CHECK_THAT(resumed.output, Catch::Contains("steps 4 -> 8"));
-  CHECK(metrics_without_times(root + "/half") == metrics_without_times(root + "/full"));
+  CHECK(test::metric_rows(root + "/half") == test::metric_rows(root + "/full"));
 
   // Evaluated by `cec eval` as a baseline: plain success, its own label.
   std::ofstream(root + "/eval.yaml") << "name: ev\nruns_dir: " << root

@@ -191,13 +191,13 @@ TEST_CASE("each row of the runner's table plans exactly the training run it eval
     const auto names = job_names(plan_maze_experiment(c, "test"));
     if (m.kind == eval::PolicyKind::kPpo) {
       CHECK(names.empty());  // the source agents are recorded for every plan; nothing is trained for the row
-      CHECK(std::string(m.run).rfind("ppo_", 0) == 0);
+      CHECK(m.run.rfind("ppo_", 0) == 0);
     } else {
       CHECK(names == std::vector<std::string>{m.run});
     }
-    // Rows sequenced over the train levels are the task-difficulty ones; learning-progress rows run
-    // without sequencing.
-    CHECK(m.over_train_levels == (m.sequencing != eval::SequencingMode::kNone));
+    // The rows sequenced over the train levels are the task-difficulty models' (cec_td...); the
+    // others run straight at the test level.
+    CHECK((m.sequencing != eval::SequencingMode::kNone) == (m.run.rfind("cec_td", 0) == 0));
   }
   // The rows that read one run share its training: three rows of cec_td, one job.
   auto c = with_baselines();
@@ -297,7 +297,8 @@ TEST_CASE("rows a config adds to the table: a run evaluated another way, chosen 
   bad = c;
   bad.rows[0].run = "cec_tdd";
   REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"),
-                      Catch::Contains("rows[0].run: expected one of: cec_td, cec_lp,") && Catch::Contains("ppo_td, found 'cec_tdd'"));
+                      Catch::Contains("rows[0].run: expected one of: cec_td, cec_lp, dt_md, dt_sd, at_md, at_sd, bc_expert, "
+                                      "ppo_lp, ppo_td, cec_td_no_cross_episodic, cec_lp_no_cross_episodic, found 'cec_tdd'"));
   bad = c;
   bad.rows[0].label.clear();
   REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"), Catch::Contains("rows[0].label"));
