@@ -3,15 +3,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <memory>
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/core/zip_check.h"
-#include "cec/core/progress.h"
 #include "cec/train/checkpoint.h"
-#include "cec/train/metrics_log.h"
 
 namespace cec::baselines {
 
@@ -68,86 +64,77 @@ BaselineCheckpoint load_baseline_checkpoint(const std::string& path, Algorithm& 
 }
 
 BaselineTrainer::BaselineTrainer(Algorithm& algorithm, BaselineTrainOptions options, std::string run_dir)
-    : algorithm_(algorithm), options_(options), run_dir_(std::move(run_dir)), start_(std::chrono::steady_clock::now()) {
+    : TrainingLoop(std::move(run_dir)), algorithm_(algorithm), options_(options) {
   validate(options_, "baseline trainer options");
 }
-
-std::string BaselineTrainer::checkpoint_dir() const { return (std::filesystem::path(run_dir_) / "checkpoints").string(); }
-std::string BaselineTrainer::metrics_path() const { return (std::filesystem::path(run_dir_) / "metrics.csv").string(); }
 
 core::Rng BaselineTrainer::step_rng(int64_t seed, int64_t step) {
   return core::Rng(core::mix_seed(core::mix_seed(static_cast<uint64_t>(seed), 0xba5e), static_cast<uint64_t>(step)));
 }
 
-double BaselineTrainer::elapsed_s() const {
-  return elapsed_before_s_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-}
-
 bool BaselineTrainer::resume() {
-  const auto latest = train::latest_checkpoint(checkpoint_dir());
+  const auto latest = newest_checkpoint();
   if (!latest) return false;
   const BaselineCheckpoint meta = load_baseline_checkpoint(*latest, algorithm_);
-  step_ = meta.step;
-  elapsed_before_s_ = meta.elapsed_s;
-  start_ = std::chrono::steady_clock::now();
-  resumed_ = true;
+  resumed_at(meta.step, meta.elapsed_s);
   return true;
-}
-
-void BaselineTrainer::save(const std::string& method) {
-  core::ensure_dir(checkpoint_dir());
-  BaselineCheckpoint meta{step_, elapsed_s(), method};
-  save_baseline_checkpoint(train::checkpoint_path(checkpoint_dir(), step_), algorithm_, meta);
-  train::prune_checkpoints(checkpoint_dir(), options_.keep_checkpoints);
 }
 
 void BaselineTrainer::run(const std::vector<Trajectory>& data,
                           const std::function<void(int64_t, const std::map<std::string, double>&)>& after_step) {
-  core::ensure_dir(run_dir_);
-  const int64_t per_update = algorithm_.samples_per_update(data);
-  std::unique_ptr<train::MetricsLog> metrics;  // opened at the first row: its columns are the method's
-  std::vector<std::string> columns;
-  core::Progress progress("train " + algorithm_.method(), options_.steps, "steps");
-  double window_start = elapsed_s();
-  int64_t window_steps = 0;
-  while (step_ < options_.steps) {
-    core::Rng rng = step_rng(options_.seed, step_);
-    const std::map<std::string, double> stats = algorithm_.update(data, rng);
-    step_ += 1;
-    window_steps += 1;
-    const bool final_step = step_ == options_.steps;
-    if (step_ % options_.log_every == 0 || final_step) {
-      if (!metrics) {
-        std::string header = "step";
-        for (const auto& [k, v] : stats) {
-          (void)v;
-          columns.push_back(k);
-          header += "," + k;
-        }
-        header += ",samples_per_s,elapsed_s";
-        metrics = std::make_unique<train::MetricsLog>(metrics_path(), resumed_ ? step_ - window_steps : -1, header);
-        if (options_.tensorboard) metrics->add_tensorboard(run_dir_);
-      }
-      const double now = elapsed_s();
-      std::vector<double> values;
-      for (const auto& k : columns) {
-        const auto it = stats.find(k);
-        values.push_back(it == stats.end() ? std::nan("") : it->second);
-      }
-      values.push_back(static_cast<double>(window_steps * per_update) / std::max(now - window_start, 1e-9));
-      values.push_back(now);
-      metrics->append_values(step_, values);
-      window_start = now;
-      window_steps = 0;
-    }
-    if (step_ % options_.checkpoint_every == 0 || final_step) save(algorithm_.method());
-    char extra[64];
-    const auto loss = stats.find("loss");
-    std::snprintf(extra, sizeof extra, "loss %.4f", loss == stats.end() ? std::nan("") : loss->second);
-    progress.update(step_, extra);
-    if (after_step) after_step(step_, stats);
+  data_ = &data;
+  per_update_ = static_cast<double>(algorithm_.samples_per_update(data));
+  after_step_ = after_step;
+  columns_.clear();
+  run_loop(train::LoopCadence{options_.steps, options_.log_every, options_.checkpoint_every, options_.keep_checkpoints,
+                              options_.tensorboard},
+           true, "train " + algorithm_.method());
+  data_ = nullptr;
+  after_step_ = {};
+}
+
+double BaselineTrainer::loop_step() {
+  core::Rng rng = step_rng(options_.seed, step_);
+  stats_ = algorithm_.update(*data_, rng);
+  step_ += 1;
+  return per_update_;
+}
+
+// The method's scalars (as the first row has them, in name order), then the throughput and wall time.
+std::string BaselineTrainer::loop_header() {
+  std::string header = "step";
+  for (const auto& [name, value] : stats_) {
+    (void)value;
+    columns_.push_back(name);
+    header += "," + name;
   }
-  progress.finish();
+  return header + ",samples_per_s,elapsed_s";
+}
+
+void BaselineTrainer::loop_row(train::MetricsLog& log, double per_s, double elapsed_s) {
+  std::vector<double> values;
+  for (const auto& name : columns_) {
+    const auto it = stats_.find(name);
+    values.push_back(it == stats_.end() ? std::nan("") : it->second);
+  }
+  values.push_back(per_s);
+  values.push_back(elapsed_s);
+  log.append_values(step_, values);
+}
+
+void BaselineTrainer::loop_save(const std::string& path) {
+  save_baseline_checkpoint(path, algorithm_, BaselineCheckpoint{step_, elapsed_s(), algorithm_.method()});
+}
+
+std::string BaselineTrainer::loop_progress() const {
+  char extra[64];
+  const auto loss = stats_.find("loss");
+  std::snprintf(extra, sizeof extra, "loss %.4f", loss == stats_.end() ? std::nan("") : loss->second);
+  return extra;
+}
+
+void BaselineTrainer::loop_after_step() {
+  if (after_step_) after_step_(step_, stats_);
 }
 
 }  // namespace cec::baselines

@@ -1,9 +1,9 @@
-// The training loop every baseline shares: steps of Algorithm::update on in-memory trajectories,
-// metrics.csv with the method's own columns, atomic checkpoints and exact resume. Step s draws its
+// The baselines' trainer: steps of Algorithm::update on in-memory trajectories through the one
+// training loop (cec/train/training_loop.h, CEC's too), metrics.csv with the method's own columns,
+// atomic checkpoints and exact resume. Step s draws its
 // batch from core::Rng(mix_seed(mix_seed(seed, 0xba5e), s)), so the batches are a pure function of
 // (seed, s): a resumed run sees exactly the batches of an uninterrupted one.
 #pragma once
-#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cec/baselines/algorithm.h"
+#include "cec/train/training_loop.h"
 
 namespace cec::baselines {
 
@@ -45,7 +46,7 @@ void save_baseline_checkpoint(const std::string& path, const Algorithm& algorith
 // algorithm.method() or its contents do not match the configured networks.
 BaselineCheckpoint load_baseline_checkpoint(const std::string& path, Algorithm& algorithm);
 
-class BaselineTrainer {
+class BaselineTrainer : public train::TrainingLoop {
  public:
   // run_dir receives metrics.csv and checkpoints/ (step_<N>.pt, the CEC trainer's naming).
   BaselineTrainer(Algorithm& algorithm, BaselineTrainOptions options, std::string run_dir);
@@ -56,23 +57,27 @@ class BaselineTrainer {
   void run(const std::vector<Trajectory>& data,
            const std::function<void(int64_t step, const std::map<std::string, double>&)>& after_step = {});
 
-  int64_t steps_done() const { return step_; }
-  std::string checkpoint_dir() const;
-  std::string metrics_path() const;
   // The generator of step s (0-based) for `seed`.
   static core::Rng step_rng(int64_t seed, int64_t step);
 
  private:
-  void save(const std::string& method);
-  double elapsed_s() const;
+  // The one loop's hooks (cec/train/training_loop.h).
+  double loop_step() override;
+  std::string loop_header() override;
+  void loop_row(train::MetricsLog& log, double per_s, double elapsed_s) override;
+  void loop_save(const std::string& path) override;
+  std::string loop_progress() const override;
+  void loop_after_step() override;
 
   Algorithm& algorithm_;
   BaselineTrainOptions options_;
-  std::string run_dir_;
-  int64_t step_ = 0;
-  bool resumed_ = false;
-  double elapsed_before_s_ = 0;
-  std::chrono::steady_clock::time_point start_;
+  // The loop's state during run(): the data, the samples of one update, the step's scalars, the
+  // metrics columns (the first row's scalar names) and the caller's after-step callback.
+  const std::vector<Trajectory>* data_ = nullptr;
+  double per_update_ = 0;
+  std::map<std::string, double> stats_;
+  std::vector<std::string> columns_;
+  std::function<void(int64_t, const std::map<std::string, double>&)> after_step_;
 };
 
 }  // namespace cec::baselines

@@ -11,7 +11,6 @@
 #include "cec/core/error.h"
 #include "cec/core/grad_norm.h"
 #include "cec/core/fs.h"
-#include "cec/core/progress.h"
 #include "cec/train/batch_loss.h"
 #include "cec/train/checkpoint.h"
 #include "cec/train/schedule.h"
@@ -32,23 +31,15 @@ torch::Device checked_device(const TrainerOptions& o) {
 }  // namespace
 
 Trainer::Trainer(models::CecPolicy policy, TrainerOptions options, std::string run_dir)
-    : policy_(std::move(policy)),
+    : TrainingLoop(std::move(run_dir)),
+      policy_(std::move(policy)),
       options_(std::move(options)),
-      run_dir_(std::move(run_dir)),
       device_(checked_device(options_)),
-      rng_(core::mix_seed(static_cast<uint64_t>(options_.seed), 0x77a1)),
-      start_(std::chrono::steady_clock::now()) {
+      rng_(core::mix_seed(static_cast<uint64_t>(options_.seed), 0x77a1)) {
   policy_->to(device_);
   optimizer_ = std::make_unique<torch::optim::AdamW>(
       policy_->parameters(),
       torch::optim::AdamWOptions(learning_rate(options_, 0)).weight_decay(options_.weight_decay));
-}
-
-std::string Trainer::checkpoint_dir() const { return (std::filesystem::path(run_dir_) / "checkpoints").string(); }
-std::string Trainer::metrics_path() const { return (std::filesystem::path(run_dir_) / "metrics.csv").string(); }
-
-double Trainer::elapsed_s() const {
-  return elapsed_before_s_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
 void Trainer::set_group(std::shared_ptr<dist::Group> group) {
@@ -72,7 +63,7 @@ void Trainer::check_in_sync(const std::string& when) {
 
 bool Trainer::resume(data::BatchSource& source) {
   if (!group_) {
-    const auto latest = latest_checkpoint(checkpoint_dir());
+    const auto latest = newest_checkpoint();
     if (!latest) return false;
     restore(*latest, source);
     return true;
@@ -80,7 +71,7 @@ bool Trainer::resume(data::BatchSource& source) {
   // Rank 0's newest checkpoint, as bytes, to every rank.
   std::string bytes, name;
   if (group_->is_lead()) {
-    if (const auto latest = latest_checkpoint(checkpoint_dir())) {
+    if (const auto latest = newest_checkpoint()) {
       name = *latest;
       bytes = core::read_text(*latest);
     }
@@ -115,10 +106,7 @@ void Trainer::restore(const std::string& path, data::BatchSource& source) {
   source.set_state(meta.source_state);
   rng_.set_state(meta.rng_state);
   if (meta.torch_rng_state.defined() && meta.torch_rng_state.numel() > 0) set_torch_rng_state(meta.torch_rng_state);
-  step_ = meta.step;
-  elapsed_before_s_ = meta.elapsed_s;
-  start_ = std::chrono::steady_clock::now();
-  resumed_ = true;
+  resumed_at(meta.step, meta.elapsed_s);
 }
 
 StepStats Trainer::step(const data::Batch& batch) {
@@ -177,16 +165,19 @@ StepStats Trainer::step(const data::Batch& batch) {
 }
 
 void Trainer::save_checkpoint(const data::BatchSource& source) {
-  core::ensure_dir(checkpoint_dir());
+  save_source_ = &source;
+  save_step_checkpoint(options_.keep_checkpoints);
+}
+
+void Trainer::loop_save(const std::string& path) {
   CheckpointMeta meta;
   meta.step = step_;
   meta.schedule_step = step_;
-  meta.source_state = source.state();
+  meta.source_state = save_source_->state();
   meta.rng_state = rng_.state();
   meta.torch_rng_state = torch_rng_state();
   meta.elapsed_s = elapsed_s();
-  train::save_checkpoint(checkpoint_path(checkpoint_dir(), step_), *policy_, *optimizer_, meta);
-  prune_checkpoints(checkpoint_dir(), options_.keep_checkpoints);
+  train::save_checkpoint(path, *policy_, *optimizer_, meta);
 }
 
 void Trainer::set_validation(std::function<data::Batch(int64_t)> batch) { validation_ = std::move(batch); }
@@ -202,54 +193,50 @@ double Trainer::validation_loss() {
       csv += std::to_string(e) + "," + std::to_string(static_cast<int64_t>(v.by_episode.steps[e])) + "," +
              core::csv_number(v.by_episode.mean(e)) + "," + std::to_string(step_) + "\n";
     }
-    core::ensure_dir(run_dir_);
-    core::atomic_write_text(run_dir_ + "/val_loss_by_episode.csv", csv);
+    core::ensure_dir(run_dir());
+    core::atomic_write_text(run_dir() + "/val_loss_by_episode.csv", csv);
   }
   return v.nll;
 }
 
 void Trainer::run(data::BatchSource& source, const std::function<void(const StepStats&)>& after_step) {
+  run_source_ = &source;
+  save_source_ = &source;
+  after_step_ = after_step;
+  val_loss_ = std::numeric_limits<double>::quiet_NaN();
   // Distributed: rank 0 alone writes metrics and checkpoints, validates and shows progress.
-  const bool lead = is_lead();
-  std::unique_ptr<MetricsLog> metrics;
-  std::unique_ptr<core::Progress> progress;
-  const int64_t total = options_.steps_to_train();
-  if (lead) {
-    core::ensure_dir(run_dir_);
-    metrics = std::make_unique<MetricsLog>(metrics_path(), resumed_ ? step_ : -1);
-    if (tensorboard_) metrics->add_tensorboard(run_dir_);
-    progress = std::make_unique<core::Progress>("train", total, "steps");
-  }
-  double window_start = elapsed_s();
-  int64_t window_tokens = 0;
-  StepStats last;
-  double val_loss = std::numeric_limits<double>::quiet_NaN();  // latest, shown in the progress bar
-  while (step_ < total) {
-    const data::Batch batch = source.next();
-    last = step(batch);
-    window_tokens += last.tokens;
-    const bool final_step = step_ == total;
-    if (lead) {
-      const bool validate = validation_ && options_.validate_every > 0 &&
-                            (step_ % options_.validate_every == 0 || final_step);
-      if (validate) val_loss = validation_loss();
-      if (step_ % options_.log_every == 0 || final_step || validate) {
-        const double now = elapsed_s();
-        metrics->append(MetricsRow{step_, last.loss, last.lr, last.grad_norm,
-                                   window_tokens / std::max(now - window_start, 1e-9), now,
-                                   validate ? val_loss : std::numeric_limits<double>::quiet_NaN()});
-        window_start = now;
-        window_tokens = 0;
-      }
-      if (step_ % options_.checkpoint_every == 0 || final_step) save_checkpoint(source);
-      char extra[96];
-      if (std::isnan(val_loss)) std::snprintf(extra, sizeof extra, "loss %.4f, lr %.2e", last.loss, last.lr);
-      else std::snprintf(extra, sizeof extra, "loss %.4f, val %.4f, lr %.2e", last.loss, val_loss, last.lr);
-      progress->update(step_, extra);
-    }
-    if (after_step) after_step(last);
-  }
-  if (progress) progress->finish();
+  run_loop(LoopCadence{options_.steps_to_train(), options_.log_every, options_.checkpoint_every,
+                       options_.keep_checkpoints, tensorboard_},
+           is_lead(), "train");
+  run_source_ = nullptr;
+  after_step_ = {};
+}
+
+double Trainer::loop_step() {
+  last_ = step(run_source_->next());
+  return static_cast<double>(last_.tokens);
+}
+
+bool Trainer::loop_forces_row(bool final_step) {
+  validated_ = validation_ && options_.validate_every > 0 && (step_ % options_.validate_every == 0 || final_step);
+  if (validated_) val_loss_ = validation_loss();
+  return validated_;
+}
+
+void Trainer::loop_row(MetricsLog& log, double per_s, double elapsed_s) {
+  log.append(MetricsRow{step_, last_.loss, last_.lr, last_.grad_norm, per_s, elapsed_s,
+                        validated_ ? val_loss_ : std::numeric_limits<double>::quiet_NaN()});
+}
+
+std::string Trainer::loop_progress() const {
+  char extra[96];
+  if (std::isnan(val_loss_)) std::snprintf(extra, sizeof extra, "loss %.4f, lr %.2e", last_.loss, last_.lr);
+  else std::snprintf(extra, sizeof extra, "loss %.4f, val %.4f, lr %.2e", last_.loss, val_loss_, last_.lr);
+  return extra;
+}
+
+void Trainer::loop_after_step() {
+  if (after_step_) after_step_(last_);
 }
 
 }  // namespace cec::train

@@ -1,9 +1,9 @@
 // The imitation trainer: AdamW with the warm-up + cosine schedule and gradient clipping, one
-// backward per batch, atomic checkpoints with exact resume, metrics.csv and a progress bar.
+// backward per batch, atomic checkpoints with exact resume, metrics.csv and a progress bar (the
+// loop, its rows and checkpoints are the one training loop's, training_loop.h).
 #pragma once
 #include <torch/torch.h>
 
-#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
@@ -14,6 +14,7 @@
 #include "cec/dist/group.h"
 #include "cec/train/metrics_log.h"
 #include "cec/train/trainer_options.h"
+#include "cec/train/training_loop.h"
 #include "models/cec_policy.h"
 
 namespace cec::train {
@@ -26,7 +27,7 @@ struct StepStats {
   double comm_wait_s = 0;  // distributed: time spent waiting for the gradient all-reduce
 };
 
-class Trainer {
+class Trainer : public TrainingLoop {
  public:
   // Moves the policy to options.device and builds AdamW over its parameters. run_dir receives
   // metrics.csv and checkpoints/ (created on demand). The caller seeds parameter initialisation
@@ -71,31 +72,39 @@ class Trainer {
   // Writes checkpoints/step_<N>.pt for the current step (and prunes to keep_checkpoints).
   void save_checkpoint(const data::BatchSource& source);
 
-  int64_t steps_done() const { return step_; }
   models::CecPolicy& policy() { return policy_; }
   torch::optim::AdamW& optimizer() { return *optimizer_; }
   core::Rng& rng() { return rng_; }
   const TrainerOptions& options() const { return options_; }
-  std::string checkpoint_dir() const;
-  std::string metrics_path() const;
 
  private:
-  double elapsed_s() const;
+  // The one loop's hooks (training_loop.h).
+  double loop_step() override;
+  bool loop_forces_row(bool final_step) override;
+  std::string loop_header() override { return MetricsLog::kHeader; }
+  void loop_row(MetricsLog& log, double per_s, double elapsed_s) override;
+  void loop_save(const std::string& path) override;
+  std::string loop_progress() const override;
+  void loop_after_step() override;
+
   void check_in_sync(const std::string& when);
   void restore(const std::string& path, data::BatchSource& source);
 
   models::CecPolicy policy_;
   TrainerOptions options_;
-  std::string run_dir_;
   torch::Device device_;
   std::unique_ptr<torch::optim::AdamW> optimizer_;
   std::function<data::Batch(int64_t)> validation_;
   core::Rng rng_;
-  int64_t step_ = 0;
-  bool resumed_ = false;
   bool tensorboard_ = true;
-  double elapsed_before_s_ = 0.0;  // wall time of earlier runs (from the checkpoint)
-  std::chrono::steady_clock::time_point start_;
+  // The loop's state during run(): its source, the step's statistics, the latest validation loss
+  // (shown in the progress bar) and whether this step validated (its row then holds the loss).
+  data::BatchSource* run_source_ = nullptr;
+  const data::BatchSource* save_source_ = nullptr;
+  std::function<void(const StepStats&)> after_step_;
+  StepStats last_;
+  double val_loss_ = 0;
+  bool validated_ = false;
   std::shared_ptr<dist::Group> group_;
   std::unique_ptr<dist::GradientSync> sync_;
 };
