@@ -186,14 +186,21 @@ int run_bench_loader(const std::vector<std::string>& argv) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu_s = cpu_seconds() - cpu0;
     const auto& c = loader->cache();
-    std::ostringstream config;
-    config << "{\"gb\":" << gb << ",\"cold\":" << (cold ? "true" : "false") << ",\"threads\":" << threads << ",\"batch_size\":" << batch_size
-           << ",\"chunk_len\":" << chunk_len << ",\"levels\":" << lp.split << ",\"c\":1,\"prefetch\":"
-           << o.loader.prefetch << ",\"cache_bytes\":" << o.loader.cache_bytes << ",\"batches\":" << batches
-           << ",\"torch_threads\":" << torch::get_num_threads() << "}";
+    const auto config = cec::core::JsonLine()
+                            .add("gb", gb)
+                            .add("cold", cold)
+                            .add("threads", threads)
+                            .add("batch_size", batch_size)
+                            .add("chunk_len", chunk_len)
+                            .add("levels", lp.split)
+                            .add("c", 1)
+                            .add("prefetch", o.loader.prefetch)
+                            .add("cache_bytes", o.loader.cache_bytes)
+                            .add("batches", batches)
+                            .add("torch_threads", torch::get_num_threads());
     std::printf("%s\n", cec::core::JsonLine()
                             .add("bench", "loader")
-                            .add_raw("config", config.str())
+                            .add("config", config)
                             .add("sequences_per_s", static_cast<double>(batches * batch_size) / s)
                             .add("steps_per_s", static_cast<double>(real_steps) / s)
                             .add("padded_steps_per_s", static_cast<double>(padded_steps) / s)

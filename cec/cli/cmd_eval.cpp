@@ -113,13 +113,13 @@ int run_eval(const std::vector<std::string>& argv) {
   result.method = label + " (max over " + std::to_string(rows.size()) + " checkpoints: step " +
                   std::to_string(all[best].first) + ")";
   const std::string best_dir = out_dir + "/step_" + std::to_string(all[best].first);
-  std::string summary = cec::core::read_text(best_dir + "/summary.json");
-  while (!summary.empty() && summary.back() == '\n') summary.pop_back();
-  cec::check(!summary.empty() && summary.back() == '}', best_dir + "/summary.json: not a JSON object");
-  summary.pop_back();
-  summary += ", \"selected_by\": \"max plain success over checkpoints\", \"selected_step\": " +
-             std::to_string(all[best].first) + ", \"checkpoints_evaluated\": " + std::to_string(rows.size()) + "}\n";
-  cec::core::atomic_write_text(out_dir + "/summary.json", summary);
+  const std::string best_summary = best_dir + "/summary.json";
+  const std::string summary = cec::core::JsonLine::extending(cec::core::read_text(best_summary), best_summary)
+                                  .add("selected_by", "max plain success over checkpoints")
+                                  .add("selected_step", all[best].first)
+                                  .add("checkpoints_evaluated", static_cast<int64_t>(rows.size()))
+                                  .str();
+  cec::core::atomic_write_text(out_dir + "/summary.json", summary + "\n");
   rows.push_back(result);
   std::printf("%s", cec::eval::markdown_table(rows).c_str());
   return 0;

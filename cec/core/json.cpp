@@ -3,7 +3,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cctype>
 #include <cstdlib>
+
+#include "cec/core/error.h"
 
 namespace cec::core {
 
@@ -32,6 +35,24 @@ JsonLine& JsonLine::add_raw(const std::string& key, const std::string& json) {
   if (!body_.empty()) body_ += ", ";
   body_ += json_escape(key) + ": " + json;
   return *this;
+}
+
+JsonLine& JsonLine::add(const std::string& key, const std::vector<JsonLine>& objects) {
+  std::string array = "[";
+  for (size_t i = 0; i < objects.size(); ++i) array += (i ? ", " : "") + objects[i].str();
+  return add_raw(key, array + "]");
+}
+
+JsonLine JsonLine::extending(const std::string& object_text, const std::string& where) {
+  size_t begin = object_text.find_first_not_of(" \t\r\n");
+  size_t end = object_text.find_last_not_of(" \t\r\n");
+  check(begin != std::string::npos && object_text[begin] == '{' && object_text[end] == '}',
+        where + ": expected a JSON object, found " + (begin == std::string::npos ? "an empty file" : "other text"));
+  JsonLine out;
+  const size_t inner = object_text.find_first_not_of(" \t\r\n", begin + 1);
+  if (inner < end) out.body_ = object_text.substr(inner, end - inner);
+  while (!out.body_.empty() && std::isspace(static_cast<unsigned char>(out.body_.back()))) out.body_.pop_back();
+  return out;
 }
 
 JsonLine& JsonLine::add(const std::string& key, const std::string& value) {

@@ -2,7 +2,8 @@
 #include "cec/data/sequence_listing.h"
 
 #include <cstdio>
-#include <nlohmann/json.hpp>
+
+#include "cec/core/json.h"
 
 namespace cec::data {
 
@@ -59,23 +60,26 @@ std::string sequences_json_lines(const std::vector<ListedSequence>& sequences) {
   std::string out;
   for (size_t k = 0; k < sequences.size(); ++k) {
     const auto& s = sequences[k];
-    nlohmann::ordered_json j;
-    j["sequence"] = k;
-    j["batch"] = s.batch;
-    j["row"] = s.row;
-    j["steps"] = s.steps();
-    j["episodes"] = nlohmann::ordered_json::array();
+    std::vector<core::JsonLine> episodes;
     for (const auto& e : s.episodes)
-      j["episodes"].push_back({{"level", e.level},
-                               {"level_name", e.level_name},
-                               {"source", e.source},
-                               {"index", e.index},
-                               {"name", e.name},
-                               {"stage", e.stage},
-                               {"difficulty", e.difficulty},
-                               {"success", e.success},
-                               {"length", e.length}});
-    out += j.dump() + "\n";
+      episodes.push_back(core::JsonLine()
+                             .add("level", e.level)
+                             .add("level_name", e.level_name)
+                             .add("source", e.source)
+                             .add("index", e.index)
+                             .add("name", e.name)
+                             .add("stage", e.stage)
+                             .add("difficulty", e.difficulty)
+                             .add("success", e.success)
+                             .add("length", e.length));
+    out += core::JsonLine()
+               .add("sequence", static_cast<int64_t>(k))
+               .add("batch", s.batch)
+               .add("row", s.row)
+               .add("steps", s.steps())
+               .add("episodes", episodes)
+               .str() +
+           "\n";
   }
   return out;
 }

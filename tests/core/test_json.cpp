@@ -10,6 +10,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "cec/core/json.h"
 
@@ -67,4 +68,19 @@ TEST_CASE("JsonLine writes doubles with json_number", "[json]") {
   line.add("mean", mean).add("half", 0.5);
   CHECK(line.str() == "{\"mean\": " + cec::core::json_number(mean) + ", \"half\": 0.5}");
   CHECK(cec::core::json_number(mean) != "0.0175");
+}
+
+TEST_CASE("JsonLine nests objects and arrays and extends an object it wrote", "[json]") {
+  using cec::core::JsonLine;
+  const JsonLine inner = JsonLine().add("a", 1).add("b", "x\"y");
+  const JsonLine line = JsonLine().add("k", inner).add("list", std::vector<JsonLine>{inner, JsonLine()}).add(
+      "empty", std::vector<JsonLine>{});
+  // Hand-written: the one format (", " and ": " separators, keys in the order added).
+  CHECK(line.str() == R"({"k": {"a": 1, "b": "x\"y"}, "list": [{"a": 1, "b": "x\"y"}, {}], "empty": []})");
+  // An object read back from a file (with its newline) takes further keys in the same format.
+  CHECK(JsonLine::extending(line.str() + "\n", "f.json").add("more", true).str() ==
+        R"({"k": {"a": 1, "b": "x\"y"}, "list": [{"a": 1, "b": "x\"y"}, {}], "empty": [], "more": true})");
+  CHECK(JsonLine::extending("  {}\n", "f.json").add("only", 2).str() == R"({"only": 2})");
+  CHECK_THROWS_WITH(JsonLine::extending("[1, 2]", "f.json"), "f.json: expected a JSON object, found other text");
+  CHECK_THROWS_WITH(JsonLine::extending("\n", "f.json"), "f.json: expected a JSON object, found an empty file");
 }
