@@ -128,10 +128,10 @@ std::vector<Trajectory> load_training_data(const BaselineConfig& config, const s
   return data;
 }
 
-BaselineRunResult run_baseline_training(const BaselineConfig& config, bool resume, const std::string& resolved_yaml,
+train::RunResult run_baseline_training(const BaselineConfig& config, bool resume, const std::string& resolved_yaml,
                                         const std::string& where) {
   validate(config, where);
-  BaselineRunResult result;
+  train::RunResult result;
   result.run_dir = config.run_dir();
   const std::string ckpt_dir = (fs::path(result.run_dir) / "checkpoints").string();
   train::require_new_run(result.run_dir, config.name, resume, where);

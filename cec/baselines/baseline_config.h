@@ -10,6 +10,7 @@
 #include "cec/baselines/baseline_trainer.h"
 #include "cec/baselines/method_registry.h"
 #include "cec/data/sequence_loader.h"
+#include "cec/train/train_run.h"
 #include "models/obs_spec.h"
 
 namespace cec::baselines {
@@ -72,15 +73,9 @@ std::unique_ptr<Algorithm> make_algorithm(const BaselineConfig& config);
 // and action specs (errors name the file, the episode and the key).
 std::vector<Trajectory> load_training_data(const BaselineConfig& config, const std::string& where);
 
-struct BaselineRunResult {
-  std::string run_dir;
-  int64_t start_step = 0;
-  int64_t steps_done = 0;
-};
-
 // As train::run_training: resolved_yaml is written as <run_dir>/config.yaml; a folder with
 // checkpoints needs `resume`, which continues from the newest one.
-BaselineRunResult run_baseline_training(const BaselineConfig& config, bool resume, const std::string& resolved_yaml,
-                                        const std::string& where);
+train::RunResult run_baseline_training(const BaselineConfig& config, bool resume, const std::string& resolved_yaml,
+                                       const std::string& where);
 
 }  // namespace cec::baselines

@@ -2,14 +2,11 @@
 // baselines (`method: dt|at|bc_rnn|bcq|cql`), into runs/<name>/.
 #include <cstdio>
 
-#include "cec/baselines/baseline_config.h"
 #include "cec/cli/command.h"
 #include "cec/config/train_config_file.h"
-#include "cec/core/yaml_bind.h"
 #include "cec/core/args.h"
 #include "cec/core/error.h"
-#include "cec/dist/group.h"
-#include "cec/train/train_run.h"
+#include "cec/experiment/methods.h"
 
 namespace {
 
@@ -42,25 +39,11 @@ int run_train(const std::vector<std::string>& argv) {
   if (args.positionals().size() > 1)
     cec::fail_input("command line", "arguments", "one CONFIG file and key.sub=value overrides",
                     "'" + args.positionals()[1] + "'");
+  // The config reader decides the method (CEC or a registered one); the method trains it.
   const auto any = cec::config::load_any_train_config(file, args.overrides());
-  if (any.baseline) {
-    const auto& config = *any.baseline;
-    if (const auto job = cec::dist::env_from_process(); job && job->world_size > 1)
-      cec::fail_input("environment", "WORLD_SIZE",
-                      "1 for method " + config.method + " (data-parallel training covers method cec; docs/distributed.md)",
-                      std::to_string(job->world_size));
-    const std::string resolved = cec::config::run_config_yaml(config);
-    const auto result = cec::baselines::run_baseline_training(config, args.has("--resume"), resolved, file);
-    std::printf("trained %s (%s): steps %lld -> %lld\n", result.run_dir.c_str(), config.method.c_str(),
-                static_cast<long long>(result.start_step), static_cast<long long>(result.steps_done));
-    return 0;
-  }
-  const cec::train::TrainConfig& config = *any.cec;
-  const std::string resolved = cec::config::run_config_yaml(config);
-  const auto result = cec::train::run_training(config, args.has("--resume"), resolved, file);
-  if (const auto group = cec::dist::world(); group && !group->is_lead()) return 0;
-  std::printf("trained %s: steps %lld -> %lld\n", result.run_dir.c_str(), static_cast<long long>(result.start_step),
-              static_cast<long long>(result.steps_done));
+  const auto method = cec::experiment::find_trained_method(cec::experiment::train_config_method(any), file);
+  const std::string line = method.train(any, args.has("--resume"), file);
+  if (!line.empty()) std::printf("%s\n", line.c_str());
   return 0;
 }
 

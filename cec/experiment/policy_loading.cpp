@@ -1,12 +1,12 @@
 // Loads a trained policy for evaluation.
 #include "cec/experiment/policy_loading.h"
+#include "cec/experiment/methods.h"
 
 #include <filesystem>
 
 #include "cec/config/train_config_file.h"
 #include "cec/core/yaml_bind.h"
 #include "cec/core/error.h"
-#include "cec/eval/cec_eval_policy.h"
 #include "cec/eval/ppo_eval_policy.h"
 #include "cec/train/checkpoint.h"
 #include "cec/train/train_config.h"
@@ -40,24 +40,6 @@ std::string run_config_path(const std::string& run_or_checkpoint, const fs::path
 // The method a training run was trained with (its config.yaml's `method`, "cec" when absent).
 std::string run_method(const std::string& config_path) { return config::train_method(config_path, {}); }
 
-// A baseline's policy, scored as the paper scores baselines (plain success).
-class BaselinePolicy : public eval::EvalPolicy {
- public:
-  BaselinePolicy(std::unique_ptr<baselines::Algorithm> algorithm, std::unique_ptr<eval::EvalPolicy> policy)
-      : algorithm_(std::move(algorithm)), policy_(std::move(policy)) {}
-  void begin(int64_t runs, int64_t first_run) override { policy_->begin(runs, first_run); }
-  torch::Tensor act(const std::map<std::string, torch::Tensor>& obs_r, const torch::Tensor& episode_start_r) override {
-    return policy_->act(obs_r, episode_start_r);
-  }
-  void observe(const torch::Tensor& reward_r, const torch::Tensor& done_r) override { policy_->observe(reward_r, done_r); }
-  std::string name() const override { return policy_->name(); }
-  bool scored_by_window() const override { return false; }
-
- private:
-  std::unique_ptr<baselines::Algorithm> algorithm_;  // owns the networks the policy may refer to
-  std::unique_ptr<eval::EvalPolicy> policy_;
-};
-
 }  // namespace
 
 RunFiles find_run(const std::string& run_or_checkpoint) {
@@ -73,24 +55,13 @@ RunFiles find_run(const std::string& run_or_checkpoint) {
 TrainedRun load_run(const RunFiles& files) {
   TrainedRun run;
   run.files = files;
-  if (files.method == train::kCecMethod) {
-    const auto config = config::load_options<train::TrainConfig>(files.config, {});
-    run.cec.emplace(config.policy);
-    train::load_model_weights(files.checkpoint, **run.cec);
-    return run;
-  }
-  if (!baselines::is_baseline_method(files.method))
-    fail_input(files.config, "method", "one of: " + baselines::train_method_choices() + " (the methods this binary has)",
-               "'" + files.method + "'");
-  const auto config = config::load_baseline_config(files.config, {}, true);
-  baselines::validate(config, files.config);
-  run.baseline = baselines::make_algorithm(config);
-  baselines::load_baseline_checkpoint(files.checkpoint, *run.baseline);
+  find_trained_method(files.method, files.config).load(run);
   return run;
 }
 
 std::unique_ptr<baselines::Algorithm> load_baseline_algorithm(const std::string& run_or_checkpoint,
                                                               std::string* checkpoint_used) {
+  // The typed views check the method before any weight is read.
   const RunFiles files = find_run(run_or_checkpoint);
   if (files.method == train::kCecMethod)
     fail_input(files.config, "method", "a baseline's run", "a run of " + files.method);
@@ -121,20 +92,17 @@ std::unique_ptr<eval::EvalPolicy> load_eval_policy(eval::PolicyKind kind, const 
                                                    bool gmm_mode) {
   if (kind == eval::PolicyKind::kTrained) {
     const RunFiles files = find_run(path);
+    const TrainedMethod method = find_trained_method(files.method, files.config);
     // A baseline's memory follows its method's evaluation rule (docs/baselines.md); a value given
     // here would be dropped without a word.
-    if (files.method != train::kCecMethod && reset_each_episode)
+    if (!method.takes_memory_rule && reset_each_episode)
       fail_input(files.checkpoint, "reset_each_episode",
                  "left out for a baseline run (DT, AT, BC-RNN, BCQ and CQL keep their methods' own memory rules)",
                  *reset_each_episode ? "true" : "false");
     TrainedRun run = load_run(files);
     if (resolved_path) *resolved_path = files.checkpoint;
-    const std::string name = label.empty() ? files.checkpoint : label;
-    if (run.cec)
-      return std::make_unique<eval::CecEvalPolicy>(*run.cec, reset_each_episode.value_or(false), name, greedy, seed,
-                                                    gmm_mode);
-    auto policy = run.baseline->make_eval_policy(baselines::EvalSettings{greedy, seed, name, gmm_mode});
-    return std::make_unique<BaselinePolicy>(std::move(run.baseline), std::move(policy));
+    const PolicySettings settings{reset_each_episode, label.empty() ? files.checkpoint : label, greedy, seed, gmm_mode};
+    return method.eval_policy(run, settings);
   }
   const std::string file = resolve_policy_file(kind, path);
   if (resolved_path) *resolved_path = file;
