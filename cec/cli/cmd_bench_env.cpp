@@ -35,10 +35,11 @@ int run_bench_env(const std::vector<std::string>& argv) {
   const std::string only = args.get("--task");
   for (const auto& task : maze::task_names()) {
     if (!only.empty() && task != only) continue;
-    for (const std::string obs : {"rgb", "symbolic"}) {
+    for (const auto mode : {maze::ObservationMode::kRgb, maze::ObservationMode::kSymbolic}) {
+      const std::string obs = cec::core::enum_name(mode);
       maze::MazeEnvOptions o;
       o.task = task;
-      o.observation = obs;
+      o.observation = mode;
       o.height = height;
       o.width = width;
       auto env = maze::make_env(o, "cec bench env");

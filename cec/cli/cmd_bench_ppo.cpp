@@ -42,7 +42,7 @@ cec::rl::PpoOptions base(const std::string& obs, int env_threads) {
   cec::rl::PpoOptions o;
   o.env.task = "goal_maze";
   o.env.difficulty = 5;
-  o.env.observation = obs;
+  o.env.observation = *cec::core::enum_from_name<cec::envs::maze::ObservationMode>(obs);
   o.env.horizon = 300;
   o.num_envs = 16;
   o.env_threads = env_threads;
@@ -163,7 +163,7 @@ void curve(int64_t frames, const std::string& dir, int env_threads) {
   for (const auto& s : h) secs += double(o.num_envs * o.rollout) / s.fps;
   cec::core::JsonLine j;
   j.add("bench", "ppo_learning_curve").add("task", o.env.task).add("difficulty", o.env.difficulty)
-      .add("observation", o.env.observation).add("horizon", o.env.horizon).add("num_envs", o.num_envs)
+      .add("observation", cec::core::enum_name(o.env.observation)).add("horizon", o.env.horizon).add("num_envs", o.num_envs)
       .add("rollout", o.rollout).add("lr", o.lr).add("frames", h.back().frames).add("seconds", secs)
       .add("final_success", success.back()).add("final_return", ret.back())
       .add("first_success", h.front().success_rate).add_raw("frames_success_return", pts)

@@ -73,7 +73,7 @@ const std::vector<MethodInfo>& method_infos() {
 
 MazeExperimentConfig::MazeExperimentConfig() {
   env.task = "goal_maze";
-  env.observation = "symbolic";
+  env.observation = envs::maze::ObservationMode::kSymbolic;
   env.horizon = 60;
   // One decision per 3 steps of 0.3 cells / 15 degrees: the oracle needs a median 28 decisions
   // on 2 rooms instead of 57 (docs/quickstart.md), so a 60-decision horizon fits the levels.
@@ -598,7 +598,7 @@ ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& 
     auto observations = qs.policy.observations();
     for (auto& o : observations) {
       const int f = spec.field(o.key);
-      if (f < 0) fail_input(where, "policy.observations", "keys the env gives (" + qs.env.observation + " view)", "'" + o.key + "'");
+      if (f < 0) fail_input(where, "policy.observations", std::string("keys the env gives (") + core::enum_name(qs.env.observation) + " view)", "'" + o.key + "'");
       o.shape = spec.observations[f].shape;
     }
     qs.policy.observations(observations);
@@ -1026,7 +1026,7 @@ void run_maze_experiment(const ExperimentPlan& plan) {
   std::snprintf(header, sizeof header,
                 "# %s on the re-created %s (CPU scale)\n\n"
                 "Task: %s, %s view, test level %g, train levels",
-                qs.title.c_str(), qs.env.task.c_str(), qs.env.task.c_str(), qs.env.observation.c_str(),
+                qs.title.c_str(), qs.env.task.c_str(), qs.env.task.c_str(), core::enum_name(qs.env.observation),
                 qs.test_difficulty);
   std::string levels;
   for (double d : qs.train_levels) levels += " " + format_level(d);

@@ -19,8 +19,8 @@ void validate(const ExplorerSourceOptions& o, const std::string& where) {
     if (!(v >= 0.0 && v <= 1.0)) fail_input(where, key, "a probability in [0, 1]", std::to_string(v));
   if (o.env.task == "watermaze")
     fail_input(where, "env.task", "a grid task (goal_maze, obstructed_goal_maze, irreversible_path)", "watermaze");
-  if (o.env.observation != "symbolic")
-    fail_input(where, "env.observation", "symbolic (the recorded field)", "'" + o.env.observation + "'");
+  if (o.env.observation != envs::maze::ObservationMode::kSymbolic)
+    fail_input(where, "env.observation", "symbolic (the recorded field)", std::string("'") + core::enum_name(o.env.observation) + "'");
 }
 
 ExplorerSourceSummary summarise_explorer_store(const std::string& store, int64_t episodes_per_world) {

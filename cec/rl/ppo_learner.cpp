@@ -74,9 +74,9 @@ PpoLearner::PpoLearner(const PpoOptions& options, const std::string& run_dir, co
   const std::string w = where_;
   envs_ = std::make_unique<RecordingEnvs>([env_opts, w](int) { return envs::maze::make_env(env_opts, w); },
                                           options_.num_envs, options_.env_threads, options_.seed,
-                                          options_.env.observation);
+                                          core::enum_name(options_.env.observation));
   PolicyArch arch;
-  arch.field = options_.env.observation;
+  arch.field = core::enum_name(options_.env.observation);  // the field's key is the mode's name
   arch.obs_shape = envs_->spec().observations[envs_->spec().field(arch.field)].shape;
   arch.num_actions = envs_->spec().action.num_actions;
   arch.hidden = options_.hidden;
@@ -410,7 +410,7 @@ void PpoLearner::write_metrics() const {
   for (const auto& s : history_) text += s.csv() + "\n";
   core::atomic_write_text(paths_.metrics(), text);
   if (!history_.empty())
-    plot_learning_curve(history_, paths_.curve(), options_.env.task + " (" + options_.env.observation + ")");
+    plot_learning_curve(history_, paths_.curve(), options_.env.task + " (" + core::enum_name(options_.env.observation) + ")");
 }
 
 }  // namespace cec::rl

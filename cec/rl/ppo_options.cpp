@@ -11,7 +11,7 @@ namespace cec::rl {
 PpoOptions PpoOptions::cpu_small() {
   PpoOptions o;
   o.env.task = "goal_maze";
-  o.env.observation = "symbolic";
+  o.env.observation = envs::maze::ObservationMode::kSymbolic;
   o.num_envs = 16;
   o.env_threads = 1;
   o.rollout = 32;
@@ -39,8 +39,8 @@ std::string num(double x) {
 }  // namespace
 
 void validate(const PpoOptions& o, const std::string& w) {
-  need(o.env.observation == "rgb" || o.env.observation == "symbolic", w, "env.observation",
-       "'rgb' or 'symbolic' (the field the PPO agent sees)", "'" + o.env.observation + "'");
+  need(o.env.observation != envs::maze::ObservationMode::kRgbSymbolic, w, "env.observation",
+       "'rgb' or 'symbolic' (the field the PPO agent sees)", std::string("'") + core::enum_name(o.env.observation) + "'");
   need(o.num_envs >= 1, w, "num_envs", "an integer >= 1", std::to_string(o.num_envs));
   need(o.env_threads >= 1, w, "env_threads", "an integer >= 1", std::to_string(o.env_threads));
   need(o.rollout >= 1, w, "rollout", "an integer >= 1", std::to_string(o.rollout));

@@ -13,9 +13,8 @@ MazeEnv::MazeEnv(const MazeEnvOptions& o, const std::string& where)
       renderer_(std::max(1, o.height), std::max(1, o.width)) {
   difficulty_ = o.difficulty < 0 ? task_->test_difficulty : o.difficulty;
   check_difficulty(*task_, difficulty_, where);
-  const bool rgb = o.observation == "rgb" || o.observation == "rgb+symbolic";
-  const bool sym = o.observation == "symbolic" || o.observation == "rgb+symbolic";
-  if (!rgb && !sym) fail_input(where, "observation", "one of: rgb, symbolic, rgb+symbolic", "'" + o.observation + "'");
+  const bool rgb = has_rgb(o.observation);
+  const bool sym = has_symbolic(o.observation);
   if (rgb && (o.height < 8 || o.width < 8 || o.height > 1024 || o.width > 1024))
     fail_input(where, "height/width", "image sides in [8, 1024]", std::to_string(o.height) + "x" + std::to_string(o.width));
   if (sym && (o.symbolic_size < 3 || o.symbolic_size % 2 == 0 || o.symbolic_size > 63))

@@ -18,6 +18,11 @@ namespace cec::envs::maze {
 // What the symbolic grid shows (MazeEnvOptions::symbolic_view).
 enum class SymbolicView { kSeeThrough, kOccluded };
 
+// The fields an env gives (MazeEnvOptions::observation): rgb | symbolic | rgb+symbolic.
+enum class ObservationMode { kRgb, kSymbolic, kRgbSymbolic };
+inline bool has_rgb(ObservationMode m) { return m != ObservationMode::kSymbolic; }
+inline bool has_symbolic(ObservationMode m) { return m != ObservationMode::kRgb; }
+
 struct MazeEnvOptions {
   // goal_maze | obstructed_goal_maze | watermaze | irreversible_path
   std::string task = "goal_maze";
@@ -28,7 +33,7 @@ struct MazeEnvOptions {
   double difficulty = -1.0;
   // rgb: "rgb" [3, height, width] uint8; symbolic: "symbolic" [C, S, S] uint8 (docs/maze.md);
   // rgb+symbolic: both fields.
-  std::string observation = "rgb";
+  ObservationMode observation = ObservationMode::kRgb;
   int height = 72;
   int width = 96;
   int symbolic_size = 9;  // S: side of the ego-centric symbolic grid, odd
@@ -129,6 +134,14 @@ std::unique_ptr<Env> make_env(const MazeEnvOptions& options, const std::string& 
 }  // namespace cec::envs::maze
 
 namespace cec::core {
+template <>
+struct EnumNames<envs::maze::ObservationMode> {
+  static std::vector<std::pair<envs::maze::ObservationMode, const char*>> values() {
+    return {{envs::maze::ObservationMode::kRgb, "rgb"},
+            {envs::maze::ObservationMode::kSymbolic, "symbolic"},
+            {envs::maze::ObservationMode::kRgbSymbolic, "rgb+symbolic"}};
+  }
+};
 template <>
 struct EnumNames<envs::maze::SymbolicView> {
   static std::vector<std::pair<envs::maze::SymbolicView, const char*>> values() {

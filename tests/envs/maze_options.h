@@ -7,7 +7,7 @@
 namespace cec::envs::maze::test {
 
 inline MazeEnvOptions maze_options(const std::string& task, double difficulty,
-                                   const std::string& observation = "symbolic") {
+                                   ObservationMode observation = ObservationMode::kSymbolic) {
   MazeEnvOptions o;
   o.task = task;
   o.difficulty = difficulty;

@@ -53,7 +53,7 @@ std::string message_of(const std::function<void()>& f) {
 TEST_CASE("env interface: specs of both suites", "[manip]") {
   maze::MazeEnvOptions mo;
   mo.task = "goal_maze";
-  mo.observation = "symbolic";
+  mo.observation = cec::envs::maze::ObservationMode::kSymbolic;
   auto maze_env = maze::make_env(mo);
   const Spec& ms = maze_env->spec();
   CHECK_FALSE(ms.action.continuous());
@@ -130,7 +130,7 @@ TEST_CASE("env interface: the wrong kind, size or value of action is refused wit
 
   maze::MazeEnvOptions mo;
   mo.task = "goal_maze";
-  mo.observation = "symbolic";
+  mo.observation = cec::envs::maze::ObservationMode::kSymbolic;
   auto maze_env = maze::make_env(mo);
   maze_env->reset({1});
   const std::string cont = message_of([&] { maze_env->step(std::vector<float>{0.5f}); });
@@ -185,7 +185,7 @@ TEST_CASE("vector env: continuous batches, the next-episode hook and finished ep
 TEST_CASE("video frames: the maze map beside the first-person view, Lift's agentview camera", "[manip]") {
   maze::MazeEnvOptions mo;
   mo.task = "goal_maze";
-  mo.observation = "rgb";
+  mo.observation = cec::envs::maze::ObservationMode::kRgb;
   mo.height = 16;
   mo.width = 24;
   auto env = maze::make_env(mo);
@@ -201,7 +201,7 @@ TEST_CASE("video frames: the maze map beside the first-person view, Lift's agent
       const size_t fp = (static_cast<size_t>(y) * f.width + (f.width - 96 + x)) * 3;
       for (int c = 0; c < 3; ++c) CHECK(f.rgb[fp + c] == chw[c * 16 * 24 + (y / 4) * 24 + x / 4]);
     }
-  mo.observation = "symbolic";
+  mo.observation = cec::envs::maze::ObservationMode::kSymbolic;
   auto sym = maze::make_env(mo);
   sym->reset({3});
   CHECK(render_frame(*sym, 64).width < f.width);  // the map alone

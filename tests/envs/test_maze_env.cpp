@@ -5,8 +5,11 @@
 #include <cmath>
 #include <deque>
 
+#include <yaml-cpp/yaml.h>
+
 #include "cec/core/error.h"
 #include "cec/core/rng.h"
+#include "cec/core/yaml_bind.h"
 #include "envs/maze/maze_env.h"
 #include "maze_options.h"
 #include "envs/maze/oracle.h"
@@ -155,7 +158,7 @@ TEST_CASE("oracle reaches the goal on every task and paper difficulty within the
 
 TEST_CASE("the same seed gives the same episode, another seed another layout") {
   for (const auto& task : task_names()) {
-    MazeEnv a(maze_options(task, -1, "rgb+symbolic"), "test"), b(maze_options(task, -1, "rgb+symbolic"), "test");
+    MazeEnv a(maze_options(task, -1, ObservationMode::kRgbSymbolic), "test"), b(maze_options(task, -1, ObservationMode::kRgbSymbolic), "test");
     a.reset({42});
     b.reset({42});
     REQUIRE(a.observation() == b.observation());
@@ -203,7 +206,14 @@ TEST_CASE("bad input: unknown task, difficulty out of range, action out of range
   CHECK_THAT(message([] { MazeEnv(maze_options("goal_maze", 2.5), "cfg"); }), Catch::Contains("integer"));
   CHECK_THAT(message([] { MazeEnv(maze_options("watermaze", 700), "cfg"); }), Catch::Contains("spawn radius"));
   CHECK_THAT(message([] { MazeEnv(maze_options("irreversible_path", 1.5), "cfg"); }), Catch::Contains("[0, 1]"));
-  CHECK_THAT(message([] { MazeEnv(maze_options("goal_maze", 5, "depth"), "cfg"); }), Catch::Contains("rgb, symbolic"));
+  // An observation mode by another name is refused where the config is read, listing the names.
+  MazeEnvOptions read;
+  CHECK_THROWS_WITH(cec::config::from_yaml(YAML::Load("observation: depth\n"), read, "env", "cfg.yaml"),
+                    Catch::Contains("cfg.yaml") && Catch::Contains("'env.observation'") &&
+                        Catch::Contains("one of: rgb, symbolic, rgb+symbolic") && Catch::Contains("depth"));
+  cec::config::from_yaml(YAML::Load("observation: rgb+symbolic\n"), read, "env", "cfg.yaml");
+  CHECK(read.observation == ObservationMode::kRgbSymbolic);
+  CHECK(cec::config::to_yaml(read)["observation"].as<std::string>() == "rgb+symbolic");
   MazeEnv env(maze_options("goal_maze", 5), "cfg");
   env.reset({0});
   const std::string a = message([&] { env.step(7); });

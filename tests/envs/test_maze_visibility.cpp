@@ -95,7 +95,7 @@ TEST_CASE("occluded view: the cells the camera sees equal the exact ray-square r
     MazeEnvOptions o;
     o.task = "goal_maze";
     o.difficulty = rooms;
-    o.observation = "symbolic";
+    o.observation = cec::envs::maze::ObservationMode::kSymbolic;
     MazeEnv env(o, "test");
     env.reset({static_cast<uint64_t>(rooms)});
     const World& w = env.world();
@@ -181,7 +181,7 @@ TEST_CASE("occluded view: unseen cells carry the unseen value, the env emits the
   MazeEnvOptions o;
   o.task = "goal_maze";
   o.difficulty = 4;
-  o.observation = "symbolic";
+  o.observation = cec::envs::maze::ObservationMode::kSymbolic;
   o.symbolic_view = cec::envs::maze::SymbolicView::kOccluded;
   MazeEnv occluded(o, "test");
   o.symbolic_view = cec::envs::maze::SymbolicView::kSeeThrough;
@@ -222,7 +222,7 @@ TEST_CASE("occluded view on the arena and the sky maze: the field of view, platf
   for (const char* task : {"watermaze", "irreversible_path"}) {
     MazeEnvOptions o;
     o.task = task;
-    o.observation = "rgb+symbolic";
+    o.observation = cec::envs::maze::ObservationMode::kRgbSymbolic;
     o.symbolic_view = cec::envs::maze::SymbolicView::kOccluded;
     MazeEnv env(o, "test");
     env.reset({5});

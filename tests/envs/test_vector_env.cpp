@@ -16,7 +16,7 @@ maze::MazeEnvOptions small_options(const std::string& task) {
   maze::MazeEnvOptions o;
   o.task = task;
   o.difficulty = task == "watermaze" ? 150 : (task == "irreversible_path" ? 0.1 : 5);
-  o.observation = "rgb+symbolic";
+  o.observation = cec::envs::maze::ObservationMode::kRgbSymbolic;
   o.height = 12;
   o.width = 16;
   o.horizon = 20;  // short, so that auto-resets happen often

@@ -123,7 +123,7 @@ TEST_CASE("cec-run-policy plays the evaluator's episodes of run 0: same successe
   cec::exporting::save_exported(export_policy(*maze), path);
   cec::envs::maze::MazeEnvOptions mo;
   mo.task = "goal_maze";
-  mo.observation = "symbolic";
+  mo.observation = cec::envs::maze::ObservationMode::kSymbolic;
   mo.symbolic_size = 9;
   mo.difficulty = 1;
   mo.horizon = 40;

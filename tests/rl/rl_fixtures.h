@@ -9,7 +9,7 @@ inline cec::rl::PpoOptions tiny_ppo_options() {
   cec::rl::PpoOptions o;
   o.env.task = "goal_maze";
   o.env.difficulty = 2;
-  o.env.observation = "symbolic";
+  o.env.observation = cec::envs::maze::ObservationMode::kSymbolic;
   o.env.horizon = 25;
   o.num_envs = 4;
   o.rollout = 16;

@@ -24,7 +24,7 @@ ExplorerSourceOptions small(int64_t worlds) {
   ExplorerSourceOptions o;
   o.env.task = "goal_maze";
   o.env.difficulty = 3;
-  o.env.observation = "symbolic";
+  o.env.observation = cec::envs::maze::ObservationMode::kSymbolic;
   o.env.symbolic_view = cec::envs::maze::SymbolicView::kOccluded;
   o.env.horizon = 60;
   o.env.action_repeat = 3;

@@ -185,7 +185,7 @@ TEST_CASE("Bad PPO options are input errors naming the key", "[rl][ppo]") {
   o.frames_per_level = {100};
   CHECK_THROWS_WITH(validate(o, "cfg.yaml"), Catch::Contains("frames_per_level"));
   o = cec::test::tiny_ppo_options();
-  o.env.observation = "rgb+symbolic";
+  o.env.observation = cec::envs::maze::ObservationMode::kRgbSymbolic;
   CHECK_THROWS_WITH(validate(o, "cfg.yaml"), Catch::Contains("env.observation"));
   o = cec::test::tiny_ppo_options();
   o.levels = {2, 99};

@@ -27,7 +27,7 @@ cec::envs::maze::MazeEnvOptions maze_options() {
   cec::envs::maze::MazeEnvOptions o;
   o.task = "goal_maze";
   o.difficulty = 2;
-  o.observation = "symbolic";
+  o.observation = cec::envs::maze::ObservationMode::kSymbolic;
   o.horizon = 12;
   return o;
 }

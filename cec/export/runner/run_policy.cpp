@@ -88,7 +88,8 @@ std::unique_ptr<cec::envs::Env> make_env(const PolicySpec& spec, const std::stri
                       "key '" + spec.keys[i] + "' " + shape_str(sh));
     }
   }
-  o.observation = rgb && sym ? "rgb+symbolic" : rgb ? "rgb" : "symbolic";
+  using cec::envs::maze::ObservationMode;
+  o.observation = rgb && sym ? ObservationMode::kRgbSymbolic : rgb ? ObservationMode::kRgb : ObservationMode::kSymbolic;
   return cec::envs::maze::make_env(o, "cec-run-policy");
 }
 
