@@ -6,9 +6,8 @@
 
 namespace cec::models {
 
-PlaneNorm symbolic_plane_norm(const std::string& view, int64_t planes) {
-  if (view == "raw") return {std::vector<double>(planes, 0.0), std::vector<double>(planes, 1.0)};
-  if (view != "maze") fail_input("SymbolicEncoderOptions", "symbolic.view", "one of: maze, raw", "\"" + view + "\"");
+PlaneNorm symbolic_plane_norm(PlaneView view, int64_t planes) {
+  if (view == PlaneView::kRaw) return {std::vector<double>(planes, 0.0), std::vector<double>(planes, 1.0)};
   if (planes != 4)
     fail_input("SymbolicEncoderOptions", "symbolic.view",
                "a 4-plane observation for view 'maze' (solid, region, goal, level; or view: raw)",

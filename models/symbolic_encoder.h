@@ -7,11 +7,16 @@
 #include <string>
 #include <vector>
 
+#include "cec/core/enum_names.h"
+
 namespace cec::models {
 
 namespace script {
 class Writer;
 }  // namespace script
+
+// How the encoder scales the planes before the convs (SymbolicEncoderOptions::view).
+enum class PlaneView { kMaze, kRaw };
 
 struct SymbolicEncoderOptions {
   // Input planes, CHW. Taken from the policy's observation spec, so not a config key.
@@ -19,11 +24,11 @@ struct SymbolicEncoderOptions {
   TORCH_ARG(std::vector<int64_t>, channels) = std::vector<int64_t>{32, 64};
   TORCH_ARG(int64_t, out_dim) = 256;
   // How the planes are scaled before the convs:
-  //   "maze" (default): the maze suite's 4-plane view (envs/maze/renderer.h), each plane mapped to
+  //   maze (default): the maze suite's 4-plane view (envs/maze/renderer.h), each plane mapped to
   //     O(1): solid 0/1 as is, region id / 16, goal 0/1 as is, relative level (v - 128) / 4. Needs
   //     exactly 4 planes.
-  //   "raw": planes as stored, cast to float (for views that already hold O(1) values).
-  TORCH_ARG(std::string, view) = "maze";
+  //   raw: planes as stored, cast to float (for views that already hold O(1) values).
+  TORCH_ARG(PlaneView, view) = PlaneView::kMaze;
 
  public:
   template <class V>
@@ -35,11 +40,11 @@ struct SymbolicEncoderOptions {
 };
 
 // Per-plane (offset, scale) of a view: the encoder computes (x - offset) * scale. Throws
-// cec::InputError naming `symbolic.view` for an unknown view or a plane count it does not fit.
+// cec::InputError naming `symbolic.view` for a plane count the view does not fit.
 struct PlaneNorm {
   std::vector<double> offset, scale;
 };
-PlaneNorm symbolic_plane_norm(const std::string& view, int64_t planes);
+PlaneNorm symbolic_plane_norm(PlaneView view, int64_t planes);
 
 class SymbolicEncoderImpl : public torch::nn::Module {
  public:
@@ -66,3 +71,12 @@ TORCH_MODULE(SymbolicEncoder);
 void symbolic_encoder_script(script::Writer& W, const SymbolicEncoderOptions& options, const std::string& path);
 
 }  // namespace cec::models
+
+namespace cec::core {
+template <>
+struct EnumNames<models::PlaneView> {
+  static std::vector<std::pair<models::PlaneView, const char*>> values() {
+    return {{models::PlaneView::kMaze, "maze"}, {models::PlaneView::kRaw, "raw"}};
+  }
+};
+}  // namespace cec::core

@@ -47,7 +47,7 @@ void write_arch(torch::serialize::OutputArchive& ar, const PolicyArch& a) {
   ar.write("arch.impala.out_dim", c10::IValue(a.impala.out_dim()));
   ar.write("arch.symbolic.channels", int_list(a.symbolic.channels()));
   ar.write("arch.symbolic.out_dim", c10::IValue(a.symbolic.out_dim()));
-  ar.write("arch.symbolic.view", c10::IValue(a.symbolic.view()));
+  ar.write("arch.symbolic.view", c10::IValue(std::string(core::enum_name(a.symbolic.view()))));
   ar.write("meta.task", c10::IValue(a.task));
   ar.write("meta.difficulty", c10::IValue(a.difficulty));
   ar.write("meta.frames", c10::IValue(a.frames));
@@ -83,7 +83,10 @@ PolicyArch read_arch(torch::serialize::InputArchive& ar, const std::string& wher
   a.impala.out_dim(get("arch.impala.out_dim").toInt());
   a.symbolic.channels(to_list(get_tensor("arch.symbolic.channels")));
   a.symbolic.out_dim(get("arch.symbolic.out_dim").toInt());
-  a.symbolic.view(get("arch.symbolic.view").toStringRef());
+  const std::string view = get("arch.symbolic.view").toStringRef();
+  const auto plane_view = core::enum_from_name<models::PlaneView>(view);
+  if (!plane_view) fail_input(where, "arch.symbolic.view", "one of: " + core::enum_choices<models::PlaneView>(), "'" + view + "'");
+  a.symbolic.view(*plane_view);
   a.task = get("meta.task").toStringRef();
   a.difficulty = get("meta.difficulty").toDouble();
   a.frames = get("meta.frames").toInt();

@@ -20,7 +20,7 @@ inline baselines::rc::RcModelOptions tiny_rc_model(baselines::rc::RcModelOptions
                                                    int64_t n_positions) {
   m.observations = {core::ObsSpec{kToyKey, {3, 3, 3}, core::DType::kUInt8}};
   m.encoder = models::EncoderKind::kSymbolic;
-  m.symbolic.view("raw").channels({4});
+  m.symbolic.view(cec::models::PlaneView::kRaw).channels({4});
   m.n_actions = 3;
   m.width = 16;
   m.layers = 2;

@@ -39,7 +39,7 @@ rc::RcModelOptions tiny_rc(const std::string& tokens) {
   rc::RcModelOptions o = tokens == "at" ? rc::RcModelOptions::at() : rc::RcModelOptions::dt();
   o.observations = {cec::core::ObsSpec{"sym", {3, 3, 3}, cec::core::DType::kUInt8}};
   o.encoder = cec::models::EncoderKind::kSymbolic;
-  o.symbolic.view("raw").channels({4});
+  o.symbolic.view(cec::models::PlaneView::kRaw).channels({4});
   o.n_actions = 4;
   o.width = 16;
   o.layers = 2;
@@ -435,7 +435,7 @@ TEST_CASE("cec-run-policy runs exported baselines on their envs (DT on a maze, B
   rc::DtOptions dt;
   dt.model = tiny_rc("dt");
   dt.model.observations = {cec::core::ObsSpec{"symbolic", {4, 9, 9}, cec::core::DType::kUInt8}};
-  dt.model.symbolic.view("maze");
+  dt.model.symbolic.view(cec::models::PlaneView::kMaze);
   dt.model.n_actions = 7;
   dt.target_return = 10.0;
   auto dt_alg = rc::make_dt(dt, 2);

@@ -121,7 +121,7 @@ TEST_CASE("reset_each_episode for a PPO policy: left out or true resets its GRU 
   arch.obs_shape = {4, 5, 5};
   arch.num_actions = 6;
   arch.hidden = 16;
-  arch.symbolic.channels({8, 8}).out_dim(16).view("raw");
+  arch.symbolic.channels({8, 8}).out_dim(16).view(cec::models::PlaneView::kRaw);
   rl::PpoPolicy net(arch, rl::build_actor_critic(arch));
   {
     // Weights drawn plainly (the initialisation's small actor gain gives one action everywhere),

@@ -5,7 +5,10 @@
 // After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
 #include <catch2/catch.hpp>
 
+#include <yaml-cpp/yaml.h>
+
 #include "cec/core/error.h"
+#include "cec/core/yaml_bind.h"
 #include "models/script_writer.h"
 #include "models/symbolic_encoder.h"
 #include "script_parity.h"
@@ -13,12 +16,12 @@
 using namespace cec::models;
 
 TEST_CASE("symbolic encoder maps B x T x C x S x S to B x T x out_dim") {
-  SymbolicEncoder enc(SymbolicEncoderOptions().in_shape({6, 9, 9}).view("raw"));
+  SymbolicEncoder enc(SymbolicEncoderOptions().in_shape({6, 9, 9}).view(cec::models::PlaneView::kRaw));
   const auto x = torch::randint(0, 2, {2, 4, 6, 9, 9}, torch::kUInt8);
   const auto y = enc->forward(x);
   REQUIRE(y.sizes() == torch::IntArrayRef({2, 4, 256}));
   REQUIRE(torch::allclose(enc->forward(x.to(torch::kFloat)), y));
-  SymbolicEncoder small(SymbolicEncoderOptions().in_shape({3, 5, 5}).channels({4}).out_dim(16).view("raw"));
+  SymbolicEncoder small(SymbolicEncoderOptions().in_shape({3, 5, 5}).channels({4}).out_dim(16).view(cec::models::PlaneView::kRaw));
   REQUIRE(small->forward(torch::zeros({7, 3, 5, 5})).sizes() == torch::IntArrayRef({7, 16}));
   REQUIRE_THROWS_AS(small->forward(torch::zeros({7, 3, 5, 6})), cec::InputError);
 }
@@ -43,11 +46,17 @@ TEST_CASE("the maze view's planes reach the convs at O(1): solid, region / 16, g
   CHECK(h[0][3][6][5].item<float>() == -0.5f);
   CHECK(h.abs().max().item<float>() <= 1.0f);
 
-  // A plane count the maze view does not have, or an unknown view, names the key.
+  // A plane count the maze view does not have names the key; an unknown view is refused where
+  // the config is read, listing the views.
   REQUIRE_THROWS_WITH(SymbolicEncoder(SymbolicEncoderOptions().in_shape({6, 9, 9})),
                       Catch::Contains("symbolic.view") && Catch::Contains("6 planes"));
-  REQUIRE_THROWS_WITH(SymbolicEncoder(SymbolicEncoderOptions().in_shape({4, 9, 9}).view("rgb")),
-                      Catch::Contains("symbolic.view") && Catch::Contains("maze, raw"));
+  SymbolicEncoderOptions read;
+  REQUIRE_THROWS_WITH(cec::config::from_yaml(YAML::Load("view: rgb\n"), read, "policy.symbolic", "cfg.yaml"),
+                      Catch::Contains("cfg.yaml") && Catch::Contains("'policy.symbolic.view'") &&
+                          Catch::Contains("one of: maze, raw") && Catch::Contains("rgb"));
+  cec::config::from_yaml(YAML::Load("view: raw\n"), read, "policy.symbolic", "cfg.yaml");
+  CHECK(read.view() == cec::models::PlaneView::kRaw);
+  CHECK(cec::config::to_yaml(read)["view"].as<std::string>() == "raw");
 }
 
 TEST_CASE("the encoder's output responds to the goal plane as much as to the walls") {
@@ -72,7 +81,7 @@ TEST_CASE("the encoder's output responds to the goal plane as much as to the wal
   CHECK(goal > 0.02);
   CHECK(goal > 0.3 * wall);
   // The same network fed raw planes (the old behaviour) barely sees the goal.
-  SymbolicEncoder raw(SymbolicEncoderOptions().in_shape({4, 9, 9}).channels({16, 32}).out_dim(64).view("raw"));
+  SymbolicEncoder raw(SymbolicEncoderOptions().in_shape({4, 9, 9}).channels({16, 32}).out_dim(64).view(cec::models::PlaneView::kRaw));
   torch::NoGradGuard no_grad;
   for (size_t i = 0; i < raw->parameters().size(); ++i) raw->parameters()[i].copy_(enc->parameters()[i]);
   const auto yr = raw->forward(base);
@@ -84,10 +93,11 @@ TEST_CASE("the encoder's output responds to the goal plane as much as to the wal
 TEST_CASE("symbolic encoder: the TorchScript twin equals forward", "[export]") {
   struct Case {
     std::vector<int64_t> shape;
-    std::string view;
+    cec::models::PlaneView view;
     bool uint8;
   };
-  const Case cases[] = {{{4, 9, 9}, "maze", true}, {{3, 7, 5}, "raw", false}, {{4, 5, 5}, "maze", false}};
+  using cec::models::PlaneView;
+  const Case cases[] = {{{4, 9, 9}, PlaneView::kMaze, true}, {{3, 7, 5}, PlaneView::kRaw, false}, {{4, 5, 5}, PlaneView::kMaze, false}};
   for (const auto& c : cases) {
     torch::manual_seed(2);
     SymbolicEncoder enc(SymbolicEncoderOptions().in_shape(c.shape).channels({6, 8}).out_dim(10).view(c.view));
@@ -99,7 +109,7 @@ TEST_CASE("symbolic encoder: the TorchScript twin equals forward", "[export]") {
       std::vector<int64_t> shape{n};
       shape.insert(shape.end(), c.shape.begin(), c.shape.end());
       const auto x = c.uint8 ? torch::randint(0, 256, shape, torch::kUInt8) : torch::rand(shape) * 3.0;
-      cec::models_test::check_parity("symbolic_encoder/" + c.view, enc->forward(x), m.forward({x}).toTensor());
+      cec::models_test::check_parity(std::string("symbolic_encoder/") + cec::core::enum_name(c.view), enc->forward(x), m.forward({x}).toTensor());
     }
   }
 }
