@@ -7,10 +7,11 @@
 #include <filesystem>
 
 #include "cec/cli/command.h"
-#include "cec/core/yaml_bind.h"
+#include "cec/core/csv.h"
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/core/json.h"
+#include "cec/core/yaml_bind.h"
 #include "cec/dist/group.h"
 #include "cec/eval/eval_run.h"
 #include "cec/experiment/evaluation_reuse.h"
@@ -101,10 +102,10 @@ int run_eval(const std::vector<std::string>& argv) {
     c.video = with_suffix(config.video, "_step" + std::to_string(step));
     rows.push_back(evaluate(c, path, out_dir + "/step_" + std::to_string(step)));
     rows.back().method = label + " @ step " + std::to_string(step);
-    char line[512];
-    std::snprintf(line, sizeof line, "%lld,%s,%.6f,%.6f,%.6f,%.6f\n", static_cast<long long>(step), path.c_str(),
-                  rows.back().score.mean, rows.back().score.std, rows.back().plain.mean, rows.back().plain.std);
-    csv += line;
+    const auto& r = rows.back();
+    csv += std::to_string(step) + "," + path;
+    for (const double v : {r.score.mean, r.score.std, r.plain.mean, r.plain.std}) csv += "," + cec::core::csv_number(v);
+    csv += "\n";
   }
   if (!lead) return 0;
   cec::core::atomic_write_text(out_dir + "/checkpoints.csv", csv);

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <regex>
 
+#include "cec/core/csv.h"
 #include "cec/core/fs.h"
 #include "cec/eval/eval_run.h"
 #include "cec/train/checkpoint.h"
@@ -63,6 +64,19 @@ TEST_CASE("cec eval --all-checkpoints evaluates every checkpoint and reports the
   CHECK_THAT(r.output, Catch::Contains("max over 3 checkpoints: step " + std::to_string(10 * (best + 1))));
   const std::string csv = core::read_text(root + "/sweep/checkpoints.csv");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 4);
+  // Each row's plain success in the metrics CSVs' one number format (core::csv_number, %.9g):
+  // the step's summary value to 9 significant digits.
+  for (size_t i = 0; i < plain.size(); ++i) {
+    const std::string row_start = "\n" + std::to_string(10 * (i + 1)) + ",";
+    const size_t at = csv.find(row_start);
+    REQUIRE(at != std::string::npos);
+    const std::string row = csv.substr(at + 1, csv.find('\n', at + 1) - at - 1);
+    CHECK_THAT(row, Catch::EndsWith(core::csv_number(plain[i]) + "," +
+                                    core::csv_number(json_number(core::read_text(root + "/sweep/step_" +
+                                                                                 std::to_string(10 * (i + 1)) +
+                                                                                 "/summary.json"),
+                                                                 "plain_success_std"))));
+  }
 
   // The same sweep again resumes: every step is reused, the files are the same. A checkpoint whose
   // file changed is evaluated again (alone); so is every step with --fresh or another config.
