@@ -121,8 +121,8 @@ void run_ppo(const rl::PpoOptions& options, const std::string& dir) {
   spdlog::info("experiment: collecting PPO data into {}", dir);
   core::ensure_dir(dir);
   core::atomic_write_text(dir + "/config.yaml", config::dump(config::to_yaml(options)));
-  rl::PpoLearner learner(options, dir, "quickstart");
-  const auto plan = rl::plan_levels(options, "quickstart");
+  rl::PpoLearner learner(options, dir, "experiment");
+  const auto plan = rl::plan_levels(options, "experiment");
   int64_t total = 0;
   for (auto f : plan.frames) total += f;
   core::Progress progress("ppo " + std::filesystem::path(dir).filename().string(), total, "frames");
@@ -186,7 +186,7 @@ train::TrainConfig cec_config(const MazeExperimentConfig& qs, const std::string&
   }
   tc.train = qs.train;
   tc.train.cross_episodic = cross_episodic;
-  train::validate(tc, "quickstart " + name);
+  train::validate(tc, "experiment " + name);
   return tc;
 }
 
@@ -198,7 +198,7 @@ std::string run_cec(const train::TrainConfig& tc) {
     return dir;
   }
   spdlog::info("experiment: training {}", dir);
-  train::run_training(tc, /*resume=*/true, config::run_config_yaml(tc), "quickstart " + tc.name);
+  train::run_training(tc, /*resume=*/true, config::run_config_yaml(tc), "experiment " + tc.name);
   return dir;
 }
 
@@ -216,7 +216,7 @@ curricula::CurriculumSpec expert_curriculum(const MazeExperimentConfig& qs) {
     l.count = qs.bc_episodes;
     curricula::CurriculumSpec probe = bc;
     probe.levels = {l};
-    const auto resolved = curricula::resolve_curriculum(probe, "quickstart");
+    const auto resolved = curricula::resolve_curriculum(probe, "experiment");
     double wins = 0;
     for (const auto& e : resolved.levels[0].episodes) wins += e.success;
     const double rate = wins / std::max<size_t>(1, resolved.levels[0].episodes.size());
@@ -240,11 +240,11 @@ baselines::BaselineConfig baseline_config(const MazeExperimentConfig& qs, const 
   const std::string& file = dt ? qs.dt_config : qs.at_config;
   const std::string field = dt ? "dt_config" : "at_config";
   if (file.empty())
-    fail_input("quickstart", field, "a `cec train` baseline config (method " + key.substr(0, 2) + ") for method " + key,
+    fail_input("experiment", field, "a `cec train` baseline config (method " + key.substr(0, 2) + ") for method " + key,
                "nothing");
   baselines::BaselineConfig bc = config::load_baseline_config(file, {});
   if (bc.method != key.substr(0, 2))
-    fail_input(file, "method", key.substr(0, 2) + " (it is the quickstart's " + field + ")", "'" + bc.method + "'");
+    fail_input(file, "method", key.substr(0, 2) + " (it is the experiment's " + field + ")", "'" + bc.method + "'");
   bc.name = key;
   bc.runs_dir = qs.out;
   bc.train.seed = replicate_seed(bc.train.seed, seed);
@@ -279,7 +279,7 @@ baselines::BaselineConfig baseline_config(const MazeExperimentConfig& qs, const 
     bc.train.checkpoint_every = std::min(bc.train.checkpoint_every, qs.baseline_steps);
     bc.train.log_every = std::min(bc.train.log_every, qs.baseline_steps);
   }
-  baselines::validate(bc, "quickstart " + key + " (from " + file + ")");
+  baselines::validate(bc, "experiment " + key + " (from " + file + ")");
   return bc;
 }
 
@@ -291,7 +291,7 @@ std::string run_baseline(const baselines::BaselineConfig& bc) {
     return dir;
   }
   spdlog::info("experiment: training {}", dir);
-  baselines::run_baseline_training(bc, /*resume=*/true, config::run_config_yaml(bc), "quickstart " + bc.name);
+  baselines::run_baseline_training(bc, /*resume=*/true, config::run_config_yaml(bc), "experiment " + bc.name);
   return dir;
 }
 
