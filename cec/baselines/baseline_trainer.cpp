@@ -1,12 +1,16 @@
 // The baselines' training loop.
 #include "cec/baselines/baseline_trainer.h"
 
+#include <torch/script.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/core/zip_check.h"
+#include "cec/dist/group.h"
 #include "cec/train/checkpoint.h"
 
 namespace cec::baselines {
@@ -61,6 +65,44 @@ BaselineCheckpoint load_baseline_checkpoint(const std::string& path, Algorithm& 
     fail_input(path, "algorithm", "the networks of the configured " + meta.method, std::string(e.what()));
   }
   return meta;
+}
+
+bool is_baseline_checkpoint(const std::string& path) {
+  try {
+    torch::serialize::InputArchive ar = core::load_verified_archive(path, "a checkpoint");
+    c10::IValue v;
+    return ar.try_read("format", v) && v.isString() && v.toStringRef() == kFormat;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+BaselineDigest digest_baseline_checkpoint(const std::string& path) {
+  if (!core::file_exists(path)) fail_input(path, "", "a baseline checkpoint file", "no such file");
+  torch::serialize::InputArchive ar = core::load_verified_archive(path, "a checkpoint written by `cec train`");
+  c10::IValue v;
+  if (!ar.try_read("format", v) || !v.isString() || v.toStringRef() != kFormat)
+    fail_input(path, "format", kFormat, v.isString() ? v.toStringRef() : std::string("no format tag"));
+  BaselineDigest out;
+  if (!ar.try_read("method", v) || !v.isString()) fail_input(path, "method", "the method's name", "none");
+  out.method = v.toStringRef();
+  if (!ar.try_read("step", v) || !v.isInt()) fail_input(path, "step", "the checkpoint's step", "none");
+  out.digest.step = v.toInt();
+  // The archive is a TorchScript module: every tensor the method wrote is a parameter or buffer of
+  // it or of a submodule (a sub-archive), named by its path of keys.
+  const torch::jit::Module module = torch::jit::load(path);
+  std::vector<std::pair<std::string, torch::Tensor>> named;
+  for (const auto& p : module.named_parameters(true)) named.emplace_back(p.name, p.value);
+  for (const auto& b : module.named_buffers(true)) named.emplace_back(b.name, b.value);
+  std::sort(named.begin(), named.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<torch::Tensor> tensors;
+  for (const auto& [name, t] : named) {
+    tensors.push_back(t);
+    out.digest.values += t.numel();
+  }
+  out.digest.tensors = static_cast<int64_t>(tensors.size());
+  out.digest.checksum = dist::checksum(tensors);
+  return out;
 }
 
 BaselineTrainer::BaselineTrainer(Algorithm& algorithm, BaselineTrainOptions options, std::string run_dir)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cec/baselines/algorithm.h"
+#include "cec/train/checkpoint.h"
 #include "cec/train/training_loop.h"
 
 namespace cec::baselines {
@@ -45,6 +46,16 @@ void save_baseline_checkpoint(const std::string& path, const Algorithm& algorith
 // Restores `algorithm` in place; fails naming the file when it is not a baseline checkpoint of
 // algorithm.method() or its contents do not match the configured networks.
 BaselineCheckpoint load_baseline_checkpoint(const std::string& path, Algorithm& algorithm);
+// Whether `path` is a checkpoint archive with the baselines' format tag (false for any other file).
+bool is_baseline_checkpoint(const std::string& path);
+// A baseline checkpoint's identity without its config (`cec checkpoint info`): its step, method,
+// and every tensor the method saved (parameters and buffers of all its networks, in name order),
+// with their FNV-1a 64 checksum; equal for bitwise-equal contents. Errors name the file.
+struct BaselineDigest {
+  std::string method;
+  train::CheckpointDigest digest;
+};
+BaselineDigest digest_baseline_checkpoint(const std::string& path);
 
 class BaselineTrainer : public train::TrainingLoop {
  public:

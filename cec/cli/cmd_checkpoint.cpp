@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "cec/baselines/baseline_trainer.h"
 #include "cec/cli/command.h"
 #include "cec/core/error.h"
 #include "cec/core/json.h"
@@ -23,17 +24,24 @@ int run_info(const std::vector<std::string>& argv) {
       if (!latest) cec::fail_input(given, "checkpoints/", "at least one checkpoint", "none");
       path = *latest;
     }
-    const auto d = cec::train::digest_checkpoint(path);
+    // A CEC checkpoint, or a registered method's (its line names the method).
+    cec::core::JsonLine line;
+    line.add("path", path);
+    cec::train::CheckpointDigest d;
+    if (cec::baselines::is_baseline_checkpoint(path)) {
+      const auto b = cec::baselines::digest_baseline_checkpoint(path);
+      line.add("method", b.method);
+      d = b.digest;
+    } else {
+      d = cec::train::digest_checkpoint(path);
+    }
     char hex[32];
     std::snprintf(hex, sizeof hex, "%016" PRIx64, d.checksum);
-    std::printf("%s\n", cec::core::JsonLine()
-                            .add("path", path)
-                            .add("step", d.step)
-                            .add("parameter_tensors", d.tensors)
-                            .add("parameter_values", d.values)
-                            .add("checksum", std::string(hex))
-                            .str()
-                            .c_str());
+    line.add("step", d.step)
+        .add("parameter_tensors", d.tensors)
+        .add("parameter_values", d.values)
+        .add("checksum", std::string(hex));
+    std::printf("%s\n", line.str().c_str());
   }
   return 0;
 }
@@ -44,5 +52,7 @@ CEC_COMMAND("checkpoint info", "step and parameter checksum of training checkpoi
             "cec checkpoint info PATH...\n"
             "  PATH   a checkpoint file (runs/<name>/checkpoints/step_<N>.pt) or a run folder (its newest)\n"
             "Prints path, step, parameter tensor and value counts and the FNV-1a 64 checksum of the\n"
-            "parameters' bytes: equal checksums mean bitwise-equal weights (cec train checkpoints).",
+            "parameters' bytes: equal checksums mean bitwise-equal weights (cec train checkpoints).\n"
+            "A baseline's checkpoint (DT, AT, BC-RNN, BCQ, CQL, any registered method) also names its\n"
+            "method; its tensors are every parameter and buffer the method saved, in name order.",
             run_info);

@@ -6,12 +6,14 @@
 // After LibTorch: its glog headers define a CHECK macro that Catch's must replace.
 #include <catch2/catch.hpp>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include "cec/baselines/baseline_export.h"
 #include "cec/baselines/method_registry.h"
 #include "cec/core/fs.h"
+#include "cec/dist/group.h"
 #include "cec/export/policy_export.h"
 #include "cli_run.h"
 #include "maze_store_fixture.h"
@@ -108,6 +110,21 @@ TEST_CASE("a method registered outside the library trains, resumes, evaluates an
   const auto actions = runner.step({{"symbolic", obs}}, torch::zeros({5}), start, start);
   const auto by_hand = (obs.to(torch::kFloat32).reshape({5, -1}).matmul(weight.t()) + bias).argmax(-1);
   CHECK(actions.equal(by_hand));
+
+  // `cec checkpoint info` reads the method's checkpoint without its config: the method, the step,
+  // its tensors (bias and weight, in name order) and their checksum, computed here from the
+  // tensors read above; the resumed run's last checkpoint is the uninterrupted one's.
+  const auto info = cec_toy("checkpoint info " + root + "/full " + root + "/half/checkpoints/step_00000004.pt");
+  INFO(info.output);
+  REQUIRE(info.code == 0);
+  char hex[32];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(dist::checksum({bias, weight})));
+  CHECK_THAT(info.output, Catch::Contains("\"method\": \"toy_linear\", \"step\": 8, \"parameter_tensors\": 2, "
+                                          "\"parameter_values\": 2275, \"checksum\": \"" + std::string(hex) + "\""));
+  CHECK_THAT(info.output, Catch::Contains("\"step\": 4, "));
+  const auto resumed_info = cec_toy("checkpoint info " + root + "/half");
+  REQUIRE(resumed_info.code == 0);
+  CHECK_THAT(resumed_info.output, Catch::Contains("\"checksum\": \"" + std::string(hex) + "\""));
   fs::remove_all(root);
 }
 

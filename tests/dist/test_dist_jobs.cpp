@@ -66,7 +66,7 @@ std::string train_args(const std::string& name, int steps) {
 
 }  // namespace
 
-TEST_CASE("cec launch: 2 ranks x batch 2 train like 1 rank x batch 4, resume bitwise, refuse batch 3") {
+TEST_CASE("cec launch: 2 ranks x batch 2 train like 1 rank x batch 4, resume bitwise, refuse batch 3", "[cli]") {
   fresh_root("train");
   const auto one = test::cec_cli(train_args("one", 6));
   INFO(one.output);
@@ -161,7 +161,7 @@ TEST_CASE("a hung rank (SIGSTOP) makes the other stop with an error after CEC_DI
   CHECK_THAT(s.output, Catch::Contains("rank 0 of 2") && Catch::Contains("CEC_DIST_TIMEOUT_S = 3 s"));
 }
 
-TEST_CASE("cec launch sets the job's variables and returns the first failure, stopping the others") {
+TEST_CASE("cec launch sets the job's variables and returns the first failure, stopping the others", "[cli]") {
   const auto vars = test::cec_cli("launch --nproc 2 -- sh -c 'echo \"rank=$RANK world=$WORLD_SIZE local=$LOCAL_RANK "
                                   "addr=$MASTER_ADDR port=${MASTER_PORT:+set}\"'");
   INFO(vars.output);
@@ -183,7 +183,7 @@ TEST_CASE("cec launch sets the job's variables and returns the first failure, st
   CHECK_THAT(missing.output, Catch::Contains("--nproc"));
 }
 
-TEST_CASE("cec eval sharded over 2 ranks writes the episodes and prints the table of 1 rank") {
+TEST_CASE("cec eval sharded over 2 ranks writes the episodes and prints the table of 1 rank", "[cli]") {
   fresh_root("eval");
   const std::string dir = root() + "/evalrun";
   test::write_hand_checkpoint(dir, 1, 5);

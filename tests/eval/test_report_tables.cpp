@@ -485,7 +485,7 @@ TEST_CASE("cec report averages a row's training seeds with a t-interval, one see
   REQUIRE_THROWS_WITH(eval::build_table(read_all({root}), ""), Catch::Contains("a second summary"));
 }
 
-TEST_CASE("cec report pairs each Ours row with its ablations by training seed (hand-computed intervals)") {
+TEST_CASE("cec report pairs each Ours row with its ablations by training seed (hand-computed intervals)", "[cli]") {
   const std::string root = temp_root("paired");
   auto seeded = [&](const std::string& dir, const std::string& method, double mean, int seed) {
     const std::string file = write_summary(dir, {method, "Lift", mean, 0.1});

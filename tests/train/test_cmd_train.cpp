@@ -21,7 +21,7 @@ size_t lines(const std::string& path) {
 }
 }  // namespace
 
-TEST_CASE("cec train runs the synthetic config into its run folder and resumes it") {
+TEST_CASE("cec train runs the synthetic config into its run folder and resumes it", "[cli]") {
   const std::string runs = train_test::fresh_dir("cli_runs");
   const std::string base = "train scripts/configs/train_synthetic.yaml runs_dir=" + runs +
                            " name=smoke train.log_every=2 train.checkpoint_every=4";
@@ -50,7 +50,7 @@ TEST_CASE("cec train runs the synthetic config into its run folder and resumes i
   REQUIRE(cec::train::list_checkpoints(dir + "/checkpoints").back().first == 10);
 }
 
-TEST_CASE("cec train config errors name the key") {
+TEST_CASE("cec train config errors name the key", "[cli]") {
   const Run unknown = cec_cli("train scripts/configs/train_synthetic.yaml train.warmup=3");
   REQUIRE(unknown.code == 2);
   REQUIRE_THAT(unknown.output, Catch::Contains("train.warmup") && Catch::Contains("warmup_steps"));

@@ -53,7 +53,7 @@ void check_same(const std::vector<std::pair<int64_t, float>>& events,
 
 }  // namespace
 
-TEST_CASE("cec train writes TensorBoard scalars equal to metrics.csv, across a resume", "[tensorboard]") {
+TEST_CASE("cec train writes TensorBoard scalars equal to metrics.csv, across a resume", "[tensorboard][cli]") {
   const std::string runs = train_test::fresh_dir("tensorboard_runs");
   const std::string base = "train scripts/configs/train_synthetic.yaml runs_dir=" + runs +
                            " name=x train.log_every=5 train.checkpoint_every=10";
@@ -94,7 +94,7 @@ TEST_CASE("cec train writes TensorBoard scalars equal to metrics.csv, across a r
   CHECK(cec::test::tfevents_scalars(files, "train/loss").size() == 4 + 3);
 }
 
-TEST_CASE("cec train with tensorboard=false writes no events file", "[tensorboard]") {
+TEST_CASE("cec train with tensorboard=false writes no events file", "[tensorboard][cli]") {
   const std::string runs = train_test::fresh_dir("tensorboard_off");
   const Run off = cec_cli("train scripts/configs/train_synthetic.yaml train.steps=20 runs_dir=" + runs +
                           " name=x tensorboard=false");
