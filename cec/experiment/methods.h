@@ -19,17 +19,6 @@
 
 namespace cec::experiment {
 
-// How a trained run is evaluated (cec eval's and the runner's settings).
-struct PolicySettings {
-  // Unset: the method's own memory rule. A value is honoured by CEC and refused for a method with
-  // its own rule (the baselines), naming the key.
-  std::optional<bool> reset_each_episode;
-  std::string name;  // the policy's label in tables
-  bool greedy = true;
-  uint64_t seed = 0;
-  bool gmm_mode = false;
-};
-
 struct TrainedMethod {
   std::string name;
   // Whether PolicySettings::reset_each_episode may be set (CEC); a method with its own memory rule

@@ -79,35 +79,63 @@ models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::str
   return *run.cec;
 }
 
+const std::vector<PolicySource>& policy_sources() {
+  static const std::vector<PolicySource> sources = [] {
+    PolicySource trained;
+    trained.kind = eval::PolicyKind::kTrained;
+    trained.resolve = [](const std::string& path) {
+      return run_and_checkpoint(path, "a run folder or checkpoint file").second;
+    };
+    trained.load = [](const std::string& path, const PolicySettings& s, std::string* resolved_path) {
+      const RunFiles files = find_run(path);
+      const TrainedMethod method = find_trained_method(files.method, files.config);
+      // A baseline's memory follows its method's evaluation rule (docs/baselines.md); a value
+      // given here would be dropped without a word.
+      if (!method.takes_memory_rule && s.reset_each_episode)
+        fail_input(files.checkpoint, "reset_each_episode",
+                   "left out for a baseline run (DT, AT, BC-RNN, BCQ and CQL keep their methods' own memory rules)",
+                   *s.reset_each_episode ? "true" : "false");
+      TrainedRun run = load_run(files);
+      if (resolved_path) *resolved_path = files.checkpoint;
+      PolicySettings named = s;
+      if (named.name.empty()) named.name = files.checkpoint;
+      return method.eval_policy(run, named);
+    };
+    PolicySource ppo;
+    ppo.kind = eval::PolicyKind::kPpo;
+    ppo.resolve = [](const std::string& path) {
+      const std::string file = fs::is_directory(path) ? (fs::path(path) / "policy_final.pt").string() : path;
+      if (!fs::exists(file)) fail_input(path, "policy", "a PPO policy file or run folder with policy_final.pt", "none");
+      return file;
+    };
+    ppo.load = [resolve = ppo.resolve](const std::string& path, const PolicySettings& s,
+                                       std::string* resolved_path) -> std::unique_ptr<eval::EvalPolicy> {
+      const std::string file = resolve(path);
+      if (resolved_path) *resolved_path = file;
+      return std::make_unique<eval::PpoEvalPolicy>(rl::PpoPolicy::load(file), s.name.empty() ? file : s.name, s.greedy,
+                                                    s.seed, s.reset_each_episode.value_or(true));
+    };
+    return std::vector<PolicySource>{trained, ppo};
+  }();
+  return sources;
+}
+
+const PolicySource& policy_source(eval::PolicyKind kind) {
+  for (const auto& source : policy_sources())
+    if (source.kind == kind) return source;
+  throw Error(std::string("no policy source of kind ") + core::enum_name(kind));
+}
+
 std::string resolve_policy_file(eval::PolicyKind kind, const std::string& path) {
-  if (kind == eval::PolicyKind::kTrained) return run_and_checkpoint(path, "a run folder or checkpoint file").second;
-  const std::string file = fs::is_directory(path) ? (fs::path(path) / "policy_final.pt").string() : path;
-  if (!fs::exists(file)) fail_input(path, "policy", "a PPO policy file or run folder with policy_final.pt", "none");
-  return file;
+  return policy_source(kind).resolve(path);
 }
 
 std::unique_ptr<eval::EvalPolicy> load_eval_policy(eval::PolicyKind kind, const std::string& path,
                                                    std::optional<bool> reset_each_episode, const std::string& label,
                                                    std::string* resolved_path, bool greedy, uint64_t seed,
                                                    bool gmm_mode) {
-  if (kind == eval::PolicyKind::kTrained) {
-    const RunFiles files = find_run(path);
-    const TrainedMethod method = find_trained_method(files.method, files.config);
-    // A baseline's memory follows its method's evaluation rule (docs/baselines.md); a value given
-    // here would be dropped without a word.
-    if (!method.takes_memory_rule && reset_each_episode)
-      fail_input(files.checkpoint, "reset_each_episode",
-                 "left out for a baseline run (DT, AT, BC-RNN, BCQ and CQL keep their methods' own memory rules)",
-                 *reset_each_episode ? "true" : "false");
-    TrainedRun run = load_run(files);
-    if (resolved_path) *resolved_path = files.checkpoint;
-    const PolicySettings settings{reset_each_episode, label.empty() ? files.checkpoint : label, greedy, seed, gmm_mode};
-    return method.eval_policy(run, settings);
-  }
-  const std::string file = resolve_policy_file(kind, path);
-  if (resolved_path) *resolved_path = file;
-  return std::make_unique<eval::PpoEvalPolicy>(rl::PpoPolicy::load(file), label.empty() ? file : label, greedy, seed,
-                                                reset_each_episode.value_or(true));
+  return policy_source(kind).load(path, PolicySettings{reset_each_episode, label, greedy, seed, gmm_mode},
+                                  resolved_path);
 }
 
 }  // namespace cec::experiment

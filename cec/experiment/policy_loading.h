@@ -2,9 +2,11 @@
 // run of `cec train` (its folder or one of its checkpoints, with the run's config.yaml: CEC or any
 // registered method) or a PPO policy file.
 #pragma once
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cec/baselines/algorithm.h"
 #include "cec/eval/eval_modes.h"
@@ -44,6 +46,33 @@ models::CecPolicy load_cec_policy(const std::string& run_or_checkpoint, std::str
 std::unique_ptr<baselines::Algorithm> load_baseline_algorithm(const std::string& run_or_checkpoint,
                                                               std::string* checkpoint_used = nullptr);
 
+
+// How a policy is evaluated (cec eval's and the runner's settings).
+struct PolicySettings {
+  // Unset: the policy's own memory rule (CEC keeps its memory, PPO resets its GRU state, a baseline
+  // its method's rule). A value is honoured by CEC and PPO and refused for a method with its own
+  // rule (the baselines), naming the key.
+  std::optional<bool> reset_each_episode;
+  std::string name;  // the policy's label in tables
+  bool greedy = true;
+  uint64_t seed = 0;
+  bool gmm_mode = false;
+};
+
+// Where an evaluation's policy comes from, one entry per eval::PolicyKind: `trained`, a training
+// run of any trained method (methods.h, through load_run), and `ppo`, the RL oracle's policy file
+// (or a PPO run folder -> its policy_final.pt).
+struct PolicySource {
+  eval::PolicyKind kind;
+  // The file `path` names; reads no weights, the same input errors as loading.
+  std::function<std::string(const std::string& path)> resolve;
+  // The policy from `path`; *resolved_path (when given) receives the file read.
+  std::function<std::unique_ptr<eval::EvalPolicy>(const std::string& path, const PolicySettings& settings,
+                                                  std::string* resolved_path)>
+      load;
+};
+const std::vector<PolicySource>& policy_sources();
+const PolicySource& policy_source(eval::PolicyKind kind);
 
 // The file load_eval_policy(kind, path) reads: a CEC or baseline run folder's newest checkpoint,
 // a checkpoint file itself, a PPO run folder's policy_final.pt or a policy file. Reads no weights;
