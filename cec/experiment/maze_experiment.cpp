@@ -111,6 +111,23 @@ MazeExperimentConfig::MazeExperimentConfig() {
 
 int64_t replicate_seed(int64_t configured, int64_t seed) { return configured + 1000 * seed; }
 
+const std::vector<JobInfo>& job_infos() {
+  using baselines::rc::kAtMethod;
+  using baselines::rc::kDtMethod;
+  static const std::vector<JobInfo> jobs{
+      {"cec_td", models::kCecMethod, JobData::kTaskDifficulty, true},
+      {"cec_lp", models::kCecMethod, JobData::kLearningProgress, true},
+      {"cec_td_no_cross_episodic", models::kCecMethod, JobData::kTaskDifficulty, false},
+      {"cec_lp_no_cross_episodic", models::kCecMethod, JobData::kLearningProgress, false},
+      {"bc_expert", models::kCecMethod, JobData::kExpert, false},
+      {"dt_md", kDtMethod, JobData::kTaskDifficulty, true},
+      {"dt_sd", kDtMethod, JobData::kSingleDifficulty, true},
+      {"at_md", kAtMethod, JobData::kTaskDifficulty, true},
+      {"at_sd", kAtMethod, JobData::kSingleDifficulty, true},
+  };
+  return jobs;
+}
+
 namespace {
 
 void run_ppo(const rl::PpoOptions& options, const std::string& dir) {
@@ -231,20 +248,21 @@ curricula::CurriculumSpec expert_curriculum(const MazeExperimentConfig& qs) {
   return bc;
 }
 
-// DT or AT (key dt_md, dt_sd, at_md, at_sd) from the experiment's baseline config, on `curriculum`.
+// DT or AT (the job `key` of `method`: dt_md, dt_sd, at_md, at_sd) from the experiment's baseline
+// config, on `curriculum`.
 baselines::BaselineConfig baseline_config(const MazeExperimentConfig& qs, const std::string& key,
-                                          const curricula::CurriculumSpec& curriculum,
+                                          const std::string& method, const curricula::CurriculumSpec& curriculum,
                                           const std::vector<std::string>& obs_keys, int64_t n_actions,
                                           int64_t horizon, int64_t seed) {
-  const bool dt = key.rfind(baselines::rc::kDtMethod, 0) == 0;
+  const bool dt = method == baselines::rc::kDtMethod;
   const std::string& file = dt ? qs.dt_config : qs.at_config;
   const std::string field = dt ? "dt_config" : "at_config";
   if (file.empty())
-    fail_input("experiment", field, "a `cec train` baseline config (method " + key.substr(0, 2) + ") for method " + key,
+    fail_input("experiment", field, "a `cec train` baseline config (method " + method + ") for method " + key,
                "nothing");
   baselines::BaselineConfig bc = config::load_baseline_config(file, {});
-  if (bc.method != key.substr(0, 2))
-    fail_input(file, "method", key.substr(0, 2) + " (it is the experiment's " + field + ")", "'" + bc.method + "'");
+  if (bc.method != method)
+    fail_input(file, "method", method + " (it is the experiment's " + field + ")", "'" + bc.method + "'");
   bc.name = key;
   bc.runs_dir = qs.out;
   bc.train.seed = replicate_seed(bc.train.seed, seed);
@@ -450,17 +468,24 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
     const train::TrainConfig tc = cec_config(qs, name, d.curriculum, d.sampler, cross_episodic, context_len);
     jobs.push_back({name, tc.data, [tc] { return run_cec(tc); }});
   };
-  if (needs("cec_td")) cec_job("cec_td", td_planned, true, 0);
-  if (needs("cec_lp")) cec_job("cec_lp", lp_planned, true, 0);
-  if (needs("cec_td_no_cross_episodic")) cec_job("cec_td_no_cross_episodic", td_planned, false, 0);
-  if (needs("cec_lp_no_cross_episodic")) cec_job("cec_lp_no_cross_episodic", lp_planned, false, 0);
-  if (needs("bc_expert")) {
+  auto planned = [&](JobData data) -> const PlannedData& {
+    return data == JobData::kTaskDifficulty ? td_planned : lp_planned;
+  };
+  // The table's jobs: CEC's first (then the variants'), the baselines' after them.
+  for (const auto& job : job_infos()) {
+    if (job.method != models::kCecMethod || !needs(job.run)) continue;
+    if (job.data != JobData::kExpert) {
+      cec_job(job.run, planned(job.data), job.cross_episodic, 0);
+      continue;
+    }
     // The expert's store is chosen when the job runs (it reads the recorded stores); C distinct
     // random episodes of the one level, as before the layouts (BC's memory is wiped per episode).
     const curricula::SamplerOptions bc_sampler{1, qs.td_c_max, false, false, false};
-    const auto checked = cec_config(qs, "bc_expert", lp_planned.curriculum, bc_sampler, false, 0);  // checks the options now
-    jobs.push_back({"bc_expert", checked.data, [qs, bc_sampler] {
-                      return run_cec(cec_config(qs, "bc_expert", expert_curriculum(qs), bc_sampler, false, 0));
+    const std::string name = job.run;
+    const bool cross = job.cross_episodic;
+    const auto checked = cec_config(qs, name, lp_planned.curriculum, bc_sampler, cross, 0);  // checks the options now
+    jobs.push_back({name, checked.data, [qs, bc_sampler, name, cross] {
+                      return run_cec(cec_config(qs, name, expert_curriculum(qs), bc_sampler, cross, 0));
                     }});
   }
   std::vector<std::string> variant_runs;  // run name of each td_variant
@@ -481,12 +506,12 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
             true, v.context_len);
     variant_runs.push_back(name);
   }
-  for (const char* key : {"dt_md", "dt_sd", "at_md", "at_sd"}) {
-    if (!needs(key)) continue;
-    const std::string k = key;
-    const auto& curriculum = k.substr(3) == "md" ? td_planned.curriculum : sd_curriculum;
-    const baselines::BaselineConfig bc = baseline_config(qs, k, curriculum, obs_keys, n_actions, horizon, seed);
-    jobs.push_back({k, bc.data, [bc] { return run_baseline(bc); }});
+  for (const auto& job : job_infos()) {
+    if (job.method == models::kCecMethod || !needs(job.run)) continue;
+    const auto& curriculum = job.data == JobData::kSingleDifficulty ? sd_curriculum : planned(job.data).curriculum;
+    const baselines::BaselineConfig bc =
+        baseline_config(qs, job.run, job.method, curriculum, obs_keys, n_actions, horizon, seed);
+    jobs.push_back({job.run, bc.data, [bc] { return run_baseline(bc); }});
   }
   Replicate r;
   r.seed = seed;

@@ -236,6 +236,21 @@ struct MazeExperimentConfig {
 // `seed`: the configured value plus 1000 * seed. The one seed rule of the runner.
 int64_t replicate_seed(int64_t configured, int64_t seed);
 
+// The training jobs a replicate can hold, as data: a job is planned when a chosen row of the table
+// (method_infos(), or a config's `rows:`) evaluates its run. Its method is CEC's or a registered
+// return-conditioned baseline's (dt, at: the experiment's dt_config / at_config), its data the
+// experiment's task-difficulty, learning-progress or single-difficulty curriculum or the expert's
+// episodes (BC w/ expert data), and a CEC job trains with or without cross-episodic attention.
+enum class JobData { kTaskDifficulty, kLearningProgress, kSingleDifficulty, kExpert };
+struct JobInfo {
+  std::string run;     // its run folder (the rows' `run`)
+  std::string method;  // models::kCecMethod, rc::kDtMethod or rc::kAtMethod
+  JobData data;
+  bool cross_episodic = true;  // CEC's attention across episodes (a CEC job)
+};
+// In training order; the td_variants' CEC runs are planned after the CEC jobs.
+const std::vector<JobInfo>& job_infos();
+
 // One training run of the plan: its run-folder name, the data it trains on (the curriculum and
 // loader options as planned; BC w/ expert data picks its source store when it runs) and the call
 // that trains it (or reuses it).

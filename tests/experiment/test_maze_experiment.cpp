@@ -10,6 +10,7 @@
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
 #include "cec/core/yaml_bind.h"
+#include "cec/baselines/method_registry.h"
 #include "cec/experiment/maze_experiment.h"
 #include "cli_run.h"
 #include "test_paths.h"
@@ -210,6 +211,31 @@ TEST_CASE("each row of the runner's table plans exactly the training run it eval
   REQUIRE_THROWS_WITH(plan_maze_experiment(pc, "pc.yaml"),
                       Catch::Contains("with lp_source: explorer, a list of: lp, lp_no_cross, lp_no_cross_kept, lp_wiped") &&
                           Catch::Contains("'td_fixed'"));
+}
+
+TEST_CASE("the training jobs are a table: every job is a run the rows read, planned in the table's order") {
+  std::vector<std::string> table;
+  for (const auto& j : experiment::job_infos()) {
+    INFO(j.run);
+    table.push_back(j.run);
+    // Read by a row of the runner's table, a training run of the row's policy kind.
+    const auto row = std::find_if(experiment::method_infos().begin(), experiment::method_infos().end(),
+                                  [&](const experiment::MethodInfo& m) { return m.run == j.run; });
+    REQUIRE(row != experiment::method_infos().end());
+    CHECK(row->kind == eval::PolicyKind::kTrained);
+    // CEC's or a registered method's.
+    CHECK((j.method == models::kCecMethod || baselines::find_method(j.method) != nullptr));
+    // Only CEC jobs train without cross-episodic attention (the ablations and BC).
+    if (!j.cross_episodic) CHECK(j.method == models::kCecMethod);
+  }
+  // Every trained row's run is a job.
+  for (const auto& m : experiment::method_infos())
+    if (m.kind == eval::PolicyKind::kTrained)
+      CHECK(std::find(table.begin(), table.end(), m.run) != table.end());
+  // All rows chosen: every job once, in the table's order.
+  auto c = with_baselines();
+  c.methods = {"all", "td_fixed_wiped", "lp_wiped"};
+  CHECK(job_names(plan_maze_experiment(c, "test")) == table);
 }
 
 TEST_CASE("task-difficulty variants: the main model itself, or one more run on a subset of the levels") {
