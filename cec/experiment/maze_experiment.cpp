@@ -338,10 +338,23 @@ const MethodInfo* table_row_reading(const std::string& run) {
   return nullptr;
 }
 
-// A config's row as a row of the table (its run was checked by plan_maze_experiment).
+// The table's jobs, then the config's own.
+std::vector<JobInfo> all_jobs(const MazeExperimentConfig& qs) {
+  std::vector<JobInfo> jobs = job_infos();
+  jobs.insert(jobs.end(), qs.jobs.begin(), qs.jobs.end());
+  return jobs;
+}
+
+bool is_config_job(const MazeExperimentConfig& qs, const std::string& run) {
+  return std::any_of(qs.jobs.begin(), qs.jobs.end(), [&](const JobInfo& j) { return j.run == run; });
+}
+
+// A config's row as a row of the table (its run was checked by plan_maze_experiment): of the
+// table's row reading the run, or a training run of the config's own jobs.
 MethodInfo row_info(const ExtraRow& r) {
-  return {r.key, r.label, false, r.in_probes, "", r.run, table_row_reading(r.run)->kind, r.reset_each_episode,
-          r.sequencing};
+  const MethodInfo* reading = table_row_reading(r.run);
+  const eval::PolicyKind kind = reading ? reading->kind : eval::PolicyKind::kTrained;
+  return {r.key, r.label, false, r.in_probes, "", r.run, kind, r.reset_each_episode, r.sequencing};
 }
 
 // The row of `key` (the table's, then the config's rows); nullptr for a key the runner does not
@@ -472,7 +485,8 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
     return data == JobData::kTaskDifficulty ? td_planned : lp_planned;
   };
   // The table's jobs: CEC's first (then the variants'), the baselines' after them.
-  for (const auto& job : job_infos()) {
+  const std::vector<JobInfo> jobs_of_plan = all_jobs(qs);
+  for (const auto& job : jobs_of_plan) {
     if (job.method != models::kCecMethod || !needs(job.run)) continue;
     if (job.data != JobData::kExpert) {
       cec_job(job.run, planned(job.data), job.cross_episodic, 0);
@@ -506,7 +520,7 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
             true, v.context_len);
     variant_runs.push_back(name);
   }
-  for (const auto& job : job_infos()) {
+  for (const auto& job : jobs_of_plan) {
     if (job.method == models::kCecMethod || !needs(job.run)) continue;
     const auto& curriculum = job.data == JobData::kSingleDifficulty ? sd_curriculum : planned(job.data).curriculum;
     const baselines::BaselineConfig bc =
@@ -526,6 +540,29 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
 }  // namespace
 
 ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& where) {
+  // The config's jobs: a run folder of their own, CEC or a return-conditioned baseline, a curriculum
+  // the method can train on.
+  for (size_t i = 0; i < qs.jobs.size(); ++i) {
+    const JobInfo& j = qs.jobs[i];
+    const std::string at = "jobs[" + std::to_string(i) + "]";
+    bool taken = table_row_reading(j.run) != nullptr || j.run.rfind("cec_td_", 0) == 0;
+    for (size_t k = 0; k < i; ++k) taken = taken || qs.jobs[k].run == j.run;
+    const bool name_ok = !j.run.empty() && j.run.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") ==
+                                               std::string::npos;
+    if (!name_ok || taken)
+      fail_input(where, at + ".run",
+                 "a run folder name of lower-case letters, digits and '_' that no other job has (nor cec_td_*, the "
+                 "td_variants' runs)",
+                 "'" + j.run + "'");
+    const bool cec = j.method == models::kCecMethod;
+    if (!cec && j.method != baselines::rc::kDtMethod && j.method != baselines::rc::kAtMethod)
+      fail_input(where, at + ".method", "one of: cec, dt, at (the methods the runner trains)", "'" + j.method + "'");
+    if (!cec && j.data == JobData::kExpert)
+      fail_input(where, at + ".data", "task_difficulty, learning_progress or single_difficulty for method " + j.method,
+                 "expert (BC w/ expert data is a CEC job)");
+    if (!cec && !j.cross_episodic)
+      fail_input(where, at + ".cross_episodic", "true for method " + j.method + " (a CEC job's switch)", "false");
+  }
   // The config's rows: a key of their own, a label, a run a replicate can hold.
   for (size_t i = 0; i < qs.rows.size(); ++i) {
     const ExtraRow& r = qs.rows[i];
@@ -535,10 +572,11 @@ ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& 
     for (size_t j = 0; j < i; ++j) taken = taken || qs.rows[j].key == r.key;
     if (r.key.empty() || taken) fail_input(where, at + ".key", "a key no other row has (nor all)", "'" + r.key + "'");
     if (r.label.empty()) fail_input(where, at + ".label", "the row's label", "nothing");
-    if (!table_row_reading(r.run)) {
+    if (!table_row_reading(r.run) && !is_config_job(qs, r.run)) {
       std::string choices;
       for (const auto& m : method_infos())
         if (table_row_reading(m.run) == &m) choices += (choices.empty() ? "" : ", ") + m.run;
+      for (const auto& j : qs.jobs) choices += ", " + j.run;
       fail_input(where, at + ".run", "one of: " + choices, "'" + r.run + "'");
     }
   }

@@ -121,7 +121,7 @@ struct ExtraRow {
   std::string key;
   std::string label;  // its row label (cec report's)
   std::string run;    // cec_td, cec_lp, cec_td_no_cross_episodic, cec_lp_no_cross_episodic, bc_expert,
-                      // dt_md, dt_sd, at_md, at_sd, ppo_lp or ppo_td
+                      // dt_md, dt_sd, at_md, at_sd, ppo_lp, ppo_td or a config job's run
   std::optional<bool> reset_each_episode;  // unset: the policy's own rule
   eval::SequencingMode sequencing = eval::SequencingMode::kNone;
   bool in_probes = false;  // evaluated by the generalisation probes too
@@ -136,6 +136,32 @@ struct ExtraRow {
     v("in_probes", in_probes);
   }
 };
+
+// The training jobs a replicate can hold, as data: a job is planned when a chosen row of the table
+// (method_infos(), or a config's `rows:`) evaluates its run. Its method is CEC's or a registered
+// return-conditioned baseline's (dt, at: the experiment's dt_config / at_config), its data the
+// experiment's task-difficulty, learning-progress or single-difficulty curriculum or the expert's
+// episodes (BC w/ expert data), and a CEC job trains with or without cross-episodic attention.
+// A config adds jobs of its own (`jobs:`, read by rows of its own): a CEC, DT or AT run on one of
+// the experiment's curricula, trained as the table's jobs are.
+enum class JobData { kTaskDifficulty, kLearningProgress, kSingleDifficulty, kExpert };
+struct JobInfo {
+  std::string run;     // its run folder (the rows' `run`)
+  std::string method;  // models::kCecMethod, rc::kDtMethod or rc::kAtMethod
+  JobData data = JobData::kTaskDifficulty;
+  bool cross_episodic = true;  // CEC's attention across episodes (a CEC job)
+
+  template <class V>
+  void fields(V& v) {
+    v("run", run);
+    v("method", method);
+    v("data", data);
+    v("cross_episodic", cross_episodic);
+  }
+};
+// In training order; the td_variants' CEC runs are planned after the CEC jobs, a config's own jobs
+// after the table's of their kind.
+const std::vector<JobInfo>& job_infos();
 
 // Every number of the experiment, with the CPU-scale defaults that finish in about 20 minutes on
 // 2 cores (docs/quickstart.md explains each choice and how it scales down the paper's protocol).
@@ -175,8 +201,11 @@ struct MazeExperimentConfig {
   eval::EvaluatorOptions eval;
   // What is trained and evaluated (method_infos() keys, in table order). The default is the main
   // job's nine rows (both ablations under both protocols); "all" stands for every method.
-  // Rows added to the table (ExtraRow): more evaluations of the runs the table's rows read.
+  // Rows added to the table (ExtraRow): more evaluations of the runs the table's rows read, or of
+  // the config's own jobs.
   std::vector<ExtraRow> rows;
+  // Training jobs added to the table (JobInfo), planned when a row reads them.
+  std::vector<JobInfo> jobs;
   std::vector<std::string> methods{"td_fixed",    "lp",         "td_no_cross",         "td_no_cross_kept",
                                    "lp_no_cross", "lp_no_cross_kept", "bc_expert", "rl_oracle",
                                    "curriculum_rl_oracle"};
@@ -222,6 +251,7 @@ struct MazeExperimentConfig {
     v("eval", eval);
     v("methods", methods);
     v("rows", rows);
+    v("jobs", jobs);
     v("setting", setting);
     v("main_evaluation", main_evaluation);
     v("generalisation", generalisation);
@@ -236,20 +266,6 @@ struct MazeExperimentConfig {
 // `seed`: the configured value plus 1000 * seed. The one seed rule of the runner.
 int64_t replicate_seed(int64_t configured, int64_t seed);
 
-// The training jobs a replicate can hold, as data: a job is planned when a chosen row of the table
-// (method_infos(), or a config's `rows:`) evaluates its run. Its method is CEC's or a registered
-// return-conditioned baseline's (dt, at: the experiment's dt_config / at_config), its data the
-// experiment's task-difficulty, learning-progress or single-difficulty curriculum or the expert's
-// episodes (BC w/ expert data), and a CEC job trains with or without cross-episodic attention.
-enum class JobData { kTaskDifficulty, kLearningProgress, kSingleDifficulty, kExpert };
-struct JobInfo {
-  std::string run;     // its run folder (the rows' `run`)
-  std::string method;  // models::kCecMethod, rc::kDtMethod or rc::kAtMethod
-  JobData data;
-  bool cross_episodic = true;  // CEC's attention across episodes (a CEC job)
-};
-// In training order; the td_variants' CEC runs are planned after the CEC jobs.
-const std::vector<JobInfo>& job_infos();
 
 // One training run of the plan: its run-folder name, the data it trains on (the curriculum and
 // loader options as planned; BC w/ expert data picks its source store when it runs) and the call
@@ -300,6 +316,15 @@ template <>
 struct EnumNames<experiment::LpSource> {
   static std::vector<std::pair<experiment::LpSource, const char*>> values() {
     return {{experiment::LpSource::kPpo, "ppo"}, {experiment::LpSource::kExplorer, "explorer"}};
+  }
+};
+template <>
+struct EnumNames<experiment::JobData> {
+  static std::vector<std::pair<experiment::JobData, const char*>> values() {
+    return {{experiment::JobData::kTaskDifficulty, "task_difficulty"},
+            {experiment::JobData::kLearningProgress, "learning_progress"},
+            {experiment::JobData::kSingleDifficulty, "single_difficulty"},
+            {experiment::JobData::kExpert, "expert"}};
   }
 };
 }  // namespace cec::core

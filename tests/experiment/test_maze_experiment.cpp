@@ -333,15 +333,65 @@ TEST_CASE("rows a config adds to the table: a run evaluated another way, chosen 
   REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"), Catch::Contains("mine, oracle_again, found 'minee'"));
 }
 
+TEST_CASE("jobs a config adds to the table: trained when a row reads them, after the table's of their kind, checked") {
+  auto c = with_baselines();
+  config::from_yaml(YAML::Load("methods: [sd, lp, dt_again]\n"
+                               "jobs:\n"
+                               "  - {run: cec_sd, method: cec, data: single_difficulty}\n"
+                               "  - {run: dt_lp, method: dt, data: learning_progress}\n"
+                               "  - {run: cec_unread, method: cec, data: learning_progress}\n"
+                               "rows:\n"
+                               "  - {key: sd, label: Ours (SD), run: cec_sd}\n"
+                               "  - {key: dt_again, label: DT (LP), run: dt_lp}\n"),
+                    c, "", "exp.yaml");
+  const auto p = plan_maze_experiment(c, "exp.yaml");
+  // The table's CEC job, the config's CEC job, then the config's baseline job; an unread job is not planned.
+  CHECK(job_names(p) == std::vector<std::string>{"cec_lp", "cec_sd", "dt_lp"});
+  CHECK(p.replicates[0].jobs[1].data.curriculum.levels.size() == 1);  // single difficulty: one level
+  // A job's run is read back by name, written back by the same names.
+  CHECK(config::to_yaml(c)["jobs"][1]["data"].as<std::string>() == "learning_progress");
+  // Bad jobs name their key.
+  auto bad = c;
+  bad.jobs[0].run = "cec_td";
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"),
+                      Catch::Contains("exp.yaml: jobs[0].run: expected a run folder name") && Catch::Contains("'cec_td'"));
+  bad = c;
+  bad.jobs[2].run = "cec_sd";
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"), Catch::Contains("jobs[2].run") && Catch::Contains("'cec_sd'"));
+  bad = c;
+  bad.jobs[0].run = "Cec SD";
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"), Catch::Contains("jobs[0].run"));
+  bad = c;
+  bad.jobs[1].method = "bcq";
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"),
+                      Catch::Contains("jobs[1].method: expected one of: cec, dt, at") && Catch::Contains("'bcq'"));
+  bad = c;
+  bad.jobs[1].data = experiment::JobData::kExpert;
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"), Catch::Contains("jobs[1].data") && Catch::Contains("expert"));
+  bad = c;
+  bad.jobs[1].cross_episodic = false;
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"), Catch::Contains("jobs[1].cross_episodic"));
+  MazeExperimentConfig read;
+  REQUIRE_THROWS_WITH(config::from_yaml(YAML::Load("jobs: [{run: x, method: cec, data: everything}]\n"), read, "", "exp.yaml"),
+                      Catch::Contains("one of: task_difficulty, learning_progress, single_difficulty, expert"));
+  // A row may read a config's job; the refusal of an unknown run lists them too.
+  bad = c;
+  bad.rows[0].run = "cec_sdd";
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"),
+                      Catch::Contains("cec_lp_no_cross_episodic, cec_sd, dt_lp, cec_unread, found 'cec_sdd'"));
+}
+
 TEST_CASE("cec experiment evaluates a config's row as the table's row of the same settings (toy size)", "[cli]") {
   const std::string root = std::string(CEC_BINARY_DIR) + "/test_experiment_rows";
   std::filesystem::remove_all(root);
   std::filesystem::create_directories(root);
   // Two rows that evaluate cec_lp exactly as the table's lp and lp_wiped do.
   std::ofstream(root + "/exp.yaml")
-      << "out: " << root << "/exp\nseeds: [0]\nmethods: [lp, lp_wiped, mine, mine_wiped]\n"
+      << "out: " << root << "/exp\nseeds: [0]\nmethods: [lp, lp_wiped, mine, mine_wiped, again]\n"
       << "rows:\n  - {key: mine, label: Mine, run: cec_lp, reset_each_episode: false}\n"
          "  - {key: mine_wiped, label: Mine wiped, run: cec_lp, reset_each_episode: true}\n"
+         "  - {key: again, label: Again, run: cec_lp_again}\n"
+         "jobs:\n  - {run: cec_lp_again, method: cec, data: learning_progress}\n"
          "lp_frames: 2048\ntd_frames_per_level: 1024\n"
          "ppo: {num_envs: 4, rollout: 64, bptt: 16, minibatches: 2, checkpoint_every: 1000}\n"
          "env: {horizon: 16}\nlp_episodes: 24\nlp_sequence_episodes: 3\ntd_episodes_per_level: 6\n"
@@ -356,5 +406,15 @@ TEST_CASE("cec experiment evaluates a config's row as the table's row of the sam
   const std::string seed0 = root + "/exp/seed_0/";
   CHECK(core::read_text(seed0 + "eval_mine/episodes.csv") == core::read_text(seed0 + "eval_lp/episodes.csv"));
   CHECK(core::read_text(seed0 + "eval_mine_wiped/episodes.csv") == core::read_text(seed0 + "eval_lp_wiped/episodes.csv"));
+  // A job the config defines as the table's cec_lp is trained to the same weights and evaluates
+  // to the same episodes.
+  const auto info = test::cec_cli("checkpoint info " + seed0 + "cec_lp " + seed0 + "cec_lp_again");
+  REQUIRE(info.code == 0);
+  // The two lines without their paths: step, tensor counts and checksum.
+  const auto checksum = [](const std::string& line) { return line.substr(line.find("\"step\"")); };
+  const size_t nl = info.output.find('\n');
+  const std::string second = info.output.substr(nl + 1);
+  CHECK(checksum(info.output.substr(0, nl)) == checksum(second.substr(0, second.find('\n'))));
+  CHECK(core::read_text(seed0 + "eval_again/episodes.csv") == core::read_text(seed0 + "eval_lp/episodes.csv"));
   std::filesystem::remove_all(root);
 }
