@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 #include "cec/core/error.h"
 #include "cec/core/fs.h"
@@ -67,30 +68,21 @@ BaselineCheckpoint load_baseline_checkpoint(const std::string& path, Algorithm& 
   return meta;
 }
 
-bool is_baseline_checkpoint(const std::string& path) {
-  try {
-    torch::serialize::InputArchive ar = core::load_verified_archive(path, "a checkpoint");
-    c10::IValue v;
-    return ar.try_read("format", v) && v.isString() && v.toStringRef() == kFormat;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
-BaselineDigest digest_baseline_checkpoint(const std::string& path) {
-  if (!core::file_exists(path)) fail_input(path, "", "a baseline checkpoint file", "no such file");
-  torch::serialize::InputArchive ar = core::load_verified_archive(path, "a checkpoint written by `cec train`");
-  c10::IValue v;
-  if (!ar.try_read("format", v) || !v.isString() || v.toStringRef() != kFormat)
-    fail_input(path, "format", kFormat, v.isString() ? v.toStringRef() : std::string("no format tag"));
+std::optional<BaselineDigest> digest_baseline_checkpoint(const std::string& path) {
+  if (!core::file_exists(path)) return std::nullopt;
+  // The archive is a TorchScript module: the values it wrote are its attributes, every tensor the
+  // method wrote a parameter or buffer of it or of a submodule (a sub-archive), named by its path.
+  std::istringstream bytes(core::read_verified_archive(path, "a checkpoint written by `cec train`"));
+  const torch::jit::Module module = torch::jit::load(bytes);
+  auto text = [&](const char* key) {
+    return module.hasattr(key) && module.attr(key).isString() ? module.attr(key).toStringRef() : std::string();
+  };
+  if (text("format") != kFormat) return std::nullopt;
   BaselineDigest out;
-  if (!ar.try_read("method", v) || !v.isString()) fail_input(path, "method", "the method's name", "none");
-  out.method = v.toStringRef();
-  if (!ar.try_read("step", v) || !v.isInt()) fail_input(path, "step", "the checkpoint's step", "none");
-  out.digest.step = v.toInt();
-  // The archive is a TorchScript module: every tensor the method wrote is a parameter or buffer of
-  // it or of a submodule (a sub-archive), named by its path of keys.
-  const torch::jit::Module module = torch::jit::load(path);
+  out.method = text("method");
+  if (out.method.empty()) fail_input(path, "method", "the method's name", "none");
+  if (!module.hasattr("step") || !module.attr("step").isInt()) fail_input(path, "step", "the checkpoint's step", "none");
+  out.digest.step = module.attr("step").toInt();
   std::vector<std::pair<std::string, torch::Tensor>> named;
   for (const auto& p : module.named_parameters(true)) named.emplace_back(p.name, p.value);
   for (const auto& b : module.named_buffers(true)) named.emplace_back(b.name, b.value);

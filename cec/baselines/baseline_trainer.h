@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,16 +47,16 @@ void save_baseline_checkpoint(const std::string& path, const Algorithm& algorith
 // Restores `algorithm` in place; fails naming the file when it is not a baseline checkpoint of
 // algorithm.method() or its contents do not match the configured networks.
 BaselineCheckpoint load_baseline_checkpoint(const std::string& path, Algorithm& algorithm);
-// Whether `path` is a checkpoint archive with the baselines' format tag (false for any other file).
-bool is_baseline_checkpoint(const std::string& path);
 // A baseline checkpoint's identity without its config (`cec checkpoint info`): its step, method,
 // and every tensor the method saved (parameters and buffers of all its networks, in name order),
-// with their FNV-1a 64 checksum; equal for bitwise-equal contents. Errors name the file.
+// with their FNV-1a 64 checksum; equal for bitwise-equal contents. The file is read once and
+// verified (core::read_verified_archive: a damaged file is an InputError naming it); nullopt when
+// there is no such file or it carries another format tag (a CEC checkpoint: train::digest_checkpoint).
 struct BaselineDigest {
   std::string method;
   train::CheckpointDigest digest;
 };
-BaselineDigest digest_baseline_checkpoint(const std::string& path);
+std::optional<BaselineDigest> digest_baseline_checkpoint(const std::string& path);
 
 class BaselineTrainer : public train::TrainingLoop {
  public:

@@ -28,10 +28,9 @@ int run_info(const std::vector<std::string>& argv) {
     cec::core::JsonLine line;
     line.add("path", path);
     cec::train::CheckpointDigest d;
-    if (cec::baselines::is_baseline_checkpoint(path)) {
-      const auto b = cec::baselines::digest_baseline_checkpoint(path);
-      line.add("method", b.method);
-      d = b.digest;
+    if (const auto b = cec::baselines::digest_baseline_checkpoint(path)) {
+      line.add("method", b->method);
+      d = b->digest;
     } else {
       d = cec::train::digest_checkpoint(path);
     }
