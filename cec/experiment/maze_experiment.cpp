@@ -481,6 +481,8 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
     const train::TrainConfig tc = cec_config(qs, name, d.curriculum, d.sampler, cross_episodic, context_len);
     jobs.push_back({name, tc.data, [tc] { return run_cec(tc); }});
   };
+  // A CEC job's data (task difficulty or learning progress; single difficulty is refused for CEC
+  // by plan_maze_experiment, the expert's episodes are chosen when the job runs).
   auto planned = [&](JobData data) -> const PlannedData& {
     return data == JobData::kTaskDifficulty ? td_planned : lp_planned;
   };
@@ -522,7 +524,9 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
   }
   for (const auto& job : jobs_of_plan) {
     if (job.method == models::kCecMethod || !needs(job.run)) continue;
-    const auto& curriculum = job.data == JobData::kSingleDifficulty ? sd_curriculum : planned(job.data).curriculum;
+    const auto& curriculum = job.data == JobData::kSingleDifficulty ? sd_curriculum
+                             : job.data == JobData::kTaskDifficulty ? td_planned.curriculum
+                                                                    : lp_planned.curriculum;
     const baselines::BaselineConfig bc =
         baseline_config(qs, job.run, job.method, curriculum, obs_keys, n_actions, horizon, seed);
     jobs.push_back({job.run, bc.data, [bc] { return run_baseline(bc); }});
@@ -560,6 +564,11 @@ ExperimentPlan plan_maze_experiment(MazeExperimentConfig qs, const std::string& 
     if (!cec && j.data == JobData::kExpert)
       fail_input(where, at + ".data", "task_difficulty, learning_progress or single_difficulty for method " + j.method,
                  "expert (BC w/ expert data is a CEC job)");
+    // Single difficulty is the return-conditioned baselines' data (the learning-progress episodes as
+    // one level, AT's chains inside it); CEC's own sequences of those episodes are learning_progress.
+    if (cec && j.data == JobData::kSingleDifficulty)
+      fail_input(where, at + ".data", "task_difficulty, learning_progress or expert for method cec",
+                 "single_difficulty (DT's and AT's data; CEC on those episodes is learning_progress)");
     if (!cec && !j.cross_episodic)
       fail_input(where, at + ".cross_episodic", "true for method " + j.method + " (a CEC job's switch)", "false");
   }

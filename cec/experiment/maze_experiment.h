@@ -140,8 +140,9 @@ struct ExtraRow {
 // The training jobs a replicate can hold, as data: a job is planned when a chosen row of the table
 // (method_infos(), or a config's `rows:`) evaluates its run. Its method is CEC's or a registered
 // return-conditioned baseline's (dt, at: the experiment's dt_config / at_config), its data the
-// experiment's task-difficulty, learning-progress or single-difficulty curriculum or the expert's
-// episodes (BC w/ expert data), and a CEC job trains with or without cross-episodic attention.
+// experiment's task-difficulty or learning-progress curriculum, the single-difficulty one (DT / AT
+// only) or the expert's episodes (CEC only: BC w/ expert data), and a CEC job trains with or
+// without cross-episodic attention.
 // A config adds jobs of its own (`jobs:`, read by rows of its own): a CEC, DT or AT run on one of
 // the experiment's curricula, trained as the table's jobs are.
 enum class JobData { kTaskDifficulty, kLearningProgress, kSingleDifficulty, kExpert };

@@ -1,6 +1,5 @@
 // Loads a trained policy for evaluation.
 #include "cec/experiment/policy_loading.h"
-#include "cec/experiment/methods.h"
 
 #include <filesystem>
 
@@ -8,6 +7,7 @@
 #include "cec/core/yaml_bind.h"
 #include "cec/core/error.h"
 #include "cec/eval/ppo_eval_policy.h"
+#include "cec/experiment/methods.h"
 #include "cec/train/checkpoint.h"
 #include "cec/train/train_config.h"
 

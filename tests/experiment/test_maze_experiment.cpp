@@ -335,19 +335,26 @@ TEST_CASE("rows a config adds to the table: a run evaluated another way, chosen 
 
 TEST_CASE("jobs a config adds to the table: trained when a row reads them, after the table's of their kind, checked") {
   auto c = with_baselines();
-  config::from_yaml(YAML::Load("methods: [sd, lp, dt_again]\n"
+  config::from_yaml(YAML::Load("methods: [td_mine, lp, dt_again, dt_sd]\n"
                                "jobs:\n"
-                               "  - {run: cec_sd, method: cec, data: single_difficulty}\n"
+                               "  - {run: cec_mine, method: cec, data: task_difficulty, cross_episodic: false}\n"
                                "  - {run: dt_lp, method: dt, data: learning_progress}\n"
                                "  - {run: cec_unread, method: cec, data: learning_progress}\n"
                                "rows:\n"
-                               "  - {key: sd, label: Ours (SD), run: cec_sd}\n"
+                               "  - {key: td_mine, label: Mine (TD), run: cec_mine}\n"
                                "  - {key: dt_again, label: DT (LP), run: dt_lp}\n"),
                     c, "", "exp.yaml");
   const auto p = plan_maze_experiment(c, "exp.yaml");
-  // The table's CEC job, the config's CEC job, then the config's baseline job; an unread job is not planned.
-  CHECK(job_names(p) == std::vector<std::string>{"cec_lp", "cec_sd", "dt_lp"});
-  CHECK(p.replicates[0].jobs[1].data.curriculum.levels.size() == 1);  // single difficulty: one level
+  // The table's CEC job, the config's CEC job, the table's then the config's baseline job; an
+  // unread job is not planned.
+  CHECK(job_names(p) == std::vector<std::string>{"cec_lp", "cec_mine", "dt_sd", "dt_lp"});
+  // Each trains on the data it names: the config's CEC job on cec_td's curriculum, its DT job on
+  // cec_lp's (not dt_sd's single-difficulty one).
+  const auto& jobs = p.replicates[0].jobs;
+  const auto curriculum_name = [](const experiment::TrainingJob& j) { return j.data.curriculum.name; };
+  CHECK(curriculum_name(jobs[1]) == "quickstart task difficulty");
+  CHECK(curriculum_name(jobs[3]) == curriculum_name(jobs[0]));
+  CHECK(curriculum_name(jobs[3]) != curriculum_name(jobs[2]));
   // A job's run is read back by name, written back by the same names.
   CHECK(config::to_yaml(c)["jobs"][1]["data"].as<std::string>() == "learning_progress");
   // Bad jobs name their key.
@@ -356,8 +363,17 @@ TEST_CASE("jobs a config adds to the table: trained when a row reads them, after
   REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"),
                       Catch::Contains("exp.yaml: jobs[0].run: expected a run folder name") && Catch::Contains("'cec_td'"));
   bad = c;
-  bad.jobs[2].run = "cec_sd";
-  REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"), Catch::Contains("jobs[2].run") && Catch::Contains("'cec_sd'"));
+  bad.jobs[0].run = "cec_td_mine";  // the td_variants' run names
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"), Catch::Contains("jobs[0].run") && Catch::Contains("cec_td_*"));
+  bad = c;
+  bad.jobs[2].run = "cec_mine";
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"), Catch::Contains("jobs[2].run") && Catch::Contains("'cec_mine'"));
+  // Single difficulty is DT's and AT's data.
+  bad = c;
+  bad.jobs[0].data = experiment::JobData::kSingleDifficulty;
+  REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"),
+                      Catch::Contains("jobs[0].data: expected task_difficulty, learning_progress or expert for method cec") &&
+                          Catch::Contains("found single_difficulty"));
   bad = c;
   bad.jobs[0].run = "Cec SD";
   REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"), Catch::Contains("jobs[0].run"));
@@ -378,7 +394,7 @@ TEST_CASE("jobs a config adds to the table: trained when a row reads them, after
   bad = c;
   bad.rows[0].run = "cec_sdd";
   REQUIRE_THROWS_WITH(plan_maze_experiment(bad, "exp.yaml"),
-                      Catch::Contains("cec_lp_no_cross_episodic, cec_sd, dt_lp, cec_unread, found 'cec_sdd'"));
+                      Catch::Contains("cec_lp_no_cross_episodic, cec_mine, dt_lp, cec_unread, found 'cec_sdd'"));
 }
 
 TEST_CASE("cec experiment evaluates a config's row as the table's row of the same settings (toy size)", "[cli]") {
