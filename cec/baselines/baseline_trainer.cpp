@@ -68,12 +68,16 @@ BaselineCheckpoint load_baseline_checkpoint(const std::string& path, Algorithm& 
   return meta;
 }
 
-std::optional<BaselineDigest> digest_baseline_checkpoint(const std::string& path) {
-  if (!core::file_exists(path)) return std::nullopt;
+std::optional<BaselineDigest> digest_baseline_archive(const std::string& archive, const std::string& path) {
   // The archive is a TorchScript module: the values it wrote are its attributes, every tensor the
   // method wrote a parameter or buffer of it or of a submodule (a sub-archive), named by its path.
-  std::istringstream bytes(core::read_verified_archive(path, "a checkpoint written by `cec train`"));
-  const torch::jit::Module module = torch::jit::load(bytes);
+  std::istringstream bytes(archive);
+  torch::jit::Module module;
+  try {
+    module = torch::jit::load(bytes);
+  } catch (const std::exception& e) {
+    fail_input(path, "", "a checkpoint written by `cec train`", std::string("an unreadable file (") + e.what() + ")");
+  }
   auto text = [&](const char* key) {
     return module.hasattr(key) && module.attr(key).isString() ? module.attr(key).toStringRef() : std::string();
   };

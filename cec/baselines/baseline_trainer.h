@@ -49,14 +49,14 @@ void save_baseline_checkpoint(const std::string& path, const Algorithm& algorith
 BaselineCheckpoint load_baseline_checkpoint(const std::string& path, Algorithm& algorithm);
 // A baseline checkpoint's identity without its config (`cec checkpoint info`): its step, method,
 // and every tensor the method saved (parameters and buffers of all its networks, in name order),
-// with their FNV-1a 64 checksum; equal for bitwise-equal contents. The file is read once and
-// verified (core::read_verified_archive: a damaged file is an InputError naming it); nullopt when
-// there is no such file or it carries another format tag (a CEC checkpoint: train::digest_checkpoint).
+// with their FNV-1a 64 checksum; equal for bitwise-equal contents. From the file's verified bytes
+// (train::read_checkpoint_bytes, read once by the caller; `path` names the file in errors);
+// nullopt when they carry another format tag (a CEC checkpoint: train::digest_checkpoint_bytes).
 struct BaselineDigest {
   std::string method;
   train::CheckpointDigest digest;
 };
-std::optional<BaselineDigest> digest_baseline_checkpoint(const std::string& path);
+std::optional<BaselineDigest> digest_baseline_archive(const std::string& bytes, const std::string& path);
 
 class BaselineTrainer : public train::TrainingLoop {
  public:

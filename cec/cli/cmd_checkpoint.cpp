@@ -27,12 +27,14 @@ int run_info(const std::vector<std::string>& argv) {
     // A CEC checkpoint, or a registered method's (its line names the method).
     cec::core::JsonLine line;
     line.add("path", path);
+    // Read once: the bytes tell which kind of checkpoint they hold.
+    const std::string bytes = cec::train::read_checkpoint_bytes(path);
     cec::train::CheckpointDigest d;
-    if (const auto b = cec::baselines::digest_baseline_checkpoint(path)) {
+    if (const auto b = cec::baselines::digest_baseline_archive(bytes, path)) {
       line.add("method", b->method);
       d = b->digest;
     } else {
-      d = cec::train::digest_checkpoint(path);
+      d = cec::train::digest_checkpoint_bytes(bytes, path);
     }
     char hex[32];
     std::snprintf(hex, sizeof hex, "%016" PRIx64, d.checksum);

@@ -187,7 +187,11 @@ std::string read_verified_archive(const std::string& path, const std::string& wh
 
 torch::serialize::InputArchive load_verified_archive(const std::string& path, const std::string& what,
                                                      torch::Device device) {
-  const std::string bytes = read_verified_archive(path, what);
+  return load_archive_bytes(read_verified_archive(path, what), path, what, device);
+}
+
+torch::serialize::InputArchive load_archive_bytes(const std::string& bytes, const std::string& path,
+                                                  const std::string& what, torch::Device device) {
   torch::serialize::InputArchive ar;
   try {
     ar.load_from(bytes.data(), bytes.size(), device);

@@ -21,5 +21,8 @@ std::string read_verified_archive(const std::string& path, const std::string& wh
 // unreadable file is an InputError naming `path` and `what`.
 torch::serialize::InputArchive load_verified_archive(const std::string& path, const std::string& what,
                                                      torch::Device device = torch::kCPU);
+// Bytes read_verified_archive returned, loaded as a torch archive (errors as above).
+torch::serialize::InputArchive load_archive_bytes(const std::string& bytes, const std::string& path,
+                                                  const std::string& what, torch::Device device = torch::kCPU);
 
 }  // namespace cec::core

@@ -223,7 +223,7 @@ std::string run_cec(const train::TrainConfig& tc) {
 // succeeds more often there (the paper's "best performing RL oracle"). Reads the recorded stores.
 curricula::CurriculumSpec expert_curriculum(const MazeExperimentConfig& qs) {
   curricula::CurriculumSpec bc;
-  bc.name = "quickstart expert data";
+  bc.name = "experiment expert data";
   bc.data_dir = qs.out;
   std::string expert_store;
   double expert_success = -1;
@@ -376,7 +376,7 @@ struct PlannedData {
 
 PlannedData lp_data(const MazeExperimentConfig& qs) {
   PlannedData d;
-  d.curriculum.name = "quickstart learning progress";
+  d.curriculum.name = "experiment learning progress";
   d.curriculum.data_dir = qs.out;
   if (qs.lp_source == LpSource::kExplorer) {
     // One world's first lp_sequence_episodes episodes per sequence: windows aligned to the worlds.
@@ -400,7 +400,7 @@ PlannedData lp_data(const MazeExperimentConfig& qs) {
 
 PlannedData td_data(const MazeExperimentConfig& qs, const std::vector<double>& levels, int64_t per_level) {
   PlannedData d;
-  d.curriculum.name = "quickstart task difficulty";
+  d.curriculum.name = "experiment task difficulty";
   d.curriculum.data_dir = qs.out;
   const bool release = qs.layout == SequenceLayout::kRelease;
   for (double diff : levels) {
@@ -472,7 +472,7 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
   const PlannedData lp_planned = lp_data(qs);
   // Single-difficulty data (DT/AT SD): the learning-progress episodes as one level (AT's chains stay in a level).
   curricula::CurriculumSpec sd_curriculum = lp_planned.curriculum;
-  sd_curriculum.name = "quickstart single difficulty";
+  sd_curriculum.name = "experiment single difficulty";
   sd_curriculum.levels[0].split = 1;
   const PlannedData td_planned = td_data(qs, qs.train_levels, qs.td_episodes_per_level);
 

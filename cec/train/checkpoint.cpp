@@ -17,6 +17,7 @@ namespace {
 constexpr const char* kFormat = "cec-checkpoint-2";
 // Format 1 files hold the earlier pre-norm block; their weights would load into no current model.
 constexpr const char* kFormatPreRelease = "cec-checkpoint-1";
+constexpr const char* kCheckpointWhat = "a checkpoint written by `cec train`";
 
 void write_named(torch::serialize::OutputArchive& ar, const std::string& prefix,
                  const std::vector<std::pair<std::string, torch::Tensor>>& named) {
@@ -64,9 +65,9 @@ void read_named(torch::serialize::InputArchive& ar, const std::string& path, con
   }
 }
 
-torch::serialize::InputArchive open_archive(const std::string& path) {
-  if (!core::file_exists(path)) fail_input(path, "", "a checkpoint file", "no such file");
-  torch::serialize::InputArchive ar = core::load_verified_archive(path, "a checkpoint written by `cec train`");
+// A CEC checkpoint's archive from its verified bytes, its format tag checked.
+torch::serialize::InputArchive archive_of(const std::string& bytes, const std::string& path) {
+  torch::serialize::InputArchive ar = core::load_archive_bytes(bytes, path, kCheckpointWhat);
   c10::IValue format;
   const bool tagged = ar.try_read("format", format) && format.isString();
   if (tagged && format.toStringRef() == kFormatPreRelease)
@@ -79,14 +80,23 @@ torch::serialize::InputArchive open_archive(const std::string& path) {
   return ar;
 }
 
+torch::serialize::InputArchive open_archive(const std::string& path) { return archive_of(read_checkpoint_bytes(path), path); }
+
 void read_model(torch::serialize::InputArchive& ar, const std::string& path, torch::nn::Module& model) {
   read_named(ar, path, "parameters", items(model.named_parameters()));
   read_named(ar, path, "buffers", items(model.named_buffers()));
 }
 }  // namespace
 
-CheckpointDigest digest_checkpoint(const std::string& path) {
-  torch::serialize::InputArchive ar = open_archive(path);
+std::string read_checkpoint_bytes(const std::string& path) {
+  if (!core::file_exists(path)) fail_input(path, "", "a checkpoint file", "no such file");
+  return core::read_verified_archive(path, kCheckpointWhat);
+}
+
+CheckpointDigest digest_checkpoint(const std::string& path) { return digest_checkpoint_bytes(read_checkpoint_bytes(path), path); }
+
+CheckpointDigest digest_checkpoint_bytes(const std::string& bytes, const std::string& path) {
+  torch::serialize::InputArchive ar = archive_of(bytes, path);
   c10::IValue tensors_v, step_v;
   ar.read("parameters_tensors", tensors_v);
   ar.read("step", step_v);

@@ -52,6 +52,11 @@ struct CheckpointDigest {
   uint64_t checksum = 0;
 };
 CheckpointDigest digest_checkpoint(const std::string& path);
+// A checkpoint file's bytes, verified (a missing or damaged file is an InputError naming it), and
+// the digest of such bytes: for a reader that reads a file once and must first learn which kind
+// of checkpoint it holds (`cec checkpoint info`: CEC's or a baseline's).
+std::string read_checkpoint_bytes(const std::string& path);
+CheckpointDigest digest_checkpoint_bytes(const std::string& bytes, const std::string& path);
 
 // Only the model weights (evaluation, export).
 void load_model_weights(const std::string& path, torch::nn::Module& model);

@@ -352,7 +352,7 @@ TEST_CASE("jobs a config adds to the table: trained when a row reads them, after
   // cec_lp's (not dt_sd's single-difficulty one).
   const auto& jobs = p.replicates[0].jobs;
   const auto curriculum_name = [](const experiment::TrainingJob& j) { return j.data.curriculum.name; };
-  CHECK(curriculum_name(jobs[1]) == "quickstart task difficulty");
+  CHECK(curriculum_name(jobs[1]) == "experiment task difficulty");
   CHECK(curriculum_name(jobs[3]) == curriculum_name(jobs[0]));
   CHECK(curriculum_name(jobs[3]) != curriculum_name(jobs[2]));
   // A job's run is read back by name, written back by the same names.
