@@ -38,6 +38,9 @@ const char* kEvalHelp =
     "                  <name>/step_<N>/ and report the best by plain success (robomimic's rule)\n"
     "  --video FILE    (= video=FILE) MP4/AVI of run 0's first video_episodes episodes\n"
     "  --fresh         evaluate again even where the folder holds this very evaluation\n"
+    "  --record STORE  also write every episode played to the episode store STORE (new or empty),\n"
+    "                  each state labelled with the exploring demonstrator's action there: DAgger's\n"
+    "                  data on the policy's own states (maze suite; docs/science.md); evaluates afresh\n"
     "Writes runs/<name>/episodes.csv (run,level,difficulty,episode,test,return,success,length),\n"
     "summary.json, and prints the result as a markdown table row. An evaluation resumes: a folder\n"
     "(or step_<N>/ folder) whose evaluated.yaml records the same resolved config and policy file\n"
@@ -51,7 +54,7 @@ std::string with_suffix(const std::string& path, const std::string& suffix) {
 
 int run_eval(const std::vector<std::string>& argv) {
   const cec::core::Args args(argv, {"--all-checkpoints", "--fresh"});
-  args.allow_only({"--checkpoint", "--all-checkpoints", "--video", "--fresh"});
+  args.allow_only({"--checkpoint", "--all-checkpoints", "--video", "--fresh", "--record"});
   const std::string file = args.positional(0, "CONFIG");
   const std::string checkpoint = args.get("--checkpoint");
   if (checkpoint.empty()) cec::fail_input("command line", "--checkpoint", "a run folder or checkpoint", "nothing");
@@ -70,12 +73,16 @@ int run_eval(const std::vector<std::string>& argv) {
   // One evaluation (config c, policy file `path`, into `dir`): reused when the folder holds it.
   // Not in a distributed job, whose ranks must all take part in the evaluation's collectives.
   const bool may_reuse = !group && !args.has("--fresh");
+  const std::string record = args.get("--record");
+  if (!record.empty() && config.checkpoints != cec::eval::CheckpointChoice::kNewest)
+    cec::fail_input("command line", "--record", "one evaluated checkpoint (checkpoints newest)",
+                    "--record with checkpoints all");
   auto evaluate = [&](const cec::eval::EvalConfig& c, const std::string& path, const std::string& dir) {
     // A video asked for and missing is made again (the summary alone would not make it). An
     // evaluation that is not reused still replaces the folder's evaluated.yaml.
     const bool allow = may_reuse && (c.video.empty() || cec::core::file_exists(c.video));
     bool reused = false;
-    auto row = cec::experiment::evaluate_config(c, path, dir, allow, lead, &reused);
+    auto row = cec::experiment::evaluate_config(c, path, dir, allow, lead, &reused, record);
     if (reused) spdlog::info("eval: reusing {} (the same config and policy file; --fresh evaluates again)", dir);
     return row;
   };

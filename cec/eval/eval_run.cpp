@@ -13,6 +13,7 @@
 #include "cec/core/tensorboard.h"
 #include "cec/dist/group.h"
 #include "cec/eval/summary.h"
+#include "cec/io/episode_writer.h"
 #include "envs/maze/explorer.h"
 #include "envs/video.h"
 
@@ -83,7 +84,7 @@ size_t best_checkpoint(const std::vector<MethodResult>& results) {
 }
 
 MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const std::string& source,
-                            const std::string& out_dir) {
+                            const std::string& out_dir, const std::string& record_store) {
   const std::string where = "eval config '" + config.name + "'";
   validate(config, where);
   // Builds one env first so that a bad task or difficulty fails before any run starts.
@@ -131,7 +132,52 @@ MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const 
       return teachers.at(static_cast<size_t>(run)).act(*maze);
     };
   }
-  EvalResult result = evaluate(make, policy, options, test_difficulty, observer, teacher);
+  // DAgger's recording: the demonstrator labels every state the policy visits.
+  std::vector<envs::maze::Explorer> labellers;
+  Recording recording;
+  std::unique_ptr<io::EpisodeWriter> writer;
+  int64_t frames = 0;
+  if (!record_store.empty()) {
+    if (config.suite != Suite::kMaze)
+      fail_input(where, "suite", "maze for a labelled recording (the labeller is the maze's exploring demonstrator)",
+                 std::string("'") + core::enum_name(config.suite) + "'");
+    if (group) fail_input(where, "recording", "a single-process evaluation", "a distributed job");
+    writer = std::make_unique<io::EpisodeWriter>(record_store);
+    if (writer->size() > 0)
+      fail_input(record_store, "episodes", "a new or empty episode store (a labelled recording writes it whole)",
+                 std::to_string(writer->size()) + " episodes");
+    labellers.resize(static_cast<size_t>(options.runs));
+    recording.labeller = [&labellers](int run, envs::Env& env) {
+      const auto* maze = envs::maze::find_maze_env(env);
+      check(maze != nullptr, "labelled recording: not a maze env");
+      return labellers.at(static_cast<size_t>(run)).act(*maze);
+    };
+    recording.sink = [&](LabelledEpisode&& e) {
+      io::Episode ep;
+      const int64_t T = static_cast<int64_t>(e.labels.size());
+      int64_t agree = 0;
+      for (int64_t t = 0; t < T; ++t) agree += e.labels[t] == e.executed[t] ? 1 : 0;
+      frames += T;
+      ep.info.task = config.env.task;
+      ep.info.difficulty = e.difficulty;
+      ep.info.stage_update = writer->size();
+      ep.info.stage_frames = frames;
+      ep.info.episode_return = e.ret;
+      ep.info.success = e.success;
+      ep.info.seed = static_cast<int64_t>(e.seed);
+      ep.info.extra["world"] = static_cast<int64_t>(e.run);
+      ep.info.extra["world_episode"] = e.episode;
+      ep.info.extra["agreement"] = T > 0 ? double(agree) / double(T) : 0.0;
+      for (auto& [key, steps] : e.obs) ep.obs[key] = torch::stack(steps);
+      ep.actions = torch::tensor(e.labels, torch::kInt64);
+      ep.rewards = torch::from_blob(e.rewards.data(), {T}, torch::kFloat32).clone();
+      ep.dones = torch::zeros({T}, torch::kBool);
+      ep.dones[T - 1] = true;
+      writer->append(ep);
+    };
+  }
+  EvalResult result = evaluate(make, policy, options, test_difficulty, observer, teacher, recording);
+  if (writer) writer->close();
   if (video) video->close();
   if (group) {
     const auto parts = group->all_gather_bytes(serialise_episodes(result) + "#" + std::to_string(result.steps) + " " +

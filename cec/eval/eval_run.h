@@ -102,8 +102,15 @@ std::unique_ptr<envs::Env> make_eval_env(const EvalConfig& config, const std::st
 // rule (summary "paper_rule", MethodResult::scored_by_window) is the policy's on the maze suite
 // and plain success on manip (robomimic's protocol, for every policy). summary.json's "setting"
 // is config.setting or the task's display name.
+// record_store (empty: none): DAgger's data. Every episode the policy plays (its memory as the
+// evaluation keeps it) is also written to this episode store, labelled with the actions the
+// exploring demonstrator (envs/maze/explorer.h, one per run, its memory kept for the run) would
+// have taken at each of the policy's states: episode i of the store is run i / K's episode i % K
+// (K episodes per run), attributes world = run, world_episode, agreement (the fraction of steps at
+// which the policy did what the demonstrator would have), stage_update = the store index. The
+// store must be new or empty; maze suite with symbolic fields only, not in a distributed job.
 MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const std::string& source,
-                            const std::string& out_dir);
+                            const std::string& out_dir, const std::string& record_store = "");
 
 // robomimic's rule over a run's checkpoints: the index of the best result by plain success mean
 // (the first of equals, so the earliest checkpoint wins a tie). results must not be empty.

@@ -46,8 +46,10 @@ void check_policy_actions(const torch::Tensor& actions_r, const envs::ActionSpec
 
 EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int)>& make_env, EvalPolicy& policy,
                     const EvaluatorOptions& options, double test_difficulty, const EnvObserver& observer,
-                    const Teacher& teacher) {
+                    const Teacher& teacher, const Recording& recording) {
   options.validate("evaluator options");
+  const bool record = static_cast<bool>(recording.labeller);
+  if (record && !recording.sink) throw Error("evaluate: a recording needs a sink");
   const int64_t prompt = options.prompt_episodes;
   if (prompt > 0 && !teacher)
     fail_input("evaluator options", "eval.prompt_episodes",
@@ -90,6 +92,11 @@ EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int)>& make_e
       return true;
     });
     const envs::Spec& spec = venv.spec();
+    if (record && spec.action.continuous())
+      fail_input("evaluator options", "recording", "a discrete-action env (labels are action indices)",
+                 spec.action.describe());
+    std::vector<LabelledEpisode> playing(record ? g : 0);     // the episode each run is in
+    std::vector<std::vector<LabelledEpisode>> played(playing.size());  // its finished ones
     const envs::VectorBatch& batch = venv.reset();
     auto observe_all = [&]() {
       if (!observer) return;
@@ -117,14 +124,46 @@ EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int)>& make_e
           actions_r = executed;
         }
       }
+      std::vector<int> stepped;  // the runs this step moves (recording only)
+      if (record) {
+        const bool* on = batch.active.data_ptr<bool>();
+        const torch::Tensor executed = actions_r.to(torch::kInt64);
+        for (int i = 0; i < g; ++i) {
+          if (!on[i]) continue;
+          LabelledEpisode& e = playing[static_cast<size_t>(i)];
+          for (const auto& [key, field] : batch.obs) e.obs[key].push_back(field[i].clone());
+          e.labels.push_back(recording.labeller(group_start + i, venv.env(i)));
+          e.executed.push_back(executed[i].item<int64_t>());
+          stepped.push_back(i);
+        }
+      }
       venv.step(actions_r);
       policy.observe(batch.raw_reward, batch.done);
+      if (record) {
+        const float* reward = batch.raw_reward.data_ptr<float>();
+        for (const int i : stepped) playing[static_cast<size_t>(i)].rewards.push_back(reward[i]);
+        for (const auto& f : batch.finished) {
+          LabelledEpisode& e = playing[static_cast<size_t>(f.env)];
+          check(static_cast<int64_t>(e.labels.size()) == f.length,
+                "evaluate: a recorded episode's steps disagree with the env's length");
+          e.run = group_start + f.env;
+          e.episode = f.episode;
+          e.seed = f.seed;
+          e.difficulty = f.difficulty;
+          e.success = f.success;
+          e.ret = f.raw_return;
+          played[static_cast<size_t>(f.env)].push_back(std::move(e));
+          e = LabelledEpisode{};
+        }
+      }
       result.steps += active;
       const int now = venv.active_count();
       for (int k = 0; k < active - now; ++k) progress.update(++runs_done);
       active = now;
       observe_all();
     }
+    for (auto& episodes : played)
+      for (auto& e : episodes) recording.sink(std::move(e));
   }
   progress.finish();
 

@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -71,6 +72,30 @@ using EnvObserver = std::function<void(int run, int64_t episode, envs::Env& env)
 // from the evaluating thread, once per step of a prompt episode, in step order for each run).
 using Teacher = std::function<int64_t(int run, envs::Env& env)>;
 
+// One episode of a labelled recording (DAgger's data, Ross et al. 2011): at every state of the
+// episode, what the policy saw, what the env executed (the policy's action, or a prompt teacher's)
+// and what a labeller (the demonstrator) would have done there.
+struct LabelledEpisode {
+  int run = 0;
+  int64_t episode = 0;    // index within the run
+  uint64_t seed = 0;      // its EpisodeConfig seed
+  double difficulty = 0;
+  std::map<std::string, std::vector<torch::Tensor>> obs;  // field -> the T observations, each [...]
+  std::vector<int64_t> labels, executed;                   // [T] each
+  std::vector<float> rewards;                              // [T] raw task rewards
+  bool success = false;
+  double ret = 0;  // raw return
+};
+
+// What evaluate() records when `labeller` is set (discrete-action envs only): the labeller is
+// asked for every state of every episode of every run, before the step (so a demonstrator with
+// memory sees the whole run, whoever acts), and each batch of runs' finished episodes go to
+// `sink` in (run, episode) order once the batch is done. Recording changes no action.
+struct Recording {
+  Teacher labeller;
+  std::function<void(LabelledEpisode&& episode)> sink;
+};
+
 // make_env(run) builds the env of a run. The runs of a batch step through one envs::VectorEnv
 // whose seed rule resets episode k of run r with mix_seed(mix_seed(seed, r), k), at the
 // sequencer's difficulty, so results depend on (seed, r, k) only, never on the batch size or
@@ -79,7 +104,7 @@ using Teacher = std::function<int64_t(int run, envs::Env& env)>;
 // episodes are recorded with test = false and sequencing starts after them.
 EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int run)>& make_env, EvalPolicy& policy,
                     const EvaluatorOptions& options, double test_difficulty, const EnvObserver& observer = {},
-                    const Teacher& teacher = {});
+                    const Teacher& teacher = {}, const Recording& recording = {});
 
 // The result of `runs` runs from their episode records (any order; sorted into (run, episode)
 // order): scores, plain success and their mean and std over runs. steps and seconds are left 0.

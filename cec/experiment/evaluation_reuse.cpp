@@ -53,15 +53,16 @@ eval::MethodResult evaluate_or_reuse(const std::string& dir, const std::string& 
 }
 
 eval::MethodResult evaluate_config(const eval::EvalConfig& config, const std::string& path, const std::string& dir,
-                                   bool allow_reuse, bool write_key, bool* reused) {
+                                   bool allow_reuse, bool write_key, bool* reused,
+                                   const std::string& record_store) {
   return evaluate_or_reuse(
       dir, evaluation_key(config, resolve_policy_file(config.policy, path)),
       [&] {
         auto policy = load_eval_policy(config.policy, path, config.reset_each_episode, config.label, nullptr,
                                        config.greedy, config.eval.seed, config.gmm_eval == eval::GmmEval::kMode);
-        return eval::run_evaluation(config, *policy, path, dir);
+        return eval::run_evaluation(config, *policy, path, dir, record_store);
       },
-      allow_reuse, write_key, reused);
+      allow_reuse && record_store.empty(), write_key, reused);
 }
 
 }  // namespace cec::experiment

@@ -25,8 +25,11 @@ eval::MethodResult evaluate_or_reuse(const std::string& dir, const std::string& 
 // config.policy's kind: a run folder, a checkpoint, a PPO policy file or run folder) loaded with
 // the config's memory rule, label, greedy, seed and GMM settings (load_eval_policy) and evaluated
 // into DIR (eval::run_evaluation, `path` as the summary's source), or DIR's earlier result reused
-// (evaluate_or_reuse, keyed by the config and the policy file `path` resolves to).
+// (evaluate_or_reuse, keyed by the config and the policy file `path` resolves to). A non-empty
+// record_store also writes the evaluation's episodes, labelled by the exploring demonstrator, to
+// that store (run_evaluation's labelled recording); such an evaluation is never a reused one.
 eval::MethodResult evaluate_config(const eval::EvalConfig& config, const std::string& path, const std::string& dir,
-                                   bool allow_reuse = true, bool write_key = true, bool* reused = nullptr);
+                                   bool allow_reuse = true, bool write_key = true, bool* reused = nullptr,
+                                   const std::string& record_store = "");
 
 }  // namespace cec::experiment

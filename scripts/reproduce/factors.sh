@@ -14,10 +14,7 @@ parse_args "$@"
 [ "$SCALE" != paper ] || { echo "$0: the factor study has a cpu and a smoke scale only" >&2; exit 2; }
 CONFIG=$REPO/scripts/reproduce/maze/positive_control.yaml
 SIZE=()
-[ "$SCALE" = smoke ] && SIZE=(seeds=[0] explorer.worlds=4 explorer.episodes_per_world=3 lp_sequence_episodes=3
-  env.horizon=16 train.steps=3 train.total_steps=3 train.warmup_steps=1 train.checkpoint_every=3 train.log_every=1
-  loader.chunk_len=32 loader.max_chunks=2 loader.batch_size=2 policy.txl.context_len=32 policy.txl.memory_size=64
-  eval.runs=2 eval.batch=2 eval.sequencing.test_episodes=4)
+[ "$SCALE" = smoke ] && SIZE=("${SMOKE_POSITIVE_CONTROL[@]}")
 
 cell() {
   local name=$1

@@ -84,6 +84,13 @@ SMOKE_MAZE=(methods=[all] lp_frames=2048 td_frames_per_level=1024 ppo.num_envs=4
   baseline_steps=2 eval.runs=2 eval.batch=2 eval.sequencing.test_episodes=2 eval.sequencing.fixed_episodes=1
   eval.sequencing.auto_cap=2)
 
+# Toy sizes for the positive control (scripts/reproduce/maze/positive_control.yaml: factors.sh,
+# dagger.sh): one seed, 4 worlds of 3 episodes, 3 training steps, two runs of four test episodes.
+SMOKE_POSITIVE_CONTROL=(seeds=[0] explorer.worlds=4 explorer.episodes_per_world=3 lp_sequence_episodes=3
+  env.horizon=16 train.steps=3 train.total_steps=3 train.warmup_steps=1 train.checkpoint_every=3 train.log_every=1
+  loader.chunk_len=32 loader.max_chunks=2 loader.batch_size=2 policy.txl.context_len=32 policy.txl.memory_size=64
+  eval.runs=2 eval.batch=2 eval.sequencing.test_episodes=4)
+
 # maze_experiment TASK [key=value ...]: the maze runner on scripts/reproduce/maze/TASK_<scale>.yaml
 # into OUT/maze/TASK.
 maze_experiment() {

@@ -19,7 +19,7 @@ expect() {
   for text in "$@"; do grep -qF -- "$text" "$file" || fail "$file lacks '$text'"; done
 }
 
-for script in main_results generalisation granularity context_length robomimic_mh ablation factors; do
+for script in main_results generalisation granularity context_length robomimic_mh ablation factors dagger; do
   start=$(date +%s)
   "$HERE/scripts/reproduce/$script.sh" --scale smoke --out "$OUT" --cec "$CEC" > "$OUT/$script.log" 2>&1 ||
     { tail -30 "$OUT/$script.log" >&2; fail "$script.sh exited non-zero"; }
@@ -71,6 +71,15 @@ expect "$OUT/factors.log" "Factor study: Ours (LP) minus its ablation" "-- rooms
   "| Ours (LP) − Ours (LP) w/o cross-episodic attention |"
 expect "$OUT/factors/rooms4_prompt/report.md" "Demonstration prompt: every test run starts with 1"
 expect "$OUT/factors.log" "experiment: reusing $OUT/factors/rooms4_prompt/seed_0/cec_lp"
+# DAgger on the positive control: round 0 is the factor study's rooms4_kept; each model's own
+# worlds (4 worlds of 3 episodes) recorded with the demonstrator's labels and trained on beside the
+# demonstrator's, both rounds evaluated on the protocol's runs and on short ones.
+"$CEC" dataset info "$OUT/dagger/seed_0/dagger_cec_lp_no_cross_episodic/episodes" > "$OUT/dagger_store.txt"
+expect "$OUT/dagger_store.txt" "12 episodes"
+expect "$OUT/dagger/seed_0/cec_lp_dagger/config.yaml" "explorer_lp/episodes" "$OUT/dagger/seed_0/dagger_cec_lp/episodes"
+expect "$OUT/dagger.log" "== dagger.sh: round 0 ($OUT/factors/rooms4_kept)" "| Ours (LP), DAgger |" \
+  "| Ours (LP), DAgger w/o cross-episodic attention |" "| Method | Goal Maze | Goal Maze, runs of 3 episodes |" \
+  "| Goal Maze, runs of 3 episodes: plain success by episode of the run (mean over 1 seed(s)) | 1 | 2 | 3 |"
 # A bad scale is a clear error.
 if "$HERE/scripts/reproduce/main_results.sh" --scale huge --cec "$CEC" > "$OUT/bad.log" 2>&1; then fail "--scale huge accepted"; fi
 expect "$OUT/bad.log" "expected smoke, cpu or paper, found 'huge'"
