@@ -108,7 +108,8 @@ std::unique_ptr<envs::Env> make_eval_env(const EvalConfig& config, const std::st
 // have taken at each of the policy's states: episode i of the store is run i / K's episode i % K
 // (K episodes per run), attributes world = run, world_episode, agreement (the fraction of steps at
 // which the policy did what the demonstrator would have), stage_update = the store index. The
-// store must be new or empty; maze suite with symbolic fields only, not in a distributed job.
+// store must be new or empty (a recording writes it whole); maze suite (every observation field
+// the policy sees is recorded), not in a distributed job.
 MethodResult run_evaluation(const EvalConfig& config, EvalPolicy& policy, const std::string& source,
                             const std::string& out_dir, const std::string& record_store = "");
 
