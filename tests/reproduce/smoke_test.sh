@@ -80,6 +80,20 @@ expect "$OUT/dagger/seed_0/cec_lp_dagger/config.yaml" "explorer_lp/episodes" "$O
 expect "$OUT/dagger.log" "== dagger.sh: round 0 ($OUT/factors/rooms4_kept)" "| Ours (LP), DAgger |" \
   "| Ours (LP), DAgger w/o cross-episodic attention |" "| Method | Goal Maze | Goal Maze, runs of 3 episodes |" \
   "| Goal Maze, runs of 3 episodes: plain success by episode of the run (mean over 1 seed(s)) | 1 | 2 | 3 |"
+# The variant trains round 1 without the previous-action input, from the same recordings, and
+# reuses round 0's evaluations (their summaries are not written again).
+before=$(stat -c %Y.%y "$OUT/dagger/seed_0/eval_r0_lp/summary.json")
+"$HERE/scripts/reproduce/dagger.sh" --scale smoke --out "$OUT" --cec "$CEC" --variant no_prev_action > "$OUT/dagger_variant.log" 2>&1 ||
+  { tail -30 "$OUT/dagger_variant.log" >&2; fail "dagger.sh --variant no_prev_action exited non-zero"; }
+expect "$OUT/dagger_no_prev_action/seed_0/cec_lp_dagger/config.yaml" "use_prev_action: false" \
+  "$OUT/dagger/seed_0/dagger_cec_lp/episodes"
+expect "$OUT/dagger_variant.log" "| Ours (LP), DAgger, no previous action w/o cross-episodic attention |"
+[ "$(stat -c %Y.%y "$OUT/dagger/seed_0/eval_r0_lp/summary.json")" = "$before" ] || fail "the variant evaluated round 0 again"
+if grep -q "recording cec_lp" "$OUT/dagger_variant.log"; then fail "the variant recorded again"; fi
+if "$HERE/scripts/reproduce/dagger.sh" --scale smoke --out "$OUT" --cec "$CEC" --variant nope > "$OUT/bad_variant.log" 2>&1; then
+  fail "--variant nope accepted"
+fi
+expect "$OUT/bad_variant.log" "--variant: expected no_prev_action, found 'nope'"
 # A bad scale is a clear error.
 if "$HERE/scripts/reproduce/main_results.sh" --scale huge --cec "$CEC" > "$OUT/bad.log" 2>&1; then fail "--scale huge accepted"; fi
 expect "$OUT/bad.log" "expected smoke, cpu or paper, found 'huge'"
