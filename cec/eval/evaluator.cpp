@@ -127,13 +127,14 @@ EvalResult evaluate(const std::function<std::unique_ptr<envs::Env>(int)>& make_e
       std::vector<int> stepped;  // the runs this step moves (recording only)
       if (record) {
         const bool* on = batch.active.data_ptr<bool>();
-        const torch::Tensor executed = actions_r.to(torch::kInt64);
+        const torch::Tensor executed = actions_r.to(torch::kInt64).contiguous();
+        const int64_t* executed_r = executed.data_ptr<int64_t>();
         for (int i = 0; i < g; ++i) {
           if (!on[i]) continue;
           LabelledEpisode& e = playing[static_cast<size_t>(i)];
           for (const auto& [key, field] : batch.obs) e.obs[key].push_back(field[i].clone());
           e.labels.push_back(recording.labeller(group_start + i, venv.env(i)));
-          e.executed.push_back(executed[i].item<int64_t>());
+          e.executed.push_back(executed_r[i]);
           stepped.push_back(i);
         }
       }

@@ -481,8 +481,9 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
     const train::TrainConfig tc = cec_config(qs, name, d.curriculum, d.sampler, cross_episodic, context_len);
     jobs.push_back({name, tc.data, [tc] { return run_cec(tc); }});
   };
-  // A CEC job's data (task difficulty or learning progress; single difficulty is refused for CEC
-  // by plan_maze_experiment, the expert's episodes are chosen when the job runs).
+  // A job's task-difficulty or learning-progress data (single difficulty is DT's and AT's
+  // sd_curriculum, refused for CEC by plan_maze_experiment; the expert's episodes are chosen when
+  // its job runs).
   auto planned = [&](JobData data) -> const PlannedData& {
     return data == JobData::kTaskDifficulty ? td_planned : lp_planned;
   };
@@ -524,9 +525,7 @@ Replicate plan_replicate(const MazeExperimentConfig& base, int64_t seed, const s
   }
   for (const auto& job : jobs_of_plan) {
     if (job.method == models::kCecMethod || !needs(job.run)) continue;
-    const auto& curriculum = job.data == JobData::kSingleDifficulty ? sd_curriculum
-                             : job.data == JobData::kTaskDifficulty ? td_planned.curriculum
-                                                                    : lp_planned.curriculum;
+    const auto& curriculum = job.data == JobData::kSingleDifficulty ? sd_curriculum : planned(job.data).curriculum;
     const baselines::BaselineConfig bc =
         baseline_config(qs, job.run, job.method, curriculum, obs_keys, n_actions, horizon, seed);
     jobs.push_back({job.run, bc.data, [bc] { return run_baseline(bc); }});
